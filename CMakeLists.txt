@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(Sketchform VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Pen strokes on a graphics tablet into 3D models")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+option(SKETCH_WERROR "Treat compiler warnings as errors" OFF)
+option(SKETCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SKETCH_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SKETCH_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SKETCH_BUILD_VIEWER "Build sketch-viewer (GLFW/OpenGL)" ON)
+option(SKETCH_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
+
+include(GNUInstallDirs)
+
+# Warnings apply to our targets only, through this interface library.
+add_library(sketch_warnings INTERFACE)
+target_compile_options(sketch_warnings INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${SKETCH_WERROR}>:-Werror>)
+
+if(SKETCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(OpenMesh REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+# Tests read the shared recordings through this path when it exists.
+set(SKETCH_SHARED_TRACES "${CMAKE_SOURCE_DIR}/../shared/traces" CACHE PATH
+    "Folder with the shared HID recordings (tests skip what is missing)")
+
+add_subdirectory(libsketch)
+add_subdirectory(daemon)
+add_subdirectory(libsketch/tools)  # the `sketch` tool needs both libraries
+
+if(SKETCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SKETCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

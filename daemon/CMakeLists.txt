@@ -1,0 +1,1 @@
+# The HID core (issue 4) and sketchd (issue 5) live here.

@@ -1,0 +1,42 @@
+// Silhouette → closed inflated mesh by the thesis's sweep-line slabs (§3.2.2,
+// Eq. 3.1–3.3, Fig. 3.7–3.12), made watertight.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sketch/indexed_mesh.hpp"
+#include "sketch/polygon.hpp"
+
+namespace sketch {
+
+// The silhouette cannot be modelled; the message says why in one line.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class SweepAxis { x, y };  // the axis the sweep advances along
+
+struct InflateParams {
+  double sls_px = 1.0;        // Sweep Line Spacing (Eq. 3.1/3.2)
+  double tec_px = 1.0;        // Triangulation Edge Constant (Fig. 3.9)
+  double ic = 0.2;            // Inflation Constant (Eq. 3.3): 0 flat, 1 round sections
+  double thickness_px = 2.0;  // slab thickness used when ic == 0
+};
+
+// Polygons are in the mesh frame (x right, y up). Lines perpendicular to the axis of
+// larger extent (thesis: d_max,x ≥ d_max,y sweeps along x with lines parallel to y).
+SweepAxis choose_sweep_axis(const std::vector<Polygon>& loops);
+
+// Meshes each simple loop along `axis`. Every loop must be monotone along it; the loops
+// must not overlap. Throws ModelError otherwise.
+IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
+                          const InflateParams& params);
+
+// The cross-section height of Eq. 3.3 at offset d from the midpoint of a slab edge of
+// half-length l, or the rounded slab of `thickness_px` when ic == 0.
+double section_height(double l, double d, const InflateParams& params);
+
+}  // namespace sketch

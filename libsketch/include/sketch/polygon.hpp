@@ -1,0 +1,48 @@
+// 2D outlines: resampling (thesis §3.2.1, Fig. 3.3), closed polygons (Fig. 3.6),
+// self-crossings and their split into simple loops.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+namespace sketch {
+
+struct Vec2 {
+  double x = 0, y = 0;
+};
+inline Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+inline Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+inline Vec2 operator*(double s, Vec2 a) { return {s * a.x, s * a.y}; }
+double distance(Vec2 a, Vec2 b);
+double cross(Vec2 a, Vec2 b);
+
+using Polygon = std::vector<Vec2>;  // closed implicitly: the last point joins the first
+
+// Fig. 3.3 as the text intends it: keep a point when it is at least `irc_px` from the
+// last KEPT point (the printed figure compares consecutive raw points, which drops nearly
+// every sample of a dense pen stroke). The first point is always kept.
+Polygon resample(const std::vector<Vec2>& points, double irc_px);
+
+// Shoelace area, positive for counter-clockwise in a y-up frame.
+double signed_area(const Polygon& polygon);
+
+struct Crossing {
+  std::size_t edge_a, edge_b;  // edge i joins point i and point i+1 (mod n); edge_a < edge_b
+  Vec2 point;
+};
+
+// Proper crossings between non-adjacent edges of the closed polygon, O(n²).
+std::vector<Crossing> self_crossings(const Polygon& polygon);
+
+// Splits a self-crossing polygon at its crossings into simple loops. Each crossing point
+// becomes a vertex of both loops it separates.
+std::vector<Polygon> split_at_crossings(const Polygon& polygon);
+
+// True when `p` is strictly inside `polygon` (even-odd rule).
+bool contains(const Polygon& polygon, Vec2 p);
+
+// True when a vertex of `a` lies strictly inside `b` or the other way round; vertices the
+// two share (a crossing point that became a vertex of both) do not count.
+bool loops_overlap(const Polygon& a, const Polygon& b);
+
+}  // namespace sketch

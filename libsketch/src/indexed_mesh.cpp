@@ -1,0 +1,110 @@
+#include "sketch/indexed_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace sketch {
+
+std::uint32_t IndexedMesh::add_vertex(const Vec3& p, std::int8_t side_of_vertex, bool rim) {
+  vertices.push_back(p);
+  side.push_back(side_of_vertex);
+  on_rim.push_back(rim ? 1 : 0);
+  return static_cast<std::uint32_t>(vertices.size() - 1);
+}
+
+void IndexedMesh::append(const IndexedMesh& other) {
+  const auto base = static_cast<std::uint32_t>(vertices.size());
+  vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+  side.insert(side.end(), other.side.begin(), other.side.end());
+  on_rim.insert(on_rim.end(), other.on_rim.begin(), other.on_rim.end());
+  triangles.reserve(triangles.size() + other.triangles.size());
+  for (const auto& t : other.triangles) triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+namespace {
+
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+MeshReport analyze(const IndexedMesh& mesh) {
+  MeshReport r;
+  r.vertices = mesh.vertices.size();
+  r.triangles = mesh.triangles.size();
+
+  // Directed half-edges sorted by their undirected key: each undirected edge of a closed,
+  // consistently oriented manifold appears exactly twice, once in each direction.
+  struct HalfEdge {
+    std::uint64_t key;
+    bool forward;
+  };
+  std::vector<HalfEdge> half;
+  half.reserve(3 * mesh.triangles.size());
+  std::vector<std::uint32_t> parent(mesh.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::vector<std::uint8_t> used(mesh.vertices.size(), 0);
+
+  double min_angle = M_PI;
+  for (const auto& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) {
+      std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
+      half.push_back({(std::uint64_t(lo) << 32) | hi, a < b});
+      used[a] = 1;
+      std::uint32_t ra = find_root(parent, a), rb = find_root(parent, b);
+      if (ra != rb) parent[ra] = rb;
+    }
+    const Vec3& p0 = mesh.vertices[t[0]];
+    const Vec3& p1 = mesh.vertices[t[1]];
+    const Vec3& p2 = mesh.vertices[t[2]];
+    Vec3 n = OpenMesh::cross(p1 - p0, p2 - p0);
+    double twice_area = n.norm();
+    double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || twice_area <= 1e-12 * longest * longest) {
+      ++r.degenerate_triangles;
+      min_angle = 0;
+    } else {
+      const Vec3* p[3] = {&p0, &p1, &p2};
+      for (int k = 0; k < 3; ++k) {
+        Vec3 e1 = *p[(k + 1) % 3] - *p[k], e2 = *p[(k + 2) % 3] - *p[k];
+        double c = OpenMesh::dot(e1, e2) / (e1.norm() * e2.norm());
+        min_angle = std::min(min_angle, std::acos(std::clamp(c, -1.0, 1.0)));
+      }
+    }
+    r.area += 0.5 * twice_area;
+    r.volume += OpenMesh::dot(p0, OpenMesh::cross(p1, p2)) / 6.0;
+  }
+  std::sort(half.begin(), half.end(),
+            [](const HalfEdge& a, const HalfEdge& b) { return a.key < b.key; });
+  std::size_t edges = 0;
+  for (std::size_t i = 0; i < half.size();) {
+    std::size_t j = i;
+    int fwd = 0;
+    while (j < half.size() && half[j].key == half[i].key) fwd += half[j++].forward;
+    std::size_t count = j - i;
+    ++edges;
+    if (count == 1)
+      ++r.boundary_edges;
+    else if (count > 2)
+      ++r.nonmanifold_edges;
+    else if (fwd != 1)
+      ++r.misoriented_edges;
+    i = j;
+  }
+  std::size_t used_vertices = 0;
+  for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
+    if (!used[v]) continue;
+    ++used_vertices;
+    if (find_root(parent, v) == v) ++r.components;
+  }
+  r.euler = static_cast<long>(used_vertices) - static_cast<long>(edges) +
+            static_cast<long>(mesh.triangles.size());
+  r.min_angle_deg = mesh.triangles.empty() ? 0 : min_angle * 180.0 / M_PI;
+  return r;
+}
+
+}  // namespace sketch

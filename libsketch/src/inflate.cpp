@@ -1,0 +1,231 @@
+#include "sketch/inflate.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sketch {
+
+SweepAxis choose_sweep_axis(const std::vector<Polygon>& loops) {
+  double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const auto& loop : loops)
+    for (const Vec2& p : loop) {
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+      y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+  return (x1 - x0) >= (y1 - y0) ? SweepAxis::x : SweepAxis::y;
+}
+
+double section_height(double l, double d, const InflateParams& p) {
+  if (p.ic > 0) return p.ic * std::sqrt(std::max(0.0, l * l - d * d));  // Eq. 3.3
+  // IC = 0 would make both halves coincide: a slab of the given thickness whose rim is
+  // rounded with radius thickness/2, so the front still meets the back at the silhouette.
+  const double r = 0.5 * p.thickness_px;
+  const double inset = std::max(0.0, r - (l - std::abs(d)));
+  return std::sqrt(std::max(0.0, r * r - inset * inset));
+}
+
+namespace {
+
+// A slab edge (Fig. 3.7) in the sweep frame: u along the sweep, v along the line.
+struct Chord {
+  double u, v_lo, v_hi;
+  double length() const { return v_hi - v_lo; }
+};
+
+struct ChordVertices {
+  std::vector<std::uint32_t> front, back;  // index 0 and last are the shared rim vertices
+};
+
+class LoopMesher {
+ public:
+  LoopMesher(const Polygon& loop, SweepAxis axis, const InflateParams& p, IndexedMesh& out)
+      : axis_(axis), p_(p), out_(out) {
+    uv_.reserve(loop.size());
+    for (const Vec2& q : loop) uv_.push_back(axis == SweepAxis::x ? q : Vec2{q.y, q.x});
+  }
+
+  void run() {
+    double u_min = std::numeric_limits<double>::max(), u_max = -u_min;
+    for (const Vec2& q : uv_) u_min = std::min(u_min, q.x), u_max = std::max(u_max, q.x);
+    const double span = u_max - u_min;
+    if (!(span > 1e-6)) throw ModelError("silhouette has no extent along the sweep axis");
+
+    // Eq. 3.1/3.2: lines SLS apart from the minimum; the last regular line keeps at least
+    // a quarter SLS from the maximum so the closing slab is not a sliver.
+    std::vector<Chord> chords;
+    chords.push_back(end_chord(u_min));
+    for (long k = 1;; ++k) {
+      double u = u_min + static_cast<double>(k) * p_.sls_px;
+      if (u >= u_max - 0.25 * p_.sls_px) break;
+      chords.push_back(interior_chord(u));
+    }
+    if (chords.size() == 1) chords.push_back(interior_chord(u_min + 0.5 * span));
+    chords.push_back(end_chord(u_max));
+
+    std::vector<ChordVertices> verts;
+    verts.reserve(chords.size());
+    for (const Chord& c : chords) verts.push_back(make_vertices(c));
+
+    cap(chords.front(), verts.front(), -1.0);
+    for (std::size_t i = 0; i + 1 < verts.size(); ++i) {
+      zip(verts[i].front, verts[i + 1].front, +1.0);
+      zip(verts[i].back, verts[i + 1].back, -1.0);
+    }
+    cap(chords.back(), verts.back(), +1.0);
+  }
+
+ private:
+  Vec3 to_mesh(double u, double v, double z) const {
+    return axis_ == SweepAxis::x ? Vec3(u, v, z) : Vec3(v, u, z);
+  }
+
+  const char* line_name() const { return axis_ == SweepAxis::x ? "x" : "y"; }
+
+  Chord end_chord(double u_end) const {
+    const double tol = 1e-9 * (1.0 + std::abs(u_end));
+    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    for (const Vec2& q : uv_)
+      if (std::abs(q.x - u_end) <= tol) lo = std::min(lo, q.y), hi = std::max(hi, q.y);
+    return {u_end, lo, hi};
+  }
+
+  Chord interior_chord(double u) const {
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      double vs[2];
+      int count = 0;
+      for (std::size_t i = 0, n = uv_.size(); i < n; ++i) {
+        const Vec2 a = uv_[i], b = uv_[(i + 1) % n];
+        // Half-open rule: a line through a vertex counts it once, or not at all at an
+        // extremum, so a monotone polygon gives exactly two crossings.
+        if ((a.x <= u && u < b.x) || (b.x <= u && u < a.x)) {
+          double v = a.y + (u - a.x) / (b.x - a.x) * (b.y - a.y);
+          if (count < 2) vs[count] = v;
+          ++count;
+        }
+      }
+      if (count != 2)
+        throw ModelError(fmt::format(
+            "silhouette is not monotone along the sweep axis: the sweep line {} = {:.1f} "
+            "crosses it {} times (the sweep method needs exactly 2)",
+            line_name(), u, count));
+      Chord c{u, std::min(vs[0], vs[1]), std::max(vs[0], vs[1])};
+      if (c.length() > 1e-7) return c;
+      u += 1e-3 * p_.sls_px;  // the line grazes a pinch point: move it off
+    }
+    throw ModelError(fmt::format("silhouette pinches to zero width at {} = {:.1f}", line_name(), u));
+  }
+
+  ChordVertices make_vertices(const Chord& c) {
+    ChordVertices cv;
+    const double len = c.length();
+    if (len <= 1e-9) {  // the tip of the silhouette: one rim vertex
+      std::uint32_t v = out_.add_vertex(to_mesh(c.u, c.v_lo, 0.0), 0, true);
+      cv.front = cv.back = {v};
+      return cv;
+    }
+    // Points TEC apart (Fig. 3.9), spread evenly so no end segment is short; at least one
+    // interior point so front and back never share a triangle.
+    const long m = std::max(2L, std::lround(len / p_.tec_px));
+    const double mid = 0.5 * (c.v_lo + c.v_hi), half = 0.5 * len;
+    cv.front.resize(m + 1);
+    cv.back.resize(m + 1);
+    for (long j = 0; j <= m; ++j) {
+      const double v = j == m ? c.v_hi : c.v_lo + len * static_cast<double>(j) / m;
+      if (j == 0 || j == m) {
+        cv.front[j] = cv.back[j] = out_.add_vertex(to_mesh(c.u, v, 0.0), 0, true);
+        continue;
+      }
+      const double z = section_height(half, v - mid, p_);
+      cv.front[j] = out_.add_vertex(to_mesh(c.u, v, z), +1, false);
+      cv.back[j] = out_.add_vertex(to_mesh(c.u, v, -z), -1, false);
+    }
+    return cv;
+  }
+
+  // Adds a triangle whose normal points along `want` (front: +z seen in projection).
+  void add_oriented(std::uint32_t a, std::uint32_t b, std::uint32_t c, const Vec3& want) {
+    const Vec3& pa = out_.vertices[a];
+    Vec3 n = OpenMesh::cross(out_.vertices[b] - pa, out_.vertices[c] - pa);
+    if (OpenMesh::dot(n, want) < 0) std::swap(b, c);
+    out_.triangles.push_back({a, b, c});
+  }
+
+  // Fig. 3.12 improved: walk both slab edges by their arc-length parameter and always
+  // advance the side whose next point comes first, so triangles stay well shaped even
+  // when the two edges have different numbers of points.
+  void zip(const std::vector<std::uint32_t>& A, const std::vector<std::uint32_t>& B, double z_sign) {
+    const Vec3 want(0, 0, z_sign);
+    const std::size_t ma = A.size() - 1, mb = B.size() - 1;
+    std::size_t i = 0, j = 0;
+    while (i < ma || j < mb) {
+      const double next_a = ma ? double(i + 1) / ma : 2.0;
+      const double next_b = mb ? double(j + 1) / mb : 2.0;
+      if (j == mb || (i < ma && next_a <= next_b)) {
+        add_oriented(A[i], A[i + 1], B[j], want);
+        ++i;
+      } else {
+        add_oriented(A[i], B[j + 1], B[j], want);
+        ++j;
+      }
+    }
+  }
+
+  // Closes a flat end of the silhouette (an edge lying on the first or last sweep line):
+  // the elevated front arc and mirrored back arc bound a planar cap.
+  void cap(const Chord& c, const ChordVertices& cv, double u_sign) {
+    if (cv.front.size() < 2) return;  // a tip needs no cap
+    const Vec3 want = to_mesh(u_sign, 0, 0);
+    const std::size_t m = cv.front.size() - 1;
+    (void)c;
+    for (std::size_t j = 0; j < m; ++j) {
+      std::uint32_t a = cv.front[j], b = cv.front[j + 1], e = cv.back[j + 1], d = cv.back[j];
+      if (a == d)
+        add_oriented(a, b, e, want);
+      else if (b == e)
+        add_oriented(a, b, d, want);
+      else {
+        add_oriented(a, b, e, want);
+        add_oriented(a, e, d, want);
+      }
+    }
+  }
+
+  std::vector<Vec2> uv_;
+  SweepAxis axis_;
+  const InflateParams& p_;
+  IndexedMesh& out_;
+};
+
+void check_params(const InflateParams& p) {
+  auto bad = [](double v) { return !std::isfinite(v) || v <= 0; };
+  if (bad(p.sls_px)) throw ModelError("SLS must be a positive number of pixels");
+  if (bad(p.tec_px)) throw ModelError("TEC must be a positive number of pixels");
+  if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
+  if (p.ic == 0 && bad(p.thickness_px))
+    throw ModelError("IC = 0 needs a positive --thickness");
+}
+
+}  // namespace
+
+IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
+                          const InflateParams& params) {
+  check_params(params);
+  if (loops.empty()) throw ModelError("no silhouette to inflate");
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    if (loops[i].size() < 3) throw ModelError("silhouette has fewer than 3 points after resampling");
+    for (std::size_t j = i + 1; j < loops.size(); ++j)
+      if (loops_overlap(loops[i], loops[j]))
+        throw ModelError(fmt::format(
+            "outlines {} and {} overlap or nest: the sweep method cannot make holes or "
+            "overlapping parts",
+            i + 1, j + 1));
+  }
+  IndexedMesh mesh;
+  for (const auto& loop : loops) LoopMesher(loop, axis, params, mesh).run();
+  return mesh;
+}
+
+}  // namespace sketch

@@ -1,0 +1,125 @@
+#include "sketch/trimesh.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace sketch {
+
+namespace {
+
+// Routes OpenMesh's omerr into a string for the duration of one call, so its messages end
+// up in our one-line errors instead of scattered on the terminal; omlog's chatter ("write
+// file") is dropped.
+class OpenMeshMessages {
+ public:
+  OpenMeshMessages() {
+    had_cerr_ = omerr().disconnect(std::cerr);
+    had_clog_ = omlog().disconnect(std::clog);
+    omerr().connect(buffer_);
+  }
+  ~OpenMeshMessages() {
+    omerr().disconnect(buffer_);
+    if (had_cerr_) omerr().connect(std::cerr);
+    if (had_clog_) omlog().connect(std::clog);
+  }
+  OpenMeshMessages(const OpenMeshMessages&) = delete;
+  OpenMeshMessages& operator=(const OpenMeshMessages&) = delete;
+
+  std::string text() {
+    omerr().flush();
+    std::string s = buffer_.str();
+    std::replace(s.begin(), s.end(), '\n', ' ');
+    while (!s.empty() && s.back() == ' ') s.pop_back();
+    return s;
+  }
+
+ private:
+  std::ostringstream buffer_;
+  bool had_cerr_ = false, had_clog_ = false;
+};
+
+std::string extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+bool is_supported_mesh_extension(const std::string& path) {
+  const std::string ext = extension(path);
+  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off";
+}
+
+TriMesh to_trimesh(const IndexedMesh& in) {
+  OpenMeshMessages messages;
+  TriMesh mesh;
+  mesh.request_vertex_normals();
+  mesh.request_face_normals();
+  mesh.reserve(in.vertices.size(), 3 * in.triangles.size() / 2, in.triangles.size());
+  std::vector<TriMesh::VertexHandle> handles;
+  handles.reserve(in.vertices.size());
+  for (const Vec3& p : in.vertices) handles.push_back(mesh.add_vertex(TriMesh::Point(p)));
+  for (std::size_t f = 0; f < in.triangles.size(); ++f) {
+    const auto& t = in.triangles[f];
+    auto fh = mesh.add_face(handles[t[0]], handles[t[1]], handles[t[2]]);
+    if (!fh.is_valid())
+      throw MeshIOError(fmt::format(
+          "sketchd bug: OpenMesh refused triangle {} ({} {} {}) as non-manifold{}{}", f, t[0],
+          t[1], t[2], messages.text().empty() ? "" : ": ", messages.text()));
+  }
+  mesh.update_normals();
+  return mesh;
+}
+
+IndexedMesh to_indexed(const TriMesh& mesh) {
+  IndexedMesh out;
+  out.vertices.reserve(mesh.n_vertices());
+  for (auto vh : mesh.vertices()) {
+    const auto& p = mesh.point(vh);
+    out.add_vertex(Vec3(p[0], p[1], p[2]), p[2] > 0 ? 1 : (p[2] < 0 ? -1 : 0), mesh.is_boundary(vh));
+  }
+  out.triangles.reserve(mesh.n_faces());
+  for (auto fh : mesh.faces()) {
+    Triangle t{};
+    int k = 0;
+    for (auto vh : mesh.fv_range(fh)) {
+      if (k < 3) t[k] = static_cast<std::uint32_t>(vh.idx());
+      ++k;
+    }
+    if (k == 3) out.triangles.push_back(t);
+  }
+  return out;
+}
+
+void write_mesh(const TriMesh& mesh, const std::string& path) {
+  const std::string ext = extension(path);
+  if (!is_supported_mesh_extension(path))
+    throw MeshIOError(fmt::format("{}: unsupported mesh format \"{}\" (use .obj, .ply, .stl or .off)",
+                                  path, ext));
+  OpenMesh::IO::Options opts;
+  if (ext == ".ply" || ext == ".stl") opts += OpenMesh::IO::Options::Binary;
+  if (ext == ".obj" || ext == ".ply") opts += OpenMesh::IO::Options::VertexNormal;
+  OpenMeshMessages messages;
+  if (!OpenMesh::IO::write_mesh(mesh, path, opts, /*precision=*/10)) {
+    std::string why = messages.text();
+    throw MeshIOError(fmt::format("{}: cannot write mesh{}{}", path, why.empty() ? "" : ": ", why));
+  }
+}
+
+TriMesh read_mesh(const std::string& path) {
+  TriMesh mesh;
+  OpenMesh::IO::Options opts;
+  OpenMeshMessages messages;
+  if (!OpenMesh::IO::read_mesh(mesh, path, opts)) {
+    std::string why = messages.text();
+    throw MeshIOError(fmt::format("{}: cannot read mesh{}{}", path, why.empty() ? "" : ": ", why));
+  }
+  return mesh;
+}
+
+}  // namespace sketch
