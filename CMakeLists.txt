@@ -23,6 +23,9 @@ target_compile_options(sketch_warnings INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${SKETCH_WERROR}>:-Werror>)
 
 if(SKETCH_SANITIZE)
+  # GCC 12's -Wmaybe-uninitialized misfires under -fsanitize on OpenMesh's property
+  # containers (std::vector<VectorT>::push_back(T())); it stays on in the other builds.
+  target_compile_options(sketch_warnings INTERFACE -Wno-maybe-uninitialized)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -13,6 +13,13 @@ std::uint32_t IndexedMesh::add_vertex(const Vec3& p, std::int8_t side_of_vertex,
   return static_cast<std::uint32_t>(vertices.size() - 1);
 }
 
+void IndexedMesh::reserve(std::size_t n_vertices, std::size_t n_triangles) {
+  vertices.reserve(n_vertices);
+  side.reserve(n_vertices);
+  on_rim.reserve(n_vertices);
+  triangles.reserve(n_triangles);
+}
+
 void IndexedMesh::append(const IndexedMesh& other) {
   const auto base = static_cast<std::uint32_t>(vertices.size());
   vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());

@@ -65,6 +65,18 @@ class LoopMesher {
     if (chords.size() == 1) chords.push_back(interior_chord(u_min + 0.5 * span));
     chords.push_back(end_chord(u_max));
 
+    // Exact sizes up front: the mesh of a large silhouette is tens of megabytes, and
+    // growing it by doubling costs more than building it.
+    std::size_t n_vertices = 0, n_triangles = 0;
+    std::vector<long> segments(chords.size());
+    for (std::size_t i = 0; i < chords.size(); ++i) {
+      segments[i] = segment_count(chords[i]);
+      n_vertices += segments[i] == 0 ? 1 : 2 * static_cast<std::size_t>(segments[i]);
+      if (i > 0) n_triangles += 2 * static_cast<std::size_t>(segments[i - 1] + segments[i]);
+    }
+    n_triangles += 2 * static_cast<std::size_t>(segments.front() + segments.back());  // caps
+    out_.reserve(out_.vertices.size() + n_vertices, out_.triangles.size() + n_triangles);
+
     std::vector<ChordVertices> verts;
     verts.reserve(chords.size());
     for (const Chord& c : chords) verts.push_back(make_vertices(c));
@@ -118,17 +130,21 @@ class LoopMesher {
     throw ModelError(fmt::format("silhouette pinches to zero width at {} = {:.1f}", line_name(), u));
   }
 
+  // Points TEC apart (Fig. 3.9), spread evenly so no end segment is short; at least one
+  // interior point so front and back never share a triangle. 0 for a tip.
+  long segment_count(const Chord& c) const {
+    return c.length() <= 1e-9 ? 0 : std::max(2L, std::lround(c.length() / p_.tec_px));
+  }
+
   ChordVertices make_vertices(const Chord& c) {
     ChordVertices cv;
     const double len = c.length();
-    if (len <= 1e-9) {  // the tip of the silhouette: one rim vertex
+    const long m = segment_count(c);
+    if (m == 0) {  // the tip of the silhouette: one rim vertex
       std::uint32_t v = out_.add_vertex(to_mesh(c.u, c.v_lo, 0.0), 0, true);
       cv.front = cv.back = {v};
       return cv;
     }
-    // Points TEC apart (Fig. 3.9), spread evenly so no end segment is short; at least one
-    // interior point so front and back never share a triangle.
-    const long m = std::max(2L, std::lround(len / p_.tec_px));
     const double mid = 0.5 * (c.v_lo + c.v_hi), half = 0.5 * len;
     cv.front.resize(m + 1);
     cv.back.resize(m + 1);

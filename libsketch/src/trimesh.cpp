@@ -11,35 +11,37 @@ namespace sketch {
 
 namespace {
 
-// Routes OpenMesh's omerr into a string for the duration of one call, so its messages end
-// up in our one-line errors instead of scattered on the terminal; omlog's chatter ("write
-// file") is dropped.
+// Captures OpenMesh's omerr (and drops omlog's "write file" chatter) for the duration of
+// one call, so its messages end up in our one-line errors instead of on the terminal.
+// OpenMesh's streams write to std::cerr / std::clog; connecting and disconnecting targets
+// of its multiplexer leaks the target objects (mostream.hh never deletes them), so the
+// capture swaps the stream buffers of those two standard streams instead. Not thread-safe,
+// like OpenMesh's IO itself.
 class OpenMeshMessages {
  public:
-  OpenMeshMessages() {
-    had_cerr_ = omerr().disconnect(std::cerr);
-    had_clog_ = omlog().disconnect(std::clog);
-    omerr().connect(buffer_);
-  }
+  OpenMeshMessages()
+      : old_cerr_(std::cerr.rdbuf(errors_.rdbuf())), old_clog_(std::clog.rdbuf(chatter_.rdbuf())) {}
   ~OpenMeshMessages() {
-    omerr().disconnect(buffer_);
-    if (had_cerr_) omerr().connect(std::cerr);
-    if (had_clog_) omlog().connect(std::clog);
+    omerr().flush();
+    omlog().flush();
+    std::cerr.rdbuf(old_cerr_);
+    std::clog.rdbuf(old_clog_);
   }
   OpenMeshMessages(const OpenMeshMessages&) = delete;
   OpenMeshMessages& operator=(const OpenMeshMessages&) = delete;
 
   std::string text() {
     omerr().flush();
-    std::string s = buffer_.str();
+    std::string s = errors_.str();
     std::replace(s.begin(), s.end(), '\n', ' ');
     while (!s.empty() && s.back() == ' ') s.pop_back();
     return s;
   }
 
  private:
-  std::ostringstream buffer_;
-  bool had_cerr_ = false, had_clog_ = false;
+  std::ostringstream errors_, chatter_;
+  std::streambuf* old_cerr_;
+  std::streambuf* old_clog_;
 };
 
 std::string extension(const std::string& path) {

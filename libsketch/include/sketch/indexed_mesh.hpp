@@ -22,6 +22,7 @@ struct IndexedMesh {
 
   std::uint32_t add_vertex(const Vec3& p, std::int8_t side_of_vertex, bool rim);
   void append(const IndexedMesh& other);
+  void reserve(std::size_t n_vertices, std::size_t n_triangles);
 };
 
 struct MeshReport {

@@ -1,0 +1,78 @@
+// Silhouette → mesh: a disk of radius 300 px on the 1024x768 canvas (issue 2's targets:
+// ≤ 50 ms indexed mesh and ≤ 300 ms with OpenMesh at SLS = TEC = 1; ≤ 5 ms at 4).
+#include <benchmark/benchmark.h>
+
+#include "sketch/model.hpp"
+#include "sketch/trimesh.hpp"
+#include "support/shapes.hpp"
+
+using namespace sketch;
+
+namespace {
+
+Session disk_session() {
+  test::SessionBuilder b;
+  b.stroke(test::circle({512, 384}, 300));
+  return b.session;
+}
+
+ModelParams params_for(double step) {
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = step;
+  p.inflate.ic = 1.0;
+  return p;
+}
+
+void BM_Silhouette(benchmark::State& state) {
+  const Session s = disk_session();
+  for (auto _ : state) benchmark::DoNotOptimize(extract_silhouette(s, {}, 10.0));
+}
+
+void BM_InflateIndexed(benchmark::State& state) {
+  const double step = static_cast<double>(state.range(0));
+  const ModelParams p = params_for(step);
+  const Silhouette sil = extract_silhouette(disk_session(), p.canvas, p.irc_px);
+  const SweepAxis axis = choose_sweep_axis(sil.loops);
+  std::size_t tris = 0;
+  for (auto _ : state) {
+    IndexedMesh m = inflate_sweep(sil.loops, axis, p.inflate);
+    tris = m.triangles.size();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["triangles"] = static_cast<double>(tris);
+  state.counters["tri/s"] = benchmark::Counter(static_cast<double>(tris) * state.iterations(),
+                                               benchmark::Counter::kIsRate);
+}
+
+void BM_ToOpenMesh(benchmark::State& state) {
+  const ModelParams p = params_for(static_cast<double>(state.range(0)));
+  const Model m = build_model(disk_session(), p);
+  for (auto _ : state) benchmark::DoNotOptimize(to_trimesh(m.mesh));
+  state.counters["tri/s"] =
+      benchmark::Counter(static_cast<double>(m.mesh.triangles.size()) * state.iterations(),
+                         benchmark::Counter::kIsRate);
+}
+
+// Samples → OpenMesh TriMesh with normals: everything but file output.
+void BM_SilhouetteToTriMesh(benchmark::State& state) {
+  const ModelParams p = params_for(static_cast<double>(state.range(0)));
+  const Session s = disk_session();
+  std::size_t tris = 0;
+  for (auto _ : state) {
+    Model m = build_model(s, p);
+    TriMesh tm = to_trimesh(m.mesh);
+    tris = tm.n_faces();
+    benchmark::DoNotOptimize(tm);
+  }
+  state.counters["triangles"] = static_cast<double>(tris);
+  state.counters["tri/s"] = benchmark::Counter(static_cast<double>(tris) * state.iterations(),
+                                               benchmark::Counter::kIsRate);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Silhouette)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InflateIndexed)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ToOpenMesh)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SilhouetteToTriMesh)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
