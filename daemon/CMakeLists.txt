@@ -1,1 +1,22 @@
-# The HID core (issue 4) and sketchd (issue 5) live here.
+# The HID core shared by sketchd, the sketch tool and the tests: raw HID bytes in,
+# normalized pen samples and strokes out.
+pkg_check_modules(LIBWACOM REQUIRED IMPORTED_TARGET libwacom)
+
+# The device table is data: embed daemon/data/devices.json (re-generated when it changes).
+set(SKETCH_DEVICE_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/data/devices.json)
+file(READ ${SKETCH_DEVICE_TABLE} SKETCH_DEVICE_TABLE_JSON)
+configure_file(hid/device_table_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SKETCH_DEVICE_TABLE})
+
+add_library(sketch_hid
+  hid/trace.cpp
+  hid/descriptor.cpp
+  hid/device_table.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp
+  hid/pen.cpp
+  hid/strokes.cpp
+  hid/decode.cpp)
+target_include_directories(sketch_hid PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sketch_hid
+  PUBLIC sketch_session fmt::fmt
+  PRIVATE nlohmann_json::nlohmann_json PkgConfig::LIBWACOM sketch_warnings)

@@ -210,7 +210,7 @@ Session read_session_file(const std::string& path) {
 std::string session_header_json() { return R"({"type":"session","version":1})"; }
 
 std::string device_json(const DeviceInfo& d) {
-  nlohmann::json j = {{"type", "device"},         {"device", d.id},
+  nlohmann::ordered_json j = {{"type", "device"},  {"device", d.id},
                       {"name", d.name},           {"vendor_id", d.vendor_id},
                       {"product_id", d.product_id}};
   if (d.width_mm && d.height_mm) {
@@ -218,7 +218,7 @@ std::string device_json(const DeviceInfo& d) {
     j["height_mm"] = *d.height_mm;
   }
   j["max_pressure"] = d.max_pressure;
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 
 std::string stroke_begin_json(int device, int stroke, std::int64_t t_us) {

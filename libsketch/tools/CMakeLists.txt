@@ -1,5 +1,5 @@
 add_executable(sketch_cli sketch.cpp)
 set_target_properties(sketch_cli PROPERTIES OUTPUT_NAME sketch)
-target_link_libraries(sketch_cli PRIVATE sketch_model CLI11::CLI11 sketch_warnings)
+target_link_libraries(sketch_cli PRIVATE sketch_model sketch_hid CLI11::CLI11 sketch_warnings)
 install(TARGETS sketch_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 target_compile_definitions(sketch_cli PRIVATE SKETCH_VERSION="${PROJECT_VERSION}")

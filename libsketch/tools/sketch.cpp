@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
+#include "hid/decode.hpp"
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
 
@@ -58,6 +61,56 @@ int run_mesh(const MeshOptions& o) {
   return r.closed_manifold() ? 0 : 3;
 }
 
+struct DecodeOptions {
+  std::string trace;
+  std::string output;
+  std::string protocol;
+  std::string device;  // VID:PID
+  bool quiet = false;
+};
+
+int run_decode(const DecodeOptions& o) {
+  sketch::hid::TraceReadOptions ropts;
+  sketch::hid::DecodeOptions dopts;
+  dopts.protocol = o.protocol;
+  if (!o.protocol.empty()) ropts.allow_missing_descriptor = true;
+  if (!o.device.empty()) {
+    unsigned vid = 0, pid = 0;
+    char colon = 0;
+    std::istringstream in(o.device);
+    in >> std::hex >> vid >> colon >> pid;
+    if (!in || colon != ':' || vid > 0xffff || pid > 0xffff)
+      throw std::invalid_argument(fmt::format("--device \"{}\" must be VID:PID in hex", o.device));
+    dopts.vendor_id = static_cast<std::uint16_t>(vid);
+    dopts.product_id = static_cast<std::uint16_t>(pid);
+  }
+  auto trace = sketch::hid::read_trace_file(o.trace, ropts);
+  if (!trace) {
+    const auto& e = trace.error();
+    throw std::runtime_error(e.position ? fmt::format("{}:{}: {}", o.trace, e.position, e.reason)
+                                        : fmt::format("{}: {}", o.trace, e.reason));
+  }
+  const sketch::hid::Decoded decoded = sketch::hid::decode_trace(*trace, dopts);
+  bool any = false;
+  for (const auto& d : decoded.devices) any = any || d.error.empty();
+  if (o.output.empty() || o.output == "-") {
+    sketch::hid::write_session_jsonl(std::cout, decoded);
+    fmt::print(stderr, "{}", sketch::hid::summary_text(decoded));
+  } else {
+    std::ofstream out(o.output, std::ios::binary);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot open for writing", o.output));
+    sketch::hid::write_session_jsonl(out, decoded);
+    out.close();
+    if (!out) throw std::runtime_error(fmt::format("{}: write failed", o.output));
+    if (!o.quiet) fmt::print("{}", sketch::hid::summary_text(decoded));
+  }
+  if (!any) {
+    std::string why = decoded.devices.empty() ? "no device" : decoded.devices.front().error;
+    throw std::runtime_error(fmt::format("{}: nothing decoded: {}", o.trace, why));
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,6 +130,16 @@ int main(int argc, char** argv) {
   mesh_cmd->add_option("--thickness", mesh.thickness, "Slab thickness when IC = 0, px")
       ->capture_default_str();
 
+  DecodeOptions decode;
+  auto* decode_cmd = app.add_subcommand("decode", "Turn a hid-recorder trace into a session file");
+  decode_cmd->add_option("trace", decode.trace, "hid-recorder trace")->required();
+  decode_cmd->add_option("-o,--output", decode.output, "Session file to write (default: stdout)");
+  decode_cmd->add_option("--protocol", decode.protocol,
+                         "Force a protocol (for captures without a descriptor): generic, wacom-bpt, "
+                         "wacom-intuos, wacom-graphire, wacom-penpartner, huion-v1, huion-v2, xppen-v2");
+  decode_cmd->add_option("--device", decode.device, "USB id VID:PID (hex) when the trace has no I: line");
+  decode_cmd->add_flag("-q,--quiet", decode.quiet, "Do not print the summary");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -86,6 +149,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*mesh_cmd) return run_mesh(mesh);
+    if (*decode_cmd) return run_decode(decode);
   } catch (const std::exception& e) {
     std::string msg = e.what();
     for (char& c : msg)

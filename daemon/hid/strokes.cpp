@@ -1,0 +1,152 @@
+#include "hid/strokes.hpp"
+
+#include <algorithm>
+
+namespace sketch::hid {
+
+const char* to_string(StrokeEndReason r) {
+  switch (r) {
+    case StrokeEndReason::tip_up: return "tip_up";
+    case StrokeEndReason::proximity_out: return "proximity_out";
+    case StrokeEndReason::tool_change: return "tool_change";
+    case StrokeEndReason::device_lost: return "device_lost";
+    case StrokeEndReason::end_of_input: return "end_of_input";
+  }
+  return "unknown";
+}
+
+StrokeSegmenter::StrokeSegmenter(int device_id, const PenRanges& ranges, double tip_threshold)
+    : device_(device_id), ranges_(ranges), tip_threshold_(tip_threshold) {}
+
+std::int64_t StrokeSegmenter::monotonic(std::int64_t t) {
+  std::int64_t out = t + offset_;
+  if (have_time_ && out < last_out_) {  // the clock went back: a restarted recording
+    ++stats_.timestamp_restarts;
+    offset_ = last_out_ + 1 - t;
+    out = last_out_ + 1;
+  }
+  have_time_ = true;
+  last_out_ = out;
+  return out;
+}
+
+double StrokeSegmenter::norm(std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if (hi <= lo) return 0;
+  double x = static_cast<double>(v - lo) / static_cast<double>(hi - lo);
+  if (x < 0 || x > 1) {
+    ++stats_.clamped;
+    x = std::clamp(x, 0.0, 1.0);
+  }
+  return x;
+}
+
+void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<PenEvent>& out) {
+  const std::int64_t t = monotonic(t_raw);
+  auto end_stroke = [&](StrokeEndReason why) {
+    if (!stroke_open_) return;
+    PenEvent e;
+    e.device = device_;
+    e.type = PenEvent::Type::stroke_end;
+    e.t_us = t;
+    e.stroke = stroke_;
+    e.end_reason = why;
+    out.push_back(e);
+    stroke_open_ = false;
+  };
+
+  if (!f.in_range) {
+    if (in_range_) {
+      end_stroke(StrokeEndReason::proximity_out);
+      PenEvent e;
+    e.device = device_;
+      e.type = PenEvent::Type::proximity_out;
+      e.t_us = t;
+      out.push_back(e);
+      in_range_ = false;
+    }
+    return;
+  }
+
+  std::uint32_t flags = 0;
+  const sketch::Tool tool = f.eraser ? sketch::Tool::eraser : sketch::Tool::pen;
+  if (!in_range_) {
+    in_range_ = true;
+    tool_ = tool;
+    flags |= kProximityIn;
+    PenEvent e;
+    e.device = device_;
+    e.type = PenEvent::Type::proximity_in;
+    e.t_us = t;
+    out.push_back(e);
+  } else if (tool != tool_) {
+    end_stroke(StrokeEndReason::tool_change);
+    tool_ = tool;
+    flags |= kToolChange;
+  }
+
+  const double pressure = norm(f.pressure, 0, ranges_.pressure_max);
+  const bool down = f.has_tip_bit ? f.tip : pressure >= tip_threshold_;
+  if (down && !stroke_open_) {
+    ++stroke_;
+    ++stats_.strokes;
+    stroke_open_ = true;
+    flags |= kTipDown;
+    PenEvent e;
+    e.device = device_;
+    e.type = PenEvent::Type::stroke_begin;
+    e.t_us = t;
+    e.stroke = stroke_;
+    out.push_back(e);
+  } else if (!down && stroke_open_) {
+    end_stroke(StrokeEndReason::tip_up);
+    flags |= kTipUp;
+  }
+
+  const std::uint32_t buttons = (f.barrel ? 1u : 0u) | (f.barrel2 ? 2u : 0u) | (f.barrel3 ? 4u : 0u);
+  if (buttons != buttons_) flags |= kButtonsChange;
+  buttons_ = buttons;
+
+  PenEvent e;
+    e.device = device_;
+  e.type = PenEvent::Type::sample;
+  e.t_us = t;
+  e.flags = flags;
+  e.pressure_raw = f.pressure;
+  sketch::Sample& s = e.sample;
+  s.device = device_;
+  if (stroke_open_) s.stroke = stroke_;
+  s.t_us = t;
+  s.x = norm(f.x, ranges_.x_min, ranges_.x_max);
+  s.y = norm(f.y, ranges_.y_min, ranges_.y_max);
+  s.pressure = stroke_open_ ? pressure : 0.0;
+  s.tilt_x = std::clamp(f.tilt_x_deg, -90.0, 90.0);
+  s.tilt_y = std::clamp(f.tilt_y_deg, -90.0, 90.0);
+  s.buttons = buttons;
+  s.tool = tool_;
+  out.push_back(e);
+  ++stats_.samples;
+}
+
+void StrokeSegmenter::finish(std::int64_t t_raw, StrokeEndReason why, std::vector<PenEvent>& out) {
+  const std::int64_t t = monotonic(t_raw);
+  if (stroke_open_) {
+    PenEvent e;
+    e.device = device_;
+    e.type = PenEvent::Type::stroke_end;
+    e.t_us = t;
+    e.stroke = stroke_;
+    e.end_reason = why;
+    out.push_back(e);
+    stroke_open_ = false;
+  }
+  if (in_range_) {
+    PenEvent e;
+    e.device = device_;
+    e.type = PenEvent::Type::proximity_out;
+    e.t_us = t;
+    out.push_back(e);
+    in_range_ = false;
+  }
+}
+
+}  // namespace sketch::hid
