@@ -21,6 +21,14 @@ sketch_test(libsketch_tests
   mesh/inflate_test.cpp
   mesh/trimesh_test.cpp)
 
+sketch_test(hid_tests
+  hid/trace_test.cpp
+  hid/descriptor_test.cpp
+  hid/pen_test.cpp
+  hid/device_table_test.cpp
+  hid/recordings_test.cpp)
+target_link_libraries(hid_tests PRIVATE sketch_hid)
+
 # The command-line tool: exit codes and one-line errors.
 add_test(NAME sketch_cli.mesh_example
   COMMAND $<TARGET_FILE:sketch_cli> mesh ${CMAKE_SOURCE_DIR}/examples/almond.jsonl

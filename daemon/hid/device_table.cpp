@@ -110,7 +110,8 @@ std::vector<DeviceEntry> parse_device_table(const std::string& text) {
 const std::vector<DeviceEntry>& device_table() {
   static const std::vector<DeviceEntry> table = [] {
     auto t = parse_device_table(kDeviceTableJson);
-    for (const auto& v : json::parse(kDeviceTableJson).at("tablet_vendors"))
+    const json doc = json::parse(kDeviceTableJson);  // named: a range-for over a temporary's member dangles
+    for (const auto& v : doc.at("tablet_vendors"))
       vendors().push_back(static_cast<std::uint16_t>(std::stoul(v.get<std::string>(), nullptr, 16)));
     return t;
   }();

@@ -1,0 +1,341 @@
+// The real recordings (../shared/traces, or the bundled copies): facts of each device,
+// the independent hid-tools decode where it exists, and behaviour tests that run over
+// every recording (the libinput way).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "hid/decode.hpp"
+#include "sketch/session.hpp"
+#include "support/traces.hpp"
+
+using namespace sketch;
+using namespace sketch::hid;
+
+namespace {
+
+struct RawExtent {
+  std::int64_t x_min = INT64_MAX, x_max = INT64_MIN, y_max = INT64_MIN, p_max = 0;
+  std::size_t in_range = 0, tip = 0, frames = 0;
+};
+
+RawExtent raw_extent(const TraceDevice& d, const std::string& protocol = "", std::uint16_t vid = 0,
+                     std::uint16_t pid = 0) {
+  std::string why;
+  const DeviceEntry* e = find_device(vid ? vid : static_cast<std::uint16_t>(d.vendor_id.value_or(0)),
+                                     pid ? pid : static_cast<std::uint16_t>(d.product_id.value_or(0)));
+  auto p = make_pen_parser(e, d.descriptor, d.has_descriptor, protocol, why);
+  EXPECT_TRUE(p) << why;
+  RawExtent r;
+  if (!p) return r;
+  for (const auto& ev : d.events) {
+    PenFrame f;
+    if (p->parse(d.data(ev), f).kind != ReportKind::pen) continue;
+    ++r.frames;
+    if (!f.in_range) continue;
+    ++r.in_range;
+    r.tip += f.tip;
+    r.x_min = std::min(r.x_min, f.x), r.x_max = std::max(r.x_max, f.x);
+    r.y_max = std::max(r.y_max, f.y), r.p_max = std::max(r.p_max, f.pressure);
+  }
+  return r;
+}
+
+Decoded decode_file(const std::filesystem::path& p, DecodeOptions o = {}) {
+  auto t = test::load_trace(p, !o.protocol.empty());
+  return decode_trace(t, o);
+}
+
+}  // namespace
+
+TEST(Recordings, XpPenDeco01ReachesFullScaleExactly) {
+  SKETCH_REQUIRE_TRACE(coords, "XP-Pen_Deco_01__dumps_pen_coords.hid.txt");
+  SKETCH_REQUIRE_TRACE(pressure, "XP-Pen_Deco_01__dumps_pen_pressure.hid.txt");
+  auto t = test::load_trace(coords);
+  RawExtent e = raw_extent(t.devices[0]);
+  EXPECT_EQ(e.x_min, 0);
+  EXPECT_EQ(e.x_max, 25400);
+  EXPECT_EQ(e.y_max, 15875);
+  double x_top = 0, p_top = 0;
+  for (const auto& ev : decode_file(coords).events)
+    if (ev.type == PenEvent::Type::sample) x_top = std::max(x_top, ev.sample.x);
+  for (const auto& ev : decode_file(pressure).events)
+    if (ev.type == PenEvent::Type::sample) p_top = std::max(p_top, ev.sample.pressure);
+  EXPECT_EQ(x_top, 1.0);  // 25400 / 25400
+  EXPECT_EQ(p_top, 1.0);  // 8191 / 8191
+  EXPECT_EQ(raw_extent(test::load_trace(pressure).devices[0]).p_max, 8191);
+}
+
+TEST(Recordings, HuionHs610VendorModeReachesItsParameterStringRange) {
+  SKETCH_REQUIRE_TRACE(path, "Huion_HS610__dumps_enabled_pen_coords.hid.txt");
+  auto t = test::load_trace(path);
+  RawExtent e = raw_extent(t.devices[0]);
+  EXPECT_EQ(e.x_max, 50800);
+  EXPECT_EQ(e.y_max, 31750);
+  Decoded d = decode_file(path);
+  EXPECT_EQ(d.devices[0].protocol, "huion-v2");
+  EXPECT_EQ(d.devices[0].ranges_source, "parameter string 200");
+  // One report in the set is garbage (report ID 0x78): survived and reported.
+  EXPECT_EQ(d.devices[0].malformed_reports, 1u);
+}
+
+TEST(Recordings, HuionHs610FirmwareModeUsesTheDescriptor) {
+  SKETCH_REQUIRE_TRACE(path, "Huion_HS610__dumps_default_pen_tilt.hid.txt");
+  Decoded d = decode_file(path);
+  EXPECT_EQ(d.devices[0].protocol, "generic");
+  EXPECT_EQ(d.devices[0].stats.clamped, 0u);
+  double tilt = 0;
+  for (const auto& ev : d.events)
+    if (ev.type == PenEvent::Type::sample) tilt = std::max(tilt, std::abs(ev.sample.tilt_x));
+  EXPECT_GT(tilt, 30.0);   // a tilt recording
+  EXPECT_LE(tilt, 60.0);   // Huion sends degrees, ±60, whatever it declares
+}
+
+TEST(Recordings, KamvasGt191GoesBeyond16Bits) {
+  SKETCH_REQUIRE_TRACE(path, "Huion_Kamvas_GT191__dumps_pen_coords.hid.txt");
+  RawExtent e = raw_extent(test::load_trace(path).devices[0]);
+  EXPECT_GT(e.x_max, 65535);
+}
+
+TEST(Recordings, Huion580ProprietaryReportIsInRangeWhileThePenIsDown) {
+  SKETCH_REQUIRE_TRACE(path, "Huion_580__dumps_proprietary_pen_pressure.hid.txt");
+  auto t = test::load_trace(path);
+  RawExtent e = raw_extent(t.devices[0]);
+  // The hid-tools decode says In Range 0 for 510 of 511 reports; the bit is inverted.
+  EXPECT_EQ(e.in_range, 510u);
+  EXPECT_GT(e.tip, 100u);
+  EXPECT_GT(e.p_max, 1000);
+}
+
+TEST(Recordings, PenPartnerGraphireProtocol) {
+  SKETCH_REQUIRE_TRACE(path, "Wacom_PenPartner__hidrecord.hid.txt");
+  RawExtent e = raw_extent(test::load_trace(path).devices[0]);
+  // hid-protocols.md §3.2.2: 746 in-proximity reports, X 1077..1912, pressure ≤ 194, 38 tips.
+  EXPECT_EQ(e.in_range, 746u);
+  EXPECT_EQ(e.x_min, 1077);
+  EXPECT_EQ(e.x_max, 1912);
+  EXPECT_EQ(e.y_max, 1465);
+  EXPECT_EQ(e.p_max, 194);
+  EXPECT_EQ(e.tip, 38u);
+}
+
+TEST(Recordings, WacomBptHandwritingWithoutDescriptor) {
+  SKETCH_REQUIRE_TRACE(path, "RootMe2022_wack_wacom_bpt_pen_report02_no_descriptor.hid.txt");
+  auto t = test::load_trace(path, true);
+  RawExtent e = raw_extent(t.devices[0], "wacom-bpt", 0x056a, 0x037a);
+  EXPECT_EQ(e.x_min, 335);
+  EXPECT_EQ(e.x_max, 13708);
+  EXPECT_EQ(e.y_max, 5010);
+  EXPECT_EQ(e.p_max, 775);
+  DecodeOptions o;
+  o.protocol = "wacom-bpt";
+  o.vendor_id = 0x056a, o.product_id = 0x037a;
+  Decoded d = decode_trace(t, o);
+  EXPECT_GE(d.devices[0].stats.strokes, 20u);  // handwriting: many strokes
+  // Without the forced protocol the file is refused clearly, not misread.
+  auto strict = read_trace_file(path.string());
+  EXPECT_FALSE(strict);
+}
+
+// The captioned Kamvas 13 Gen 3 examples decode to their captions, in vendor mode (report 8,
+// huion-v2) and firmware mode (report 0x0a, laid out like the Kamvas Pro 19 descriptor).
+TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
+  SKETCH_REQUIRE_TRACE(path, "0010-Huion__Kamvas13Gen3__examples.txt");
+  SKETCH_REQUIRE_TRACE(pro19, "Huion_Kamvas_Pro_19_256c_006b.hid.txt");
+  const auto firmware_desc = test::load_trace(pro19).devices.at(0).descriptor;
+  std::ifstream in(path);
+  std::string line, caption;
+  std::map<std::string, std::vector<std::vector<std::uint8_t>>> by_caption;
+  while (std::getline(in, line)) {
+    if (line.rfind("# ", 0) == 0 && line.find(" :: ") != std::string::npos) caption = line.substr(2);
+    if (line.rfind("E: ", 0) != 0) continue;
+    std::istringstream ls(line.substr(3));
+    std::string ts;
+    int len = 0;
+    ls >> ts >> len;
+    std::vector<std::uint8_t> bytes;
+    unsigned v;
+    while (ls >> std::hex >> v) bytes.push_back(static_cast<std::uint8_t>(v));
+    by_caption[caption].push_back(bytes);
+  }
+  std::string why;
+  const DeviceEntry* entry = find_device(0x256c, 0x2008);
+  ASSERT_NE(entry, nullptr);
+  auto vendor = make_pen_parser(entry, {}, false, "huion-v2", why);
+  auto firmware = make_pen_parser(entry, firmware_desc, true, "", why);
+  ASSERT_TRUE(vendor && firmware) << why;
+  auto first = [&](PenParser& p, const std::string& cap, std::size_t i = 0) {
+    PenFrame f;
+    auto it = by_caption.find(cap);
+    EXPECT_NE(it, by_caption.end()) << cap;
+    if (it == by_caption.end() || i >= it->second.size()) return f;
+    EXPECT_EQ(p.parse(it->second[i], f).kind, ReportKind::pen) << cap;
+    return f;
+  };
+  const std::string V = "VENDOR MODE / HIDRAW 0 :: Pen: ", F = "FIRMWARE MODE / HIDRAW 1 :: Pen: ";
+  // Corners, then out of range.
+  PenFrame tl = first(*vendor, V + "Top-left, then out of range");
+  EXPECT_TRUE(tl.in_range);
+  EXPECT_EQ(tl.x, 0);
+  EXPECT_FALSE(first(*vendor, V + "Top-left, then out of range", 1).in_range);
+  PenFrame br = first(*vendor, V + "Bottom-right, then out of range");
+  EXPECT_EQ(br.x, 58760);
+  EXPECT_EQ(br.y, 33040);
+  PenFrame fbr = first(*firmware, F + "Bottom-right, then out of range");
+  EXPECT_EQ(fbr.x, 32767);
+  EXPECT_EQ(fbr.y, 32767);
+  EXPECT_FALSE(first(*firmware, F + "Bottom-right, then out of range", 1).in_range);
+  // Tilt extremes agree in sign across the two modes ("tip of pen points up" = +60 Y in
+  // firmware mode; vendor mode sends it negated).
+  EXPECT_DOUBLE_EQ(first(*firmware, F + "Max Y Tilt (tip of pen points up)").tilt_y_deg, 60);
+  EXPECT_DOUBLE_EQ(first(*vendor, V + "Min Y Tilt (tip of pen points up)").tilt_y_deg, 60);
+  EXPECT_DOUBLE_EQ(first(*vendor, V + "Max Y tilt (tip of pen points down)").tilt_y_deg, -60);
+  EXPECT_DOUBLE_EQ(first(*firmware, F + "Max X tilt (tip of pen points left)").tilt_x_deg, 60);
+  EXPECT_DOUBLE_EQ(first(*vendor, V + "Max X tilt (tip of pen points left)").tilt_x_deg, 60);
+  EXPECT_DOUBLE_EQ(first(*vendor, V + "Min X Tilt (tip of pen points right)").tilt_x_deg, -60);
+  // Tip at maximum pressure: 16383 in both modes.
+  PenFrame tipv = first(*vendor, V + "Tip switch, max pressure, then low pressure");
+  EXPECT_TRUE(tipv.tip);
+  EXPECT_EQ(tipv.pressure, 16383);
+  EXPECT_EQ(first(*firmware, F + "Tip switch, max pressure, then low pressure").pressure, 16383);
+  // Buttons: barrel, secondary barrel (button 2), third switch (button 3) — the firmware
+  // mode sends them as Barrel, Secondary Tip Switch and Invert (device-table quirks).
+  for (auto* p : {vendor.get(), firmware.get()}) {
+    const std::string& M = p == vendor.get() ? V : F;
+    PenFrame b1 = first(*p, M + "Barrel switch"), b2 = first(*p, M + "Secondary barrel switch"),
+             b3 = first(*p, M + "Third switch");
+    EXPECT_TRUE(b1.barrel && !b1.barrel2 && !b1.barrel3 && !b1.eraser) << M;
+    EXPECT_TRUE(!b2.barrel && b2.barrel2 && !b2.barrel3 && !b2.eraser) << M;
+    EXPECT_TRUE(!b3.barrel && !b3.barrel2 && b3.barrel3 && !b3.eraser) << M;
+  }
+}
+
+// Where a recording carries hid-tools' "# ReportID:" decode before each E: line, our
+// descriptor-driven decode agrees with it field by field — except where the firmware is
+// known to lie (the Huion v1 In Range bit).
+TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
+  const std::vector<std::filesystem::path> files = test::all_recordings();
+  if (files.empty()) GTEST_SKIP() << "no recordings";
+  std::size_t compared = 0;
+  const std::regex field(R"(([A-Za-z][A-Za-z ]*?):\s+(-?\d+))");
+  for (const auto& path : files) {
+    auto t = test::load_trace(path, true);
+    if (t.devices.empty() || !t.devices[0].has_descriptor) continue;
+    const TraceDevice& dev = t.devices[0];
+    std::string why;
+    const DeviceEntry* entry =
+        find_device(static_cast<std::uint16_t>(dev.vendor_id.value_or(0)), static_cast<std::uint16_t>(dev.product_id.value_or(0)));
+    auto parser = make_pen_parser(entry, dev.descriptor, true, "", why);
+    if (!parser || std::string(parser->protocol()) != "generic") continue;
+    const bool inverted_in_range = entry && !entry->quirks.in_range_inverted_reports.empty();
+    std::ifstream in(path);
+    std::string line, pending;
+    std::size_t event = 0;
+    while (std::getline(in, line)) {
+      if (line.rfind("# ReportID:", 0) == 0) {
+        pending = line;
+        continue;
+      }
+      if (line.rfind("E:", 0) != 0) continue;
+      const std::size_t k = event++;
+      if (pending.empty()) continue;
+      std::map<std::string, long> want;
+      for (auto it = std::sregex_iterator(pending.begin(), pending.end(), field); it != std::sregex_iterator(); ++it)
+        want.emplace((*it)[1].str(), std::stol((*it)[2].str()));
+      pending.clear();
+      PenFrame f;
+      if (parser->parse(dev.data(dev.events[k]), f).kind != ReportKind::pen) continue;
+      ++compared;
+      const std::string where = path.filename().string() + " event " + std::to_string(k);
+      if (want.count("X")) { EXPECT_EQ(f.x, want["X"]) << where; }
+      if (want.count("Y")) { EXPECT_EQ(f.y, want["Y"]) << where; }
+      if (want.count("Tip Pressure")) { EXPECT_EQ(f.pressure, want["Tip Pressure"]) << where; }
+      if (want.count("Tip Switch")) { EXPECT_EQ(f.tip, want["Tip Switch"] != 0) << where; }
+      if (want.count("Button")) { EXPECT_EQ(f.tip, want["Button"] != 0) << where; }
+      if (want.count("In Range")) {
+        if (inverted_in_range && dev.data(dev.events[k])[0] == 7)
+          EXPECT_NE(f.in_range, want["In Range"] != 0) << where;  // the firmware lie
+        else
+          EXPECT_EQ(f.in_range, want["In Range"] != 0) << where;
+      }
+      if (want.count("X Tilt")) { EXPECT_DOUBLE_EQ(f.tilt_x_deg, want["X Tilt"]) << where; }
+      if (want.count("Y Tilt")) { EXPECT_DOUBLE_EQ(f.tilt_y_deg, want["Y Tilt"]) << where; }
+    }
+  }
+  EXPECT_GT(compared, 5000u);
+}
+
+// ---- behaviour tests over every recording
+
+class EveryRecording : public ::testing::TestWithParam<std::filesystem::path> {};
+
+TEST_P(EveryRecording, DecodesToAValidBalancedSession) {
+  const auto& path = GetParam();
+  DecodeOptions o;
+  std::string name = path.filename().string();
+  if (name.find("no_descriptor") != std::string::npos) o.protocol = "wacom-bpt", o.vendor_id = 0x056a, o.product_id = 0x037a;
+  if (name.find("Kamvas13Gen3") != std::string::npos) o.protocol = "huion-v2", o.vendor_id = 0x256c, o.product_id = 0x2008;
+  Decoded d = decode_file(path, o);
+  ASSERT_FALSE(d.devices.empty());
+  ASSERT_TRUE(d.devices[0].error.empty()) << d.devices[0].error;
+  EXPECT_GT(d.devices[0].pen_reports, 0u);
+
+  std::int64_t last_t = INT64_MIN;
+  std::uint64_t last_seq = 0;
+  std::set<std::pair<int, int>> open;
+  std::size_t samples = 0;
+  for (const PenEvent& e : d.events) {
+    EXPECT_GE(e.t_us, last_t) << "timestamps go backwards";
+    last_t = e.t_us;
+    switch (e.type) {
+      case PenEvent::Type::stroke_begin:
+        EXPECT_TRUE(open.insert({e.device, e.stroke}).second) << "stroke begins twice";
+        EXPECT_EQ(open.size(), 1u) << "nested strokes";
+        break;
+      case PenEvent::Type::stroke_end:
+        EXPECT_EQ(open.erase({e.device, e.stroke}), 1u) << "stroke_end without begin";
+        break;
+      case PenEvent::Type::sample: {
+        ++samples;
+        const Sample& s = e.sample;
+        EXPECT_GT(s.seq, last_seq);
+        last_seq = s.seq;
+        EXPECT_TRUE(s.x >= 0 && s.x <= 1 && s.y >= 0 && s.y <= 1 && s.pressure >= 0 && s.pressure <= 1);
+        EXPECT_TRUE(std::abs(s.tilt_x) <= 90 && std::abs(s.tilt_y) <= 90);
+        if (s.stroke) {
+          EXPECT_TRUE(open.count({s.device, *s.stroke})) << "sample outside its stroke";
+        }
+        break;
+      }
+      default: break;
+    }
+  }
+  EXPECT_TRUE(open.empty()) << "a stroke was left open";
+  EXPECT_EQ(samples, d.devices[0].stats.samples);
+
+  // The session file parses back with the same strokes and samples, deterministically.
+  std::ostringstream a, b;
+  write_session_jsonl(a, d);
+  write_session_jsonl(b, decode_file(path, o));
+  EXPECT_EQ(a.str(), b.str());
+  std::istringstream in(a.str());
+  Session s = read_session(in, name);
+  std::size_t in_strokes = 0;
+  for (const auto& st : s.strokes) in_strokes += st.samples.size();
+  EXPECT_EQ(in_strokes + s.hover_samples, samples);
+  EXPECT_EQ(s.strokes.size(), d.devices[0].stats.strokes);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, EveryRecording, ::testing::ValuesIn(test::all_recordings()),
+                         [](const auto& info) {
+                           std::string n = info.param.stem().string();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryRecording);

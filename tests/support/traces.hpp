@@ -1,0 +1,66 @@
+// Where the tests find HID recordings: the bundled copies in tests/data/traces (licences
+// in tests/data/SOURCES.md) and the shared corpus at SKETCH_SHARED_TRACES, which a test
+// skips with a message when it is absent.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hid/trace.hpp"
+
+namespace sketch::test {
+
+inline std::filesystem::path bundled_trace(const std::string& name) {
+  return std::filesystem::path(SKETCH_SOURCE_DIR) / "tests" / "data" / "traces" / name;
+}
+
+inline std::filesystem::path shared_traces() { return std::filesystem::path(SKETCH_SHARED_TRACES); }
+
+// The shared recording `name` (under recordings/ or descriptors/), or a bundled copy.
+inline std::filesystem::path find_trace(const std::string& name) {
+  for (const char* sub : {"recordings", "descriptors"}) {
+    auto p = shared_traces() / sub / name;
+    if (std::filesystem::exists(p)) return p;
+  }
+  auto b = bundled_trace(name);
+  if (std::filesystem::exists(b)) return b;
+  return {};
+}
+
+#define SKETCH_REQUIRE_TRACE(var, name)                                                      \
+  const std::filesystem::path var = ::sketch::test::find_trace(name);                        \
+  if (var.empty())                                                                           \
+    GTEST_SKIP() << "recording " << (name) << " not found (shared traces expected at "       \
+                 << ::sketch::test::shared_traces() << ")"
+
+inline hid::Trace load_trace(const std::filesystem::path& p, bool allow_missing_descriptor = false) {
+  hid::TraceReadOptions o;
+  o.allow_missing_descriptor = allow_missing_descriptor;
+  auto t = hid::read_trace_file(p.string(), o);
+  if (!t) ADD_FAILURE() << p << ":" << t.error().position << ": " << t.error().reason;
+  return t ? std::move(*t) : hid::Trace{};
+}
+
+// Every recording in the shared corpus plus the bundled ones (by file name, deduplicated).
+inline std::vector<std::filesystem::path> all_recordings() {
+  std::vector<std::filesystem::path> out;
+  std::vector<std::string> seen;
+  auto scan = [&](const std::filesystem::path& dir) {
+    if (!std::filesystem::is_directory(dir)) return;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      const std::string n = e.path().filename().string();
+      if (std::find(seen.begin(), seen.end(), n) != seen.end()) continue;
+      seen.push_back(n);
+      out.push_back(e.path());
+    }
+  };
+  scan(shared_traces() / "recordings");
+  scan(bundled_trace("").parent_path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace sketch::test
