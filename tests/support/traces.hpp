@@ -13,20 +13,19 @@
 
 namespace sketch::test {
 
-inline std::filesystem::path bundled_trace(const std::string& name) {
-  return std::filesystem::path(SKETCH_SOURCE_DIR) / "tests" / "data" / "traces" / name;
+inline std::filesystem::path bundled_traces() {
+  return std::filesystem::path(SKETCH_SOURCE_DIR) / "tests" / "data" / "traces";
 }
 
 inline std::filesystem::path shared_traces() { return std::filesystem::path(SKETCH_SHARED_TRACES); }
 
 // The shared recording `name` (under recordings/ or descriptors/), or a bundled copy.
 inline std::filesystem::path find_trace(const std::string& name) {
-  for (const char* sub : {"recordings", "descriptors"}) {
-    auto p = shared_traces() / sub / name;
-    if (std::filesystem::exists(p)) return p;
-  }
-  auto b = bundled_trace(name);
-  if (std::filesystem::exists(b)) return b;
+  for (const auto& root : {shared_traces(), bundled_traces()})
+    for (const char* sub : {"recordings", "descriptors"}) {
+      auto p = root / sub / name;
+      if (std::filesystem::exists(p)) return p;
+    }
   return {};
 }
 
@@ -58,7 +57,7 @@ inline std::vector<std::filesystem::path> all_recordings() {
     }
   };
   scan(shared_traces() / "recordings");
-  scan(bundled_trace("").parent_path());
+  scan(bundled_traces() / "recordings");
   std::sort(out.begin(), out.end());
   return out;
 }
