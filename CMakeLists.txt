@@ -25,7 +25,9 @@ target_compile_options(sketch_warnings INTERFACE -Wall -Wextra -Wpedantic
 if(SKETCH_SANITIZE)
   # GCC 12's -Wmaybe-uninitialized misfires under -fsanitize on OpenMesh's property
   # containers (std::vector<VectorT>::push_back(T())); it stays on in the other builds.
-  target_compile_options(sketch_warnings INTERFACE -Wno-maybe-uninitialized)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(sketch_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -46,9 +48,12 @@ add_subdirectory(libsketch)
 add_subdirectory(daemon)
 add_subdirectory(libsketch/tools)  # the `sketch` tool needs both libraries
 
+enable_testing()
 if(SKETCH_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
+endif()
+if(SKETCH_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(SKETCH_BUILD_BENCH)
   add_subdirectory(bench)

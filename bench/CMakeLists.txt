@@ -1,4 +1,5 @@
 find_package(benchmark REQUIRED)
+find_package(GTest REQUIRED)  # support/traces.hpp uses gtest macros
 
 function(sketch_bench name)
   add_executable(${name} ${ARGN})
@@ -7,3 +8,7 @@ function(sketch_bench name)
 endfunction()
 
 sketch_bench(bench_inflate bench_inflate.cpp)
+sketch_bench(bench_decode bench_decode.cpp)
+target_link_libraries(bench_decode PRIVATE sketch_hid GTest::gtest)
+target_compile_definitions(bench_decode PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")

@@ -12,3 +12,7 @@ for preset in release asan; do
   echo "=== $preset: test"
   ctest --preset "$preset" -j "$jobs" --output-on-failure
 done
+echo "=== fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-30} s each"
+cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-30}" >/dev/null
+cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace
+ctest --preset fuzz -j "$jobs" --output-on-failure

@@ -106,8 +106,9 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
   if (buttons != buttons_) flags |= kButtonsChange;
   buttons_ = buttons;
 
-  PenEvent e;
-    e.device = device_;
+  // Built in place: a PenEvent is ~128 bytes and this is the hot path.
+  PenEvent& e = out.emplace_back();
+  e.device = device_;
   e.type = PenEvent::Type::sample;
   e.t_us = t;
   e.flags = flags;
@@ -123,7 +124,6 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
   s.tilt_y = std::clamp(f.tilt_y_deg, -90.0, 90.0);
   s.buttons = buttons;
   s.tool = tool_;
-  out.push_back(e);
   ++stats_.samples;
 }
 
