@@ -12,3 +12,4 @@ sketch_bench(bench_decode bench_decode.cpp)
 target_link_libraries(bench_decode PRIVATE sketch_hid GTest::gtest)
 target_compile_definitions(bench_decode PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")
+sketch_bench(bench_shading bench_shading.cpp)

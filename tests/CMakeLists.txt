@@ -21,6 +21,14 @@ sketch_test(libsketch_tests
   mesh/inflate_test.cpp
   mesh/trimesh_test.cpp)
 
+sketch_test(shading_tests
+  shading/sfs_test.cpp
+  shading/canvas_test.cpp
+  shading/heightfield_test.cpp
+  shading/image_test.cpp)
+pkg_check_modules(STB_TEST REQUIRED IMPORTED_TARGET stb)
+target_link_libraries(shading_tests PRIVATE PkgConfig::STB_TEST)
+
 sketch_test(hid_tests
   hid/trace_test.cpp
   hid/descriptor_test.cpp

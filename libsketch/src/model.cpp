@@ -21,6 +21,30 @@ Model build_model(const Session& session, const ModelParams& params) {
   model.axis = choose_sweep_axis(sil.loops);
   model.mesh = inflate_sweep(sil.loops, model.axis, params.inflate);
   model.timings.push_back({"inflate", ms_since(t0)});
+  model.loops = std::move(sil.loops);
+
+  if (!params.shading.enabled) return model;
+  const std::vector<InkStroke> strokes = shading_strokes(session, params.canvas);
+  model.shading_strokes = strokes.size();
+  if (strokes.empty()) return model;
+
+  t0 = std::chrono::steady_clock::now();
+  model.canvas = shading_canvas(strokes, params.canvas, params.shading.brush);
+  // Ink outside the silhouette is not part of the object: blank it before the SFS so it
+  // cannot leak in through the sweeps.
+  const Image mask = silhouette_mask(model.loops, params.canvas);
+  for (std::size_t i = 0; i < mask.pixels.size(); ++i)
+    if (mask.pixels[i] < 0.5f) model.canvas.pixels[i] = 1.0f;
+  model.timings.push_back({"canvas", ms_since(t0)});
+
+  t0 = std::chrono::steady_clock::now();
+  model.height_field = height_field(model.canvas, params.shading.sfs);
+  model.timings.push_back({"sfs", ms_since(t0)});
+
+  t0 = std::chrono::steady_clock::now();
+  const Image rim_distance = distance_to_outside(mask);
+  model.shading = apply_height_field(model.mesh, model.height_field, rim_distance, params.canvas, params.shading.apply);
+  model.timings.push_back({"apply", ms_since(t0)});
   return model;
 }
 

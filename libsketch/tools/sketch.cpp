@@ -2,7 +2,9 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +12,7 @@
 #include <sstream>
 
 #include "hid/decode.hpp"
+#include "sketch/image.hpp"
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
 
@@ -25,7 +28,22 @@ struct MeshOptions {
   std::string output;
   std::string canvas = "1024x768";
   double irc = 10, sls = 1, tec = 1, ic = 0.2, thickness = 2;
+  // Shading (issue 3)
+  double depth = 6;
+  std::string light = "0,0,1";
+  int iterations = 2;
+  std::string precision = "f64";
+  std::string brush = "medium";
+  bool no_shading = false, emboss = false, both_sides = false;
+  std::string displace = "z";
+  std::string heightfield;
 };
+
+sketch::Precision parse_precision(const std::string& p) {
+  if (p == "f64") return sketch::Precision::f64;
+  if (p == "f32") return sketch::Precision::f32;
+  throw std::invalid_argument("--precision must be f32 or f64");
+}
 
 int run_mesh(const MeshOptions& o) {
   auto t0 = Clock::now();
@@ -33,6 +51,17 @@ int run_mesh(const MeshOptions& o) {
   params.canvas = sketch::parse_canvas_size(o.canvas);
   params.irc_px = o.irc;
   params.inflate = {o.sls, o.tec, o.ic, o.thickness};
+  params.shading.enabled = !o.no_shading;
+  params.shading.brush = sketch::parse_brush(o.brush);
+  params.shading.sfs.light = sketch::parse_light(o.light);
+  params.shading.sfs.iterations = o.iterations;
+  params.shading.sfs.precision = parse_precision(o.precision);
+  if (!std::isfinite(o.depth) || o.depth < 0) throw std::invalid_argument("--depth must be >= 0 px");
+  params.shading.apply.depth_px = o.depth;
+  params.shading.apply.emboss = o.emboss;
+  params.shading.apply.both_sides = o.both_sides;
+  if (o.displace != "z" && o.displace != "normal") throw std::invalid_argument("--displace must be z or normal");
+  params.shading.apply.displace = o.displace == "z" ? sketch::Displace::z : sketch::Displace::normal;
   if (!sketch::is_supported_mesh_extension(o.output))
     throw sketch::MeshIOError(fmt::format("{}: output must end in .obj, .ply, .stl or .off", o.output));
 
@@ -50,15 +79,49 @@ int run_mesh(const MeshOptions& o) {
   sketch::write_mesh(mesh, o.output);
   const double write_ms = ms_since(t0);
 
+  if (!o.heightfield.empty()) {
+    if (model.height_field.pixels.empty())
+      model.height_field = sketch::Image(params.canvas.width, params.canvas.height, 0.0f);
+    sketch::write_pfm(o.heightfield, model.height_field);
+  }
   const sketch::MeshReport r = sketch::analyze(model.mesh);
   std::string stages = fmt::format("read {:.1f}", read_ms);
   for (const auto& s : model.timings) stages += fmt::format(", {} {:.1f}", s.stage, s.ms);
   stages += fmt::format(", openmesh {:.1f}, write {:.1f}", openmesh_ms, write_ms);
-  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg; ms: {}\n",
+  const std::string shading =
+      model.shading_strokes == 0
+          ? std::string()
+          : fmt::format(", {} shading strokes moved {} vertices up to {:.2f} px", model.shading_strokes,
+                        model.shading.moved, model.shading.max_displacement);
+  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg{}; ms: {}\n",
              o.output, r.vertices, r.triangles,
              r.closed_manifold() ? "closed manifold" : "NOT closed", r.euler, r.components,
-             r.components == 1 ? "" : "s", r.min_angle_deg, stages);
+             r.components == 1 ? "" : "s", r.min_angle_deg, shading, stages);
   return r.closed_manifold() ? 0 : 3;
+}
+
+struct SfsOptions {
+  std::string image, output, png;
+  std::string light = "0,0,1";
+  int iterations = 2;
+  std::string precision = "f64";
+};
+
+int run_sfs(const SfsOptions& o) {
+  sketch::SfsParams p;
+  p.light = sketch::parse_light(o.light);
+  p.iterations = o.iterations;
+  p.precision = parse_precision(o.precision);
+  auto t0 = Clock::now();
+  const sketch::Image e = sketch::read_gray8(o.image);
+  const sketch::Image z = sketch::tsai_shah(e, p);
+  const double ms = ms_since(t0);
+  sketch::write_pfm(o.output, z);
+  if (!o.png.empty()) sketch::write_png16_normalized(o.png, z);
+  auto [lo, hi] = std::minmax_element(z.pixels.begin(), z.pixels.end());
+  fmt::print("{}: {}x{} depth after {} sweeps ({}), Z in [{:.4g}, {:.4g}]; {:.1f} ms\n", o.output, z.width, z.height,
+             p.iterations, o.precision, *lo, *hi, ms);
+  return 0;
 }
 
 struct DecodeOptions {
@@ -140,6 +203,26 @@ int main(int argc, char** argv) {
   decode_cmd->add_option("--device", decode.device, "USB id VID:PID (hex) when the trace has no I: line");
   decode_cmd->add_flag("-q,--quiet", decode.quiet, "Do not print the summary");
 
+  mesh_cmd->add_option("--depth", mesh.depth, "Height-field depth D, px (Eq. 3.4)")->capture_default_str();
+  mesh_cmd->add_option("--light", mesh.light, "SFS light direction X,Y,Z")->capture_default_str();
+  mesh_cmd->add_option("--iterations", mesh.iterations, "SFS sweeps")->capture_default_str();
+  mesh_cmd->add_option("--precision", mesh.precision, "SFS arithmetic: f64 or f32")->capture_default_str();
+  mesh_cmd->add_option("--brush", mesh.brush, "Brush: small, medium, large or a radius in px")->capture_default_str();
+  mesh_cmd->add_flag("--no-shading", mesh.no_shading, "Ignore the shading strokes");
+  mesh_cmd->add_flag("--emboss", mesh.emboss, "Ink raises the surface instead of carving it");
+  mesh_cmd->add_flag("--both-sides", mesh.both_sides, "Apply the height field to the back half too");
+  mesh_cmd->add_option("--displace", mesh.displace, "Move vertices along z or the normal")->capture_default_str();
+  mesh_cmd->add_option("--heightfield", mesh.heightfield, "Also write the height field as PFM");
+
+  SfsOptions sfs;
+  auto* sfs_cmd = app.add_subcommand("sfs", "Tsai-Shah shape from shading of a grayscale image");
+  sfs_cmd->add_option("image", sfs.image, "8-bit grayscale PGM or PNG (value/255 = brightness)")->required();
+  sfs_cmd->add_option("-o,--output", sfs.output, "Depth map, PFM")->required();
+  sfs_cmd->add_option("--png", sfs.png, "Also write a normalized 16-bit PNG preview");
+  sfs_cmd->add_option("--light", sfs.light, "Light direction X,Y,Z")->capture_default_str();
+  sfs_cmd->add_option("--iterations", sfs.iterations, "Sweeps")->capture_default_str();
+  sfs_cmd->add_option("--precision", sfs.precision, "f64 or f32")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -150,6 +233,7 @@ int main(int argc, char** argv) {
   try {
     if (*mesh_cmd) return run_mesh(mesh);
     if (*decode_cmd) return run_decode(decode);
+    if (*sfs_cmd) return run_sfs(sfs);
   } catch (const std::exception& e) {
     std::string msg = e.what();
     for (char& c : msg)

@@ -5,16 +5,28 @@
 #include <string>
 #include <vector>
 
+#include "sketch/image.hpp"
 #include "sketch/indexed_mesh.hpp"
 #include "sketch/inflate.hpp"
+#include "sketch/shading/canvas.hpp"
+#include "sketch/shading/heightfield.hpp"
+#include "sketch/shading/sfs.hpp"
 #include "sketch/silhouette.hpp"
 
 namespace sketch {
+
+struct ShadingParams {
+  bool enabled = true;
+  Brush brush;
+  SfsParams sfs;
+  ApplyParams apply;
+};
 
 struct ModelParams {
   CanvasSize canvas;
   double irc_px = 10.0;  // Input Point Resampling Constant (§3.2.1)
   InflateParams inflate;
+  ShadingParams shading;
 };
 
 struct StageTime {
@@ -26,6 +38,12 @@ struct Model {
   IndexedMesh mesh;
   SweepAxis axis = SweepAxis::x;
   SilhouetteReport silhouette;
+  std::vector<Polygon> loops;  // the silhouette loops, mesh frame
+  // Shading (empty images when the session has no shading strokes or shading is off).
+  std::size_t shading_strokes = 0;
+  Image canvas;        // brightness, 1 = white paper
+  Image height_field;  // h ∈ [0,1]
+  ApplyReport shading;
   std::vector<StageTime> timings;
 };
 

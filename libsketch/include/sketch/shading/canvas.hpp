@@ -1,0 +1,43 @@
+// Shading strokes → the shading canvas (thesis §3.2.3): a W×H brightness image, white
+// paper 1, ink darkens it.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sketch/image.hpp"
+#include "sketch/polygon.hpp"
+#include "sketch/session.hpp"
+#include "sketch/silhouette.hpp"
+
+namespace sketch {
+
+// The three brush sizes of Fig. 3.13 (radius in px), or any radius.
+struct Brush {
+  double radius_px = 3.0;
+};
+constexpr double kBrushSmall = 1.5, kBrushMedium = 3.0, kBrushLarge = 6.0;
+// "small", "medium", "large" or a radius in px; throws std::invalid_argument.
+Brush parse_brush(const std::string& text);
+
+// One stroke on the canvas: points in canvas pixels with their pen pressure.
+struct InkStroke {
+  std::vector<Vec2> points;
+  std::vector<double> pressure;  // same length, [0,1]
+  bool eraser = false;
+};
+
+// Beyond the thesis (which only sets pixels): the brush is swept continuously between
+// samples (a capsule per segment, so a fast stroke leaves no gaps), its ink is the
+// pen pressure interpolated along the segment, overlapping ink keeps the darker value,
+// and an eraser stroke (radius × 2) lifts ink in proportion to its pressure. Pixel (i, j)
+// is inked when its centre (j + ½, i + ½) lies within the radius.
+void paint_stroke(Image& darkness, const InkStroke& stroke, const Brush& brush);
+
+// The session's shading-phase strokes, mapped like the silhouette.
+std::vector<InkStroke> shading_strokes(const Session& session, CanvasSize canvas);
+
+// Brightness canvas = 1 − darkness.
+Image shading_canvas(const std::vector<InkStroke>& strokes, CanvasSize canvas, const Brush& brush);
+
+}  // namespace sketch

@@ -1,0 +1,55 @@
+// Shape from shading by Tsai & Shah (1994), the linear approximation as distributed with
+// the Zhang–Tsai–Cryer–Shah survey (docs/sfs.md has the equations).
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "sketch/image.hpp"
+
+namespace sketch {
+
+enum class Precision { f32, f64 };
+
+struct Light {
+  double x = 0, y = 0, z = 1;  // direction toward the light; z > 0
+};
+// "X,Y,Z"; throws std::invalid_argument.
+Light parse_light(const std::string& text);
+
+struct SfsParams {
+  Light light;
+  int iterations = 2;
+  // float64 is the default: in float32, 1 − K·df rounds to exactly 0 after the first
+  // sweep wherever |df| is not small (any oblique light), S freezes at 0 and Z never
+  // moves again; float64 keeps moving. float32 is offered for speed.
+  Precision precision = Precision::f64;
+  double wn = 1e-8;  // the reference's noise variance W_n
+};
+
+class SfsError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// Depth Z (Z⁰ = 0) after `iterations` Jacobi sweeps over brightness E ∈ [0,1].
+// Row i is the image row from the top, column j from the left; p = Z(i,j) − Z(i,j−1),
+// q = Z(i,j) − Z(i−1,j), and p = q = 0 on row 0 and column 0. A frontal light
+// (x = y = 0) is nudged to x = y = 0.01 as in the reference, or nothing would move.
+Image tsai_shah(const Image& brightness, const SfsParams& params);
+
+// The same, keeping its buffers between calls: a 1024×768 solve touches ~30 MB, and on
+// a machine where first-touch page faults are expensive, reusing them is most of the
+// speed (live preview, the height field's two solves).
+class SfsSolver {
+ public:
+  const Image& solve(const Image& brightness, const SfsParams& params);
+
+ private:
+  std::vector<double> z0_, z1_, s0_, s1_;
+  std::vector<float> fz0_, fz1_, fs0_, fs1_;
+  Image out_;
+};
+
+}  // namespace sketch

@@ -1,0 +1,225 @@
+#include "sketch/shading/heightfield.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace sketch {
+
+Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
+  Image mask(canvas.width, canvas.height, 0.0f);
+  std::vector<double> xs;
+  for (int row = 0; row < canvas.height; ++row) {
+    // Scanline at the pixel centre, in the mesh frame (y up).
+    const double y = canvas.height - (row + 0.5);
+    xs.clear();
+    for (const Polygon& loop : loops)
+      for (std::size_t i = 0, n = loop.size(); i < n; ++i) {
+        const Vec2 a = loop[i], b = loop[(i + 1) % n];
+        if ((a.y > y) != (b.y > y)) xs.push_back(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
+      }
+    std::sort(xs.begin(), xs.end());
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int x0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
+      const int x1 = std::min(canvas.width - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
+      for (int x = x0; x <= x1; ++x) mask.at(x, row) = 1.0f;
+    }
+  }
+  return mask;
+}
+
+namespace {
+
+// 1D squared distance transform of f (Felzenszwalb & Huttenlocher 2012, "Distance
+// Transforms of Sampled Functions"). "Infinity" is a large finite value so the parabola
+// intersections stay finite.
+constexpr double kFar = 1e12;
+
+void dt1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v, std::vector<double>& z) {
+  const int n = static_cast<int>(f.size());
+  constexpr double lo = -1e13, hi = 1e13;  // beyond any parabola intersection here
+  int k = 0;
+  v[0] = 0;
+  z[0] = lo;
+  z[1] = hi;
+  auto meet = [&](int q, int r) { return ((f[q] + double(q) * q) - (f[r] + double(r) * r)) / (2.0 * (q - r)); };
+  for (int q = 1; q < n; ++q) {
+    double s = meet(q, v[k]);
+    while (s <= z[k]) s = meet(q, v[--k]);
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = hi;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    const double dq = q - v[k];
+    d[q] = dq * dq + f[v[k]];
+  }
+}
+
+}  // namespace
+
+Image distance_to_outside(const Image& mask) {
+  const int W = mask.width, H = mask.height;
+  std::vector<double> grid(std::size_t(W) * H);
+  for (std::size_t i = 0; i < grid.size(); ++i) grid[i] = mask.pixels[i] > 0.5f ? kFar : 0.0;
+  const int n = std::max(W, H);
+  std::vector<double> f(n), d(n), z(n + 1);
+  std::vector<int> v(n);
+  // Columns, then rows. Pixels beyond the canvas count as outside: pad with one zero.
+  for (int x = 0; x < W; ++x) {
+    f.assign(H + 2, 0.0), d.resize(H + 2), z.resize(H + 3), v.resize(H + 2);
+    for (int y = 0; y < H; ++y) f[y + 1] = grid[std::size_t(y) * W + x];
+    dt1d(f, d, v, z);
+    for (int y = 0; y < H; ++y) grid[std::size_t(y) * W + x] = d[y + 1];
+  }
+  for (int y = 0; y < H; ++y) {
+    f.assign(W + 2, 0.0), d.resize(W + 2), z.resize(W + 3), v.resize(W + 2);
+    for (int x = 0; x < W; ++x) f[x + 1] = grid[std::size_t(y) * W + x];
+    dt1d(f, d, v, z);
+    for (int x = 0; x < W; ++x) grid[std::size_t(y) * W + x] = d[x + 1];
+  }
+  Image out(W, H, 0.0f);
+  for (std::size_t i = 0; i < grid.size(); ++i) out.pixels[i] = static_cast<float>(std::sqrt(grid[i]));
+  return out;
+}
+
+Image height_field(const Image& canvas, const SfsParams& sfs) {
+  Image h(canvas.width, canvas.height, 0.0f);
+  bool inked = false;
+  for (float v : canvas.pixels) inked = inked || v < 1.0f;
+  if (!inked || sfs.iterations == 0) return h;
+  SfsSolver solver;
+  const Image z = solver.solve(canvas, sfs);
+  const Image z_blank = solver.solve(Image(canvas.width, canvas.height, 1.0f), sfs);
+  double signed_sum = 0;
+  for (std::size_t i = 0; i < h.pixels.size(); ++i)
+    if (canvas.pixels[i] < 1.0f) signed_sum += double(z.pixels[i]) - z_blank.pixels[i];
+  const double sign = signed_sum < 0 ? -1.0 : 1.0;
+  double peak = 0;
+  for (std::size_t i = 0; i < h.pixels.size(); ++i) {
+    h.pixels[i] = static_cast<float>(sign * (double(z.pixels[i]) - z_blank.pixels[i]));
+    if (std::isfinite(h.pixels[i])) peak = std::max(peak, double(h.pixels[i]));
+  }
+  for (float& v : h.pixels) v = peak > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak, 0.0, 1.0)) : 0.0f;
+  return h;
+}
+
+std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
+  std::vector<Vec3> n(mesh.vertices.size(), Vec3(0, 0, 0));
+  for (const auto& t : mesh.triangles) {
+    const Vec3& a = mesh.vertices[t[0]];
+    const Vec3 fn = OpenMesh::cross(mesh.vertices[t[1]] - a, mesh.vertices[t[2]] - a);  // 2 × area
+    for (auto v : t) n[v] += fn;
+  }
+  for (Vec3& v : n) {
+    const double len = v.norm();
+    if (len > 0) v /= len;
+  }
+  return n;
+}
+
+namespace {
+
+// Face normal (not normalized).
+Vec3 face_normal(const std::vector<Vec3>& v, const Triangle& t) {
+  return OpenMesh::cross(v[t[1]] - v[t[0]], v[t[2]] - v[t[0]]);
+}
+
+// A displaced triangle has turned over when its normal's projection on the silhouette
+// plane changed sign (both halves are graphs over it) or, for the vertical caps of flat
+// ends, when its normal turned by more than 90°.
+bool turned_over(const Vec3& before, const Vec3& after) {
+  const double len = before.norm();
+  if (len == 0) return false;
+  if (std::abs(before[2]) > 1e-6 * len) return before[2] * after[2] <= 0;
+  return OpenMesh::dot(before, after) <= 0;
+}
+
+}  // namespace
+
+ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
+                               const ApplyParams& p) {
+  ApplyReport rep;
+  if (p.depth_px == 0 || h.pixels.empty()) return rep;
+  const double sign = p.emboss ? 1.0 : -1.0;  // outward for emboss, inward for carving
+  std::vector<Vec3> normals;
+  if (p.displace == Displace::normal) normals = vertex_normals(mesh);
+  auto hv = [&](int x, int y) -> double {
+    return (x < 0 || y < 0 || x >= h.width || y >= h.height) ? 0.0 : h.at(x, y);
+  };
+  std::vector<Vec3> offset(mesh.vertices.size(), Vec3(0, 0, 0));
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const int side = mesh.side[i];
+    if (mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides)) continue;
+    const Vec3& v = mesh.vertices[i];
+    const double cx = v[0], cy = canvas.height - v[1];
+    const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
+    double sum = 0;  // Eq. 3.4
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) sum += hv(fx + dx, fy + dy);
+    const double mean = sum / 9.0;
+    if (mean <= 0) continue;
+    double w = 1.0;
+    if (p.fade_px > 0) {
+      const double dist = (fx < 0 || fy < 0 || fx >= rim_distance.width || fy >= rim_distance.height)
+                              ? 0.0
+                              : rim_distance.at(fx, fy);
+      const double t = std::clamp(dist / p.fade_px, 0.0, 1.0);
+      w = t * t * (3 - 2 * t);
+    }
+    const double delta = p.depth_px * mean * w;
+    if (delta <= 0) continue;
+    if (p.displace == Displace::z) {
+      // Outward is +z on the front, −z on the back.
+      double dz = sign * delta * side;
+      if (!p.emboss) dz = side > 0 ? std::max(dz, -0.9 * v[2]) : std::min(dz, -0.9 * v[2]);
+      offset[i] = Vec3(0, 0, dz);
+    } else {
+      offset[i] = (sign * delta) * normals[i];
+    }
+  }
+
+  // Never turn a triangle over: where one would, halve the offsets of its corners and try
+  // again; after a few rounds put the remaining culprits back where they were (the
+  // undisplaced mesh has no turned triangle, so this ends). Only triangles with a moved
+  // corner can turn.
+  std::vector<std::uint8_t> moves(mesh.vertices.size(), 0);
+  for (std::size_t i = 0; i < offset.size(); ++i) moves[i] = offset[i] != Vec3(0, 0, 0);
+  std::vector<std::uint32_t> candidates;
+  std::vector<Vec3> before;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    if (!(moves[t[0]] | moves[t[1]] | moves[t[2]])) continue;
+    candidates.push_back(static_cast<std::uint32_t>(f));
+    before.push_back(face_normal(mesh.vertices, t));
+  }
+  std::vector<std::uint32_t> moved_ids;
+  std::vector<Vec3> original;
+  for (std::size_t i = 0; i < moves.size(); ++i)
+    if (moves[i]) moved_ids.push_back(static_cast<std::uint32_t>(i)), original.push_back(mesh.vertices[i]);
+  for (int round = 0;; ++round) {
+    for (std::size_t k = 0; k < moved_ids.size(); ++k) mesh.vertices[moved_ids[k]] = original[k] + offset[moved_ids[k]];
+    std::vector<std::uint32_t> culprits;
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      const Triangle& t = mesh.triangles[candidates[c]];
+      if (turned_over(before[c], face_normal(mesh.vertices, t)))
+        for (auto v : t) culprits.push_back(v);
+    }
+    if (culprits.empty()) break;
+    const double scale = round < 6 ? 0.5 : 0.0;
+    for (auto v : culprits) offset[v] *= scale;
+    rep.limited += culprits.size();
+  }
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const double d = offset[i].norm();
+    if (d == 0) continue;
+    ++rep.moved;
+    rep.max_displacement = std::max(rep.max_displacement, d);
+  }
+  return rep;
+}
+
+}  // namespace sketch

@@ -1,0 +1,138 @@
+#include "sketch/shading/sfs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace sketch {
+
+Light parse_light(const std::string& text) {
+  Light l;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  in >> l.x >> c1 >> l.y >> c2 >> l.z;
+  std::string rest;
+  if (!in || c1 != ',' || c2 != ',' || (in >> rest))
+    throw std::invalid_argument("light must be X,Y,Z (three numbers)");
+  if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.z) || l.z <= 0)
+    throw std::invalid_argument("light must be finite with Z > 0 (toward the viewer)");
+  return l;
+}
+
+namespace {
+
+struct Consts {
+  double ps, qs, sqs, wn;  // sqs = √(1 + Ps² + Qs²)
+};
+
+// One row of one sweep, p and q from the previous sweep (Jacobi). `left` and `up` are
+// the previous sweep's Z at (i, j−1) and (i−1, j); null for p = 0 or q = 0 (row 0,
+// column 0). Branch-free so the compiler vectorizes it (SSE2 baseline); cloned for AVX2
+// and AVX-512.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(SKETCH_NO_CLONES)
+// Feature names, not x86-64-v3/v4: virtual machines often hide LZCNT, which the arch levels
+// require, and the resolver would then pick the baseline clone.
+#define SKETCH_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define SKETCH_CLONES
+#endif
+
+// The equations exactly as written in docs/sfs.md (same operations in the same order as
+// a plain scalar transcription, so float32 — where the frontal light's df ≈ −0.02 turns
+// rounding differences into visible ones — agrees with it too).
+#define SKETCH_SFS_ROW(T, NAME)                                                                  \
+  SKETCH_CLONES void NAME(int n, const float* __restrict e, const T* __restrict zc,              \
+                          const T* __restrict zl, const T* __restrict zu, const T* __restrict s, \
+                          T* __restrict z_out, T* __restrict s_out, T ps, T qs, T sqs, T wn) {   \
+    for (int j = 0; j < n; ++j) {                                                                \
+      const T p = zc[j] - zl[j], q = zc[j] - zu[j];                                              \
+      const T pq = T(1) + p * p + q * q;                                                         \
+      const T sq = std::sqrt(pq);                                                                \
+      const T num = T(1) + p * ps + q * qs;                                                      \
+      const T r = num / (sq * sqs);                                                              \
+      const T f = T(e[j]) - (r + std::abs(r)) * T(0.5); /* = max(0, r) exactly, branch-free */  \
+      const T df = -((ps + qs) / (sq * sqs) - (p + q) * num / (std::sqrt(pq * pq * pq) * sqs));  \
+      const T k = s[j] * df / (wn + s[j] * df * df);                                             \
+      s_out[j] = (T(1) - k * df) * s[j];                                                         \
+      z_out[j] = zc[j] - k * f;                                                                  \
+    }                                                                                            \
+  }
+
+SKETCH_SFS_ROW(float, sfs_row_f32)
+SKETCH_SFS_ROW(double, sfs_row_f64)
+
+void sfs_row(int n, const float* e, const float* zc, const float* zl, const float* zu, const float* s, float* z,
+             float* so, const Consts& c) {
+  sfs_row_f32(n, e, zc, zl, zu, s, z, so, static_cast<float>(c.ps), static_cast<float>(c.qs),
+              std::sqrt(1.0f + static_cast<float>(c.ps) * static_cast<float>(c.ps) +
+                        static_cast<float>(c.qs) * static_cast<float>(c.qs)),
+              static_cast<float>(c.wn));
+}
+void sfs_row(int n, const float* e, const double* zc, const double* zl, const double* zu, const double* s,
+             double* z, double* so, const Consts& c) {
+  sfs_row_f64(n, e, zc, zl, zu, s, z, so, c.ps, c.qs, c.sqs, c.wn);
+}
+
+template <class T>
+void sweeps(const Image& E, const Consts& c, int iterations, std::vector<T>& z0, std::vector<T>& z1,
+            std::vector<T>& s0, std::vector<T>& s1, Image& out) {
+  const int W = E.width, H = E.height;
+  const std::size_t N = std::size_t(W) * H;
+  z0.assign(N, T(0));  // Z⁰ = 0
+  s0.assign(N, T(1));  // S⁰ = 1
+  z1.resize(N);
+  s1.resize(N);
+  for (int it = 0; it < iterations; ++it) {
+    for (int i = 0; i < H; ++i) {
+      const std::size_t row = std::size_t(i) * W;
+      const T* zc = &z0[row];
+      if (i == 0) {  // row 0: p = q = 0 (each pixel its own neighbour)
+        sfs_row(W, &E.pixels[row], zc, zc, zc, &s0[row], &z1[row], &s1[row], c);
+        continue;
+      }
+      const T* zu = &z0[row - W];
+      // Column 0: p = q = 0; columns 1..W−1 read their left and upper neighbours.
+      sfs_row(1, &E.pixels[row], zc, zc, zc, &s0[row], &z1[row], &s1[row], c);
+      if (W > 1)
+        sfs_row(W - 1, &E.pixels[row + 1], zc + 1, zc, zu + 1, &s0[row + 1], &z1[row + 1], &s1[row + 1], c);
+    }
+    std::swap(z0, z1);
+    std::swap(s0, s1);
+  }
+  if (out.width != W || out.height != H) out = Image(W, H, 0.0f);
+  for (std::size_t k = 0; k < N; ++k) out.pixels[k] = static_cast<float>(z0[k]);
+}
+
+}  // namespace
+
+const Image& SfsSolver::solve(const Image& E, const SfsParams& p) {
+  if (E.width <= 0 || E.height <= 0 || E.pixels.size() != std::size_t(E.width) * E.height)
+    throw SfsError("shape from shading needs a non-empty image");
+  if (p.iterations < 0 || p.iterations > 100000) throw SfsError("iterations must be in [0, 100000]");
+  if (!(p.light.z > 0) || !std::isfinite(p.light.x) || !std::isfinite(p.light.y))
+    throw SfsError("light must be finite with Z > 0");
+  for (float v : E.pixels)
+    if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
+  double sx = p.light.x, sy = p.light.y;
+  if (sx == 0 && sy == 0) sx = sy = 0.01;  // the reference's nudge for a frontal light
+  Consts c;
+  c.ps = sx / p.light.z;
+  c.qs = sy / p.light.z;
+  c.sqs = std::sqrt(1.0 + c.ps * c.ps + c.qs * c.qs);
+  c.wn = p.wn;
+  if (p.precision == Precision::f32)
+    sweeps<float>(E, c, p.iterations, fz0_, fz1_, fs0_, fs1_, out_);
+  else
+    sweeps<double>(E, c, p.iterations, z0_, z1_, s0_, s1_, out_);
+  return out_;
+}
+
+Image tsai_shah(const Image& E, const SfsParams& p) {
+  SfsSolver solver;
+  return solver.solve(E, p);
+}
+
+}  // namespace sketch

@@ -1,0 +1,158 @@
+#include "sketch/shading/heightfield.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sketch/model.hpp"
+#include "sketch/trimesh.hpp"
+#include "support/shapes.hpp"
+
+using namespace sketch;
+
+namespace {
+
+Model disk_model(const std::vector<std::vector<Vec2>>& shading, ApplyParams apply = {}, double ic = 0.8) {
+  test::SessionBuilder b;
+  b.stroke(test::circle({512, 384}, 200));
+  for (const auto& s : shading) b.stroke(s, Phase::shading, Tool::pen, 1.0);
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 2;
+  p.inflate.ic = ic;
+  p.shading.apply = apply;
+  return build_model(b.session, p);
+}
+
+std::vector<Vec2> hline(double y, double x0, double x1) { return test::polyline({{x0, y}, {x1, y}}, false, 1.0); }
+
+}  // namespace
+
+TEST(HeightField, BlankPaperIsZeroInkIsOne) {
+  Image canvas(200, 100, 1.0f);
+  SfsParams sfs;
+  EXPECT_EQ(height_field(canvas, sfs).pixels, std::vector<float>(200 * 100, 0.0f));
+  for (int x = 50; x < 150; ++x)
+    for (int y = 45; y < 55; ++y) canvas.at(x, y) = 0.0f;
+  Image h = height_field(canvas, sfs);
+  float lo = 1, hi = 0;
+  for (float v : h.pixels) lo = std::min(lo, v), hi = std::max(hi, v);
+  EXPECT_EQ(lo, 0.0f);
+  EXPECT_EQ(hi, 1.0f);
+  EXPECT_GT(h.at(100, 50), 0.5f);   // the ink responds
+  EXPECT_LT(h.at(100, 10), 0.05f);  // paper far from it does not
+}
+
+TEST(HeightField, DistanceTransformIsEuclidean) {
+  Image mask(41, 41, 0.0f);
+  for (int y = 10; y <= 30; ++y)
+    for (int x = 10; x <= 30; ++x) mask.at(x, y) = 1.0f;
+  Image d = distance_to_outside(mask);
+  EXPECT_FLOAT_EQ(d.at(20, 20), 11.0f);  // 11 px to column 9 or 31
+  EXPECT_FLOAT_EQ(d.at(10, 20), 1.0f);
+  EXPECT_FLOAT_EQ(d.at(5, 5), 0.0f);
+  EXPECT_NEAR(d.at(12, 12), 3.0f, 1e-6);
+  // The canvas border counts as outside.
+  Image full(10, 10, 1.0f);
+  EXPECT_FLOAT_EQ(distance_to_outside(full).at(0, 5), 1.0f);
+}
+
+// Eq. 3.4 on a constant height field h = 1: the mean of the 3×3 neighbourhood is 1, so
+// each front vertex (beyond the fade) moves by exactly D; back and rim stay.
+TEST(HeightField, ConstantFieldMovesFrontVerticesByExactlyD) {
+  test::SessionBuilder b;
+  b.stroke(test::circle({512, 384}, 150));
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 3;
+  p.inflate.ic = 1.0;
+  p.shading.enabled = false;
+  const Model m = build_model(b.session, p);
+  const Image h(1024, 768, 1.0f);
+  const Image mask = silhouette_mask(m.loops, p.canvas);
+  const Image dist = distance_to_outside(mask);
+  for (bool emboss : {true, false}) {
+    IndexedMesh mesh = m.mesh;
+    ApplyParams ap;
+    ap.depth_px = 4;
+    ap.emboss = emboss;
+    ap.fade_px = 6;
+    ApplyReport rep = apply_height_field(mesh, h, dist, p.canvas, ap);
+    EXPECT_GT(rep.moved, 1000u);
+    std::size_t exact = 0;
+    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+      const double dz = mesh.vertices[i][2] - m.mesh.vertices[i][2];
+      if (m.mesh.side[i] <= 0) {
+        ASSERT_EQ(dz, 0.0) << "back or rim vertex moved";
+        continue;
+      }
+      const int fx = static_cast<int>(std::floor(mesh.vertices[i][0]));
+      const int fy = static_cast<int>(std::floor(768 - mesh.vertices[i][1]));
+      if (dist.at(fx, fy) >= ap.fade_px && m.mesh.vertices[i][2] > 40) {
+        ASSERT_NEAR(dz, emboss ? 4.0 : -4.0, 1e-12);
+        ++exact;
+      }
+    }
+    EXPECT_GT(exact, 1000u);
+    EXPECT_TRUE(analyze(mesh).closed_manifold());
+  }
+}
+
+TEST(HeightField, ShadingOutsideTheSilhouetteChangesNothing) {
+  const Model plain = disk_model({});
+  const Model outside = disk_model({hline(100, 50, 900), hline(700, 50, 900), test::circle({80, 80}, 40)});
+  EXPECT_GT(outside.shading_strokes, 0u);
+  ASSERT_EQ(plain.mesh.vertices.size(), outside.mesh.vertices.size());
+  for (std::size_t i = 0; i < plain.mesh.vertices.size(); ++i)
+    ASSERT_EQ(plain.mesh.vertices[i], outside.mesh.vertices[i]);
+}
+
+TEST(HeightField, ShadedMeshStaysClosedAndNeverFlips) {
+  std::vector<std::vector<Vec2>> grooves;
+  for (int k = 0; k < 8; ++k) grooves.push_back(hline(260 + 30 * k, 330, 700));
+  for (Displace d : {Displace::z, Displace::normal})
+    for (bool emboss : {false, true}) {
+      ApplyParams ap;
+      ap.depth_px = 8;
+      ap.displace = d;
+      ap.emboss = emboss;
+      ap.both_sides = d == Displace::normal;
+      const Model plain = disk_model({}, ap);
+      const Model shaded = disk_model(grooves, ap);
+      EXPECT_GT(shaded.shading.moved, 1000u);
+      MeshReport r = analyze(shaded.mesh);
+      EXPECT_TRUE(r.closed_manifold());
+      EXPECT_EQ(r.euler, 2);
+      EXPECT_GT(r.volume, 0);
+      if (emboss) {
+        EXPECT_GT(r.volume, analyze(plain.mesh).volume);
+      } else {
+        EXPECT_LT(r.volume, analyze(plain.mesh).volume);  // grooves remove volume
+      }
+      // No triangle turned over. Both halves are graphs over the silhouette plane, so a
+      // flip is a change of sign of the triangle's area projected on it (its normal's z).
+      std::size_t flipped = 0;
+      for (std::size_t f = 0; f < shaded.mesh.triangles.size(); ++f) {
+        auto normal_z = [&](const IndexedMesh& m) {
+          const auto& t = m.triangles[f];
+          return OpenMesh::cross(m.vertices[t[1]] - m.vertices[t[0]], m.vertices[t[2]] - m.vertices[t[0]])[2];
+        };
+        flipped += normal_z(plain.mesh) * normal_z(shaded.mesh) <= 0;
+      }
+      EXPECT_EQ(flipped, 0u) << (d == Displace::z ? "z" : "normal") << (emboss ? " emboss" : " carve");
+      // The rim seam did not move.
+      for (std::size_t i = 0; i < plain.mesh.vertices.size(); ++i)
+        if (plain.mesh.on_rim[i]) {
+          ASSERT_EQ(plain.mesh.vertices[i], shaded.mesh.vertices[i]);
+        }
+      EXPECT_NO_THROW(to_trimesh(shaded.mesh));
+    }
+}
+
+TEST(HeightField, MaskIsTheSilhouetteArea) {
+  test::SessionBuilder b;
+  b.stroke(test::circle({512, 384}, 200));
+  Silhouette s = extract_silhouette(b.session, {}, 10);
+  Image mask = silhouette_mask(s.loops, {});
+  double area = 0;
+  for (float v : mask.pixels) area += v;
+  EXPECT_NEAR(area, std::abs(signed_area(s.loops[0])), 2 * M_PI * 200 * 0.5);
+}
