@@ -37,13 +37,47 @@ sketch_test(hid_tests
   hid/recordings_test.cpp)
 target_link_libraries(hid_tests PRIVATE sketch_hid)
 
-# The command-line tool: exit codes and one-line errors.
-add_test(NAME sketch_cli.mesh_example
-  COMMAND $<TARGET_FILE:sketch_cli> mesh ${CMAKE_SOURCE_DIR}/examples/almond.jsonl
-          -o ${CMAKE_CURRENT_BINARY_DIR}/cli/almond.obj --sls 2 --tec 2)
-set_tests_properties(sketch_cli.mesh_example PROPERTIES
-  PASS_REGULAR_EXPRESSION "closed manifold \\(euler 2, 1 part\\)")
-add_test(NAME sketch_cli.mesh_bad_file
-  COMMAND $<TARGET_FILE:sketch_cli> mesh ${CMAKE_CURRENT_BINARY_DIR}/does-not-exist.jsonl
-          -o ${CMAKE_CURRENT_BINARY_DIR}/cli/x.obj)
-set_tests_properties(sketch_cli.mesh_bad_file PROPERTIES WILL_FAIL TRUE)
+# The command-line tool: exit codes, one-line errors, summaries.
+set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
+file(MAKE_DIRECTORY ${CLI_OUT})
+function(sketch_cli_test name rc)
+  cmake_parse_arguments(A "" "OUT;ERR" "ARGS" ${ARGN})
+  set(defs -DRC=${rc})
+  if(A_OUT)
+    list(APPEND defs "-DOUT_REGEX=${A_OUT}")
+  endif()
+  if(A_ERR)
+    list(APPEND defs "-DERR_REGEX=${A_ERR}")
+  endif()
+  string(REPLACE ";" "|" cmd "$<TARGET_FILE:sketch_cli>;${A_ARGS}")
+  add_test(NAME sketch_cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" ${defs}
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+endfunction()
+
+set(EX ${CMAKE_SOURCE_DIR}/examples)
+sketch_cli_test(mesh_example 0 ARGS mesh ${EX}/almond.jsonl -o ${CLI_OUT}/almond.obj --sls 2 --tec 2 --ic 0.6
+                OUT "closed manifold \\(euler 2, 1 part\\).*shading strokes moved")
+sketch_cli_test(mesh_every_format 0 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/disk.stl --sls 4 --tec 4 --ic 1
+                OUT "disk.stl: .*closed manifold")
+sketch_cli_test(mesh_heightfield 0 ARGS mesh ${EX}/almond.jsonl -o ${CLI_OUT}/a.ply --sls 3 --tec 3
+                --heightfield ${CLI_OUT}/a.pfm --emboss --displace normal --both-sides --brush large
+                OUT "closed manifold")
+sketch_cli_test(mesh_missing_file 1 ARGS mesh ${CLI_OUT}/does-not-exist.jsonl -o ${CLI_OUT}/x.obj
+                ERR "cannot open file")
+sketch_cli_test(mesh_bad_extension 1 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/x.fbx ERR "must end in")
+sketch_cli_test(mesh_bad_light 1 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/x.obj --light 1,2 ERR "light")
+sketch_cli_test(mesh_bad_session 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad.jsonl -o ${CLI_OUT}/x.obj
+                ERR "bad.jsonl:3: \"x\" = 1.5 is outside")
+sketch_cli_test(mesh_not_monotone 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/c_shape.jsonl -o ${CLI_OUT}/x.obj
+                ERR "not monotone")
+sketch_cli_test(usage_error 2 ARGS mesh)
+sketch_cli_test(sfs_pgm 0 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/cli/ramp.pgm -o ${CLI_OUT}/ramp.pfm
+                --png ${CLI_OUT}/ramp.png --light 1,1,1 --iterations 5 OUT "8x4 depth after 5 sweeps")
+sketch_cli_test(sfs_not_an_image 1 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad.jsonl -o ${CLI_OUT}/x.pfm
+                ERR "not a PGM or PNG")
+sketch_cli_test(decode_bundled 0 ARGS decode ${CMAKE_SOURCE_DIR}/tests/data/traces/recordings/Wacom_PenPartner__hidrecord.hid.txt
+                -o ${CLI_OUT}/penpartner.jsonl OUT "wacom-graphire\\): 874 reports, 746 samples, 3 strokes")
+sketch_cli_test(decode_needs_protocol 1 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_descriptor.txt
+                ERR "no_descriptor.txt:2: E: before any R:")
+sketch_cli_test(decode_forced 0 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_descriptor.txt --protocol wacom-bpt
+                --device 056a:037a -o ${CLI_OUT}/bpt.jsonl OUT "wacom-bpt\\): 3 reports, 2 samples, 1 strokes")

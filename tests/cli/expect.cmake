@@ -1,0 +1,21 @@
+# Runs CMD (a ;-list) and checks its exit code, that a failure prints exactly one line on
+# stderr, and optionally a regex on stdout / stderr.
+#   -DCMD=a|b|c -DRC=0 [-DOUT_REGEX=...] [-DERR_REGEX=...]   (arguments separated by |)
+string(REPLACE "|" ";" CMD "${CMD}")
+execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL RC)
+  message(FATAL_ERROR "exit code ${rc}, expected ${RC}\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(RC EQUAL 1)  # bad input: exactly one line naming the problem
+  string(REGEX MATCHALL "\n" newlines "${err}")
+  list(LENGTH newlines n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "expected exactly one line on stderr, got ${n}:\n${err}")
+  endif()
+endif()
+if(DEFINED OUT_REGEX AND NOT out MATCHES "${OUT_REGEX}")
+  message(FATAL_ERROR "stdout does not match \"${OUT_REGEX}\":\n${out}")
+endif()
+if(DEFINED ERR_REGEX AND NOT err MATCHES "${ERR_REGEX}")
+  message(FATAL_ERROR "stderr does not match \"${ERR_REGEX}\":\n${err}")
+endif()
