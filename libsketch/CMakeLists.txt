@@ -1,6 +1,9 @@
 # sketch_session: the session record set (no geometry); the daemon links only this.
 add_library(sketch_session
-  src/session.cpp)
+  src/session.cpp
+  src/wire.cpp
+  src/client.cpp)
+target_compile_definitions(sketch_session PRIVATE SKETCH_VERSION="${PROJECT_VERSION}")
 target_include_directories(sketch_session PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -243,23 +243,33 @@ void write_hex(std::ostream& out, std::span<const std::uint8_t> bytes) {
 
 }  // namespace
 
+void write_trace_header(std::ostream& out, const TraceDevice& d) {
+  out << "# " << (d.name.empty() ? "unknown device" : d.name) << '\n';
+  for (const auto& [index, bytes] : d.strings) {
+    out << fmt::format("#   S {:02X}:", index);
+    for (std::uint8_t b : bytes) out << fmt::format(" {:02X}", b);
+    out << '\n';
+  }
+  out << "R: " << d.descriptor.size();
+  write_hex(out, d.descriptor);
+  out << '\n';
+  out << "N: " << d.name << '\n';
+  if (!d.phys.empty()) out << "P: " << d.phys << '\n';
+  out << fmt::format("I: {:x} {:04x} {:04x}\n", d.bus.value_or(3), d.vendor_id.value_or(0), d.product_id.value_or(0));
+}
+
+void write_trace_event(std::ostream& out, std::int64_t t_us, std::span<const std::uint8_t> data) {
+  const std::int64_t t = std::max<std::int64_t>(0, t_us);
+  out << fmt::format("E: {:06d}.{:06d} {}", t / 1'000'000, t % 1'000'000, data.size());
+  write_hex(out, data);
+  out << '\n';
+}
+
 void write_trace(std::ostream& out, const Trace& trace) {
   const bool multi = trace.devices.size() > 1;
   for (const auto& d : trace.devices) {
     if (multi) out << "D: " << d.index << '\n';
-    out << "# " << (d.name.empty() ? "unknown device" : d.name) << '\n';
-    for (const auto& [index, bytes] : d.strings) {
-      out << fmt::format("#   S {:02X}:", index);
-      for (std::uint8_t b : bytes) out << fmt::format(" {:02X}", b);
-      out << '\n';
-    }
-    out << "R: " << d.descriptor.size();
-    write_hex(out, d.descriptor);
-    out << '\n';
-    out << "N: " << d.name << '\n';
-    if (!d.phys.empty()) out << "P: " << d.phys << '\n';
-    out << fmt::format("I: {:x} {:04x} {:04x}\n", d.bus.value_or(3), d.vendor_id.value_or(0),
-                       d.product_id.value_or(0));
+    write_trace_header(out, d);
   }
   // Merge events of all devices by time, stable per device.
   struct Ref {
@@ -278,10 +288,7 @@ void write_trace(std::ostream& out, const Trace& trace) {
     if (multi && r.dev != last_dev) out << "D: " << d.index << '\n';
     last_dev = r.dev;
     const TraceEvent& e = d.events[r.ev];
-    const std::int64_t t = std::max<std::int64_t>(0, e.t_us);
-    out << fmt::format("E: {:06d}.{:06d} {}", t / 1'000'000, t % 1'000'000, e.length);
-    write_hex(out, d.data(e));
-    out << '\n';
+    write_trace_event(out, e.t_us, d.data(e));
   }
 }
 

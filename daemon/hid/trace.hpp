@@ -66,4 +66,9 @@ Result<Trace> read_trace_file(const std::string& path, const TraceReadOptions& o
 // events of several devices are merged by time.
 void write_trace(std::ostream& out, const Trace& trace);
 
+// The pieces, for recorders that write as they go: a device's header lines (without
+// its events) and one E: line.
+void write_trace_header(std::ostream& out, const TraceDevice& device);
+void write_trace_event(std::ostream& out, std::int64_t t_us, std::span<const std::uint8_t> data);
+
 }  // namespace sketch::hid

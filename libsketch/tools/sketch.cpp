@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "hid/decode.hpp"
+#include "sketch/client.h"
 #include "sketch/image.hpp"
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
@@ -98,6 +99,76 @@ int run_mesh(const MeshOptions& o) {
              r.closed_manifold() ? "closed manifold" : "NOT closed", r.euler, r.components,
              r.components == 1 ? "" : "s", r.min_angle_deg, shading, stages);
   return r.closed_manifold() ? 0 : 3;
+}
+
+struct ListenOptions {
+  std::string socket;
+  bool json = false;
+  long count = -1;  // stop after this many samples (-1: until the daemon closes)
+};
+
+int run_listen(const ListenOptions& o) {
+  int err = 0;
+  sketch_client* c = sketch_client_connect(o.socket.empty() ? nullptr : o.socket.c_str(), &err);
+  if (!c) throw std::runtime_error(sketch_client_strerror(err));
+  if (o.json) fmt::print("{}\n", sketch::session_header_json());
+  sketch_event ev;
+  long samples = 0;
+  int r;
+  while ((r = sketch_client_next(c, &ev, -1)) == 1) {
+    switch (ev.type) {
+      case SKETCH_EVENT_DEVICE: {
+        sketch::DeviceInfo d;
+        d.id = static_cast<int>(ev.u.device.id);
+        d.name = ev.u.device.name;
+        d.vendor_id = ev.u.device.vendor_id;
+        d.product_id = ev.u.device.product_id;
+        if (ev.u.device.width_mm > 0) d.width_mm = ev.u.device.width_mm, d.height_mm = ev.u.device.height_mm;
+        d.max_pressure = ev.u.device.pressure_max;
+        if (o.json) fmt::print("{}\n", sketch::device_json(d));
+        else fmt::print("device {} added: {} ({:04x}:{:04x})\n", d.id, d.name, d.vendor_id, d.product_id);
+        break;
+      }
+      case SKETCH_EVENT_DEVICE_REMOVED:
+        if (!o.json) fmt::print("device {} removed\n", ev.u.device.id);
+        break;
+      case SKETCH_EVENT_STROKE_BEGIN:
+      case SKETCH_EVENT_STROKE_END: {
+        const auto& st = ev.u.stroke;
+        const bool begin = ev.type == SKETCH_EVENT_STROKE_BEGIN;
+        if (o.json)
+          fmt::print("{}\n", begin ? sketch::stroke_begin_json(int(st.device), int(st.stroke), st.t_us)
+                                   : sketch::stroke_end_json(int(st.device), int(st.stroke), st.t_us));
+        else
+          fmt::print("stroke {} {} on device {} at {} us\n", st.stroke, begin ? "begins" : "ends", st.device, st.t_us);
+        break;
+      }
+      case SKETCH_EVENT_SAMPLE: {
+        const auto& w = ev.u.sample;
+        sketch::Sample s;
+        s.device = int(w.device);
+        if (w.stroke) s.stroke = int(w.stroke);
+        s.seq = w.seq, s.t_us = w.t_us, s.x = w.x, s.y = w.y, s.pressure = w.pressure;
+        s.tilt_x = w.tilt_x, s.tilt_y = w.tilt_y, s.buttons = w.buttons;
+        s.tool = w.tool == SKETCH_TOOL_ERASER ? sketch::Tool::eraser : sketch::Tool::pen;
+        if (o.json) fmt::print("{}\n", sketch::sample_json(s));
+        else
+          fmt::print("sample {} dev {} stroke {} t {} x {:.5f} y {:.5f} p {:.4f} tilt {:.0f},{:.0f} buttons {} {}\n", w.seq,
+                     w.device, w.stroke, w.t_us, w.x, w.y, w.pressure, w.tilt_x, w.tilt_y, w.buttons,
+                     w.tool == SKETCH_TOOL_ERASER ? "eraser" : "pen");
+        ++samples;
+        break;
+      }
+      case SKETCH_EVENT_DROPPED:
+        fmt::print(stderr, "sketch listen: {} samples dropped (reading too slowly)\n", ev.u.dropped.count);
+        break;
+    }
+    if (o.count >= 0 && samples >= o.count) break;
+  }
+  std::fflush(stdout);
+  sketch_client_close(c);
+  if (r < 0 && r != -SKETCH_CLIENT_ECLOSED) throw std::runtime_error(sketch_client_strerror(r));
+  return 0;
 }
 
 struct SfsOptions {
@@ -223,6 +294,12 @@ int main(int argc, char** argv) {
   sfs_cmd->add_option("--iterations", sfs.iterations, "Sweeps")->capture_default_str();
   sfs_cmd->add_option("--precision", sfs.precision, "f64 or f32")->capture_default_str();
 
+  ListenOptions listen;
+  auto* listen_cmd = app.add_subcommand("listen", "Print the stream of a running sketchd");
+  listen_cmd->add_option("--socket", listen.socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  listen_cmd->add_flag("--json", listen.json, "Print session-format JSON Lines (a capture is a session file)");
+  listen_cmd->add_option("--count", listen.count, "Stop after this many samples");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -234,6 +311,7 @@ int main(int argc, char** argv) {
     if (*mesh_cmd) return run_mesh(mesh);
     if (*decode_cmd) return run_decode(decode);
     if (*sfs_cmd) return run_sfs(sfs);
+    if (*listen_cmd) return run_listen(listen);
   } catch (const std::exception& e) {
     std::string msg = e.what();
     for (char& c : msg)
