@@ -61,6 +61,55 @@ class Writer:
                 f.write(json.dumps(rec, separators=(",", ":")) + "\n")
 
 
+# A report descriptor in the layout of the XP-Pen Deco 01's firmware pen report 7 (as
+# documented in ../shared/docs/hid-protocols.md §3.1), written out here: tip, barrel,
+# eraser, 2 constant bits, in range, 2 constant bits, X u16 0..25400 and Y u16 0..15875
+# (inches × 10⁻³ physical), pressure u16 0..8191.
+DECO01_DESCRIPTOR = bytes([
+    0x05, 0x0d, 0x09, 0x01, 0xa1, 0x01, 0x85, 0x07, 0x09, 0x20, 0xa1, 0x00, 0x09, 0x42, 0x09, 0x44,
+    0x09, 0x45, 0x15, 0x00, 0x25, 0x01, 0x75, 0x01, 0x95, 0x03, 0x81, 0x02, 0x95, 0x02, 0x81, 0x03,
+    0x09, 0x32, 0x95, 0x01, 0x81, 0x02, 0x95, 0x02, 0x81, 0x03, 0x75, 0x10, 0x95, 0x01, 0x35, 0x00,
+    0xa4, 0x05, 0x01, 0x09, 0x30, 0x65, 0x13, 0x55, 0x0d, 0x46, 0x10, 0x27, 0x27, 0x38, 0x63, 0x00,
+    0x00, 0x81, 0x02, 0x09, 0x31, 0x46, 0x6a, 0x18, 0x26, 0x03, 0x3e, 0x81, 0x02, 0xb4, 0x09, 0x30,
+    0x45, 0x00, 0x26, 0xff, 0x1f, 0x81, 0x42, 0xc0, 0xc0])
+
+
+def save_trace(writer, path):
+    """The same drawing as the HID reports an XP-Pen Deco 01 sends (firmware mode, report
+    7): hover reports before and after each stroke, tip reports along it, an out-of-range
+    report between strokes. Byte 1 has bit 7 set, as the firmware does (a 'constant' bit)."""
+    lines = ["# synthesized by scripts/make-examples.py from the session of the same name",
+             "# XP-Pen Deco 01 (synthesized)",
+             "R: %d %s" % (len(DECO01_DESCRIPTOR), " ".join("%02x" % b for b in DECO01_DESCRIPTOR)),
+             "N: UGEE DECO 01", "I: 3 28bd 0042"]
+    t0 = None
+    def report(t_us, x, y, p, tip, in_range=True):
+        nonlocal t0
+        if t0 is None:
+            t0 = t_us
+        t = t_us - t0
+        X, Y, P = round(x * 25400), round(y * 15875), round(p * 8191)
+        b1 = 0x80 | (0x20 if in_range else 0) | (0x01 if tip else 0)
+        data = [0x07, b1, X & 255, X >> 8, Y & 255, Y >> 8, P & 255, P >> 8]
+        lines.append("E: %06d.%06d 8 %s" % (t // 1000000, t % 1000000, " ".join("%02x" % b for b in data)))
+    samples = {}
+    for rec in writer.lines:
+        if rec["type"] == "sample":
+            samples.setdefault(rec["stroke"], []).append(rec)
+    for stroke in sorted(samples):
+        ss = samples[stroke]
+        first, last = ss[0], ss[-1]
+        for k in range(3, 0, -1):  # hovering in
+            report(first["t_us"] - 5000 * k, first["x"], first["y"], 0, False)
+        for r in ss:
+            report(r["t_us"], r["x"], r["y"], max(r["pressure"], 0.05), True)
+        for k in range(1, 4):  # lifting off
+            report(last["t_us"] + 5000 * k, last["x"], last["y"], 0, False)
+        report(last["t_us"] + 20000, last["x"], last["y"], 0, False, in_range=False)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
 def curve(fn, n):
     return [fn(i / n) for i in range(n + 1)]
 
@@ -104,5 +153,7 @@ def disk():
 if __name__ == "__main__":
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples")
     os.makedirs(here, exist_ok=True)
-    almond().save(os.path.join(here, "almond.jsonl"))
-    disk().save(os.path.join(here, "disk.jsonl"))
+    for name, make in (("almond", almond), ("disk", disk)):
+        w = make()
+        w.save(os.path.join(here, name + ".jsonl"))
+        save_trace(w, os.path.join(here, name + ".hid.txt"))

@@ -37,6 +37,11 @@ sketch_test(hid_tests
   hid/recordings_test.cpp)
 target_link_libraries(hid_tests PRIVATE sketch_hid)
 
+sketch_test(sketchd_tests sketchd/sketchd_test.cpp)
+target_link_libraries(sketchd_tests PRIVATE sketch_hid)
+target_compile_definitions(sketchd_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
+add_dependencies(sketchd_tests sketchd)
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})

@@ -18,6 +18,10 @@ namespace sketch::daemon {
 
 namespace {
 
+// Stroke begin/end are never dropped, so a client that stops reading for good would grow
+// its queue forever; past this many packets it is told it is too slow and disconnected.
+constexpr std::size_t kMaxQueuedPackets = 65536;
+
 std::runtime_error sys_error(const std::string& what) { return std::runtime_error(what + ": " + std::strerror(errno)); }
 
 sockaddr_un unix_addr(const std::string& path) {
@@ -222,7 +226,7 @@ bool Publisher::flush(Client& c) {
     const auto& p = c.queue.front();
     const ssize_t n = ::send(fd, p->bytes.data(), p->bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n < 0) {
-      if (errno == EAGAIN || errno == EINTR) break;
+      if (errno == EAGAIN || errno == EINTR || errno == ENOBUFS) break;  // back-pressure, not an error
       close_client(fd);
       return false;
     }
@@ -238,7 +242,7 @@ void Publisher::enqueue(Client& c, const std::shared_ptr<const Packet>& p) {
     c.dropped += p->samples;
     return;
   }
-  if (c.queue.size() >= 8 * opt_.queue_packets) {
+  if (c.queue.size() >= std::max<std::size_t>(8 * opt_.queue_packets, kMaxQueuedPackets)) {
     // Even stroke begin/end no longer fit: this client has stopped reading for good.
     wire::Writer w;
     w.error({wire::ErrorCode::too_slow, "client too slow: it stopped reading"});
