@@ -13,3 +13,8 @@ target_link_libraries(bench_decode PRIVATE sketch_hid GTest::gtest)
 target_compile_definitions(bench_decode PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")
 sketch_bench(bench_shading bench_shading.cpp)
+sketch_bench(bench_sketchd bench_sketchd.cpp)
+target_link_libraries(bench_sketchd PRIVATE sketch_session)
+target_compile_definitions(bench_sketchd PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
+add_dependencies(bench_sketchd sketchd)

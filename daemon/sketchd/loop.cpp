@@ -49,6 +49,7 @@ void Loop::run() {
   std::vector<epoll_event> events(64);
   while (running_) {
     const bool busy = idle_ && idle_();
+    if (after_) after_();
     if (!running_) break;
     const int n = ::epoll_wait(ep_, events.data(), static_cast<int>(events.size()), busy ? 0 : -1);
     if (n < 0) {
@@ -61,6 +62,7 @@ void Loop::run() {
       auto cb = it->second;                  // keep it alive while it runs
       (*cb)(events[i].events);
     }
+    if (after_) after_();
   }
 }
 

@@ -25,6 +25,8 @@ class Loop {
   void remove(int fd);
   // Called once per iteration while it returns true (and the loop then does not sleep).
   void set_idle(std::function<bool()> idle) { idle_ = std::move(idle); }
+  // Called after every iteration (after the callbacks and the idle hook): batched output.
+  void set_after(std::function<void()> after) { after_ = std::move(after); }
   void run();
   void stop() { running_ = false; }
 
@@ -33,6 +35,7 @@ class Loop {
   bool running_ = false;
   std::map<int, std::shared_ptr<Callback>> callbacks_;
   std::function<bool()> idle_;
+  std::function<void()> after_;
 };
 
 // CLOCK_MONOTONIC in microseconds.

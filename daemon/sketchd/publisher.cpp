@@ -81,6 +81,7 @@ Publisher::Publisher(Loop& loop, PublisherOptions o) : loop_(loop), opt_(std::mo
     seq_fd_ = listen_on(opt_.socket_path, SOCK_SEQPACKET);
   }
   if (json_fd_ < 0) json_fd_ = listen_on(opt_.json_socket_path, SOCK_STREAM);
+  loop_.set_after([this] { flush_all(); });
   loop_.add(seq_fd_, EPOLLIN, [this](std::uint32_t) { accept_clients(seq_fd_, false); });
   loop_.add(json_fd_, EPOLLIN, [this](std::uint32_t) { accept_clients(json_fd_, true); });
 }
@@ -223,17 +224,38 @@ bool Publisher::flush(Client& c) {
     return true;
   }
   while (!c.queue.empty()) {
-    const auto& p = c.queue.front();
-    const ssize_t n = ::send(fd, p->bytes.data(), p->bytes.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-    if (n < 0) {
+    // Up to 64 packets per syscall; each stays one SEQPACKET message.
+    constexpr std::size_t kBatch = 64;
+    mmsghdr msgs[kBatch];
+    iovec iov[kBatch];
+    const std::size_t n = std::min(kBatch, c.queue.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      iov[i].iov_base = const_cast<std::uint8_t*>(c.queue[i]->bytes.data());
+      iov[i].iov_len = c.queue[i]->bytes.size();
+      msgs[i] = mmsghdr{};
+      msgs[i].msg_hdr.msg_iov = &iov[i];
+      msgs[i].msg_hdr.msg_iovlen = 1;
+    }
+    const int sent = ::sendmmsg(fd, msgs, static_cast<unsigned>(n), MSG_NOSIGNAL | MSG_DONTWAIT);
+    if (sent < 0) {
       if (errno == EAGAIN || errno == EINTR || errno == ENOBUFS) break;  // back-pressure, not an error
       close_client(fd);
       return false;
     }
-    c.queue.pop_front();
+    c.queue.erase(c.queue.begin(), c.queue.begin() + sent);
+    if (static_cast<std::size_t>(sent) < n) break;
   }
   arm(c, !c.queue.empty());
   return true;
+}
+
+void Publisher::flush_all() {
+  std::vector<int> dirty;
+  dirty.swap(dirty_);
+  for (int fd : dirty) {
+    auto it = clients_.find(fd);
+    if (it != clients_.end() && !it->second.want_write) flush(it->second);
+  }
 }
 
 void Publisher::enqueue(Client& c, const std::shared_ptr<const Packet>& p) {
@@ -259,7 +281,7 @@ void Publisher::enqueue(Client& c, const std::shared_ptr<const Packet>& p) {
     c.dropped = 0;
   }
   c.queue.push_back(p);
-  if (c.queue.size() == 1 || !c.want_write) flush(c);
+  if (!c.want_write && c.queue.size() == 1) dirty_.push_back(c.fd);  // sent by flush_all()
 }
 
 void Publisher::enqueue_json(Client& c, const std::string& lines, std::size_t samples, bool droppable) {
@@ -276,8 +298,9 @@ void Publisher::enqueue_json(Client& c, const std::string& lines, std::size_t sa
     c.out += fmt::format(R"({{"type":"dropped","count":{}}})", c.dropped) + "\n";
     c.dropped = 0;
   }
+  const bool was_empty = c.out_pos == c.out.size();
   c.out += lines;
-  if (!c.want_write) flush(c);
+  if (!c.want_write && was_empty) dirty_.push_back(c.fd);
 }
 
 std::shared_ptr<const Publisher::Packet> Publisher::device_packet(const std::map<int, DeviceRecord>& devices) {
@@ -332,39 +355,50 @@ void Publisher::remove_device(int id) {
 
 void Publisher::publish(const std::vector<hid::PenEvent>& events) {
   if (events.empty()) return;
-  // Number the samples in stream order, then build the two encodings once.
+  bool any_json = false, any_no_hover = false;
+  for (const auto& [fd, c] : clients_) {
+    if (!c.ready) continue;
+    any_json = any_json || c.json;
+    any_no_hover = any_no_hover || (!c.json && !(c.features & wire::kHoverSamples));
+  }
+  // Number the samples in stream order, then build each encoding someone needs, once.
   wire::Writer all, motion_only;
-  auto with_hover = std::make_shared<Packet>(), no_hover = std::make_shared<Packet>();
-  std::string lines, lines_no_hover;
+  auto with_hover = std::make_shared<Packet>();
+  auto no_hover = any_no_hover ? std::make_shared<Packet>() : nullptr;
+  std::string lines;
   bool structural = false;
-  for (hid::PenEvent e : events) {
+  for (const hid::PenEvent& e : events) {
     switch (e.type) {
       case hid::PenEvent::Type::sample: {
-        e.sample.seq = ++seq_;
-        const wire::Sample w = to_wire(e);
+        wire::Sample w = to_wire(e);
+        w.seq = ++seq_;
         all.sample(w);
         ++with_hover->samples;
-        const std::string l = sketch::sample_json(e.sample) + "\n";
-        lines += l;
-        if (e.sample.stroke) {
+        if (any_json) {
+          sketch::Sample s = e.sample;
+          s.seq = w.seq;
+          lines += sketch::sample_json(s) + "\n";
+        }
+        if (no_hover && e.sample.stroke) {
           motion_only.sample(w);
           ++no_hover->samples;
-          lines_no_hover += l;
         }
         break;
       }
-      case hid::PenEvent::Type::stroke_begin:
-        all.stroke_begin({static_cast<std::uint32_t>(e.device), static_cast<std::uint32_t>(e.stroke), e.t_us});
-        motion_only.stroke_begin({static_cast<std::uint32_t>(e.device), static_cast<std::uint32_t>(e.stroke), e.t_us});
-        lines += sketch::stroke_begin_json(e.device, e.stroke, e.t_us) + "\n";
+      case hid::PenEvent::Type::stroke_begin: {
+        const wire::StrokeBegin m{static_cast<std::uint32_t>(e.device), static_cast<std::uint32_t>(e.stroke), e.t_us};
+        all.stroke_begin(m);
+        if (no_hover) motion_only.stroke_begin(m);
+        if (any_json) lines += sketch::stroke_begin_json(e.device, e.stroke, e.t_us) + "\n";
         structural = true;
         break;
+      }
       case hid::PenEvent::Type::stroke_end: {
         const wire::StrokeEnd m{static_cast<std::uint32_t>(e.device), static_cast<std::uint32_t>(e.stroke), e.t_us,
                                 static_cast<std::uint8_t>(e.end_reason)};
         all.stroke_end(m);
-        motion_only.stroke_end(m);
-        lines += sketch::stroke_end_json(e.device, e.stroke, e.t_us) + "\n";
+        if (no_hover) motion_only.stroke_end(m);
+        if (any_json) lines += sketch::stroke_end_json(e.device, e.stroke, e.t_us) + "\n";
         structural = true;
         break;
       }
@@ -372,8 +406,11 @@ void Publisher::publish(const std::vector<hid::PenEvent>& events) {
     }
   }
   with_hover->bytes = std::move(all.bytes());
-  no_hover->bytes = std::move(motion_only.bytes());
-  with_hover->droppable = no_hover->droppable = !structural;
+  with_hover->droppable = !structural;
+  if (no_hover) {
+    no_hover->bytes = std::move(motion_only.bytes());
+    no_hover->droppable = !structural;
+  }
   for (auto it = clients_.begin(); it != clients_.end();) {
     Client& c = (it++)->second;  // enqueue may close (and erase) the client
     if (!c.ready) continue;
@@ -392,6 +429,13 @@ std::size_t Publisher::ready_clients() const {
   return n;
 }
 
+bool Publisher::backlogged() const {
+  for (const auto& [fd, c] : clients_)
+    if (c.ready && (c.queue.size() >= opt_.queue_packets / 2 || c.out.size() - c.out_pos >= opt_.json_queue_bytes / 2))
+      return true;
+  return false;
+}
+
 bool Publisher::flushed() const {
   for (const auto& [fd, c] : clients_)
     if (!c.queue.empty() || c.out_pos < c.out.size()) return false;
@@ -399,6 +443,7 @@ bool Publisher::flushed() const {
 }
 
 void Publisher::shutdown() {
+  flush_all();
   while (!clients_.empty()) close_client(clients_.begin()->first);
   for (int* fd : {&seq_fd_, &json_fd_}) {
     if (*fd < 0) continue;

@@ -48,7 +48,14 @@ class Publisher {
   std::size_t ready_clients() const;
   std::size_t clients() const { return clients_.size(); }
   bool flushed() const;
+  // Some ready client has half its queue or more waiting: a replay running as fast as
+  // possible waits for it (so nothing is dropped) instead of outrunning it.
+  bool backlogged() const;
   std::uint64_t samples_published() const { return seq_; }
+  // Sends what publish() queued, to every client, a batch per syscall (sendmmsg). The
+  // loop calls it after each iteration, so a live report is still sent right after it
+  // was read, while a replay burst goes out in batches.
+  void flush_all();
   // Closes every client and removes the sockets this daemon created.
   void shutdown();
 
@@ -88,6 +95,7 @@ class Publisher {
   int seq_fd_ = -1, json_fd_ = -1;
   bool owns_paths_ = false;
   std::map<int, Client> clients_;
+  std::vector<int> dirty_;  // clients with packets queued since the last flush_all
   std::map<int, DeviceRecord> devices_;
   std::uint64_t seq_ = 0;
 };

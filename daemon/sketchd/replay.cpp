@@ -77,9 +77,12 @@ void ReplaySource::start() {
   running_ = true;
   begin_pass();
   if (opt_.as_fast_as_possible) {
+    // As fast as the slowest client reads: pause while one is backlogged (the loop then
+    // sleeps until its socket drains), so a fast replay loses nothing.
     loop_.set_idle([this] {
       if (!running_) return false;
-      return step(monotonic_us(), 512);
+      if (pub_.backlogged()) return false;
+      return step(monotonic_us(), 256);
     });
   } else {
     arm_timer();
@@ -107,9 +110,9 @@ bool ReplaySource::step(std::int64_t now, std::size_t budget) {
     if (!dec) continue;
     const hid::TraceDevice& d = trace_.devices[r.device];
     events_.clear();
-    // The report is "read" now: its samples carry the monotonic time of this read (in
-    // timed replay, the scheduled time, so the trace's spacing is kept exactly).
-    dec->feed(d.data(d.events[r.event]), due, events_);
+    // The report is "read" now: like a live device, its samples carry the monotonic time
+    // taken at this read (the timer wakes us at the recorded spacing, within its slack).
+    dec->feed(d.data(d.events[r.event]), opt_.as_fast_as_possible ? now : monotonic_us(), events_);
     ++reports_;
     pub_.publish(events_);
   }

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/time.h>
+#include <span>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -21,32 +23,67 @@
 #endif
 
 struct sketch_client {
+  static constexpr std::size_t kBatch = 32, kSlot = 16384;  // packets per recvmmsg, bytes each
   int fd = -1;
   std::deque<sketch_event> pending;
-  std::vector<std::uint8_t> buf = std::vector<std::uint8_t>(sketch::wire::kMaxPacket);
+  std::vector<std::uint8_t> buf = std::vector<std::uint8_t>(kBatch * kSlot);
   std::vector<sketch::wire::Record> recs;
   int failed = 0;
+  int rcvtimeo_ms = -2;  // the SO_RCVTIMEO currently set (-2: never set)
 };
 
 namespace {
 
 using namespace sketch::wire;
 
-// Reads one packet (waiting up to timeout_ms) and queues its events. 1 got a packet,
-// 0 timeout, negative error.
+int queue_events(sketch_client* c, std::span<const std::uint8_t> packet);
+
+// Reads the packets waiting (up to a batch, waiting up to timeout_ms for the first) and
+// queues their events. 1 got packets, 0 timeout, negative error.
 int read_packet(sketch_client* c, int timeout_ms) {
-  pollfd p{c->fd, POLLIN, 0};
-  int r;
-  do r = ::poll(&p, 1, timeout_ms);
-  while (r < 0 && errno == EINTR);
-  if (r < 0) return -SKETCH_CLIENT_EIO;
-  if (r == 0) return 0;
-  ssize_t n;
-  do n = ::recv(c->fd, c->buf.data(), c->buf.size(), 0);
-  while (n < 0 && errno == EINTR);
-  if (n < 0) return errno == EAGAIN ? 0 : -SKETCH_CLIENT_EIO;
-  if (n == 0) return -SKETCH_CLIENT_ECLOSED;
-  if (!records({c->buf.data(), static_cast<std::size_t>(n)}, c->recs)) return -SKETCH_CLIENT_EPROTOCOL;
+  mmsghdr msgs[sketch_client::kBatch];
+  iovec iov[sketch_client::kBatch];
+  for (std::size_t i = 0; i < sketch_client::kBatch; ++i) {
+    iov[i] = {c->buf.data() + i * sketch_client::kSlot, sketch_client::kSlot};
+    msgs[i] = mmsghdr{};
+    msgs[i].msg_hdr.msg_iov = &iov[i];
+    msgs[i].msg_hdr.msg_iovlen = 1;
+  }
+  // One syscall per wake-up: a blocking recvmmsg that returns as soon as one packet is
+  // there (MSG_WAITFORONE), bounded by SO_RCVTIMEO; MSG_DONTWAIT for a poll.
+  if (timeout_ms != 0 && timeout_ms != c->rcvtimeo_ms) {
+    timeval tv{};
+    if (timeout_ms > 0) tv.tv_sec = timeout_ms / 1000, tv.tv_usec = (timeout_ms % 1000) * 1000;
+    ::setsockopt(c->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);  // 0 = no timeout
+    c->rcvtimeo_ms = timeout_ms;
+  }
+  const int flags = timeout_ms == 0 ? MSG_DONTWAIT : MSG_WAITFORONE;
+  int n;
+  while (true) {
+    n = ::recvmmsg(c->fd, msgs, sketch_client::kBatch, flags, nullptr);
+    if (n > 0) break;
+    if (n == 0) return -SKETCH_CLIENT_ECLOSED;
+    if (errno == EINTR) continue;
+    if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;  // timeout (or nothing, when polling)
+    return errno == ECONNRESET ? -SKETCH_CLIENT_ECLOSED : -SKETCH_CLIENT_EIO;
+  }
+  // Errors after some packets are remembered and reported once those packets' events
+  // were delivered (recvmmsg counts an end of stream as a packet of length 0).
+  for (int i = 0; i < n; ++i) {
+    int r = 0;
+    if (msgs[i].msg_len == 0) r = -SKETCH_CLIENT_ECLOSED;
+    else if (msgs[i].msg_hdr.msg_flags & MSG_TRUNC) r = -SKETCH_CLIENT_EPROTOCOL;
+    else r = queue_events(c, {c->buf.data() + i * sketch_client::kSlot, msgs[i].msg_len});
+    if (r < 0) {
+      c->failed = r;
+      return c->pending.empty() ? r : 1;
+    }
+  }
+  return 1;
+}
+
+int queue_events(sketch_client* c, std::span<const std::uint8_t> packet) {
+  if (!records(packet, c->recs)) return -SKETCH_CLIENT_EPROTOCOL;
   for (const Record& rec : c->recs) {
     sketch_event ev{};
     switch (static_cast<Type>(rec.type)) {
@@ -141,7 +178,7 @@ sketch_client* sketch_client_connect(const char* socket_path, int* error) {
   addr.sun_family = AF_UNIX;
   if (std::strlen(socket_path) >= sizeof addr.sun_path) return fail(SKETCH_CLIENT_ESOCKET, nullptr);
   std::strcpy(addr.sun_path, socket_path);
-  auto* c = new sketch_client;
+  auto* c = new sketch_client;  // NOLINT: owned by the caller through the C API
   c->fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0);
   if (c->fd < 0) return fail(SKETCH_CLIENT_ESOCKET, c);
   if (::connect(c->fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) return fail(SKETCH_CLIENT_ESOCKET, c);
@@ -151,13 +188,15 @@ sketch_client* sketch_client_connect(const char* socket_path, int* error) {
   // WELCOME (or ERROR) comes first.
   pollfd p{c->fd, POLLIN, 0};
   if (::poll(&p, 1, 5000) <= 0) return fail(SKETCH_CLIENT_EPROTOCOL, c);
-  ssize_t n = ::recv(c->fd, c->buf.data(), c->buf.size(), 0);
+  ssize_t n = ::recv(c->fd, c->buf.data(), sketch_client::kSlot, 0);
   if (n <= 0) return fail(SKETCH_CLIENT_ECLOSED, c);
   if (!records({c->buf.data(), static_cast<std::size_t>(n)}, c->recs) || c->recs.empty())
     return fail(SKETCH_CLIENT_EPROTOCOL, c);
   if (c->recs[0].type == static_cast<std::uint16_t>(Type::error)) return fail(SKETCH_CLIENT_EREFUSED, c);
   auto welcome = read_welcome(c->recs[0]);
   if (!welcome || welcome->major != kMajor) return fail(SKETCH_CLIENT_EREFUSED, c);
+  // The devices already present come in the same packet, after WELCOME.
+  if (queue_events(c, {c->buf.data(), static_cast<std::size_t>(n)}) < 0) return fail(SKETCH_CLIENT_EPROTOCOL, c);
   if (error) *error = SKETCH_CLIENT_OK;
   return c;
 }
@@ -166,9 +205,9 @@ int sketch_client_fd(const sketch_client* c) { return c ? c->fd : -1; }
 
 int sketch_client_next(sketch_client* c, sketch_event* ev, int timeout_ms) {
   if (!c || !ev) return -SKETCH_CLIENT_EIO;
-  if (c->failed) return c->failed;
   while (c->pending.empty()) {
-    int r = read_packet(c, timeout_ms);
+    if (c->failed) return c->failed;
+    const int r = read_packet(c, timeout_ms);
     if (r < 0) return c->failed = r;
     if (r == 0) return 0;
   }

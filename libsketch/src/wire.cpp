@@ -8,6 +8,7 @@ namespace sketch::wire {
 static_assert(std::endian::native == std::endian::little, "the wire format is little-endian");
 
 std::size_t Writer::begin(Type t) {
+  if (buf_.capacity() == 0) buf_.reserve(128);  // a frame's records: one allocation
   const std::size_t at = buf_.size();
   put(static_cast<std::uint16_t>(t));
   put(std::uint16_t(0));  // length, patched by end()

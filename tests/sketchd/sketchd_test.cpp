@@ -187,6 +187,24 @@ TEST(Sketchd, StalledClientLosesSamplesAndIsTold) {
   EXPECT_EQ(d.process().wait(), 0) << d.log();
 }
 
+TEST(Sketchd, LateClientLearnsTheDevicesAlreadyPresent) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "1", "--loop"});
+  ASSERT_TRUE(d.ready());
+  std::this_thread::sleep_for(100ms);  // the replay (and its device) started before we came
+  sketch_client* c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  sketch_event ev;
+  ASSERT_EQ(sketch_client_next(c, &ev, 5000), 1);
+  EXPECT_EQ(ev.type, SKETCH_EVENT_DEVICE);
+  EXPECT_STREQ(ev.u.device.name, "Wacom PenStation2");
+  EXPECT_EQ(ev.u.device.vendor_id, 0x056a);
+  EXPECT_EQ(ev.u.device.x_max, 3250);
+  sketch_client_close(c);
+  d.process().signal(SIGTERM);
+  EXPECT_EQ(d.process().wait(), 0);
+}
+
 TEST(Sketchd, ClientKilledMidStreamCostsNothing) {
   test::TempDir dir;
   Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--wait-clients", "2", "--exit-when-done"});
