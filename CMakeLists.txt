@@ -16,6 +16,12 @@ option(SKETCH_BUILD_VIEWER "Build sketch-viewer (GLFW/OpenGL)" ON)
 option(SKETCH_BUILD_FUZZERS "Build libFuzzer targets (needs clang)" OFF)
 
 include(GNUInstallDirs)
+# udev rules and systemd units live in <prefix>/lib, never in the multiarch libdir.
+set(CMAKE_INSTALL_LIBDIR_BASE lib)
+# Installed programs find libsketch.so beside them (prefix installs and /usr alike).
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set(SKETCH_DEVICE_TABLE ${CMAKE_SOURCE_DIR}/daemon/data/devices.json)
+set(SKETCH_UDEV_RULES ${CMAKE_BINARY_DIR}/udev/70-sketchd.rules)
 
 # Warnings apply to our targets only, through this interface library.
 add_library(sketch_warnings INTERFACE)
@@ -44,14 +50,17 @@ find_package(Threads REQUIRED)
 set(SKETCH_SHARED_TRACES "${CMAKE_SOURCE_DIR}/../shared/traces" CACHE PATH
     "Folder with the shared HID recordings (tests skip what is missing)")
 
+enable_testing()
 add_subdirectory(libsketch)
 add_subdirectory(daemon)
 add_subdirectory(libsketch/tools)  # the `sketch` tool needs both libraries
-
-enable_testing()
+add_subdirectory(udev)
+add_subdirectory(systemd)
+include(cmake/Packaging.cmake)
 if(SKETCH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
 if(SKETCH_BUILD_FUZZERS)
   add_subdirectory(tests/fuzz)
 endif()

@@ -3,7 +3,6 @@
 pkg_check_modules(LIBWACOM REQUIRED IMPORTED_TARGET libwacom)
 
 # The device table is data: embed daemon/data/devices.json (re-generated when it changes).
-set(SKETCH_DEVICE_TABLE ${CMAKE_CURRENT_SOURCE_DIR}/data/devices.json)
 file(READ ${SKETCH_DEVICE_TABLE} SKETCH_DEVICE_TABLE_JSON)
 configure_file(hid/device_table_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SKETCH_DEVICE_TABLE})

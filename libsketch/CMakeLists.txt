@@ -32,3 +32,29 @@ target_include_directories(sketch_model PUBLIC
 target_compile_definitions(sketch_model PUBLIC _USE_MATH_DEFINES)
 target_link_libraries(sketch_model PUBLIC sketch_session OpenMeshCore
                       PRIVATE PkgConfig::STB PkgConfig::PNG sketch_warnings)
+
+# libsketch: the installed shared library (libsketch.so) — both static parts whole, with
+# their private dependencies resolved inside it. find_package(libsketch) gives
+# libsketch::libsketch; pkg-config gives libsketch.pc.
+add_library(libsketch SHARED)
+set_target_properties(libsketch PROPERTIES OUTPUT_NAME sketch VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME libsketch)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/libsketch_so.cpp "// libsketch.so is the two static parts, whole.\n")
+target_sources(libsketch PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/libsketch_so.cpp)
+target_link_libraries(libsketch PRIVATE -Wl,--whole-archive sketch_model sketch_session -Wl,--no-whole-archive)
+target_include_directories(libsketch INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS libsketch EXPORT libsketchTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime)
+install(DIRECTORY include/sketch DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT dev)
+install(EXPORT libsketchTargets NAMESPACE libsketch:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/libsketch)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(libsketchConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/libsketchConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/libsketch)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/libsketchConfigVersion.cmake
+                                 COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libsketchConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/libsketchConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/libsketch)
+# Relocatable: the prefix is found from where the .pc file lies (any --prefix, the .deb).
+file(RELATIVE_PATH SKETCH_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
+configure_file(libsketch.pc.in ${CMAKE_CURRENT_BINARY_DIR}/libsketch.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libsketch.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -12,6 +12,17 @@ for preset in release asan; do
   echo "=== $preset: test"
   ctest --preset "$preset" -j "$jobs" --output-on-failure
 done
+echo "=== package: .deb from the release build, installed with dpkg -i, run from /usr/bin"
+(cd build/release && cpack -G DEB >/dev/null)
+deb="$(ls build/release/sketchform_*_amd64.deb | head -n 1)"
+dpkg -i "$deb" >/dev/null
+tmp="$(mktemp -d)"
+/usr/bin/sketch decode examples/almond.hid.txt -o "$tmp/almond.jsonl"
+/usr/bin/sketch mesh "$tmp/almond.jsonl" -o "$tmp/almond.stl" --sls 2 --tec 2 --ic 0.6
+/usr/bin/sketchd --help >/dev/null
+rm -rf "$tmp"
+echo "package: $deb installed and ran"
+
 echo "=== fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-30} s each"
 cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-30}" >/dev/null
 cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace

@@ -42,6 +42,17 @@ target_link_libraries(sketchd_tests PRIVATE sketch_hid)
 target_compile_definitions(sketchd_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
 add_dependencies(sketchd_tests sketchd)
 
+sketch_test(install_tests install/udev_rules_test.cpp)
+target_link_libraries(install_tests PRIVATE sketch_hid)
+target_compile_definitions(install_tests PRIVATE SKETCH_UDEV_RULES="${SKETCH_UDEV_RULES}"
+                           SKETCH_SYSTEMD_DIR="${CMAKE_BINARY_DIR}/systemd")
+add_dependencies(install_tests udev_rules)
+if(NOT SKETCH_SANITIZE)  # the consumer is built without the sanitizers' runtime
+  add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh
+           ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 300)
+endif()
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})

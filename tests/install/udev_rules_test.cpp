@@ -1,0 +1,91 @@
+// The generated udev rules: every device of the table is matched (hidraw and USB device
+// nodes, lower-case hex), the file sorts before 73-seat-late.rules, nothing is 0666, and
+// every line parses as udev rule syntax (Debian 12's udevadm has no offline verify).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+
+#include "hid/device_table.hpp"
+
+namespace {
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// KEY[{attr}] OP "value" pairs separated by commas, as udev(7) defines them.
+bool parses(const std::string& line) {
+  static const std::regex pair(R"re(\s*([A-Z_]+)(\{[A-Za-z0-9_]+\})?\s*(==|!=|\+=|-=|:=|=)\s*"([^"]*)"\s*)re");
+  std::size_t pos = 0;
+  while (pos < line.size()) {
+    std::smatch m;
+    const std::string rest = line.substr(pos);
+    if (!std::regex_search(rest, m, pair, std::regex_constants::match_continuous)) return false;
+    pos += m.length(0);
+    if (pos < line.size()) {
+      if (line[pos] != ',') return false;
+      ++pos;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(UdevRules, EveryTableDeviceIsMatchedAndTheRulesParse) {
+  const std::string path = SKETCH_UDEV_RULES;
+  EXPECT_EQ(std::filesystem::path(path).filename().string().substr(0, 3), "70-");  // before 73-seat-late
+  const auto lines = lines_of(path);
+  ASSERT_GT(lines.size(), 20u);
+  std::set<std::string> hidraw, usb;
+  const std::regex kernels(R"re(KERNELS=="\*:([0-9A-F]{4}):([0-9A-F]{4})\.\*")re");
+  const std::regex usbids(R"re(ATTR\{idVendor\}=="([0-9a-f]{4})", ATTR\{idProduct\}=="([0-9a-f]{4})")re");
+  for (const auto& l : lines) {
+    if (l.empty() || l[0] == '#') continue;
+    EXPECT_TRUE(parses(l)) << l;
+    EXPECT_EQ(l.find("0666"), std::string::npos) << l;
+    std::smatch m;
+    if (std::regex_search(l, m, kernels)) {
+      EXPECT_NE(l.find(R"(TAG+="uaccess")"), std::string::npos) << l;
+      std::string id = m[1].str() + ":" + m[2].str();
+      for (char& c : id) c = static_cast<char>(std::tolower(c));
+      hidraw.insert(id);
+    }
+    if (std::regex_search(l, m, usbids)) usb.insert(m[1].str() + ":" + m[2].str());
+  }
+  for (const auto& e : sketch::hid::device_table()) {
+    char id[16];
+    std::snprintf(id, sizeof id, "%04x:%04x", e.vendor_id, e.product_id);
+    EXPECT_TRUE(hidraw.count(id)) << e.name << " " << id << ": no hidraw rule";
+    EXPECT_TRUE(usb.count(id)) << e.name << " " << id << ": no USB device rule";
+  }
+  // The commented kiosk variant is there, with group access and never 0666.
+  bool kiosk = false;
+  for (const auto& l : lines) kiosk = kiosk || l.find(R"(# kiosk: SUBSYSTEM=="hidraw")") == 0;
+  EXPECT_TRUE(kiosk);
+  EXPECT_TRUE(parses(R"(SUBSYSTEM=="usb", ATTR{idVendor}=="28bd", TAG+="uaccess")"));
+  EXPECT_FALSE(parses(R"(SUBSYSTEM=="usb" ATTR{idVendor}=="28bd")"));  // the parser can fail
+}
+
+TEST(SystemdUnits, SocketsAndServices) {
+  auto text = [](const std::string& name) {
+    std::ifstream in(std::string(SKETCH_SYSTEMD_DIR) + "/" + name);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string sock = text("sketchd.socket"), svc = text("sketchd.service");
+  EXPECT_NE(sock.find("ListenSequentialPacket=%t/sketchd/samples.sock"), std::string::npos);
+  EXPECT_NE(sock.find("ListenStream=%t/sketchd/samples.jsonl.sock"), std::string::npos);
+  EXPECT_NE(sock.find("SocketMode=0600"), std::string::npos);
+  EXPECT_NE(svc.find("Type=notify"), std::string::npos);
+  EXPECT_NE(svc.find("Restart=on-failure"), std::string::npos);
+  EXPECT_NE(svc.find("ExecStart=/"), std::string::npos);
+  const std::string ksock = text("sketchd-kiosk.socket");
+  EXPECT_NE(ksock.find("SocketGroup=sketchd"), std::string::npos);
+  EXPECT_NE(ksock.find("SocketMode=0660"), std::string::npos);
+}
