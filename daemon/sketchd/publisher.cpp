@@ -239,6 +239,7 @@ bool Publisher::flush(Client& c) {
     const int sent = ::sendmmsg(fd, msgs, static_cast<unsigned>(n), MSG_NOSIGNAL | MSG_DONTWAIT);
     if (sent < 0) {
       if (errno == EAGAIN || errno == EINTR || errno == ENOBUFS) break;  // back-pressure, not an error
+      fmt::print(stderr, "sketchd: client {}: send failed ({}), disconnected\n", fd, std::strerror(errno));
       close_client(fd);
       return false;
     }

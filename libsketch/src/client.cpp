@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <sys/time.h>
 #include <span>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -29,7 +28,6 @@ struct sketch_client {
   std::vector<std::uint8_t> buf = std::vector<std::uint8_t>(kBatch * kSlot);
   std::vector<sketch::wire::Record> recs;
   int failed = 0;
-  int rcvtimeo_ms = -2;  // the SO_RCVTIMEO currently set (-2: never set)
 };
 
 namespace {
@@ -49,23 +47,22 @@ int read_packet(sketch_client* c, int timeout_ms) {
     msgs[i].msg_hdr.msg_iov = &iov[i];
     msgs[i].msg_hdr.msg_iovlen = 1;
   }
-  // One syscall per wake-up: a blocking recvmmsg that returns as soon as one packet is
-  // there (MSG_WAITFORONE), bounded by SO_RCVTIMEO; MSG_DONTWAIT for a poll.
-  if (timeout_ms != 0 && timeout_ms != c->rcvtimeo_ms) {
-    timeval tv{};
-    if (timeout_ms > 0) tv.tv_sec = timeout_ms / 1000, tv.tv_usec = (timeout_ms % 1000) * 1000;
-    ::setsockopt(c->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);  // 0 = no timeout
-    c->rcvtimeo_ms = timeout_ms;
-  }
-  const int flags = timeout_ms == 0 ? MSG_DONTWAIT : MSG_WAITFORONE;
+  // Whatever is waiting, in one syscall; poll only when nothing is.
   int n;
   while (true) {
-    n = ::recvmmsg(c->fd, msgs, sketch_client::kBatch, flags, nullptr);
+    n = ::recvmmsg(c->fd, msgs, sketch_client::kBatch, MSG_DONTWAIT, nullptr);
     if (n > 0) break;
     if (n == 0) return -SKETCH_CLIENT_ECLOSED;
     if (errno == EINTR) continue;
-    if (errno == EAGAIN || errno == EWOULDBLOCK) return 0;  // timeout (or nothing, when polling)
-    return errno == ECONNRESET ? -SKETCH_CLIENT_ECLOSED : -SKETCH_CLIENT_EIO;
+    if (errno != EAGAIN && errno != EWOULDBLOCK)
+      return errno == ECONNRESET ? -SKETCH_CLIENT_ECLOSED : -SKETCH_CLIENT_EIO;
+    if (timeout_ms == 0) return 0;
+    pollfd p{c->fd, POLLIN, 0};
+    int r;
+    do r = ::poll(&p, 1, timeout_ms);
+    while (r < 0 && errno == EINTR);
+    if (r < 0) return -SKETCH_CLIENT_EIO;
+    if (r == 0) return 0;
   }
   // Errors after some packets are remembered and reported once those packets' events
   // were delivered (recvmmsg counts an end of stream as a packet of length 0).

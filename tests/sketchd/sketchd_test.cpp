@@ -162,7 +162,7 @@ INSTANTIATE_TEST_SUITE_P(Clients, FanOut, ::testing::Values(1, 8, 64));
 // never stroke begin/end, and is told how many it lost.
 TEST(Sketchd, StalledClientLosesSamplesAndIsTold) {
   test::TempDir dir;
-  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--queue", "4", "--wait-clients", "2", "--exit-when-done"});
+  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--queue", "4", "--wait-clients", "2", "--exit-when-done", "-v"});
   ASSERT_TRUE(d.ready()) << d.log();
   const auto want = decode(kTrace);
   const std::size_t total = decoded_samples(want).size();
@@ -174,6 +174,7 @@ TEST(Sketchd, StalledClientLosesSamplesAndIsTold) {
   // The reader gets everything while the other one sleeps (the daemon then waits for the
   // stalled queue to drain before it exits, so read up to the end of the replay only).
   Received r = receive(reader, -1, true);
+  EXPECT_EQ(r.end, 1) << sketch_client_strerror(r.end) << d.log();
   EXPECT_EQ(r.samples.size(), total);
   EXPECT_EQ(r.dropped, 0u);
   std::this_thread::sleep_for(200ms);
