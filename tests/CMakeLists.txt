@@ -53,6 +53,21 @@ if(NOT SKETCH_SANITIZE)  # the consumer is built without the sanitizers' runtime
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 300)
 endif()
 
+if(SKETCH_BUILD_VIEWER)
+  sketch_test(viewer_tests viewer/core_test.cpp)
+  target_link_libraries(viewer_tests PRIVATE viewer_core)
+  add_executable(viewer_render_tests viewer/render_test.cpp)
+  target_link_libraries(viewer_render_tests PRIVATE sketch_test_support GTest::gtest_main sketch_warnings)
+  gtest_discover_tests(viewer_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  target_link_libraries(viewer_render_tests PRIVATE PkgConfig::STB_TEST)
+  # Under the sanitizers the soak runs a tenth of the drawings (ASan is ~10× slower), and
+  # LeakSanitizer is off for the viewer processes: Mesa and X11 keep allocations to exit.
+  target_compile_definitions(viewer_render_tests PRIVATE SKETCH_VIEWER_BINARY="$<TARGET_FILE:sketch_viewer>"
+                             SKETCH_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,10,1>)
+  add_dependencies(viewer_render_tests sketch_viewer)
+endif()
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})

@@ -1,0 +1,166 @@
+// The viewer's window-free logic: phases, undo/redo, pressure mapping, replay timing,
+// camera math, layout and buttons.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "core/camera.hpp"
+#include "core/document.hpp"
+#include "core/replay.hpp"
+#include "core/ui.hpp"
+#include "sketch/model.hpp"
+#include "support/shapes.hpp"
+
+using namespace sketch;
+using namespace sketch::viewer;
+
+namespace {
+void draw(Document& d, const std::vector<Vec2>& pts, Tool tool = Tool::pen, double pressure = 1.0) {
+  d.begin_stroke(tool, {pts.front(), pressure, 0});
+  for (std::size_t i = 1; i < pts.size(); ++i) d.extend_stroke({pts[i], pressure, std::int64_t(i) * 1000});
+  d.end_stroke();
+}
+}  // namespace
+
+TEST(Document, PhasesFollowTheThesisFlow) {
+  Document d;
+  EXPECT_EQ(d.phase(), Phase::silhouette);  // draw the silhouette first
+  draw(d, test::circle({512, 384}, 200));
+  d.toggle_phase();  // one action: key, button or barrel button
+  EXPECT_EQ(d.phase(), Phase::shading);
+  draw(d, test::polyline({{400, 380}, {600, 390}}, false));
+  draw(d, test::polyline({{450, 300}, {460, 450}}, false), Tool::eraser);  // the eraser removes shading
+  ASSERT_EQ(d.strokes().size(), 3u);
+  EXPECT_EQ(d.strokes()[1].phase, Phase::shading);
+  EXPECT_EQ(d.strokes()[2].tool, Tool::eraser);
+  EXPECT_EQ(d.silhouette_strokes(), 1u);
+  // The eraser end in the silhouette phase draws nothing.
+  d.set_phase(Phase::silhouette);
+  draw(d, test::polyline({{0, 0}, {10, 10}}, false), Tool::eraser);
+  EXPECT_EQ(d.strokes().size(), 3u);
+}
+
+TEST(Document, UndoRedoClear) {
+  Document d;
+  const auto r0 = d.revision();
+  draw(d, test::circle({512, 384}, 100));
+  draw(d, test::circle({200, 200}, 50));
+  EXPECT_GT(d.revision(), r0);
+  d.undo();
+  EXPECT_EQ(d.strokes().size(), 1u);
+  EXPECT_TRUE(d.can_redo());
+  d.redo();
+  EXPECT_EQ(d.strokes().size(), 2u);
+  d.undo();
+  draw(d, test::circle({700, 400}, 40));  // a new stroke drops the redo history
+  EXPECT_FALSE(d.can_redo());
+  d.clear();
+  EXPECT_TRUE(d.strokes().empty());
+  EXPECT_FALSE(d.can_undo());
+  EXPECT_EQ(d.phase(), Phase::silhouette);
+}
+
+TEST(Document, SessionRoundTripAndModel) {
+  Document d;
+  draw(d, test::circle({512, 384}, 150), Tool::pen, 0.7);
+  d.toggle_phase();
+  draw(d, test::polyline({{450, 380}, {580, 390}}, false), Tool::pen, 0.5);
+  const Session s = d.to_session();
+  ASSERT_EQ(s.strokes.size(), 2u);
+  EXPECT_EQ(s.strokes[1].phase, Phase::shading);
+  EXPECT_DOUBLE_EQ(s.strokes[0].samples[0].pressure, 0.7);
+  const auto path = std::filesystem::temp_directory_path() / ("viewer-doc-" + std::to_string(::getpid()) + ".jsonl");
+  d.save(path.string());
+  Document back;
+  back.load(read_session_file(path.string()));
+  std::filesystem::remove(path);
+  ASSERT_EQ(back.strokes().size(), 2u);
+  EXPECT_NEAR(back.strokes()[0].points[10].canvas.x, d.strokes()[0].points[10].canvas.x, 1e-9);
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 4;
+  EXPECT_TRUE(analyze(build_model(back.to_session(), p).mesh).closed_manifold());
+}
+
+TEST(Document, PressureDrivesLineWidth) {
+  EXPECT_DOUBLE_EQ(line_width(1.0, 3.0), 6.0);
+  EXPECT_DOUBLE_EQ(line_width(0.0, 3.0), 1.5);
+  EXPECT_LT(line_width(0.3, 3.0), line_width(0.6, 3.0));
+  EXPECT_DOUBLE_EQ(line_width(0.0, 0.5), 1.0);  // never thinner than a pixel
+}
+
+TEST(Replay, StrokesAppearWithTheirOriginalTiming) {
+  test::SessionBuilder b;  // samples 1 ms apart
+  b.stroke(test::circle({512, 384}, 50));
+  const std::size_t n = b.session.strokes[0].samples.size();
+  Document d;
+  SessionPlayer p(b.session, {}, 2.0);  // twice as fast
+  EXPECT_EQ(p.duration_us(), static_cast<std::int64_t>((n - 1) * 1000 / 2));
+  p.advance(d, 0);
+  EXPECT_TRUE(d.drawing());
+  p.advance(d, 50'000);  // 50 ms at ×2 = 100 samples
+  EXPECT_EQ(d.current()->points.size(), 101u);
+  EXPECT_FALSE(p.advance(d, 10'000'000));
+  EXPECT_FALSE(d.drawing());
+  EXPECT_EQ(d.strokes().size(), 1u);
+}
+
+TEST(Camera, FrontViewMapsTheCanvasOntoTheViewport) {
+  Camera c;
+  Bounds b;
+  b.lo = Vec3(0, 0, -100);
+  b.hi = Vec3(1024, 768, 100);
+  c.frame(b, View::front, 1.0);
+  const Mat4 m = multiply(c.projection(1024, 768), c.view_matrix());
+  const Vec3 lo = transform(m, Vec3(0, 0, 0)), hi = transform(m, Vec3(1024, 768, 0));
+  EXPECT_NEAR(lo[0], -1, 1e-5);
+  EXPECT_NEAR(lo[1], -1, 1e-5);
+  EXPECT_NEAR(hi[0], 1, 1e-5);
+  EXPECT_NEAR(hi[1], 1, 1e-5);
+  // Side view at the same scale: z runs horizontally (the front, +z, on the left).
+  c.frame(b, View::side, 1.0);
+  const Mat4 s = multiply(c.projection(1024, 768), c.view_matrix());
+  EXPECT_NEAR(transform(s, Vec3(512, 384, 0))[0], 0, 1e-5);
+  // Same scale as the front view: 384 px of depth is 384 of the 512 half-width pixels.
+  EXPECT_NEAR(transform(s, Vec3(512, 384, 384))[0] - transform(s, Vec3(512, 384, 0))[0], -0.75, 1e-5);
+}
+
+TEST(Camera, OrbitZoomPan) {
+  Camera c;
+  Bounds b;
+  b.lo = Vec3(-1, -1, -1), b.hi = Vec3(1, 1, 1);
+  c.frame(b, View::iso);
+  const double d0 = c.distance();
+  c.zoom(2);
+  EXPECT_DOUBLE_EQ(c.distance(), d0 / 2);
+  c.orbit(0, 10);  // pitch is clamped short of the pole
+  EXPECT_LE(c.pitch(), 1.5);
+  const Vec3 before = c.eye();
+  c.pan(100, 0, 500);
+  EXPECT_GT((c.eye() - before).norm(), 0);
+  // The view matrix stays orthonormal.
+  const Mat4 v = c.view_matrix();
+  for (int r = 0; r < 3; ++r) {
+    const double len = std::sqrt(v[r] * v[r] + v[4 + r] * v[4 + r] + v[8 + r] * v[8 + r]);
+    EXPECT_NEAR(len, 1, 1e-5);
+  }
+  c.reset();
+  EXPECT_DOUBLE_EQ(c.distance(), d0);
+}
+
+TEST(Ui, LayoutAndButtons) {
+  const Areas a = layout_areas(1280, 720, Layout::side_by_side);
+  EXPECT_EQ(a.pad.w + a.model.w, 1280);
+  EXPECT_EQ(a.pad.y, a.toolbar.h);
+  EXPECT_EQ(layout_areas(1280, 720, Layout::model_only).pad.w, 0);
+  const auto kiosk = toolbar_buttons(a.toolbar, true), full = toolbar_buttons(a.toolbar, false);
+  EXPECT_LT(kiosk.size(), full.size());  // no SAVE/EXPORT at a kiosk
+  for (const auto& b : kiosk) EXPECT_GE(b.rect.h, 30) << b.label;  // big enough for a finger or pen
+  const Button& first = kiosk.front();
+  const Button* h = hit(kiosk, first.rect.x + 2, first.rect.y + 2);
+  ASSERT_NE(h, nullptr);
+  EXPECT_EQ(h->action, Action::phase);
+  EXPECT_EQ(hit(kiosk, 5, 700), nullptr);
+  EXPECT_DOUBLE_EQ(next_brush(kBrushSmall), kBrushMedium);
+  EXPECT_DOUBLE_EQ(next_brush(kBrushLarge), kBrushSmall);
+}
