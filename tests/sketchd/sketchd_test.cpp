@@ -162,7 +162,7 @@ INSTANTIATE_TEST_SUITE_P(Clients, FanOut, ::testing::Values(1, 8, 64));
 // never stroke begin/end, and is told how many it lost.
 TEST(Sketchd, StalledClientLosesSamplesAndIsTold) {
   test::TempDir dir;
-  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--queue", "4", "--wait-clients", "2", "--exit-when-done", "-v"});
+  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--queue", "64", "--wait-clients", "2", "--exit-when-done", "-v"});
   ASSERT_TRUE(d.ready()) << d.log();
   const auto want = decode(kTrace);
   const std::size_t total = decoded_samples(want).size();
@@ -170,7 +170,8 @@ TEST(Sketchd, StalledClientLosesSamplesAndIsTold) {
   sketch_client* reader = connect(d.socket());
   ASSERT_TRUE(stalled && reader);
   // The kernel holds only net.unix.max_dgram_qlen packets for a client (10 by default),
-  // so with --queue 4 the daemon starts dropping after a dozen packets.
+  // so with --queue 64 the daemon starts dropping after ~74 packets (of 874), while the
+  // reader has room to spare even on a loaded machine.
   // The reader gets everything while the other one sleeps (the daemon then waits for the
   // stalled queue to drain before it exits, so read up to the end of the replay only).
   Received r = receive(reader, -1, true);
