@@ -69,8 +69,33 @@ void BM_SilhouetteToTriMesh(benchmark::State& state) {
                                                benchmark::Counter::kIsRate);
 }
 
+// The general method (issue 8): a five-pointed star of radius 300 px on the 1024×768
+// canvas, not monotone; SLS = 1 (default), 2, 4 (live preview). Targets: ≤ 100 ms at the
+// default resolution, ≤ 16 ms at the preview setting.
+void BM_InflateGeneral(benchmark::State& state) {
+  std::vector<Vec2> corners;
+  for (int k = 0; k < 10; ++k) {
+    const double a = M_PI * k / 5, r = k % 2 ? 130 : 300;
+    corners.push_back({512 + r * std::cos(a), 384 + r * std::sin(a)});
+  }
+  test::SessionBuilder b;
+  b.stroke(test::polyline(corners));
+  InflateParams p;
+  p.sls_px = p.tec_px = static_cast<double>(state.range(0));
+  p.ic = 1.0;
+  const Silhouette sil = extract_silhouette(b.session, {}, 10.0);
+  std::size_t tris = 0;
+  for (auto _ : state) {
+    IndexedMesh m = inflate_general(sil.loops, p);
+    tris = m.triangles.size();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["triangles"] = static_cast<double>(tris);
+}
+
 }  // namespace
 
+BENCHMARK(BM_InflateGeneral)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Silhouette)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InflateIndexed)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ToOpenMesh)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);

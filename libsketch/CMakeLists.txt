@@ -14,6 +14,7 @@ add_library(sketch_model
   src/polygon.cpp
   src/silhouette.cpp
   src/inflate.cpp
+  src/inflate_general.cpp
   src/indexed_mesh.cpp
   src/trimesh.cpp
   src/image.cpp

@@ -19,6 +19,7 @@ sketch_test(libsketch_tests
   session/session_test.cpp
   mesh/polygon_test.cpp
   mesh/inflate_test.cpp
+  mesh/inflate_general_test.cpp
   mesh/trimesh_test.cpp)
 
 sketch_test(shading_tests
@@ -100,7 +101,9 @@ sketch_cli_test(mesh_bad_light 1 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/x.obj 
 sketch_cli_test(mesh_bad_session 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad.jsonl -o ${CLI_OUT}/x.obj
                 ERR "bad.jsonl:3: \"x\" = 1.5 is outside")
 sketch_cli_test(mesh_not_monotone 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/c_shape.jsonl -o ${CLI_OUT}/x.obj
-                ERR "not monotone")
+                --inflate sweep ERR "not monotone")
+sketch_cli_test(mesh_any_shape 0 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/c_shape.jsonl -o ${CLI_OUT}/c.obj --sls 2
+                OUT "closed manifold \\(euler 2, 1 part\\).*general method")
 sketch_cli_test(usage_error 2 ARGS mesh)
 sketch_cli_test(sfs_pgm 0 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/cli/ramp.pgm -o ${CLI_OUT}/ramp.pfm
                 --png ${CLI_OUT}/ramp.png --light 1,1,1 --iterations 5 OUT "8x4 depth after 5 sweeps")

@@ -226,6 +226,26 @@ void check_params(const InflateParams& p) {
 
 }  // namespace
 
+bool sweepable(const std::vector<Polygon>& loops, SweepAxis axis) {
+  for (std::size_t i = 0; i < loops.size(); ++i)
+    for (std::size_t j = i + 1; j < loops.size(); ++j)
+      if (loops_overlap(loops[i], loops[j])) return false;
+  for (const Polygon& l : loops) {
+    // Monotone along u ⇔ u turns around exactly twice going round the polygon.
+    int turns = 0, dir = 0;
+    for (std::size_t k = 0, n = l.size(); k <= n; ++k) {
+      const Vec2 a = l[k % n], b = l[(k + 1) % n];
+      const double du = axis == SweepAxis::x ? b.x - a.x : b.y - a.y;
+      const int d = du > 0 ? 1 : (du < 0 ? -1 : 0);
+      if (d == 0) continue;
+      if (dir != 0 && d != dir) ++turns;
+      dir = d;
+    }
+    if (turns > 2) return false;
+  }
+  return true;
+}
+
 IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
                           const InflateParams& params) {
   check_params(params);

@@ -1,6 +1,7 @@
 #include "sketch/model.hpp"
 
 #include <chrono>
+#include <stdexcept>
 
 namespace sketch {
 
@@ -9,6 +10,13 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 }  // namespace
+
+InflateMethod parse_inflate_method(const std::string& name) {
+  if (name == "auto") return InflateMethod::automatic;
+  if (name == "sweep") return InflateMethod::sweep;
+  if (name == "general") return InflateMethod::general;
+  throw std::invalid_argument("--inflate must be auto, sweep or general");
+}
 
 Model build_model(const Session& session, const ModelParams& params) {
   Model model;
@@ -19,7 +27,11 @@ Model build_model(const Session& session, const ModelParams& params) {
 
   t0 = std::chrono::steady_clock::now();
   model.axis = choose_sweep_axis(sil.loops);
-  model.mesh = inflate_sweep(sil.loops, model.axis, params.inflate);
+  const bool use_sweep = params.method == InflateMethod::sweep ||
+                         (params.method == InflateMethod::automatic && sweepable(sil.loops, model.axis));
+  model.method_used = use_sweep ? InflateMethod::sweep : InflateMethod::general;
+  model.mesh = use_sweep ? inflate_sweep(sil.loops, model.axis, params.inflate)
+                         : inflate_general(sil.loops, params.inflate);
   model.timings.push_back({"inflate", ms_since(t0)});
   model.loops = std::move(sil.loops);
 

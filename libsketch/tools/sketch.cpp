@@ -38,6 +38,7 @@ struct MeshOptions {
   bool no_shading = false, emboss = false, both_sides = false;
   std::string displace = "z";
   std::string heightfield;
+  std::string inflate = "auto";
 };
 
 sketch::Precision parse_precision(const std::string& p) {
@@ -52,6 +53,7 @@ int run_mesh(const MeshOptions& o) {
   params.canvas = sketch::parse_canvas_size(o.canvas);
   params.irc_px = o.irc;
   params.inflate = {o.sls, o.tec, o.ic, o.thickness};
+  params.method = sketch::parse_inflate_method(o.inflate);
   params.shading.enabled = !o.no_shading;
   params.shading.brush = sketch::parse_brush(o.brush);
   params.shading.sfs.light = sketch::parse_light(o.light);
@@ -94,10 +96,11 @@ int run_mesh(const MeshOptions& o) {
           ? std::string()
           : fmt::format(", {} shading strokes moved {} vertices up to {:.2f} px", model.shading_strokes,
                         model.shading.moved, model.shading.max_displacement);
-  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg{}; ms: {}\n",
+  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg, {} method{}; ms: {}\n",
              o.output, r.vertices, r.triangles,
              r.closed_manifold() ? "closed manifold" : "NOT closed", r.euler, r.components,
-             r.components == 1 ? "" : "s", r.min_angle_deg, shading, stages);
+             r.components == 1 ? "" : "s", r.min_angle_deg,
+             model.method_used == sketch::InflateMethod::sweep ? "sweep" : "general", shading, stages);
   return r.closed_manifold() ? 0 : 3;
 }
 
@@ -274,6 +277,8 @@ int main(int argc, char** argv) {
   decode_cmd->add_option("--device", decode.device, "USB id VID:PID (hex) when the trace has no I: line");
   decode_cmd->add_flag("-q,--quiet", decode.quiet, "Do not print the summary");
 
+  mesh_cmd->add_option("--inflate", mesh.inflate, "auto (sweep where it can, else general), sweep or general")
+      ->capture_default_str();
   mesh_cmd->add_option("--depth", mesh.depth, "Height-field depth D, px (Eq. 3.4)")->capture_default_str();
   mesh_cmd->add_option("--light", mesh.light, "SFS light direction X,Y,Z")->capture_default_str();
   mesh_cmd->add_option("--iterations", mesh.iterations, "SFS sweeps")->capture_default_str();

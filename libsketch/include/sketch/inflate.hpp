@@ -35,6 +35,21 @@ SweepAxis choose_sweep_axis(const std::vector<Polygon>& loops);
 IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
                           const InflateParams& params);
 
+struct GeneralReport {
+  std::size_t solver_iterations = 0, coarse_iterations = 0;
+};
+
+// Any silhouette (issue 8): the loops by the even-odd rule (an outline inside another is a
+// hole, one inside a hole an island), several objects at once. Height z = IC·√u with
+// −Δu = 4, u = 0 on the outline (a sphere for a disk); grid spacing SLS, cut cells on the
+// outline (TEC is not used). docs/mesh.md explains the method and its choice.
+IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflateParams& params,
+                            GeneralReport* report = nullptr);
+
+// Whether every loop is monotone along `axis` (so the sweep method can mesh it) and no
+// loop lies inside another.
+bool sweepable(const std::vector<Polygon>& loops, SweepAxis axis);
+
 // The cross-section height of Eq. 3.3 at offset d from the midpoint of a slab edge of
 // half-length l, or the rounded slab of `thickness_px` when ic == 0.
 double section_height(double l, double d, const InflateParams& params);

@@ -22,7 +22,13 @@ struct ShadingParams {
   ApplyParams apply;
 };
 
+// auto: the thesis's sweep for outlines it can mesh (monotone, no holes) — output
+// identical to the sweep method for them — and the general method for the rest.
+enum class InflateMethod { automatic, sweep, general };
+InflateMethod parse_inflate_method(const std::string& name);  // auto | sweep | general
+
 struct ModelParams {
+  InflateMethod method = InflateMethod::automatic;
   CanvasSize canvas;
   double irc_px = 10.0;  // Input Point Resampling Constant (§3.2.1)
   InflateParams inflate;
@@ -37,6 +43,7 @@ struct StageTime {
 struct Model {
   IndexedMesh mesh;
   SweepAxis axis = SweepAxis::x;
+  InflateMethod method_used = InflateMethod::sweep;
   SilhouetteReport silhouette;
   std::vector<Polygon> loops;  // the silhouette loops, mesh frame
   // Shading (empty images when the session has no shading strokes or shading is off).

@@ -1,0 +1,319 @@
+// The general inflation (issue 8): any silhouette — non-monotone, branching, with holes,
+// several objects. Height is the square root of a Poisson solution over the silhouette
+// domain, −Δu = 4 with u = 0 on the outline, z = IC·√u: exactly a sphere for a disk
+// (u = r² − ρ²), smooth everywhere (u is smooth, so no steps where sweep intervals would
+// split or merge). The domain is meshed on a grid of spacing SLS with cut cells along
+// the outline, whose points lie exactly on the polygon.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "sketch/inflate.hpp"
+
+namespace sketch {
+
+namespace {
+
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+
+// Nodes (x0 + i·h, y0 + j·h); inside by the even-odd rule over all loops (holes, islands);
+// on each grid edge whose two nodes differ, the outline crossing nearest the inside node.
+struct Grid {
+  double x0 = 0, y0 = 0, h = 1;
+  int nx = 0, ny = 0;
+  std::vector<std::uint8_t> inside;  // nx*ny
+  std::vector<double> cross_h;       // edge (i,j)-(i+1,j): x of the crossing, NaN if none
+  std::vector<double> cross_v;       // edge (i,j)-(i,j+1): y of the crossing
+
+  std::size_t id(int i, int j) const { return std::size_t(j) * nx + i; }
+  double x(int i) const { return x0 + i * h; }
+  double y(int j) const { return y0 + j * h; }
+  bool in(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny && inside[id(i, j)]; }
+
+  Grid(const std::vector<Polygon>& loops, double spacing) : h(spacing) {
+    double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+    for (const auto& l : loops)
+      for (const Vec2& p : l) lx = std::min(lx, p.x), ly = std::min(ly, p.y), hx = std::max(hx, p.x), hy = std::max(hy, p.y);
+    // Nodes off the polygon's own coordinates by a hair, so no vertex lies on a grid line.
+    x0 = std::floor(lx / h) * h - h - 1e-7 * h;
+    y0 = std::floor(ly / h) * h - h - 1.3e-7 * h;
+    nx = static_cast<int>(std::ceil((hx - x0) / h)) + 2;
+    ny = static_cast<int>(std::ceil((hy - y0) / h)) + 2;
+    inside.assign(std::size_t(nx) * ny, 0);
+    cross_h.assign(std::size_t(nx) * ny, kNone);
+    cross_v.assign(std::size_t(nx) * ny, kNone);
+    std::vector<double> xs;
+    for (int j = 0; j < ny; ++j) {  // rows: crossings with y = y(j)
+      const double yy = y(j);
+      xs.clear();
+      for (const auto& l : loops)
+        for (std::size_t k = 0, n = l.size(); k < n; ++k) {
+          const Vec2 a = l[k], b = l[(k + 1) % n];
+          if ((a.y > yy) != (b.y > yy)) xs.push_back(a.x + (yy - a.y) / (b.y - a.y) * (b.x - a.x));
+        }
+      std::sort(xs.begin(), xs.end());
+      std::size_t c = 0;
+      for (int i = 0; i < nx; ++i) {
+        while (c < xs.size() && xs[c] < x(i)) ++c;
+        inside[id(i, j)] = c % 2;
+      }
+      // Edge crossings: nodes differ ⇒ an odd number of crossings in between.
+      c = 0;
+      for (int i = 0; i + 1 < nx; ++i) {
+        while (c < xs.size() && xs[c] < x(i)) ++c;
+        std::size_t e = c;
+        while (e < xs.size() && xs[e] < x(i + 1)) ++e;
+        if (inside[id(i, j)] != inside[id(i + 1, j)] && e > c)
+          cross_h[id(i, j)] = inside[id(i, j)] ? xs[c] : xs[e - 1];
+      }
+    }
+    std::vector<double> ys;
+    for (int i = 0; i < nx; ++i) {  // columns: crossings with x = x(i)
+      const double xx = x(i);
+      ys.clear();
+      for (const auto& l : loops)
+        for (std::size_t k = 0, n = l.size(); k < n; ++k) {
+          const Vec2 a = l[k], b = l[(k + 1) % n];
+          if ((a.x > xx) != (b.x > xx)) ys.push_back(a.y + (xx - a.x) / (b.x - a.x) * (b.y - a.y));
+        }
+      std::sort(ys.begin(), ys.end());
+      std::size_t c = 0;
+      for (int j = 0; j + 1 < ny; ++j) {
+        while (c < ys.size() && ys[c] < y(j)) ++c;
+        std::size_t e = c;
+        while (e < ys.size() && ys[e] < y(j + 1)) ++e;
+        if (inside[id(i, j)] != inside[id(i, j + 1)] && e > c)
+          cross_v[id(i, j)] = inside[id(i, j)] ? ys[c] : ys[e - 1];
+        else if (inside[id(i, j)] != inside[id(i, j + 1)])
+          cross_v[id(i, j)] = 0.5 * (y(j) + y(j + 1));  // the row scan and column scan disagree at a vertex: split
+      }
+    }
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i + 1 < nx; ++i)
+        if (inside[id(i, j)] != inside[id(i + 1, j)] && std::isnan(cross_h[id(i, j)]))
+          cross_h[id(i, j)] = 0.5 * (x(i) + x(i + 1));
+  }
+
+  // Distance fraction θ ∈ (0,1] from inside node (i,j) to the outline toward a neighbour.
+  double theta_h(int i, int j, int di) const {
+    const double c = cross_h[id(di > 0 ? i : i - 1, j)];
+    return std::clamp(std::abs(c - x(i)) / h, 1e-3, 1.0);
+  }
+  double theta_v(int i, int j, int dj) const {
+    const double c = cross_v[id(i, dj > 0 ? j : j - 1)];
+    return std::clamp(std::abs(c - y(j)) / h, 1e-3, 1.0);
+  }
+};
+
+// −Δu = 4, u = 0 on the outline, on the grid's inside nodes: the symmetric second-order
+// discretization of Gibou et al. (2002) — an outside neighbour at fraction θ contributes
+// 1/θ to the diagonal — solved by conjugate gradients with a Jacobi preconditioner.
+std::vector<double> solve_poisson(const Grid& g, std::size_t& iterations, const std::vector<double>* guess = nullptr,
+                                  double tolerance = 1e-10) {
+  const std::size_t N = g.inside.size();
+  std::vector<std::int32_t> index(N, -1);
+  std::vector<int> gi, gj;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      if (g.inside[g.id(i, j)]) {
+        index[g.id(i, j)] = static_cast<std::int32_t>(gi.size());
+        gi.push_back(i), gj.push_back(j);
+      }
+  const std::size_t n = gi.size();
+  std::vector<double> diag(n), rhs(n, 4.0 * g.h * g.h);
+  std::vector<std::array<std::int32_t, 4>> nb(n);
+  const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+  for (std::size_t k = 0; k < n; ++k) {
+    double d = 0;
+    for (int q = 0; q < 4; ++q) {
+      const int i = gi[k] + di[q], j = gj[k] + dj[q];
+      if (g.in(i, j)) {
+        nb[k][q] = index[g.id(i, j)];
+        d += 1;
+      } else {
+        nb[k][q] = -1;
+        d += 1.0 / (q < 2 ? g.theta_h(gi[k], gj[k], di[q]) : g.theta_v(gi[k], gj[k], dj[q]));
+      }
+    }
+    diag[k] = d;
+  }
+  auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
+    for (std::size_t k = 0; k < n; ++k) {
+      double s = diag[k] * x[k];
+      for (int q = 0; q < 4; ++q)
+        if (nb[k][q] >= 0) s -= x[static_cast<std::size_t>(nb[k][q])];
+      y[k] = s;
+    }
+  };
+  std::vector<double> x(n, 0.0), r(n), z(n), p(n), ap(n);
+  if (guess)
+    for (std::size_t k = 0; k < n; ++k) x[k] = (*guess)[g.id(gi[k], gj[k])];
+  apply(x, ap);
+  double b2 = 0;
+  for (std::size_t k = 0; k < n; ++k) r[k] = rhs[k] - ap[k], b2 += rhs[k] * rhs[k];
+  for (std::size_t k = 0; k < n; ++k) z[k] = r[k] / diag[k];
+  p = z;
+  double rz = 0;
+  for (std::size_t k = 0; k < n; ++k) rz += r[k] * z[k];
+  const double r0 = b2;  // relative to ‖b‖, whatever the start
+  iterations = 0;
+  for (std::size_t it = 0; it < 4 * n + 100; ++it) {
+    apply(p, ap);
+    double pap = 0;
+    for (std::size_t k = 0; k < n; ++k) pap += p[k] * ap[k];
+    if (!(pap > 0)) break;
+    const double alpha = rz / pap;
+    double rr = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      x[k] += alpha * p[k];
+      r[k] -= alpha * ap[k];
+      rr += r[k] * r[k];
+    }
+    ++iterations;
+    if (rr <= tolerance * tolerance * r0) break;
+    double rz_new = 0;
+    for (std::size_t k = 0; k < n; ++k) z[k] = r[k] / diag[k], rz_new += r[k] * z[k];
+    const double beta = rz_new / rz;
+    rz = rz_new;
+    for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
+  }
+  std::vector<double> u(N, 0.0);
+  for (std::size_t k = 0; k < n; ++k) u[g.id(gi[k], gj[k])] = x[k];
+  return u;
+}
+
+
+}  // namespace
+
+IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflateParams& p, GeneralReport* report) {
+  if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
+  if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
+  if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
+  if (loops.empty()) throw ModelError("no silhouette to inflate");
+  for (const auto& l : loops)
+    if (l.size() < 3) throw ModelError("silhouette has fewer than 3 points after resampling");
+
+  // Cascadic solve: a grid 4× coarser first (cheap, it carries the smooth bulk of u),
+  // interpolated as the fine solve's start.
+  const Grid g(loops, p.sls_px);
+  std::size_t iterations = 0, coarse_iterations = 0;
+  std::vector<double> start;
+  if (g.nx > 64 && g.ny > 64) {
+    const Grid c(loops, 4 * p.sls_px);
+    const std::vector<double> uc = solve_poisson(c, coarse_iterations, nullptr, 1e-8);
+    start.assign(g.inside.size(), 0.0);
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i) {
+        if (!g.inside[g.id(i, j)]) continue;
+        const double fx = (g.x(i) - c.x0) / c.h, fy = (g.y(j) - c.y0) / c.h;
+        const int ci = std::clamp(static_cast<int>(fx), 0, c.nx - 2), cj = std::clamp(static_cast<int>(fy), 0, c.ny - 2);
+        const double tx = fx - ci, ty = fy - cj;
+        auto at = [&](int a, int b) { return uc[c.id(a, b)]; };
+        start[g.id(i, j)] = (1 - ty) * ((1 - tx) * at(ci, cj) + tx * at(ci + 1, cj)) +
+                            ty * ((1 - tx) * at(ci, cj + 1) + tx * at(ci + 1, cj + 1));
+      }
+  }
+  const std::vector<double> u = solve_poisson(g, iterations, start.empty() ? nullptr : &start, 1e-6);
+
+  IndexedMesh mesh;
+  const double r_slab = 0.5 * p.thickness_px;
+  auto height = [&](double uu) {
+    if (p.ic > 0) return std::max(p.ic * std::sqrt(std::max(uu, 0.0)), 1e-3 * p.sls_px);
+    // IC = 0: a slab of the given thickness, its rim rounded with radius thickness/2; the
+    // distance to the outline is ≈ u/(2·R) near it — use the exact-for-a-strip √u/√2 bound.
+    const double d = std::sqrt(std::max(uu, 0.0) / 2.0);
+    const double inset = std::max(0.0, r_slab - d);
+    return std::max(std::sqrt(std::max(0.0, r_slab * r_slab - inset * inset)), 1e-3 * p.sls_px);
+  };
+  // Vertices: front/back per inside node, one rim vertex per crossing.
+  const std::size_t N = g.inside.size();
+  std::vector<std::uint32_t> front(N, UINT32_MAX), back(N, UINT32_MAX), rim_h(N, UINT32_MAX), rim_v(N, UINT32_MAX);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = g.id(i, j);
+      if (g.inside[k]) {
+        const double z = height(u[k]);
+        front[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), z), +1, false);
+        back[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), -z), -1, false);
+      }
+      if (!std::isnan(g.cross_h[k])) rim_h[k] = mesh.add_vertex(Vec3(g.cross_h[k], g.y(j), 0), 0, true);
+      if (!std::isnan(g.cross_v[k])) rim_v[k] = mesh.add_vertex(Vec3(g.x(i), g.cross_v[k], 0), 0, true);
+    }
+
+  struct Item {
+    std::uint32_t f, b;  // front and back vertex (equal for rim vertices)
+    double x, y, u;
+  };
+  auto add_tri = [&](const Item& a, const Item& b, const Item& c) {
+    mesh.triangles.push_back({a.f, b.f, c.f});  // counter-clockwise in the plane: normal +z
+    mesh.triangles.push_back({a.b, c.b, b.b});  // mirrored
+  };
+  std::vector<Item> poly;
+  for (int j = 0; j + 1 < g.ny; ++j)
+    for (int i = 0; i + 1 < g.nx; ++i) {
+      // Corners counter-clockwise (x right, y up), with the crossings of the edges between.
+      const int ci[4] = {i, i + 1, i + 1, i}, cj[4] = {j, j, j + 1, j + 1};
+      int n_in = 0;
+      for (int q = 0; q < 4; ++q) n_in += g.in(ci[q], cj[q]);
+      if (n_in == 0) continue;
+      poly.clear();
+      for (int q = 0; q < 4; ++q) {
+        const std::size_t k = g.id(ci[q], cj[q]);
+        if (g.inside[k]) poly.push_back({front[k], back[k], g.x(ci[q]), g.y(cj[q]), u[k]});
+        std::uint32_t rv = UINT32_MAX;
+        double rx = 0, ry = 0;
+        switch (q) {
+          case 0: rv = rim_h[g.id(i, j)], rx = g.cross_h[g.id(i, j)], ry = g.y(j); break;
+          case 1: rv = rim_v[g.id(i + 1, j)], rx = g.x(i + 1), ry = g.cross_v[g.id(i + 1, j)]; break;
+          case 2: rv = rim_h[g.id(i, j + 1)], rx = g.cross_h[g.id(i, j + 1)], ry = g.y(j + 1); break;
+          case 3: rv = rim_v[g.id(i, j)], rx = g.x(i), ry = g.cross_v[g.id(i, j)]; break;
+        }
+        if (rv != UINT32_MAX) poly.push_back({rv, rv, rx, ry, 0.0});
+      }
+      if (n_in == 4) {  // a whole cell: two triangles
+        add_tri(poly[0], poly[1], poly[2]);
+        add_tri(poly[0], poly[2], poly[3]);
+        continue;
+      }
+      auto fan = [&](const std::vector<Item>& pg) {
+        // A convex polygon (points on the cell's boundary, in order), fanned from its
+        // centroid so no triangle is degenerate when points are collinear on one side.
+        Item c{0, 0, 0, 0, 0};
+        for (const Item& it : pg) c.x += it.x, c.y += it.y, c.u += it.u;
+        c.x /= double(pg.size()), c.y /= double(pg.size()), c.u /= double(pg.size());
+        const double z = height(c.u);
+        c.f = mesh.add_vertex(Vec3(c.x, c.y, z), +1, false);
+        c.b = mesh.add_vertex(Vec3(c.x, c.y, -z), -1, false);
+        for (std::size_t k = 0; k < pg.size(); ++k) add_tri(c, pg[k], pg[(k + 1) % pg.size()]);
+      };
+      const bool saddle = n_in == 2 && g.in(ci[0], cj[0]) == g.in(ci[2], cj[2]);
+      if (saddle) {
+        bool centre_in = false;
+        const Vec2 centre{g.x(i) + 0.5 * g.h, g.y(j) + 0.5 * g.h};
+        for (const auto& l : loops) centre_in = centre_in != contains(l, centre);
+        if (!centre_in) {  // two separate corners: two triangles around them
+          // Each inside corner with the two crossings beside it, in the cell's order.
+          std::vector<Item> a, b;
+          for (std::size_t k = 0; k < poly.size(); ++k) {
+            const Item& it = poly[k];
+            if (it.f == it.b) continue;  // a rim vertex
+            const Item& prev = poly[(k + poly.size() - 1) % poly.size()];
+            const Item& next = poly[(k + 1) % poly.size()];
+            (a.empty() ? a : b) = {prev, it, next};
+          }
+          fan(a);
+          fan(b);
+          continue;
+        }
+      }
+      fan(poly);
+    }
+  if (report) report->solver_iterations = iterations, report->coarse_iterations = coarse_iterations;
+  if (std::getenv("SKETCH_DEBUG_GENERAL")) fmt::print(stderr, "general: grid {}x{}, coarse {} it, fine {} it\n", g.nx, g.ny, coarse_iterations, iterations);
+  return mesh;
+}
+
+}  // namespace sketch
