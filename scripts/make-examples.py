@@ -142,6 +142,121 @@ def almond():
     return w
 
 
+def dress():
+    # Fig. 4.10: a sand-glass silhouette (bodice, waist, flaring skirt); straight folds in
+    # the skirt. The thesis: SLS 1, IC 0.7.
+    w = Writer(21)
+    w.phase("silhouette")
+    right = [(560, 150), (585, 260), (545, 360), (600, 470), (690, 600), (720, 650)]
+    pts = right + [(512 + (512 - x), y) for x, y in reversed(right)]
+    pts = [(x, y) for x, y in pts]
+    w.stroke_path(closed_polyline(pts))
+    w.phase("shading")
+    for k in range(-4, 5):
+        w.stroke_path(line((512 + 14 * k, 430), (512 + 38 * k, 640), 4), pressure=0.7)
+    return w
+
+
+def fish():
+    # Fig. 4.16: body and tail, monotone along x; scales as diamond cross-hatching (IC 0.6).
+    w = Writer(5)
+    w.phase("silhouette")
+    def outline(t):
+        a = 2 * math.pi * t
+        x = math.cos(a)
+        body = 150 * math.sin(a) * (1 - 0.35 * (x + 1) / 2) ** 1.4
+        X = 440 + 300 * x
+        if x < -0.55:  # the tail flares out again
+            body = math.copysign(abs(body) + 260 * (-0.55 - x), body)
+        return X, 384 + body
+    w.stroke_path(curve(outline, 700))
+    w.phase("shading")
+    for k in range(-5, 6):
+        w.stroke_path(line((360 + 45 * k, 250), (480 + 45 * k, 520), 4), pressure=0.6)
+        w.stroke_path(line((480 + 45 * k, 250), (360 + 45 * k, 520), 4), pressure=0.6)
+    return w
+
+
+def leaf():
+    # Fig. 4.19: a pointed leaf and its veins; IC 0 (a slab).
+    w = Writer(8)
+    w.phase("silhouette")
+    w.stroke_path(curve(lambda t: (512 + 340 * math.cos(2 * math.pi * t),
+                                   384 + 150 * math.sin(2 * math.pi * t) * abs(math.sin(math.pi * t)) ** 0.3), 600))
+    w.phase("shading")
+    w.stroke_path(line((200, 384), (840, 384), 4), pressure=0.9)
+    for k in range(1, 7):
+        x = 220 + 95 * k
+        w.stroke_path(line((x, 384), (x + 60, 384 - 90 + 6 * k), 4), pressure=0.7)
+        w.stroke_path(line((x, 384), (x + 60, 384 + 90 - 6 * k), 4), pressure=0.7)
+    return w
+
+
+def wall():
+    # Fig. 4.22: a wall and its mortar lines; IC 0 (a slab).
+    w = Writer(9)
+    w.phase("silhouette")
+    w.stroke_path(closed_polyline([(220, 220), (804, 220), (804, 548), (220, 548)]))
+    w.phase("shading")
+    for r in range(1, 6):
+        y = 220 + 55 * r
+        w.stroke_path(line((225, y), (800, y), 4), pressure=0.8)
+    for r in range(6):
+        y0, y1 = 220 + 55 * r, 220 + 55 * (r + 1)
+        off = 0 if r % 2 == 0 else 48
+        for x in range(260 + off, 800, 96):
+            w.stroke_path(line((x, y0 + 3), (x, min(y1, 545) - 3), 4), pressure=0.8)
+    return w
+
+
+def convex():
+    # Figs. 4.1–4.3: convex outlines (IC 0.2).
+    w = Writer(12)
+    w.phase("silhouette")
+    hexagon = [(512 + 280 * math.cos(math.pi * k / 3), 384 + 230 * math.sin(math.pi * k / 3)) for k in range(6)]
+    w.stroke_path(closed_polyline(hexagon))
+    return w
+
+
+def concave():
+    # Figs. 4.4–4.5: a concave but monotone outline, a bone (IC 0.2).
+    w = Writer(13)
+    w.phase("silhouette")
+    def bone(t):
+        a = 2 * math.pi * t
+        x = math.cos(a)
+        waist = 1 - 0.55 * math.exp(-(x / 0.45) ** 2)
+        return 512 + 340 * x, 384 + 170 * math.sin(a) * waist
+    w.stroke_path(curve(bone, 600))
+    return w
+
+
+def complex_():
+    # Fig. 4.6: a self-crossing outline that is still monotone: a figure eight along x.
+    w = Writer(14)
+    w.phase("silhouette")
+    w.stroke_path(curve(lambda t: (512 + 330 * math.sin(2 * math.pi * t),
+                                   384 + 150 * math.sin(4 * math.pi * t)), 700))
+    return w
+
+
+def hand():
+    # Beyond the thesis (the general method): a hand, branching, not monotone.
+    w = Writer(15)
+    w.phase("silhouette")
+    w.stroke_path(closed_polyline([(380, 700), (640, 700), (660, 420), (760, 330), (730, 300), (640, 370),
+                                   (640, 150), (600, 150), (590, 350), (570, 110), (530, 110), (520, 340),
+                                   (500, 120), (460, 120), (460, 350), (430, 170), (390, 170), (400, 420)]))
+    return w
+
+
+def closed_polyline(corners, step=3.0):
+    pts = []
+    for k in range(len(corners)):
+        pts += line(corners[k], corners[(k + 1) % len(corners)], step)[:-1]
+    return pts
+
+
 def disk():
     w = Writer(3)
     w.phase("silhouette")
@@ -153,7 +268,9 @@ def disk():
 if __name__ == "__main__":
     here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples")
     os.makedirs(here, exist_ok=True)
-    for name, make in (("almond", almond), ("disk", disk)):
+    for name, make in (("almond", almond), ("disk", disk), ("dress", dress), ("fish", fish), ("leaf", leaf),
+                       ("wall", wall), ("convex", convex), ("concave", concave), ("complex", complex_),
+                       ("hand", hand)):
         w = make()
         w.save(os.path.join(here, name + ".jsonl"))
         save_trace(w, os.path.join(here, name + ".hid.txt"))

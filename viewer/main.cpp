@@ -29,7 +29,8 @@ namespace {
 
 struct Options {
   std::string open, replay, attract, socket, render, screenshot, size = "1280x720", view = "iso", material = "clay";
-  std::string save_dir = ".";
+  std::string save_dir = ".", layout = "model";
+  double thickness = 2;
   double speed = 1, idle_reset = 90, ic = 0.6, depth = 6;
   int sls = 1, tec = 1, soak = 0;
   bool kiosk = false, wireframe = false, flat = false, no_pen = false;
@@ -41,6 +42,7 @@ ModelParams full_params(const Options& o) {
   p.inflate.sls_px = o.sls;
   p.inflate.tec_px = o.tec;
   p.shading.apply.depth_px = o.depth;
+  p.inflate.thickness_px = o.thickness;
   return p;
 }
 
@@ -131,7 +133,26 @@ int render_headless(const Options& o) {
     Camera cam;
     frame_camera(cam, view, model.mesh, params.canvas);
     r.begin_frame(w, h, {1, 1, 1, 1});
-    r.draw_mesh({0, 0, w, h}, cam, parse_material(o.material), o.wireframe);
+    Rect model_area{0, 0, w, h};
+    if (o.layout == "both") {
+      // The sketch beside the model: the pad as the artist saw it, then the result.
+      const Rect pad{0, 0, w / 2, h};
+      model_area = {w / 2, 0, w - w / 2, h};
+      const CanvasSize c = params.canvas;
+      r.set_canvas(model.canvas.pixels.empty() ? Image(c.width, c.height, 1.0f) : model.canvas);
+      r.draw_canvas(pad, c.width, c.height);
+      std::vector<std::vector<float>> outlines;
+      for (const auto& outline : silhouette_outlines(session, c, 3 * params.irc_px)) {
+        std::vector<float> v;
+        for (const Vec2& p : outline) v.push_back(float(p.x)), v.push_back(float(p.y));
+        outlines.push_back(std::move(v));
+      }
+      r.draw_lines(pad, c.width, c.height, outlines, 3.0f, {0.05f, 0.05f, 0.1f, 1});
+      r.fill_rect({w / 2 - 1, 0, 2, h}, {0.7f, 0.7f, 0.75f, 1});
+    } else if (o.layout != "model") {
+      throw std::invalid_argument("--layout must be model or both");
+    }
+    r.draw_mesh(model_area, cam, parse_material(o.material), o.wireframe);
     viewer::write_png(o.screenshot, w, h, r.read_pixels(w, h));
   }
   glfwDestroyWindow(win);
@@ -564,6 +585,8 @@ int main(int argc, char** argv) {
   app.add_flag("--wireframe", o.wireframe, "Wireframe overlay");
   app.add_flag("--flat", o.flat, "Flat normals");
   app.add_option("--material", o.material, "clay (matcap), gray, wood (procedural texture) or normals")->capture_default_str();
+  app.add_option("--layout", o.layout, "Render: model, or both (sketch beside the model)")->capture_default_str();
+  app.add_option("--thickness", o.thickness, "Slab thickness when IC = 0, px")->capture_default_str();
   app.add_option("--ic", o.ic, "Inflation Constant")->capture_default_str();
   app.add_option("--sls", o.sls, "Sweep Line Spacing, px")->capture_default_str();
   app.add_option("--tec", o.tec, "Triangulation Edge Constant, px")->capture_default_str();

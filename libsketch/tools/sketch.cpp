@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
+#include <thread>
 
 #include "hid/decode.hpp"
 #include "sketch/client.h"
@@ -174,6 +176,121 @@ int run_listen(const ListenOptions& o) {
   return 0;
 }
 
+// `sketch run`: a libsketch client of sketchd — receive the stream, build the model,
+// write it. The main job runs it against `sketchd --replay`; with a tablet and sketchd
+// live it models what is drawn (it stops once the pen has rested for --until-idle s).
+struct RunOptions {
+  std::string socket, out = "out";
+  double until_idle = 0, ic = 0.6, sls = 1, depth = 6, thickness = 2;
+};
+
+int run_run(const RunOptions& o) {
+  auto t0 = Clock::now();
+  sketch_client* c = nullptr;
+  int err = 0;
+  for (int attempt = 0; attempt < 100 && !c; ++attempt) {  // the daemon may still be starting
+    c = sketch_client_connect(o.socket.empty() ? nullptr : o.socket.c_str(), &err);
+    if (!c) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (!c) throw std::runtime_error(sketch_client_strerror(err));
+  sketch::Session session;
+  std::map<std::pair<int, int>, std::size_t> open;
+  std::size_t samples = 0, dropped = 0;
+  auto last_activity = Clock::now();
+  sketch_event ev;
+  while (true) {
+    const int r = sketch_client_next(c, &ev, 100);
+    if (r < 0) break;  // the daemon closed (end of the replay)
+    if (r == 0) {
+      const double idle = std::chrono::duration<double>(Clock::now() - last_activity).count();
+      if (o.until_idle > 0 && !session.strokes.empty() && open.empty() && idle >= o.until_idle) break;
+      continue;
+    }
+    switch (ev.type) {
+      case SKETCH_EVENT_DEVICE: {
+        sketch::DeviceInfo d;
+        d.id = int(ev.u.device.id);
+        d.name = ev.u.device.name;
+        d.vendor_id = ev.u.device.vendor_id;
+        d.product_id = ev.u.device.product_id;
+        if (ev.u.device.width_mm > 0) d.width_mm = ev.u.device.width_mm, d.height_mm = ev.u.device.height_mm;
+        d.max_pressure = ev.u.device.pressure_max;
+        session.devices.push_back(d);
+        break;
+      }
+      case SKETCH_EVENT_STROKE_BEGIN: {
+        sketch::Stroke st;
+        st.device = int(ev.u.stroke.device);
+        st.id = int(ev.u.stroke.stroke);
+        st.t_begin_us = ev.u.stroke.t_us;
+        st.phase = session.strokes.empty() ? sketch::Phase::silhouette : sketch::Phase::shading;
+        open[{st.device, st.id}] = session.strokes.size();
+        session.strokes.push_back(std::move(st));
+        last_activity = Clock::now();
+        break;
+      }
+      case SKETCH_EVENT_STROKE_END: {
+        auto it = open.find({int(ev.u.stroke.device), int(ev.u.stroke.stroke)});
+        if (it != open.end()) {
+          session.strokes[it->second].t_end_us = ev.u.stroke.t_us;
+          session.strokes[it->second].ended = true;
+          open.erase(it);
+        }
+        last_activity = Clock::now();
+        break;
+      }
+      case SKETCH_EVENT_SAMPLE: {
+        const auto& w = ev.u.sample;
+        ++samples;
+        last_activity = Clock::now();
+        auto it = open.find({int(w.device), int(w.stroke)});
+        if (!w.stroke || it == open.end()) break;
+        sketch::Sample s;
+        s.device = int(w.device), s.stroke = int(w.stroke), s.seq = w.seq, s.t_us = w.t_us;
+        s.x = w.x, s.y = w.y, s.pressure = w.pressure, s.tilt_x = w.tilt_x, s.tilt_y = w.tilt_y, s.buttons = w.buttons;
+        s.tool = w.tool == SKETCH_TOOL_ERASER ? sketch::Tool::eraser : sketch::Tool::pen;
+        sketch::Stroke& st = session.strokes[it->second];
+        if (st.samples.empty()) st.tool = s.tool;
+        st.samples.push_back(s);
+        break;
+      }
+      case SKETCH_EVENT_DROPPED: dropped += ev.u.dropped.count; break;
+    }
+  }
+  sketch_client_close(c);
+  const double receive_ms = ms_since(t0);
+  fmt::print("received {} samples, {} strokes from sketchd over its socket{} ({:.0f} ms)\n", samples,
+             session.strokes.size(), dropped ? fmt::format(", {} dropped", dropped) : "", receive_ms);
+
+  sketch::ModelParams params;
+  params.inflate.ic = o.ic;
+  params.inflate.sls_px = params.inflate.tec_px = o.sls;
+  params.inflate.thickness_px = o.thickness;
+  params.shading.apply.depth_px = o.depth;
+  sketch::Model model = sketch::build_model(session, params);
+  std::filesystem::create_directories(o.out);
+  const std::string dir = o.out;
+  {
+    std::ofstream f(dir + "/session.jsonl");
+    sketch::write_session(f, session);
+  }
+  t0 = Clock::now();
+  sketch::TriMesh mesh = sketch::to_trimesh(model.mesh);
+  const double om_ms = ms_since(t0);
+  t0 = Clock::now();
+  sketch::write_mesh(mesh, dir + "/model.obj");
+  sketch::write_mesh(mesh, dir + "/model.stl");
+  const double write_ms = ms_since(t0);
+  const sketch::MeshReport r = sketch::analyze(model.mesh);
+  std::string stages;
+  for (const auto& st : model.timings) stages += fmt::format(" {} {:.1f} ms,", st.stage, st.ms);
+  fmt::print("model: {} triangles, {}, {} method; stages:{} openmesh {:.1f} ms, write {:.1f} ms\n", r.triangles,
+             r.closed_manifold() ? "closed manifold" : "NOT closed",
+             model.method_used == sketch::InflateMethod::sweep ? "sweep" : "general", stages, om_ms, write_ms);
+  fmt::print("wrote {0}/session.jsonl, {0}/model.obj, {0}/model.stl\n", dir);
+  return r.closed_manifold() ? 0 : 3;
+}
+
 struct SfsOptions {
   std::string image, output, png;
   std::string light = "0,0,1";
@@ -305,6 +422,16 @@ int main(int argc, char** argv) {
   listen_cmd->add_flag("--json", listen.json, "Print session-format JSON Lines (a capture is a session file)");
   listen_cmd->add_option("--count", listen.count, "Stop after this many samples");
 
+  RunOptions run;
+  auto* run_cmd = app.add_subcommand("run", "Receive a drawing from sketchd and model it (the main job's client)");
+  run_cmd->add_option("--socket", run.socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  run_cmd->add_option("--out", run.out, "Folder for session.jsonl, model.obj, model.stl")->capture_default_str();
+  run_cmd->add_option("--until-idle", run.until_idle, "Live: stop when the pen rested this many seconds (0: until sketchd closes)");
+  run_cmd->add_option("--ic", run.ic, "Inflation Constant")->capture_default_str();
+  run_cmd->add_option("--sls", run.sls, "Sweep Line Spacing (and TEC), px")->capture_default_str();
+  run_cmd->add_option("--depth", run.depth, "Shading depth, px")->capture_default_str();
+  run_cmd->add_option("--thickness", run.thickness, "Slab thickness when IC = 0, px")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -317,6 +444,7 @@ int main(int argc, char** argv) {
     if (*decode_cmd) return run_decode(decode);
     if (*sfs_cmd) return run_sfs(sfs);
     if (*listen_cmd) return run_listen(listen);
+    if (*run_cmd) return run_run(run);
   } catch (const std::exception& e) {
     std::string msg = e.what();
     for (char& c : msg)
