@@ -69,6 +69,12 @@ if(SKETCH_BUILD_VIEWER)
   add_dependencies(viewer_render_tests sketch_viewer)
 endif()
 
+sketch_test(e2e_tests e2e/e2e_test.cpp)
+target_link_libraries(e2e_tests PRIVATE sketch_hid nlohmann_json::nlohmann_json)
+target_compile_definitions(e2e_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>"
+                           SKETCH_BINARY="$<TARGET_FILE:sketch_cli>")
+add_dependencies(e2e_tests sketchd sketch_cli)
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})
