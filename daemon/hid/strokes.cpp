@@ -40,32 +40,30 @@ double StrokeSegmenter::norm(std::int64_t v, std::int64_t lo, std::int64_t hi) {
   return x;
 }
 
+void StrokeSegmenter::end_stroke(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out) {
+  if (!stroke_open_) return;
+  PenEvent& e = out.emplace_back();
+  e.device = device_;
+  e.type = PenEvent::Type::stroke_end;
+  e.t_us = t;
+  e.stroke = stroke_;
+  e.end_reason = why;
+  stroke_open_ = false;
+}
+
+void StrokeSegmenter::leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out) {
+  if (!in_range_) return;
+  end_stroke(t, why, out);  // stroke_end before proximity out
+  PenEvent& e = out.emplace_back();
+  e.device = device_;
+  e.type = PenEvent::Type::proximity_out;
+  e.t_us = t;
+  in_range_ = false;
+}
+
 void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<PenEvent>& out) {
   const std::int64_t t = monotonic(t_raw);
-  auto end_stroke = [&](StrokeEndReason why) {
-    if (!stroke_open_) return;
-    PenEvent e;
-    e.device = device_;
-    e.type = PenEvent::Type::stroke_end;
-    e.t_us = t;
-    e.stroke = stroke_;
-    e.end_reason = why;
-    out.push_back(e);
-    stroke_open_ = false;
-  };
-
-  if (!f.in_range) {
-    if (in_range_) {
-      end_stroke(StrokeEndReason::proximity_out);
-      PenEvent e;
-    e.device = device_;
-      e.type = PenEvent::Type::proximity_out;
-      e.t_us = t;
-      out.push_back(e);
-      in_range_ = false;
-    }
-    return;
-  }
+  if (!f.in_range) return leave_proximity(t, StrokeEndReason::proximity_out, out);
 
   std::uint32_t flags = 0;
   const sketch::Tool tool = f.eraser ? sketch::Tool::eraser : sketch::Tool::pen;
@@ -79,7 +77,7 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
     e.t_us = t;
     out.push_back(e);
   } else if (tool != tool_) {
-    end_stroke(StrokeEndReason::tool_change);
+    end_stroke(t, StrokeEndReason::tool_change, out);
     tool_ = tool;
     flags |= kToolChange;
   }
@@ -98,7 +96,7 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
     e.stroke = stroke_;
     out.push_back(e);
   } else if (!down && stroke_open_) {
-    end_stroke(StrokeEndReason::tip_up);
+    end_stroke(t, StrokeEndReason::tip_up, out);
     flags |= kTipUp;
   }
 
@@ -129,24 +127,8 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
 
 void StrokeSegmenter::finish(std::int64_t t_raw, StrokeEndReason why, std::vector<PenEvent>& out) {
   const std::int64_t t = monotonic(t_raw);
-  if (stroke_open_) {
-    PenEvent e;
-    e.device = device_;
-    e.type = PenEvent::Type::stroke_end;
-    e.t_us = t;
-    e.stroke = stroke_;
-    e.end_reason = why;
-    out.push_back(e);
-    stroke_open_ = false;
-  }
-  if (in_range_) {
-    PenEvent e;
-    e.device = device_;
-    e.type = PenEvent::Type::proximity_out;
-    e.t_us = t;
-    out.push_back(e);
-    in_range_ = false;
-  }
+  end_stroke(t, why, out);
+  leave_proximity(t, why, out);
 }
 
 }  // namespace sketch::hid

@@ -57,6 +57,8 @@ class StrokeSegmenter {
 
  private:
   std::int64_t monotonic(std::int64_t t_us);
+  void end_stroke(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out);
+  void leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out);
   double norm(std::int64_t v, std::int64_t lo, std::int64_t hi);
 
   int device_;

@@ -47,14 +47,7 @@ struct Grid {
     cross_v.assign(std::size_t(nx) * ny, kNone);
     std::vector<double> xs;
     for (int j = 0; j < ny; ++j) {  // rows: crossings with y = y(j)
-      const double yy = y(j);
-      xs.clear();
-      for (const auto& l : loops)
-        for (std::size_t k = 0, n = l.size(); k < n; ++k) {
-          const Vec2 a = l[k], b = l[(k + 1) % n];
-          if ((a.y > yy) != (b.y > yy)) xs.push_back(a.x + (yy - a.y) / (b.y - a.y) * (b.x - a.x));
-        }
-      std::sort(xs.begin(), xs.end());
+      line_crossings(loops, y(j), false, xs);
       std::size_t c = 0;
       for (int i = 0; i < nx; ++i) {
         while (c < xs.size() && xs[c] < x(i)) ++c;
@@ -72,14 +65,7 @@ struct Grid {
     }
     std::vector<double> ys;
     for (int i = 0; i < nx; ++i) {  // columns: crossings with x = x(i)
-      const double xx = x(i);
-      ys.clear();
-      for (const auto& l : loops)
-        for (std::size_t k = 0, n = l.size(); k < n; ++k) {
-          const Vec2 a = l[k], b = l[(k + 1) % n];
-          if ((a.x > xx) != (b.x > xx)) ys.push_back(a.y + (xx - a.x) / (b.x - a.x) * (b.y - a.y));
-        }
-      std::sort(ys.begin(), ys.end());
+      line_crossings(loops, x(i), true, ys);
       std::size_t c = 0;
       for (int j = 0; j + 1 < ny; ++j) {
         while (c < ys.size() && ys[c] < y(j)) ++c;

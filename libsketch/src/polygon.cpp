@@ -1,5 +1,6 @@
 #include "sketch/polygon.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sketch {
@@ -78,6 +79,17 @@ std::vector<Polygon> split_at_crossings(const Polygon& poly) {
     todo.push_back(std::move(b));
   }
   return done;
+}
+
+void line_crossings(const std::vector<Polygon>& loops, double at, bool vertical, std::vector<double>& out) {
+  out.clear();
+  for (const Polygon& l : loops)
+    for (std::size_t k = 0, n = l.size(); k < n; ++k) {
+      Vec2 a = l[k], b = l[(k + 1) % n];
+      if (vertical) std::swap(a.x, a.y), std::swap(b.x, b.y);
+      if ((a.y > at) != (b.y > at)) out.push_back(a.x + (at - a.y) / (b.y - a.y) * (b.x - a.x));
+    }
+  std::sort(out.begin(), out.end());
 }
 
 bool contains(const Polygon& poly, Vec2 p) {

@@ -38,6 +38,11 @@ std::vector<Crossing> self_crossings(const Polygon& polygon);
 // becomes a vertex of both loops it separates.
 std::vector<Polygon> split_at_crossings(const Polygon& polygon);
 
+// Where the loops cross the horizontal line y = `at` (or, with `vertical`, the line
+// x = `at`): the other coordinate of every crossing, sorted. Half-open per edge, so a
+// vertex on the line counts once; an even–odd scan of the loops.
+void line_crossings(const std::vector<Polygon>& loops, double at, bool vertical, std::vector<double>& out);
+
 // True when `p` is strictly inside `polygon` (even-odd rule).
 bool contains(const Polygon& polygon, Vec2 p);
 

@@ -11,14 +11,7 @@ Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
   std::vector<double> xs;
   for (int row = 0; row < canvas.height; ++row) {
     // Scanline at the pixel centre, in the mesh frame (y up).
-    const double y = canvas.height - (row + 0.5);
-    xs.clear();
-    for (const Polygon& loop : loops)
-      for (std::size_t i = 0, n = loop.size(); i < n; ++i) {
-        const Vec2 a = loop[i], b = loop[(i + 1) % n];
-        if ((a.y > y) != (b.y > y)) xs.push_back(a.x + (y - a.y) / (b.y - a.y) * (b.x - a.x));
-      }
-    std::sort(xs.begin(), xs.end());
+    line_crossings(loops, canvas.height - (row + 0.5), false, xs);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       const int x0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
       const int x1 = std::min(canvas.width - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
