@@ -60,12 +60,13 @@ if(SKETCH_BUILD_VIEWER)
   add_executable(viewer_render_tests viewer/render_test.cpp)
   target_link_libraries(viewer_render_tests PRIVATE sketch_test_support GTest::gtest_main sketch_warnings)
   gtest_discover_tests(viewer_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
-                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=0")
   target_link_libraries(viewer_render_tests PRIVATE PkgConfig::STB_TEST)
-  # Under the sanitizers the soak runs a tenth of the drawings (ASan is ~10× slower), and
-  # LeakSanitizer is off for the viewer processes: Mesa and X11 keep allocations to exit.
+  # Under the sanitizers the soak runs a fifth of the drawings (ASan is ~10× slower), and
+  # the viewer processes run without LeakSanitizer (Mesa and X11 keep allocations to exit)
+  # and without ASan's quarantine of freed memory, which would read as growth.
   target_compile_definitions(viewer_render_tests PRIVATE SKETCH_VIEWER_BINARY="$<TARGET_FILE:sketch_viewer>"
-                             SKETCH_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,10,1>)
+                             SKETCH_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,5,1>)
   add_dependencies(viewer_render_tests sketch_viewer)
 endif()
 
