@@ -117,7 +117,7 @@ std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
 namespace {
 
 // Face normal (not normalized).
-Vec3 face_normal(const std::vector<Vec3>& v, const Triangle& t) {
+Vec3 face_normal(const MeshVector<Vec3>& v, const Triangle& t) {
   return OpenMesh::cross(v[t[1]] - v[t[0]], v[t[2]] - v[t[0]]);
 }
 
