@@ -8,6 +8,8 @@ function(sketch_bench name)
 endfunction()
 
 sketch_bench(bench_inflate bench_inflate.cpp)
+# Measured as the programs run: with their huge-page allocation functions.
+target_sources(bench_inflate PRIVATE $<TARGET_OBJECTS:sketch_huge_pages>)
 sketch_bench(bench_decode bench_decode.cpp)
 target_link_libraries(bench_decode PRIVATE sketch_hid GTest::gtest)
 target_compile_definitions(bench_decode PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -10,6 +10,9 @@ target_link_libraries(viewer_core PUBLIC sketch_model PRIVATE sketch_warnings)
 
 add_executable(sketch_viewer main.cpp render/renderer.cpp)
 set_target_properties(sketch_viewer PROPERTIES OUTPUT_NAME sketch-viewer)
+if(NOT SKETCH_SANITIZE)
+  target_sources(sketch_viewer PRIVATE $<TARGET_OBJECTS:sketch_huge_pages>)
+endif()
 target_link_libraries(sketch_viewer PRIVATE viewer_core sketch_session PkgConfig::GLFW PkgConfig::EPOXY
                       PkgConfig::STB_VIEWER CLI11::CLI11 Threads::Threads sketch_warnings)
 install(TARGETS sketch_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
