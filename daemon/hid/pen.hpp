@@ -23,7 +23,6 @@ struct PenFrame {
   std::int64_t x = 0, y = 0, pressure = 0;
   double tilt_x_deg = 0, tilt_y_deg = 0;
   std::uint64_t serial = 0;
-  std::int64_t pressure_raw() const { return pressure; }
 };
 
 enum class ReportKind {
