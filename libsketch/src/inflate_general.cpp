@@ -8,8 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
+#include <memory>
 
 #include "sketch/inflate.hpp"
 
@@ -42,6 +42,16 @@ struct Grid {
     y0 = std::floor(ly / h) * h - h - 1.3e-7 * h;
     nx = static_cast<int>(std::ceil((hx - x0) / h)) + 2;
     ny = static_cast<int>(std::ceil((hy - y0) / h)) + 2;
+    scan(loops);
+  }
+  // A grid with a given origin and size (the coarser levels of the multigrid: every other
+  // node of the finer one).
+  Grid(const std::vector<Polygon>& loops, double spacing, double ox, double oy, int cols, int rows)
+      : x0(ox), y0(oy), h(spacing), nx(cols), ny(rows) {
+    scan(loops);
+  }
+
+  void scan(const std::vector<Polygon>& loops) {
     inside.assign(std::size_t(nx) * ny, 0);
     cross_h.assign(std::size_t(nx) * ny, kNone);
     cross_v.assign(std::size_t(nx) * ny, kNone);
@@ -94,99 +104,153 @@ struct Grid {
   }
 };
 
-// −Δu = 4, u = 0 on the outline, on the grid's inside nodes: the symmetric second-order
-// discretization of Gibou et al. (2002) — an outside neighbour at fraction θ contributes
-// 1/θ to the diagonal — solved by conjugate gradients preconditioned with modified
-// incomplete Cholesky, MIC(0) (Bridson, "Fluid Simulation for Computer Graphics",
-// §4.3.5: τ = 0.97, σ = 0.25), which cuts the iterations about tenfold against Jacobi.
-std::vector<double> solve_poisson(const Grid& g, std::size_t& iterations, const std::vector<double>* guess = nullptr,
-                                  double tolerance = 1e-10) {
-  const std::size_t N = g.inside.size();
-  std::vector<std::int32_t> index(N, -1);
+// The discrete operator on a grid's inside nodes: −Δ (scaled by h²) with u = 0 on the
+// outline, the symmetric second-order cut-cell discretization of Gibou et al. (2002) — an
+// outside neighbour at fraction θ of the spacing contributes 1/θ to the diagonal, every
+// inside neighbour −1.
+struct Operator {
+  const Grid* g = nullptr;
+  std::vector<std::int32_t> index;  // node → unknown (−1 outside)
   std::vector<int> gi, gj;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i)
-      if (g.inside[g.id(i, j)]) {
-        index[g.id(i, j)] = static_cast<std::int32_t>(gi.size());
-        gi.push_back(i), gj.push_back(j);
-      }
-  const std::size_t n = gi.size();
-  std::vector<double> diag(n), rhs(n, 4.0 * g.h * g.h);
-  std::vector<std::array<std::int32_t, 4>> nb(n);
-  const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-  for (std::size_t k = 0; k < n; ++k) {
-    double d = 0;
-    for (int q = 0; q < 4; ++q) {
-      const int i = gi[k] + di[q], j = gj[k] + dj[q];
-      if (g.in(i, j)) {
-        nb[k][q] = index[g.id(i, j)];
-        d += 1;
-      } else {
-        nb[k][q] = -1;
-        d += 1.0 / (q < 2 ? g.theta_h(gi[k], gj[k], di[q]) : g.theta_v(gi[k], gj[k], dj[q]));
-      }
-    }
-    diag[k] = d;
-  }
-  // MIC(0) in the natural (row-major) order: left and down neighbours come first. Every
-  // off-diagonal entry is −1.
-  constexpr double tau = 0.97, sigma = 0.25;
-  std::vector<double> precon(n);
-  auto has = [&](std::int32_t k, int q) { return k >= 0 && nb[static_cast<std::size_t>(k)][q] >= 0; };
-  for (std::size_t k = 0; k < n; ++k) {
-    double e = diag[k];
-    const std::int32_t l = nb[k][1], d = nb[k][3];
-    if (l >= 0) {
-      const double pl = precon[static_cast<std::size_t>(l)];
-      e -= pl * pl + tau * (has(l, 2) ? pl * pl : 0.0);
-    }
-    if (d >= 0) {
-      const double pd = precon[static_cast<std::size_t>(d)];
-      e -= pd * pd + tau * (has(d, 0) ? pd * pd : 0.0);
-    }
-    if (e < sigma * diag[k]) e = diag[k];
-    precon[k] = 1.0 / std::sqrt(e);
-  }
-  std::vector<double> q(n);
-  auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
+  std::vector<double> diag;
+  std::vector<std::array<std::int32_t, 4>> nb;  // right, left, up, down (−1: outside)
+
+  explicit Operator(const Grid& grid) : g(&grid) {
+    index.assign(grid.inside.size(), -1);
+    for (int j = 0; j < grid.ny; ++j)
+      for (int i = 0; i < grid.nx; ++i)
+        if (grid.inside[grid.id(i, j)]) {
+          index[grid.id(i, j)] = static_cast<std::int32_t>(gi.size());
+          gi.push_back(i), gj.push_back(j);
+        }
+    const std::size_t n = gi.size();
+    diag.resize(n);
+    nb.resize(n);
+    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
     for (std::size_t k = 0; k < n; ++k) {
-      double t = r[k];
-      const std::int32_t l = nb[k][1], d = nb[k][3];
-      if (l >= 0) t += precon[static_cast<std::size_t>(l)] * q[static_cast<std::size_t>(l)];
-      if (d >= 0) t += precon[static_cast<std::size_t>(d)] * q[static_cast<std::size_t>(d)];
-      q[k] = t * precon[k];
+      double d = 0;
+      for (int q = 0; q < 4; ++q) {
+        const int i = gi[k] + di[q], j = gj[k] + dj[q];
+        if (grid.in(i, j)) {
+          nb[k][q] = index[grid.id(i, j)];
+          d += 1;
+        } else {
+          nb[k][q] = -1;
+          d += 1.0 / (q < 2 ? grid.theta_h(gi[k], gj[k], di[q]) : grid.theta_v(gi[k], gj[k], dj[q]));
+        }
+      }
+      diag[k] = d;
     }
-    for (std::size_t k = n; k-- > 0;) {
-      double t = q[k];
-      const std::int32_t rt = nb[k][0], up = nb[k][2];
-      double s = 0;
-      if (rt >= 0) s += z[static_cast<std::size_t>(rt)];
-      if (up >= 0) s += z[static_cast<std::size_t>(up)];
-      z[k] = (t + precon[k] * s) * precon[k];
-    }
-  };
-  auto apply = [&](const std::vector<double>& x, std::vector<double>& y) {
-    for (std::size_t k = 0; k < n; ++k) {
+  }
+  std::size_t size() const { return gi.size(); }
+  void apply(const std::vector<double>& x, std::vector<double>& y) const {
+    for (std::size_t k = 0; k < size(); ++k) {
       double s = diag[k] * x[k];
       for (int q = 0; q < 4; ++q)
         if (nb[k][q] >= 0) s -= x[static_cast<std::size_t>(nb[k][q])];
       y[k] = s;
     }
-  };
-  std::vector<double> x(n, 0.0), r(n), z(n), p(n), ap(n);
-  if (guess)
-    for (std::size_t k = 0; k < n; ++k) x[k] = (*guess)[g.id(gi[k], gj[k])];
-  apply(x, ap);
+  }
+  // Gauss–Seidel sweeps in red-black order (`reverse`: black first, for a symmetric cycle).
+  void smooth(std::vector<double>& x, const std::vector<double>& b, int sweeps, bool reverse) const {
+    for (int s = 0; s < sweeps; ++s)
+      for (int c = 0; c < 2; ++c) {
+        const int colour = reverse ? 1 - c : c;
+        for (std::size_t k = 0; k < size(); ++k) {
+          if (((gi[k] + gj[k]) & 1) != colour) continue;
+          double sum = b[k];
+          for (int q = 0; q < 4; ++q)
+            if (nb[k][q] >= 0) sum += x[static_cast<std::size_t>(nb[k][q])];
+          x[k] = sum / diag[k];
+        }
+      }
+  }
+};
+
+// Geometric multigrid on nested grids (every other node; each level's operator built from
+// the outline itself), bilinear prolongation P and restriction Pᵀ (which also carries the
+// h² scaling: 4·full weighting), symmetric Gauss–Seidel: a symmetric V-cycle, used as the
+// preconditioner of conjugate gradients.
+class Multigrid {
+ public:
+  Multigrid(const std::vector<Polygon>& loops, const Grid& fine) {
+    grids_.push_back(std::make_unique<Grid>(fine));
+    ops_.push_back(std::make_unique<Operator>(*grids_.back()));
+    while (ops_.back()->size() > 256 && grids_.back()->nx > 8 && grids_.back()->ny > 8) {
+      const Grid& f = *grids_.back();
+      auto c = std::make_unique<Grid>(loops, 2 * f.h, f.x0, f.y0, f.nx / 2 + 2, f.ny / 2 + 2);
+      auto op = std::make_unique<Operator>(*c);
+      if (op->size() == 0) break;
+      grids_.push_back(std::move(c));
+      ops_.push_back(std::move(op));
+    }
+  }
+  const Operator& fine() const { return *ops_.front(); }
+  std::size_t levels() const { return ops_.size(); }
+  void precondition(const std::vector<double>& r, std::vector<double>& z) const { cycle(0, r, z); }
+
+ private:
+  void cycle(std::size_t l, const std::vector<double>& b, std::vector<double>& x) const {
+    const Operator& A = *ops_[l];
+    x.assign(A.size(), 0.0);
+    if (l + 1 == ops_.size()) {
+      A.smooth(x, b, 40, false);
+      A.smooth(x, b, 40, true);
+      return;
+    }
+    A.smooth(x, b, 2, false);
+    std::vector<double> ax(A.size()), r(A.size());
+    A.apply(x, ax);
+    for (std::size_t k = 0; k < A.size(); ++k) r[k] = b[k] - ax[k];
+    const Operator& C = *ops_[l + 1];
+    std::vector<double> rc(C.size(), 0.0), ec;
+    transfer(l, r, rc, /*restrict=*/true);
+    cycle(l + 1, rc, ec);
+    transfer(l, ec, x, /*restrict=*/false);
+    A.smooth(x, b, 2, true);
+  }
+
+  // Prolongation (coarse → fine, added into `f`) or its transpose (fine → coarse).
+  void transfer(std::size_t l, const std::vector<double>& from, std::vector<double>& to, bool restrict) const {
+    const Operator& A = *ops_[l];
+    const Operator& C = *ops_[l + 1];
+    const Grid& cg = *grids_[l + 1];
+    for (std::size_t k = 0; k < A.size(); ++k) {
+      const int i = A.gi[k], j = A.gj[k], I = i / 2, J = j / 2;
+      const int ni = (i & 1) ? 2 : 1, nj = (j & 1) ? 2 : 1;
+      const double w = 1.0 / (ni * nj);
+      for (int a = 0; a < ni; ++a)
+        for (int b = 0; b < nj; ++b) {
+          if (I + a >= cg.nx || J + b >= cg.ny) continue;
+          const std::int32_t c = C.index[cg.id(I + a, J + b)];
+          if (c < 0) continue;  // the correction is 0 outside
+          if (restrict)
+            to[static_cast<std::size_t>(c)] += w * from[k];
+          else
+            to[k] += w * from[static_cast<std::size_t>(c)];
+        }
+    }
+  }
+
+  std::vector<std::unique_ptr<Grid>> grids_;
+  std::vector<std::unique_ptr<Operator>> ops_;
+};
+
+// −Δu = 4 by multigrid-preconditioned conjugate gradients to a relative residual of 1e−8.
+std::vector<double> solve_poisson(const std::vector<Polygon>& loops, const Grid& g, std::size_t& iterations) {
+  const Multigrid mg(loops, g);
+  const Operator& A = mg.fine();
+  const std::size_t n = A.size();
+  std::vector<double> x(n, 0.0), r(n, 4.0 * g.h * g.h), z(n), p, ap(n);
   double b2 = 0;
-  for (std::size_t k = 0; k < n; ++k) r[k] = rhs[k] - ap[k], b2 += rhs[k] * rhs[k];
-  precondition(r, z);
+  for (double v : r) b2 += v * v;
+  mg.precondition(r, z);
   p = z;
   double rz = 0;
   for (std::size_t k = 0; k < n; ++k) rz += r[k] * z[k];
-  const double r0 = b2;  // relative to ‖b‖, whatever the start
   iterations = 0;
-  for (std::size_t it = 0; it < 4 * n + 100; ++it) {
-    apply(p, ap);
+  for (std::size_t it = 0; it < 500; ++it) {
+    A.apply(p, ap);
     double pap = 0;
     for (std::size_t k = 0; k < n; ++k) pap += p[k] * ap[k];
     if (!(pap > 0)) break;
@@ -198,19 +262,18 @@ std::vector<double> solve_poisson(const Grid& g, std::size_t& iterations, const 
       rr += r[k] * r[k];
     }
     ++iterations;
-    if (rr <= tolerance * tolerance * r0) break;
-    precondition(r, z);
+    if (rr <= 1e-16 * b2) break;
+    mg.precondition(r, z);
     double rz_new = 0;
     for (std::size_t k = 0; k < n; ++k) rz_new += r[k] * z[k];
     const double beta = rz_new / rz;
     rz = rz_new;
     for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
   }
-  std::vector<double> u(N, 0.0);
-  for (std::size_t k = 0; k < n; ++k) u[g.id(gi[k], gj[k])] = x[k];
+  std::vector<double> u(g.inside.size(), 0.0);
+  for (std::size_t k = 0; k < n; ++k) u[g.id(A.gi[k], A.gj[k])] = x[k];
   return u;
 }
-
 
 }  // namespace
 
@@ -222,27 +285,9 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
   for (const auto& l : loops)
     if (l.size() < 3) throw ModelError("silhouette has fewer than 3 points after resampling");
 
-  // Cascadic solve: a grid 4× coarser first (cheap, it carries the smooth bulk of u),
-  // interpolated as the fine solve's start.
   const Grid g(loops, p.sls_px);
-  std::size_t iterations = 0, coarse_iterations = 0;
-  std::vector<double> start;
-  if (g.nx > 64 && g.ny > 64) {
-    const Grid c(loops, 4 * p.sls_px);
-    const std::vector<double> uc = solve_poisson(c, coarse_iterations, nullptr, 1e-8);
-    start.assign(g.inside.size(), 0.0);
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) {
-        if (!g.inside[g.id(i, j)]) continue;
-        const double fx = (g.x(i) - c.x0) / c.h, fy = (g.y(j) - c.y0) / c.h;
-        const int ci = std::clamp(static_cast<int>(fx), 0, c.nx - 2), cj = std::clamp(static_cast<int>(fy), 0, c.ny - 2);
-        const double tx = fx - ci, ty = fy - cj;
-        auto at = [&](int a, int b) { return uc[c.id(a, b)]; };
-        start[g.id(i, j)] = (1 - ty) * ((1 - tx) * at(ci, cj) + tx * at(ci + 1, cj)) +
-                            ty * ((1 - tx) * at(ci, cj + 1) + tx * at(ci + 1, cj + 1));
-      }
-  }
-  const std::vector<double> u = solve_poisson(g, iterations, start.empty() ? nullptr : &start, 1e-5);
+  std::size_t iterations = 0;
+  const std::vector<double> u = solve_poisson(loops, g, iterations);
 
   IndexedMesh mesh;
   const double r_slab = 0.5 * p.thickness_px;
@@ -337,8 +382,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
       }
       fan(poly);
     }
-  if (report) report->solver_iterations = iterations, report->coarse_iterations = coarse_iterations;
-  if (std::getenv("SKETCH_DEBUG_GENERAL")) fmt::print(stderr, "general: grid {}x{}, coarse {} it, fine {} it\n", g.nx, g.ny, coarse_iterations, iterations);
+  if (report) report->solver_iterations = iterations;
   return mesh;
 }
 

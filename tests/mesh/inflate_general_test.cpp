@@ -111,6 +111,22 @@ TEST(InflateGeneral, DiskWithIcOneIsStillASphere) {
 }
 
 // IC keeps its meaning: 0 is a flat slab of the given thickness.
+// The multigrid-preconditioned solve converges in a handful of iterations whatever the
+// size (CG with a Jacobi preconditioner needed ~800 at h = 1 px, with MIC(0) ~90).
+TEST(InflateGeneral, SolverConvergesInAFewIterations) {
+  test::SessionBuilder b;
+  b.stroke(test::circle({512, 384}, 250));
+  const Silhouette sil = extract_silhouette(b.session, {}, 10.0);
+  for (double h : {1.0, 2.0, 4.0}) {
+    InflateParams p;
+    p.sls_px = h;
+    GeneralReport rep;
+    inflate_general(sil.loops, p, &rep);
+    EXPECT_GE(rep.solver_iterations, 1u);
+    EXPECT_LE(rep.solver_iterations, 15u) << "h = " << h;
+  }
+}
+
 TEST(InflateGeneral, IcZeroIsASlab) {
   test::SessionBuilder b;
   b.stroke(kC);

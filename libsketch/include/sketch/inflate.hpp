@@ -36,7 +36,7 @@ IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
                           const InflateParams& params);
 
 struct GeneralReport {
-  std::size_t solver_iterations = 0, coarse_iterations = 0;
+  std::size_t solver_iterations = 0;  // multigrid-preconditioned CG iterations
 };
 
 // Any silhouette (issue 8): the loops by the even-odd rule (an outline inside another is a
