@@ -30,6 +30,14 @@ std::int64_t StrokeSegmenter::monotonic(std::int64_t t) {
   return out;
 }
 
+PenEvent& StrokeSegmenter::emit(PenEvent::Type type, std::int64_t t, std::vector<PenEvent>& out) const {
+  PenEvent& e = out.emplace_back();
+  e.device = device_;
+  e.type = type;
+  e.t_us = t;
+  return e;
+}
+
 double StrokeSegmenter::norm(std::int64_t v, std::int64_t lo, std::int64_t hi) {
   if (hi <= lo) return 0;
   double x = static_cast<double>(v - lo) / static_cast<double>(hi - lo);
@@ -42,10 +50,7 @@ double StrokeSegmenter::norm(std::int64_t v, std::int64_t lo, std::int64_t hi) {
 
 void StrokeSegmenter::end_stroke(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out) {
   if (!stroke_open_) return;
-  PenEvent& e = out.emplace_back();
-  e.device = device_;
-  e.type = PenEvent::Type::stroke_end;
-  e.t_us = t;
+  PenEvent& e = emit(PenEvent::Type::stroke_end, t, out);
   e.stroke = stroke_;
   e.end_reason = why;
   stroke_open_ = false;
@@ -54,10 +59,7 @@ void StrokeSegmenter::end_stroke(std::int64_t t, StrokeEndReason why, std::vecto
 void StrokeSegmenter::leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out) {
   if (!in_range_) return;
   end_stroke(t, why, out);  // stroke_end before proximity out
-  PenEvent& e = out.emplace_back();
-  e.device = device_;
-  e.type = PenEvent::Type::proximity_out;
-  e.t_us = t;
+  emit(PenEvent::Type::proximity_out, t, out);
   in_range_ = false;
 }
 
@@ -71,11 +73,7 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
     in_range_ = true;
     tool_ = tool;
     flags |= kProximityIn;
-    PenEvent e;
-    e.device = device_;
-    e.type = PenEvent::Type::proximity_in;
-    e.t_us = t;
-    out.push_back(e);
+    emit(PenEvent::Type::proximity_in, t, out);
   } else if (tool != tool_) {
     end_stroke(t, StrokeEndReason::tool_change, out);
     tool_ = tool;
@@ -89,12 +87,7 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
     ++stats_.strokes;
     stroke_open_ = true;
     flags |= kTipDown;
-    PenEvent e;
-    e.device = device_;
-    e.type = PenEvent::Type::stroke_begin;
-    e.t_us = t;
-    e.stroke = stroke_;
-    out.push_back(e);
+    emit(PenEvent::Type::stroke_begin, t, out).stroke = stroke_;
   } else if (!down && stroke_open_) {
     end_stroke(t, StrokeEndReason::tip_up, out);
     flags |= kTipUp;
@@ -104,11 +97,7 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Pe
   if (buttons != buttons_) flags |= kButtonsChange;
   buttons_ = buttons;
 
-  // Built in place: a PenEvent is ~128 bytes and this is the hot path.
-  PenEvent& e = out.emplace_back();
-  e.device = device_;
-  e.type = PenEvent::Type::sample;
-  e.t_us = t;
+  PenEvent& e = emit(PenEvent::Type::sample, t, out);
   e.flags = flags;
   e.pressure_raw = f.pressure;
   sketch::Sample& s = e.sample;

@@ -57,6 +57,8 @@ class StrokeSegmenter {
 
  private:
   std::int64_t monotonic(std::int64_t t_us);
+  // Appends an event of `type` from this device at `t`, built in place (~128 bytes each).
+  PenEvent& emit(PenEvent::Type type, std::int64_t t, std::vector<PenEvent>& out) const;
   void end_stroke(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out);
   void leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<PenEvent>& out);
   double norm(std::int64_t v, std::int64_t lo, std::int64_t hi);
