@@ -143,14 +143,23 @@ class GenericParser final : public PenParser {
   std::size_t data_offset_ = 0;
 };
 
+// A vendor protocol: the reports carry no ranges, so they come from the device table.
+class VendorParser : public PenParser {
+ public:
+  explicit VendorParser(PenRanges r) : r_(std::move(r)) {}
+  PenRanges native_ranges() const final { return r_; }
+
+ protected:
+  PenRanges r_;
+};
+
 // ---------------------------------------------------------------------------------------
 // Wacom Bamboo / One by Wacom / Intuos CTL-4xx pen, report 2
 // (linuxwacom/input-wacom wacom_wac.c wacom_bpt_pen; OpenTabletDriver IntuosTabletReport).
-class WacomBptParser final : public PenParser {
+class WacomBptParser final : public VendorParser {
  public:
-  explicit WacomBptParser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "wacom-bpt"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x02) return other("not a pen report");
@@ -173,17 +182,14 @@ class WacomBptParser final : public PenParser {
     return kPen;
   }
 
- private:
-  PenRanges r_;
 };
 
 // Wacom Intuos 3/4/5/Pro "protocol 4/5" pen, report 2 (wacom_intuos_inout and
 // wacom_intuos_general in input-wacom 4.18/wacom_wac.c).
-class WacomIntuosParser final : public PenParser {
+class WacomIntuosParser final : public VendorParser {
  public:
-  explicit WacomIntuosParser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "wacom-intuos"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x02 && d[0] != 0x10) return other("not a pen report");
@@ -233,18 +239,16 @@ class WacomIntuosParser final : public PenParser {
   }
 
  private:
-  PenRanges r_;
   bool tool_known_ = false, eraser_ = false;
   std::uint64_t serial_ = 0;
   std::int64_t last_x_ = 0, last_y_ = 0;
 };
 
 // Wacom Graphire / Graphire4 / PenStation, report 2 (wacom_graphire_irq).
-class WacomGraphireParser final : public PenParser {
+class WacomGraphireParser final : public VendorParser {
  public:
-  explicit WacomGraphireParser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "wacom-graphire"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x02) return other("not a pen report");
@@ -266,16 +270,13 @@ class WacomGraphireParser final : public PenParser {
     return kPen;
   }
 
- private:
-  PenRanges r_;
 };
 
 // Wacom PenPartner, reports 1 and 2 (wacom_penpartner_irq).
-class WacomPenPartnerParser final : public PenParser {
+class WacomPenPartnerParser final : public VendorParser {
  public:
-  explicit WacomPenPartnerParser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "wacom-penpartner"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x01 && d[0] != 0x02) return other("not a pen report");
@@ -299,18 +300,15 @@ class WacomPenPartnerParser final : public PenParser {
     return kPen;
   }
 
- private:
-  PenRanges r_;
 };
 
 // ---------------------------------------------------------------------------------------
 // Huion/UC-Logic v1 pen, report 7: the in-range bit is inverted (hid-uclogic-params.c
 // uclogic_params_pen_init_v1, UCLOGIC_PARAMS_PEN_INRANGE_INVERTED).
-class HuionV1Parser final : public PenParser {
+class HuionV1Parser final : public VendorParser {
  public:
-  explicit HuionV1Parser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "huion-v1"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x07) return other("not a pen report");
@@ -326,18 +324,15 @@ class HuionV1Parser final : public PenParser {
     return kPen;
   }
 
- private:
-  PenRanges r_;
 };
 
 // Huion/Gaomon v2 vendor mode, report 8 on interface 0 (hid-bpf-uclogic doc/protocol_v2.md,
 // hid-uclogic uclogic_params_pen_init_v2): X/Y 16 bits at 2/4 plus high bytes at 8/9
 // ("fragmented hires"), tilt at 10/11 with Y flipped relative to firmware mode.
-class HuionV2Parser final : public PenParser {
+class HuionV2Parser final : public VendorParser {
  public:
-  explicit HuionV2Parser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "huion-v2"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x08) return malformed("report ID is not the vendor report 8");
@@ -357,17 +352,14 @@ class HuionV2Parser final : public PenParser {
     return kPen;
   }
 
- private:
-  PenRanges r_;
 };
 
 // XP-Pen "UGEE v2" vendor mode, report 2 after the 02 b0 04 init (hid-uclogic-params.c
 // uclogic_params_ugee_v2_init; OpenTabletDriver XP_PenReportParser).
-class XpPenV2Parser final : public PenParser {
+class XpPenV2Parser final : public VendorParser {
  public:
-  explicit XpPenV2Parser(PenRanges r) : r_(std::move(r)) {}
+  using VendorParser::VendorParser;
   const char* protocol() const override { return "xppen-v2"; }
-  PenRanges native_ranges() const override { return r_; }
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (d.empty()) return malformed("empty report");
     if (d[0] != 0x02) return other("not a pen report");
@@ -387,8 +379,6 @@ class XpPenV2Parser final : public PenParser {
     return kPen;
   }
 
- private:
-  PenRanges r_;
 };
 
 }  // namespace
