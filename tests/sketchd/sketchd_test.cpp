@@ -5,6 +5,7 @@
 #include <sys/un.h>
 
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -104,6 +105,17 @@ int raw_connect(const std::string& path, int type) {
     return -1;
   }
   return fd;
+}
+
+// The next packet on `fd` read as an ERROR record: nullopt when none arrives, the packet
+// is malformed, or its first record is something else.
+std::optional<wire::Error> receive_error(int fd) {
+  std::vector<std::uint8_t> buf(4096);
+  const ssize_t n = ::recv(fd, buf.data(), buf.size(), 0);
+  std::vector<wire::Record> recs;
+  if (n <= 0 || !wire::records({buf.data(), static_cast<std::size_t>(n)}, recs) || recs.empty())
+    return std::nullopt;
+  return wire::read_error(recs.front());
 }
 
 }  // namespace
@@ -298,15 +310,11 @@ TEST(Sketchd, MalformedHelloGetsAClearErrorAndAClosedConnection) {
     int fd = raw_connect(d.socket(), SOCK_SEQPACKET);
     ASSERT_GE(fd, 0);
     ASSERT_GT(::send(fd, junk.data(), junk.size(), 0), 0);
-    std::vector<std::uint8_t> buf(4096);
-    const ssize_t n = ::recv(fd, buf.data(), buf.size(), 0);
-    ASSERT_GT(n, 0);
-    std::vector<wire::Record> recs;
-    ASSERT_TRUE(wire::records({buf.data(), static_cast<std::size_t>(n)}, recs));
-    auto err = wire::read_error(recs.at(0));
+    auto err = receive_error(fd);
     ASSERT_TRUE(err);
     EXPECT_THAT(err->message, ::testing::HasSubstr("HELLO"));
-    EXPECT_EQ(::recv(fd, buf.data(), buf.size(), 0), 0);  // then closed
+    char byte;
+    EXPECT_EQ(::recv(fd, &byte, 1, 0), 0);  // then closed
     ::close(fd);
   }
   // A wrong major version is refused by name.
@@ -315,11 +323,9 @@ TEST(Sketchd, MalformedHelloGetsAClearErrorAndAClosedConnection) {
     wire::Writer w;
     w.hello({9, 0, 0});
     ::send(fd, w.bytes().data(), w.bytes().size(), 0);
-    std::vector<std::uint8_t> buf(4096);
-    const ssize_t n = ::recv(fd, buf.data(), buf.size(), 0);
-    std::vector<wire::Record> recs;
-    ASSERT_TRUE(wire::records({buf.data(), static_cast<std::size_t>(std::max<ssize_t>(n, 0))}, recs));
-    EXPECT_THAT(wire::read_error(recs.at(0))->message, ::testing::HasSubstr("9.0 is not supported"));
+    auto err = receive_error(fd);
+    ASSERT_TRUE(err);
+    EXPECT_THAT(err->message, ::testing::HasSubstr("9.0 is not supported"));
     ::close(fd);
   }
   // The daemon is unharmed and serves a real client.
