@@ -4,9 +4,11 @@
 
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
+#include "support/mesh_checks.hpp"
 #include "support/shapes.hpp"
 
 using namespace sketch;
+using sketch::test::expect_closed_manifold;
 
 namespace {
 
@@ -18,19 +20,6 @@ Model model_of(const std::vector<std::vector<Vec2>>& outlines, InflateMethod m, 
   p.inflate.ic = ic;
   p.inflate.sls_px = p.inflate.tec_px = sls;
   return build_model(b.session, p);
-}
-
-void expect_closed(const IndexedMesh& mesh, std::size_t parts, long genus_total) {
-  MeshReport r = analyze(mesh);
-  EXPECT_EQ(r.boundary_edges, 0u);
-  EXPECT_EQ(r.nonmanifold_edges, 0u);
-  EXPECT_EQ(r.misoriented_edges, 0u);
-  EXPECT_EQ(r.degenerate_triangles, 0u);
-  EXPECT_EQ(r.components, parts);
-  EXPECT_EQ(r.euler, 2 * static_cast<long>(parts) - 2 * genus_total);
-  EXPECT_GT(r.volume, 0);
-  TriMesh tm = to_trimesh(mesh);  // OpenMesh accepts every face (no non-manifold vertex)
-  EXPECT_EQ(tm.n_faces(), mesh.triangles.size());
 }
 
 std::vector<Vec2> star(Vec2 c, double r_out, double r_in, int points) {
@@ -71,12 +60,12 @@ TEST(InflateGeneral, AnyOutlineIsAClosedManifold) {
   {
     Model m = model_of({kC}, auto_);
     EXPECT_EQ(m.method_used, InflateMethod::general);  // the sweep cannot mesh a "C"
-    expect_closed(m.mesh, 1, 0);
+    expect_closed_manifold(m.mesh, 1, 0);
   }
   for (const auto& shape : {star({512, 384}, 300, 120, 5), kY, kHand, spiral()}) {
     Model m = model_of({shape}, auto_);
     EXPECT_EQ(m.method_used, InflateMethod::general);
-    expect_closed(m.mesh, 1, 0);
+    expect_closed_manifold(m.mesh, 1, 0);
   }
 }
 
@@ -84,14 +73,14 @@ TEST(InflateGeneral, HolesAndSeveralObjects) {
   // A ring: the inner outline drawn in the silhouette phase is a hole → genus 1.
   Model ring = model_of({test::circle({512, 384}, 250), test::circle({512, 384}, 110)}, InflateMethod::automatic);
   EXPECT_EQ(ring.method_used, InflateMethod::general);
-  expect_closed(ring.mesh, 1, 1);
+  expect_closed_manifold(ring.mesh, 1, 1);
   // Two blobs: two objects in one mesh.
   Model two = model_of({test::circle({280, 384}, 150), test::ellipse({750, 384}, 180, 120)}, InflateMethod::general);
-  expect_closed(two.mesh, 2, 0);
+  expect_closed_manifold(two.mesh, 2, 0);
   // A ring with an island in its hole: 2 objects, genus 1 in total.
   Model island = model_of({test::circle({512, 384}, 300), test::circle({512, 384}, 180), test::circle({512, 384}, 80)},
                           InflateMethod::general);
-  expect_closed(island.mesh, 2, 1);
+  expect_closed_manifold(island.mesh, 2, 1);
 }
 
 // A disk with IC = 1 is still a sphere: −Δu = 4 has the solution u = r² − ρ², so z = √u.
@@ -101,7 +90,7 @@ TEST(InflateGeneral, HolesAndSeveralObjects) {
 TEST(InflateGeneral, DiskWithIcOneIsStillASphere) {
   const double r = 200, s = 10.0 * 10.0 / (8 * r);
   Model m = model_of({test::circle({512, 384}, r)}, InflateMethod::general, 1.0, 1.0);
-  expect_closed(m.mesh, 1, 0);
+  expect_closed_manifold(m.mesh, 1, 0);
   const Vec3 c(512, 384, 0);
   double worst = 0;
   for (const Vec3& p : m.mesh.vertices) worst = std::max(worst, std::abs((p - c).norm() - r));
@@ -136,7 +125,7 @@ TEST(InflateGeneral, IcZeroIsASlab) {
   p.inflate.thickness_px = 4;
   p.inflate.sls_px = 2;
   Model m = build_model(b.session, p);
-  expect_closed(m.mesh, 1, 0);
+  expect_closed_manifold(m.mesh, 1, 0);
   double zmax = 0;
   for (const Vec3& v : m.mesh.vertices) zmax = std::max(zmax, v[2]);
   EXPECT_NEAR(zmax, 2.0, 1e-9);
@@ -169,7 +158,7 @@ TEST(InflateGeneral, ShadingWorksOnTheGeneralMesh) {
   Model m = build_model(b.session, p);
   EXPECT_EQ(m.method_used, InflateMethod::general);
   EXPECT_GT(m.shading.moved, 100u);
-  expect_closed(m.mesh, 1, 0);
+  expect_closed_manifold(m.mesh, 1, 0);
 }
 
 TEST(InflateGeneral, IsDeterministic) {

@@ -5,6 +5,7 @@
 
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
+#include "support/mesh_checks.hpp"
 #include "support/shapes.hpp"
 
 using namespace sketch;
@@ -34,21 +35,10 @@ std::string model_error(const std::vector<std::vector<Vec2>>& strokes, double ic
   return "";
 }
 
+// Closed manifold (see support/mesh_checks.hpp), and a sweep mesh has no numerically
+// flat sliver either: its smallest angle is positive.
 void expect_closed_manifold(const IndexedMesh& mesh, std::size_t parts = 1) {
-  MeshReport r = analyze(mesh);
-  EXPECT_EQ(r.boundary_edges, 0u);
-  EXPECT_EQ(r.nonmanifold_edges, 0u);
-  EXPECT_EQ(r.misoriented_edges, 0u);
-  EXPECT_EQ(r.degenerate_triangles, 0u);
-  EXPECT_EQ(r.components, parts);
-  EXPECT_EQ(r.euler, 2 * static_cast<long>(parts));  // genus 0 per part
-  EXPECT_GT(r.volume, 0.0);                           // outward normals
-  EXPECT_GT(r.min_angle_deg, 0.0);
-  // OpenMesh accepts every face (it refuses non-manifold vertices, which the edge test
-  // above cannot see) and finds no boundary.
-  TriMesh tm = to_trimesh(mesh);
-  EXPECT_EQ(tm.n_faces(), mesh.triangles.size());
-  for (auto vh : tm.vertices()) ASSERT_FALSE(tm.is_boundary(vh));
+  EXPECT_GT(test::expect_closed_manifold(mesh, parts).min_angle_deg, 0.0);
 }
 
 }  // namespace
