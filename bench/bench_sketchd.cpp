@@ -4,6 +4,10 @@
 // p99 ≤ 100 µs with 8 clients, ≥ 1 M samples/s to one client, idle CPU ≈ 0.
 #include <benchmark/benchmark.h>
 
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <fstream>
 #include <thread>
@@ -51,6 +55,57 @@ void BM_Latency(benchmark::State& state) {
       });
     for (auto& t : threads) t.join();
     d.wait();
+    for (auto& v : lat) all.insert(all.end(), v.begin(), v.end());
+    state.SetIterationTime(1);
+  }
+  state.counters["p50_us"] = percentile(all, 0.50);
+  state.counters["p99_us"] = percentile(all, 0.99);
+  state.counters["samples"] = double(all.size());
+}
+
+// The floor under BM_Latency on this machine: the least a daemon could do. A forked
+// sender process (no parsing, no queues, no epoll) writes one 80-byte packet — the size of
+// a sample packet — to each of N SEQPACKET socket pairs every millisecond, and N reader
+// threads of this process measure arrival − send time exactly as BM_Latency does. What
+// remains is the kernel's cost of N wake-ups and context switches per packet.
+void BM_LatencyFloor(benchmark::State& state) {
+  const int clients = static_cast<int>(state.range(0));
+  constexpr int kPackets = 1671;  // as many as the almond trace has samples
+  std::vector<double> all;
+  for (auto _ : state) {
+    std::vector<int> tx(clients), rx(clients);
+    for (int i = 0; i < clients; ++i) {
+      int sv[2];
+      if (::socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_CLOEXEC, 0, sv) != 0) return state.SkipWithError("socketpair");
+      tx[i] = sv[0], rx[i] = sv[1];
+    }
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      for (int fd : rx) ::close(fd);
+      std::int64_t packet[10] = {};
+      timespec next{};
+      clock_gettime(CLOCK_MONOTONIC, &next);
+      next.tv_nsec += 50'000'000;  // let the readers block first
+      for (int k = 0; k <= kPackets; ++k) {
+        if (next.tv_nsec >= 1'000'000'000) next.tv_sec += 1, next.tv_nsec -= 1'000'000'000;
+        clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+        packet[0] = now_us();
+        for (int fd : tx) ::send(fd, packet, k == kPackets ? 1 : sizeof packet, MSG_DONTWAIT);  // 1 byte: the end
+        next.tv_nsec += 1'000'000;
+      }
+      ::_exit(0);
+    }
+    for (int fd : tx) ::close(fd);
+    std::vector<std::vector<double>> lat(clients);
+    std::vector<std::thread> threads;
+    for (int i = 0; i < clients; ++i)
+      threads.emplace_back([&, i] {
+        std::int64_t packet[16];
+        while (::recv(rx[i], packet, sizeof packet, 0) > 8) lat[i].push_back(double(now_us() - packet[0]));
+      });
+    for (auto& t : threads) t.join();
+    ::waitpid(pid, nullptr, 0);
+    for (int fd : rx) ::close(fd);
     for (auto& v : lat) all.insert(all.end(), v.begin(), v.end());
     state.SetIterationTime(1);
   }
@@ -116,7 +171,10 @@ void BM_IdleCpu(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Latency)->Arg(1)->Arg(8)->Arg(64)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+// Five repetitions each, the floor beside the daemon: this VM's wake-up latency drifts by
+// tens of microseconds between minutes, so only figures taken together compare.
+BENCHMARK(BM_Latency)->Arg(1)->Arg(8)->Arg(64)->Iterations(1)->Repetitions(5)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_LatencyFloor)->Arg(1)->Arg(8)->Arg(64)->Iterations(1)->Repetitions(5)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_Throughput)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_IdleCpu)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK_MAIN();

@@ -35,6 +35,7 @@ ReplaySource::ReplaySource(Loop& loop, Publisher& pub, hid::Trace trace, ReplayO
     [[maybe_unused]] auto r = ::read(timer_fd_, &expirations, sizeof expirations);
     if (running_ && !opt_.as_fast_as_possible) {
       if (!step(monotonic_us(), SIZE_MAX)) return;
+      pub_.flush_all();  // send before re-arming: the timer syscall is not on the latency path
       arm_timer();
     }
   });

@@ -7,7 +7,10 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,6 +31,7 @@ struct sketch_client {
   std::vector<std::uint8_t> buf = std::vector<std::uint8_t>(kBatch * kSlot);
   std::vector<sketch::wire::Record> recs;
   int failed = 0;
+  int rcvtimeo_ms = -2;  // the SO_RCVTIMEO last set (-1 = none, wait forever)
 };
 
 namespace {
@@ -35,6 +39,12 @@ namespace {
 using namespace sketch::wire;
 
 int queue_events(sketch_client* c, std::span<const std::uint8_t> packet);
+
+std::int64_t now_ms() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return std::int64_t(ts.tv_sec) * 1000 + ts.tv_nsec / 1'000'000;
+}
 
 // Reads the packets waiting (up to a batch, waiting up to timeout_ms for the first) and
 // queues their events. 1 got packets, 0 timeout, negative error.
@@ -47,21 +57,43 @@ int read_packet(sketch_client* c, int timeout_ms) {
     msgs[i].msg_hdr.msg_iov = &iov[i];
     msgs[i].msg_hdr.msg_iovlen = 1;
   }
-  // Whatever is waiting, in one syscall; poll only when nothing is.
+  // One syscall per wake-up: a blocking recvmmsg takes the first packet when it comes
+  // (SO_RCVTIMEO bounds the wait) and whatever else is already waiting (MSG_WAITFORONE).
+  // A socket the application made non-blocking, or an interrupted wait, falls back to
+  // poll for the time that is left.
   int n;
+  const std::int64_t deadline = timeout_ms > 0 ? now_ms() + timeout_ms : 0;
+  bool use_poll = false, first = true;
   while (true) {
-    n = ::recvmmsg(c->fd, msgs, sketch_client::kBatch, MSG_DONTWAIT, nullptr);
+    const int left = timeout_ms <= 0 || first ? timeout_ms
+                                              : static_cast<int>(std::max<std::int64_t>(0, deadline - now_ms()));
+    first = false;
+    if (timeout_ms > 0 && left == 0) return 0;
+    if (left != 0 && !use_poll) {
+      if (left != c->rcvtimeo_ms) {
+        timeval tv{left < 0 ? 0 : left / 1000, left < 0 ? 0 : (left % 1000) * 1000};
+        if (::setsockopt(c->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) != 0) use_poll = true;
+        else c->rcvtimeo_ms = left;
+      }
+    }
+    const int flags = left == 0 || use_poll ? MSG_DONTWAIT : MSG_WAITFORONE;
+    n = ::recvmmsg(c->fd, msgs, sketch_client::kBatch, flags, nullptr);
     if (n > 0) break;
     if (n == 0) return -SKETCH_CLIENT_ECLOSED;
-    if (errno == EINTR) continue;
-    if (errno != EAGAIN && errno != EWOULDBLOCK)
+    if (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK)
       return errno == ECONNRESET ? -SKETCH_CLIENT_ECLOSED : -SKETCH_CLIENT_EIO;
-    if (timeout_ms == 0) return 0;
+    if (left == 0) return 0;
+    if (errno == EINTR) continue;
+    if (!use_poll) {
+      // EAGAIN from the blocking wait: its timeout ran out (timers never fire early), or
+      // it came back at once because the application set O_NONBLOCK: poll from now on.
+      if (timeout_ms > 0 && now_ms() >= deadline) return 0;
+      use_poll = true;
+      continue;
+    }
     pollfd p{c->fd, POLLIN, 0};
-    int r;
-    do r = ::poll(&p, 1, timeout_ms);
-    while (r < 0 && errno == EINTR);
-    if (r < 0) return -SKETCH_CLIENT_EIO;
+    const int r = ::poll(&p, 1, left);
+    if (r < 0 && errno != EINTR) return -SKETCH_CLIENT_EIO;
     if (r == 0) return 0;
   }
   // Errors after some packets are remembered and reported once those packets' events

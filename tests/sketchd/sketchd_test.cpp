@@ -1,6 +1,7 @@
 // sketchd end to end: a replayed trace on a temporary socket, real clients.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 
@@ -169,6 +170,52 @@ TEST_P(FanOut, EveryClientGetsExactlyTheDecodedSamples) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Clients, FanOut, ::testing::Values(1, 8, 64));
+
+// sketch_client_next waits inside one blocking recvmmsg bounded by SO_RCVTIMEO; a timeout
+// still returns 0 after (not before) the time asked, 0 ms still only polls, and a socket
+// the application made non-blocking (for its own poll loop) still waits and still reads
+// every sample.
+TEST(Sketchd, ClientTimeoutsHoldWithBlockingAndNonBlockingSockets) {
+  using clock = std::chrono::steady_clock;
+  test::TempDir dir;
+  Daemon idle(dir, {});  // live mode, no tablet: nothing will come
+  ASSERT_TRUE(idle.ready()) << idle.log();
+  sketch_client* c = connect(idle.socket());
+  ASSERT_NE(c, nullptr);
+  sketch_event ev;
+  for (bool nonblocking : {false, true}) {
+    if (nonblocking) {
+      const int fd = sketch_client_fd(c);
+      ASSERT_EQ(::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK), 0);
+    }
+    auto t0 = clock::now();
+    EXPECT_EQ(sketch_client_next(c, &ev, 0), 0);
+    EXPECT_LT(clock::now() - t0, 1s);
+    for (int ms : {120, 40}) {  // a changed timeout is a changed SO_RCVTIMEO
+      t0 = clock::now();
+      EXPECT_EQ(sketch_client_next(c, &ev, ms), 0) << "nonblocking " << nonblocking;
+      const auto waited = clock::now() - t0;
+      EXPECT_GE(waited, std::chrono::milliseconds(ms)) << "nonblocking " << nonblocking;
+      EXPECT_LT(waited, std::chrono::milliseconds(ms) + 2s);
+    }
+  }
+  sketch_client_close(c);
+  idle.process().signal(SIGTERM);
+  EXPECT_EQ(idle.process().wait(), 0);
+
+  test::TempDir dir2;
+  Daemon d(dir2, {"--replay", kTrace, "--speed", "25", "--wait-clients", "1", "--exit-when-done"});
+  ASSERT_TRUE(d.ready()) << d.log();
+  c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  const int fd = sketch_client_fd(c);
+  ASSERT_EQ(::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK), 0);
+  const Received r = receive(c);
+  EXPECT_EQ(r.end, -SKETCH_CLIENT_ECLOSED);
+  EXPECT_EQ(r.samples.size(), decoded_samples(decode(kTrace)).size());
+  sketch_client_close(c);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
 
 // A client that never reads neither slows nor breaks the others; it loses motion samples,
 // never stroke begin/end, and is told how many it lost.
