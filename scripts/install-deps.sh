@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Installs the Debian packages listed in deps/debian-packages.txt that are missing.
-# Non-interactive and idempotent: a second run installs nothing and touches no network.
+# Installs the Debian packages listed in deps/debian-packages.txt that are missing,
+# and the live tests' guest kernel (scripts/guest-kernel.sh). Non-interactive and
+# idempotent: a second run installs nothing and touches no network.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 list="$here/deps/debian-packages.txt"
@@ -12,14 +13,18 @@ for pkg in "${wanted[@]}"; do
   [[ "$status" == "install ok installed" ]] || missing+=("$pkg")
 done
 
-if ((${#missing[@]} == 0)); then
-  echo "install-deps: all ${#wanted[@]} packages present"
-  exit 0
-fi
-
-echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
 sudo=""
 if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if ((${#missing[@]} == 0)); then
+  echo "install-deps: all ${#wanted[@]} packages present"
+else
+  echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+# The live tests' guest kernel: downloaded from Debian's archive once, never installed.
+if ! $sudo "$here/scripts/guest-kernel.sh" >/dev/null; then
+  $sudo apt-get update -qq
+  $sudo "$here/scripts/guest-kernel.sh" >/dev/null
+fi

@@ -5,6 +5,8 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 ./scripts/install-deps.sh
 jobs="$(nproc)"
+# The live tests (QEMU + uhid) fail instead of skipping when something they need is missing.
+export SKETCH_REQUIRE_LIVE=1
 for preset in release asan; do
   echo "=== $preset: configure and build"
   cmake --preset "$preset" -DSKETCH_BUILD_TESTS=ON >/dev/null

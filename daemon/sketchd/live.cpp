@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <iterator>
+#include <set>
 
 namespace sketch::daemon {
 
@@ -81,7 +82,11 @@ std::vector<Candidate> enumerate_tablets() {
   std::vector<Candidate> out;
   if (hid_init() != 0) return out;
   hid_device_info* list = hid_enumerate(0, 0);
+  std::set<std::string> seen;
   for (hid_device_info* d = list; d; d = d->next) {
+    // hidapi 0.13 lists a node once per top-level collection (usage page/usage pair);
+    // sketchd opens nodes, so each is listed once.
+    if (!d->path || !seen.insert(d->path).second) continue;
     Candidate c;
     c.path = d->path ? d->path : "";
     c.vendor_id = d->vendor_id;
@@ -117,8 +122,12 @@ LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id
   // Hotplug through libudev, not libusb: a hidraw node appears only after the kernel
   // driver bound the interface, and libudev tells us exactly then (subsystem hidraw);
   // libusb's hotplug fires for the USB device earlier, before there is anything to open.
+  // Events come from udevd once its rules have run (the node then has its permissions);
+  // a system without udevd (a minimal kiosk image, an initramfs, a container) gets the
+  // kernel's own uevents, sent after devtmpfs made the node.
   udev_ = udev_new();
-  if (udev_) monitor_ = udev_monitor_new_from_netlink(udev_, "udev");
+  const bool udevd = ::access("/run/udev/control", F_OK) == 0;
+  if (udev_) monitor_ = udev_monitor_new_from_netlink(udev_, udevd ? "udev" : "kernel");
   if (monitor_ && udev_monitor_filter_add_match_subsystem_devtype(monitor_, "hidraw", nullptr) == 0 &&
       udev_monitor_enable_receiving(monitor_) == 0) {
     const int fd = udev_monitor_get_fd(monitor_);

@@ -21,6 +21,18 @@
 
 namespace {
 
+// The STROKE_END reasons of the wire protocol (docs/protocol.md), as `sketch listen` prints them.
+const char* end_reason(int reason) {
+  switch (reason) {
+    case 0: return "tip up";
+    case 1: return "proximity out";
+    case 2: return "tool change";
+    case 3: return "device lost";
+    case 4: return "end of input";
+    default: return "unknown reason";
+  }
+}
+
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -119,8 +131,19 @@ int run_listen(const ListenOptions& o) {
   if (o.json) fmt::print("{}\n", sketch::session_header_json());
   sketch_event ev;
   long samples = 0;
+  // Output goes out whenever the stream pauses (a pipe or file is block-buffered): a reader
+  // at the other end sees each event as it happens, and a fast replay still costs one
+  // write per batch, not per sample.
+  auto next = [&] {
+    int n = sketch_client_next(c, &ev, 0);
+    if (n == 0) {
+      std::fflush(stdout);
+      n = sketch_client_next(c, &ev, -1);
+    }
+    return n;
+  };
   int r;
-  while ((r = sketch_client_next(c, &ev, -1)) == 1) {
+  while ((r = next()) == 1) {
     switch (ev.type) {
       case SKETCH_EVENT_DEVICE: {
         sketch::DeviceInfo d;
@@ -144,8 +167,10 @@ int run_listen(const ListenOptions& o) {
         if (o.json)
           fmt::print("{}\n", begin ? sketch::stroke_begin_json(int(st.device), int(st.stroke), st.t_us)
                                    : sketch::stroke_end_json(int(st.device), int(st.stroke), st.t_us));
+        else if (begin)
+          fmt::print("stroke {} begins on device {} at {} us\n", st.stroke, st.device, st.t_us);
         else
-          fmt::print("stroke {} {} on device {} at {} us\n", st.stroke, begin ? "begins" : "ends", st.device, st.t_us);
+          fmt::print("stroke {} ends on device {} at {} us ({})\n", st.stroke, st.device, st.t_us, end_reason(st.reason));
         break;
       }
       case SKETCH_EVENT_SAMPLE: {

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Fetches Debian 12's own kernel for the live tests (tests/live): the host kernel of a CI
+# VM may have no uhid, so the tests boot this one in QEMU and make virtual tablets with
+# /dev/uhid there. Downloads the linux-image package that linux-image-amd64 depends on
+# (apt-get download: nothing is installed on the host) and keeps only vmlinuz and the
+# three modules the guest loads. Idempotent: prints the directory and exits when present.
+#
+#   scripts/guest-kernel.sh [DIR]    (default: $SKETCH_GUEST_KERNEL or /var/cache/sketchform/guest-kernel)
+set -euo pipefail
+dir="${1:-${SKETCH_GUEST_KERNEL:-/var/cache/sketchform/guest-kernel}}"
+if [[ -f "$dir/vmlinuz" && -f "$dir/modules/uhid.ko" ]]; then
+  echo "$dir"
+  exit 0
+fi
+pkg="$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')"
+if [[ -z "$pkg" ]]; then
+  echo "guest-kernel: cannot resolve linux-image-amd64 (apt-get update?)" >&2
+  exit 1
+fi
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+(cd "$work" && apt-get download -q "$pkg" >/dev/null 2>&1) || {
+  echo "guest-kernel: apt-get download $pkg failed" >&2
+  exit 1
+}
+dpkg-deb -x "$work"/"$pkg"_*.deb "$work/root"
+mkdir -p "$dir/modules"
+cp "$work"/root/boot/vmlinuz-* "$dir/vmlinuz"
+hid="$(echo "$work"/root/lib/modules/*/kernel/drivers/hid)"
+for m in hid uhid hid-generic; do
+  if [[ -f "$hid/$m.ko" ]]; then cp "$hid/$m.ko" "$dir/modules/"
+  elif [[ -f "$hid/$m.ko.xz" ]]; then xz -dc "$hid/$m.ko.xz" >"$dir/modules/$m.ko"
+  else echo "guest-kernel: $pkg has no $m module" >&2; exit 1
+  fi
+done
+echo "$pkg" >"$dir/package"
+echo "$dir"

@@ -1,0 +1,60 @@
+#!/bin/busybox sh
+# /init of the live-test guest (tests/live/make-guest.sh builds the initramfs). Runs the
+# scenario against real hidraw nodes made by /dev/uhid, then prints every log between
+# "@@ FILE name" and "@@ END" on the serial console for the host test to read.
+/bin/busybox --install -s /bin
+export PATH=/usr/bin:/bin
+mount -t proc proc /proc
+mount -t sysfs sys /sys
+mount -t devtmpfs dev /dev
+mount -t tmpfs tmpfs /run
+mount -t tmpfs tmpfs /tmp
+for m in hid uhid hid-generic; do insmod /lib/modules/$m.ko || echo "@@ FAIL insmod $m"; done
+
+# Waits up to 30 s for a file to exist / to contain a pattern.
+wait_file() { i=0; while [ ! -e "$1" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done; }
+wait_grep() { i=0; while ! grep -q "$1" "$2" 2>/dev/null && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done; }
+
+S=/run/sketchd/samples.sock
+PEN=/data/Wacom_PenPartner__hidrecord.hid.txt
+
+# 1. A tablet plugged in before the daemon starts: --list sees it, the daemon opens it at
+#    start-up, and its reports reach two clients (binary and JSON) through the kernel.
+uhid-replay --speed 4 --wait-file /tmp/go1 /data/almond.hid.txt >/tmp/replay1.log 2>&1 &
+R1=$!
+wait_file /sys/class/hidraw/hidraw0
+sketchd --list >/tmp/list.txt 2>&1
+sketchd --socket $S >/tmp/sketchd.log 2>&1 &
+D=$!
+wait_file $S
+sketch listen --socket $S >/tmp/listen.txt 2>&1 &
+L1=$!
+sketch listen --socket $S --json >/tmp/listen.jsonl 2>&1 &
+L2=$!
+wait_grep "device 1 added" /tmp/listen.txt
+wait_grep '"type":"device"' /tmp/listen.jsonl
+touch /tmp/go1
+wait $R1
+
+# 2. Hotplug: a second tablet appears while the daemon runs, then is unplugged in the
+#    middle of a stroke.
+uhid-replay --speed 4 --unplug-after "$(cat /data/unplug_after)" $PEN >/tmp/replay2.log 2>&1
+sleep 0.5
+
+# 3. A tablet the device table initializes (Graphire4: feature report 02 02), here the
+#    PenStation2's descriptor under the Graphire4's id.
+uhid-replay --speed 4 --id 056a:0015 --unplug-after 50 $PEN >/tmp/replay3.log 2>&1
+sleep 0.5
+
+kill -TERM $D
+wait $D
+echo "sketchd exit $?" >/tmp/exit.txt
+wait $L1 $L2
+echo
+for f in list.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log exit.txt; do
+  echo "@@ FILE $f"
+  cat /tmp/$f
+  echo "@@ END"
+done
+echo "@@ DONE"
+poweroff -f

@@ -1,0 +1,199 @@
+// The live path of sketchd against real hidraw nodes: Debian's kernel booted in QEMU,
+// virtual tablets made with /dev/uhid from recorded traces (tests/live/uhid_replay.cpp),
+// the scenario in tests/live/guest-init.sh. Checks enumeration and --list, reading the
+// descriptor from sysfs, the samples of a device present at start (equal to `sketch
+// decode` of the same trace, timestamps taken at read), hotplug, an unplug mid-stroke
+// (the stroke ends as "device lost", the device is reported removed, the daemon goes on),
+// the device table's vendor init (feature report 02 02 reaches the device), and SIGTERM.
+//
+// Needs qemu-system-x86_64, a static busybox and the guest kernel (scripts/guest-kernel.sh);
+// skipped without them unless SKETCH_REQUIRE_LIVE=1 (scripts/test.sh sets it), then failed.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
+#include "hid/decode.hpp"
+#include "hid/trace.hpp"
+#include "support/process.hpp"
+#include "support/traces.hpp"
+
+using namespace sketch;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kAlmond = std::string(SKETCH_SOURCE_DIR) + "/examples/almond.hid.txt";
+const std::string kPenPartner = (test::bundled_traces() / "recordings" / "Wacom_PenPartner__hidrecord.hid.txt").string();
+
+std::string kernel_dir() {
+  const char* e = std::getenv("SKETCH_GUEST_KERNEL");
+  return e && *e ? e : "/var/cache/sketchform/guest-kernel";
+}
+
+// What is missing to run the guest, or empty.
+std::string missing_tools() {
+  if (std::system("command -v qemu-system-x86_64 >/dev/null 2>&1") != 0) return "qemu-system-x86_64 (qemu-system-x86)";
+  if (std::system("command -v busybox >/dev/null 2>&1") != 0) return "busybox (busybox-static)";
+  if (!fs::exists(kernel_dir() + "/vmlinuz")) return "the guest kernel (scripts/guest-kernel.sh)";
+  return {};
+}
+
+struct LiveSample {
+  int device = 0;
+  bool in_stroke = false;
+  std::int64_t t_us = 0;
+  double x = 0, y = 0, pressure = 0;
+};
+
+std::vector<LiveSample> json_samples(const std::string& jsonl) {
+  std::vector<LiveSample> out;
+  std::istringstream in(jsonl);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || j.value("type", "") != "sample") continue;
+    out.push_back({j["device"].get<int>(), !j["stroke"].is_null(), j["t_us"].get<std::int64_t>(), j["x"].get<double>(),
+                   j["y"].get<double>(), j["pressure"].get<double>()});
+  }
+  return out;
+}
+
+std::vector<hid::PenEvent> decoded_samples(const hid::Trace& t) {
+  std::vector<hid::PenEvent> out;
+  for (const auto& e : hid::decode_trace(t).events)
+    if (e.type == hid::PenEvent::Type::sample) out.push_back(e);
+  return out;
+}
+
+// The trace's first `n` reports, as a device unplugged after them sent them.
+hid::Trace first_reports(const hid::Trace& t, std::size_t n) {
+  hid::Trace cut = t;
+  cut.devices.resize(1);
+  cut.devices[0].events.resize(std::min(n, cut.devices[0].events.size()));
+  return cut;
+}
+
+// A report in the middle of the trace's first stroke (17 samples): the unplug happens there.
+std::size_t mid_stroke_report(const hid::Trace& t) {
+  std::string why;
+  auto dec = hid::DeviceDecoder::create(t.devices[0], 1, {}, why);
+  std::vector<hid::PenEvent> ev;
+  std::size_t open_since = 0;
+  bool open = false;
+  for (std::size_t i = 0; i < t.devices[0].events.size(); ++i) {
+    ev.clear();
+    dec->feed(t.devices[0].data(t.devices[0].events[i]), t.devices[0].events[i].t_us, ev);
+    for (const auto& e : ev) {
+      if (e.type == hid::PenEvent::Type::stroke_begin) open = true, open_since = i;
+      if (e.type == hid::PenEvent::Type::stroke_end) open = false;
+    }
+    if (open && i - open_since == 8) return i + 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+TEST(Live, UhidTabletsThroughTheKernel) {
+  if (const std::string m = missing_tools(); !m.empty()) {
+    const char* req = std::getenv("SKETCH_REQUIRE_LIVE");
+    if (req && std::string(req) == "1") FAIL() << "SKETCH_REQUIRE_LIVE=1 but this machine lacks " << m;
+    GTEST_SKIP() << "needs " << m;
+  }
+  auto almond = hid::read_trace_file(kAlmond);
+  auto pen = hid::read_trace_file(kPenPartner);
+  ASSERT_TRUE(almond && pen);
+  const std::size_t unplug_after = mid_stroke_report(*pen);
+  ASSERT_GT(unplug_after, 0u);
+
+  test::TempDir dir;
+  const std::string initrd = (dir / "guest.cpio.gz").string(), serial = (dir / "serial.log").string();
+  const std::string make = fmt::format("bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} 2>&1", SKETCH_SOURCE_DIR,
+                                       initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY, UHID_REPLAY_BINARY,
+                                       unplug_after, kAlmond, kPenPartner);
+  ASSERT_EQ(std::system(make.c_str()), 0) << make;
+  // TCG (no KVM on CI machines): two emulated CPUs, the serial console on stdout.
+  const std::string qemu = fmt::format(
+      "timeout 600 qemu-system-x86_64 -M q35 -m 512 -smp 2 -nographic -no-reboot -net none -kernel {}/vmlinuz "
+      "-initrd {} -append 'console=ttyS0 quiet panic=-1' </dev/null >{} 2>&1",
+      kernel_dir(), initrd, serial);
+  ASSERT_EQ(std::system(qemu.c_str()), 0) << qemu;
+
+  std::ifstream in(serial);
+  std::map<std::string, std::string> files;
+  std::string line, current;
+  bool done = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    // The console's first line starts with the firmware's terminal escapes.
+    if (const auto at = line.find("@@ FILE "); at != std::string::npos) current = line.substr(at + 8), files[current];
+    else if (line == "@@ END") current.clear();
+    else if (line == "@@ DONE") done = true;
+    else if (line.rfind("@@ FAIL", 0) == 0) ADD_FAILURE() << line;
+    else if (!current.empty()) files[current] += line + "\n";
+  }
+  ASSERT_TRUE(done) << "the guest did not finish; serial log: " << serial;
+  const std::string context = "\nsketchd.log:\n" + files["sketchd.log"] + "listen.txt (head):\n" +
+                              files["listen.txt"].substr(0, 2000);
+
+  // --list: the tablet plugged in before the daemon, openable.
+  EXPECT_NE(files["list.txt"].find("28bd:0042"), std::string::npos) << files["list.txt"];
+  EXPECT_EQ(files["list.txt"].find("permission"), std::string::npos) << files["list.txt"];
+
+  // 1. The device present at start: every sample equal to the offline decode, in order.
+  const auto live = json_samples(files["listen.jsonl"]);
+  const auto want = decoded_samples(*almond);
+  std::vector<LiveSample> dev1, dev2;
+  for (const auto& s : live) {
+    if (s.device == 1) dev1.push_back(s);
+    if (s.device == 2) dev2.push_back(s);
+  }
+  ASSERT_EQ(dev1.size(), want.size()) << context;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    ASSERT_DOUBLE_EQ(dev1[i].x, want[i].sample.x) << i;
+    ASSERT_DOUBLE_EQ(dev1[i].y, want[i].sample.y) << i;
+    ASSERT_DOUBLE_EQ(dev1[i].pressure, want[i].sample.pressure) << i;
+    ASSERT_EQ(dev1[i].in_stroke, want[i].sample.stroke.has_value()) << i;
+    if (i) {
+      ASSERT_GE(dev1[i].t_us, dev1[i - 1].t_us) << i;
+    }
+  }
+  // Timestamps are taken at read: the span follows the replay (recorded span / --speed 4),
+  // within what an emulated machine's scheduling adds or a late first read removes.
+  const double span = double(dev1.back().t_us - dev1.front().t_us);
+  const double recorded = double(want.back().t_us - want.front().t_us) / 4;
+  EXPECT_GT(span, 0.7 * recorded);
+  EXPECT_LT(span, 2.0 * recorded);
+
+  // 2. Hotplug, then an unplug mid-stroke: the samples of the reports sent, the open
+  //    stroke ended as "device lost", the device reported removed.
+  const auto want2 = decoded_samples(first_reports(*pen, unplug_after));
+  ASSERT_FALSE(want2.empty());
+  ASSERT_TRUE(want2.back().sample.stroke.has_value());  // the unplug is mid-stroke
+  EXPECT_NE(files["replay2.log"].find(fmt::format("SENT {}", unplug_after)), std::string::npos) << files["replay2.log"];
+  ASSERT_EQ(dev2.size(), want2.size()) << context;
+  for (std::size_t i = 0; i < want2.size(); ++i) {
+    ASSERT_DOUBLE_EQ(dev2[i].x, want2[i].sample.x) << i;
+    ASSERT_DOUBLE_EQ(dev2[i].y, want2[i].sample.y) << i;
+  }
+  const std::string& text = files["listen.txt"];
+  EXPECT_NE(text.find("device 2 added: Wacom PenStation2 (056a:0061)"), std::string::npos) << context;
+  EXPECT_TRUE(std::regex_search(text, std::regex(R"(stroke \d+ ends on device 2 at \d+ us \(device lost\))"))) << context;
+  EXPECT_NE(text.find("device 2 removed"), std::string::npos) << context;
+
+  // 3. Vendor init from the device table: the Graphire4's feature report reached the
+  //    device before its reports were read; the daemon, still running, opened it.
+  EXPECT_NE(files["replay3.log"].find("SET_REPORT 02 02"), std::string::npos) << files["replay3.log"];
+  EXPECT_NE(text.find("device 3 added: Wacom Graphire4 4x5 (056a:0015)"), std::string::npos) << context;
+  EXPECT_NE(text.find("device 3 removed"), std::string::npos) << context;
+
+  // SIGTERM: a clean exit.
+  EXPECT_EQ(files["exit.txt"], "sketchd exit 0\n") << context;
+}
