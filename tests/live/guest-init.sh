@@ -19,12 +19,17 @@ S=/run/sketchd/samples.sock
 PEN=/data/Wacom_PenPartner__hidrecord.hid.txt
 
 # 1. A tablet plugged in before the daemon starts: --list sees it, the daemon opens it at
-#    start-up, and its reports reach two clients (binary and JSON) through the kernel.
+#    start-up (and records it), and its reports reach two clients (binary and JSON).
 uhid-replay --speed 4 --wait-file /tmp/go1 /data/almond.hid.txt >/tmp/replay1.log 2>&1 &
 R1=$!
 wait_file /sys/class/hidraw/hidraw0
 sketchd --list >/tmp/list.txt 2>&1
-sketchd --socket $S >/tmp/sketchd.log 2>&1 &
+# ... and as a user the node's permissions (root 0600, no udev rules here) keep out.
+mkdir -p /etc
+echo "nobody:x:65534:65534:nobody:/:/bin/sh" >/etc/passwd
+echo "nogroup:x:65534:" >/etc/group
+su -s /bin/sh nobody -c "sketchd --list" >/tmp/list-nobody.txt 2>&1
+sketchd --socket $S --record /tmp/rec >/tmp/sketchd.log 2>&1 &
 D=$!
 wait_file $S
 sketch listen --socket $S >/tmp/listen.txt 2>&1 &
@@ -51,9 +56,14 @@ wait $D
 echo "sketchd exit $?" >/tmp/exit.txt
 wait $L1 $L2
 echo
-for f in list.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log exit.txt; do
+for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log exit.txt; do
   echo "@@ FILE $f"
   cat /tmp/$f
+  echo "@@ END"
+done
+for f in /tmp/rec/*; do
+  echo "@@ FILE rec/${f##*/}"
+  cat "$f"
   echo "@@ END"
 done
 echo "@@ DONE"

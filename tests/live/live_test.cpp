@@ -4,7 +4,8 @@
 // descriptor from sysfs, the samples of a device present at start (equal to `sketch
 // decode` of the same trace, timestamps taken at read), hotplug, an unplug mid-stroke
 // (the stroke ends as "device lost", the device is reported removed, the daemon goes on),
-// the device table's vendor init (feature report 02 02 reaches the device), and SIGTERM.
+// the device table's vendor init (XP-Pen output report, Wacom feature report), --record
+// (the reports byte for byte), --list without permission, and SIGTERM.
 //
 // Needs qemu-system-x86_64, a static busybox and the guest kernel (scripts/guest-kernel.sh);
 // skipped without them unless SKETCH_REQUIRE_LIVE=1 (scripts/test.sh sets it), then failed.
@@ -15,6 +16,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -146,6 +148,45 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   // --list: the tablet plugged in before the daemon, openable.
   EXPECT_NE(files["list.txt"].find("28bd:0042"), std::string::npos) << files["list.txt"];
   EXPECT_EQ(files["list.txt"].find("permission"), std::string::npos) << files["list.txt"];
+
+  // The same as a user without access: the reason and the way out.
+  EXPECT_NE(files["list-nobody.txt"].find("permission denied: install the udev rules"), std::string::npos)
+      << files["list-nobody.txt"];
+  // The device table's init for the Deco 01: the XP-Pen output report.
+  EXPECT_NE(files["replay1.log"].find("OUTPUT 02 b0 02"), std::string::npos) << files["replay1.log"];
+
+  // --record: one hid-recorder trace per live device, the reports byte for byte.
+  auto recording = [&](const std::string& prefix) -> std::optional<hid::Trace> {
+    for (const auto& [name, text] : files)
+      if (name.rfind("rec/" + prefix, 0) == 0) {
+        const fs::path p = dir / "recorded.hid.txt";
+        std::ofstream(p) << text;
+        auto t = hid::read_trace_file(p.string());
+        if (t) return *t;
+        ADD_FAILURE() << name << ":" << t.error().position << ": " << t.error().reason;
+      }
+    return std::nullopt;
+  };
+  auto check_recording = [&](const std::string& prefix, const hid::Trace& original, std::size_t reports) {
+    auto rec = recording(prefix);
+    ASSERT_TRUE(rec) << "no recording " << prefix;
+    ASSERT_EQ(rec->devices.size(), 1u);
+    const auto& r = rec->devices[0];
+    const auto& o = original.devices[0];
+    EXPECT_EQ(r.descriptor, o.descriptor);
+    EXPECT_EQ(r.vendor_id, o.vendor_id);
+    EXPECT_EQ(r.product_id, o.product_id);
+    ASSERT_EQ(r.events.size(), reports) << prefix;
+    for (std::size_t i = 0; i < reports; ++i) {
+      const auto a = r.data(r.events[i]), b = o.data(o.events[i]);
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << prefix << " report " << i;
+      if (i) {
+        ASSERT_GE(r.events[i].t_us, r.events[i - 1].t_us);
+      }
+    }
+  };
+  check_recording("28bd-0042-", *almond, almond->devices[0].events.size());
+  check_recording("056a-0061-", *pen, unplug_after);
 
   // 1. The device present at start: every sample equal to the offline decode, in order.
   const auto live = json_samples(files["listen.jsonl"]);

@@ -16,6 +16,7 @@ busybox="$(command -v busybox || true)"
 }
 root="$(mktemp -d)"
 trap 'rm -rf "$root"' EXIT
+chmod 755 "$root"  # mktemp made it 0700: the guest's unprivileged user must get in
 mkdir -p "$root"/{bin,usr/bin,proc,sys,dev,tmp,run,data,lib/modules}
 cp "$busybox" "$root/bin/busybox"
 for bin in "$sketchd" "$sketch" "$replay"; do
