@@ -18,6 +18,7 @@ namespace sketch {
 namespace {
 
 constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+constexpr double kSnap = 0.2;  // nodes closer to the outline than this many spacings snap onto it
 
 // Nodes (x0 + i·h, y0 + j·h); inside by the even-odd rule over all loops (holes, islands);
 // on each grid edge whose two nodes differ, the outline crossing nearest the inside node.
@@ -27,11 +28,16 @@ struct Grid {
   std::vector<std::uint8_t> inside;  // nx*ny
   std::vector<double> cross_h;       // edge (i,j)-(i+1,j): x of the crossing, NaN if none
   std::vector<double> cross_v;       // edge (i,j)-(i,j+1): y of the crossing
+  // Nodes within kSnap·h of the outline, snapped onto it: outside, with one rim vertex at
+  // `snap` (the nearest crossing on their edges, a point of the outline) standing for
+  // every crossing on their edges. NaN x when the node is not snapped.
+  std::vector<Vec2> snap;
 
   std::size_t id(int i, int j) const { return std::size_t(j) * nx + i; }
   double x(int i) const { return x0 + i * h; }
   double y(int j) const { return y0 + j * h; }
   bool in(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny && inside[id(i, j)]; }
+  bool snapped(std::size_t k) const { return !std::isnan(snap[k].x); }
 
   Grid(const std::vector<Polygon>& loops, double spacing) : h(spacing) {
     double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
@@ -91,6 +97,80 @@ struct Grid {
       for (int i = 0; i + 1 < nx; ++i)
         if (inside[id(i, j)] != inside[id(i + 1, j)] && std::isnan(cross_h[id(i, j)]))
           cross_h[id(i, j)] = 0.5 * (x(i) + x(i + 1));
+    snap_to_outline(loops);
+  }
+
+  // Where the outline passes within kSnap·h of a node, a cut cell would have two points
+  // that close — the slivers of a plain cut-cell mesh (angles down to 1e-6°) and a badly
+  // conditioned 1/θ in the operator. Such a node moves onto the outline instead: it leaves
+  // the domain, and its edges to inside nodes end at it (θ = 1) through one shared rim
+  // vertex placed at its nearest crossing, which lies on the outline. Only where the rim
+  // stays one arc through it: a node between two parts of the domain (a slit thinner than
+  // the grid passing through it, a pinhole) keeps its crossings, or the parts would touch.
+  void snap_to_outline(const std::vector<Polygon>& loops) {
+    const double lim = kSnap * h;
+    const std::size_t n = inside.size();
+    std::vector<Vec2> nearest(n, Vec2{kNone, kNone});
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        double best = lim;
+        auto consider = [&](double c, bool horizontal) {
+          if (std::isnan(c)) return;
+          const double d = std::abs(c - (horizontal ? x(i) : y(j)));
+          if (d < best) best = d, nearest[id(i, j)] = horizontal ? Vec2{c, y(j)} : Vec2{x(i), c};
+        };
+        consider(cross_h[id(i, j)], true);
+        if (i > 0) consider(cross_h[id(i - 1, j)], true);
+        consider(cross_v[id(i, j)], false);
+        if (j > 0) consider(cross_v[id(i, j - 1)], false);
+      }
+    // A snapped node's inside neighbours (E, N, W, S) must be none or one contiguous arc of
+    // one to three, and a cell between two of them whose far corner is outside (a saddle once the
+    // node is out) must have its centre inside, so the mesher makes it one polygon.
+    auto one_arc = [&](int i, int j) {
+      static constexpr int di[4] = {1, 0, -1, 0}, dj[4] = {0, 1, 0, -1};
+      bool nb[4];
+      int count = 0, starts = 0;
+      for (int q = 0; q < 4; ++q) count += nb[q] = in(i + di[q], j + dj[q]);
+      for (int q = 0; q < 4; ++q) starts += nb[q] && !nb[(q + 3) % 4];
+      if (count == 0) return true;  // an inside node alone (a tip finer than the grid): it goes
+      if (count == 4 || starts != 1) return false;
+      for (int q = 0; q < 4; ++q)
+        if (nb[q] && nb[(q + 1) % 4] && !in(i + di[q] + di[(q + 1) % 4], j + dj[q] + dj[(q + 1) % 4])) {
+          const Vec2 centre{x(i) + 0.5 * h * (di[q] + di[(q + 1) % 4]), y(j) + 0.5 * h * (dj[q] + dj[(q + 1) % 4])};
+          bool centre_in = false;
+          for (const auto& l : loops) centre_in = centre_in != contains(l, centre);
+          if (!centre_in) return false;
+        }
+      return true;
+    };
+    snap.assign(n, Vec2{kNone, kNone});
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t k = id(i, j);
+        if (std::isnan(nearest[k].x)) continue;
+        const std::uint8_t was = inside[k];
+        inside[k] = 0, snap[k] = nearest[k];
+        bool good = one_arc(i, j);  // and the snapped nodes around still have one arc each
+        for (int b = -1; b <= 1 && good; ++b)
+          for (int a = -1; a <= 1 && good; ++a)
+            if ((a || b) && i + a >= 0 && j + b >= 0 && i + a < nx && j + b < ny && snapped(id(i + a, j + b)))
+              good = one_arc(i + a, j + b);
+        if (!good) inside[k] = was, snap[k] = Vec2{kNone, kNone};
+      }
+    // Edges at a snapped node: a crossing at the node if the other end is inside, else none.
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t a = id(i, j);
+        if (i + 1 < nx && (snapped(a) || snapped(id(i + 1, j)))) {
+          const std::size_t b = id(i + 1, j);
+          cross_h[a] = inside[a] == inside[b] ? kNone : inside[a] ? x(i + 1) : x(i);
+        }
+        if (j + 1 < ny && (snapped(a) || snapped(id(i, j + 1)))) {
+          const std::size_t b = id(i, j + 1);
+          cross_v[a] = inside[a] == inside[b] ? kNone : inside[a] ? y(j + 1) : y(j);
+        }
+      }
   }
 
   // Distance fraction θ ∈ (0,1] from inside node (i,j) to the outline toward a neighbour.
@@ -310,8 +390,30 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
         front[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), z), +1, false);
         back[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), -z), -1, false);
       }
-      if (!std::isnan(g.cross_h[k])) rim_h[k] = mesh.add_vertex(Vec3(g.cross_h[k], g.y(j), 0), 0, true);
-      if (!std::isnan(g.cross_v[k])) rim_v[k] = mesh.add_vertex(Vec3(g.x(i), g.cross_v[k], 0), 0, true);
+    }
+  // Rim vertices: one per crossing, or the snapped node's one for every edge at it (made
+  // when first used: a snapped node with no inside neighbour has none).
+  std::vector<std::uint32_t> snap_v(N, UINT32_MAX);
+  auto snap_vertex = [&](std::size_t k) {
+    if (snap_v[k] == UINT32_MAX) snap_v[k] = mesh.add_vertex(Vec3(g.snap[k].x, g.snap[k].y, 0), 0, true);
+    return snap_v[k];
+  };
+  std::vector<Vec2> rim_h_at(N), rim_v_at(N);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      const std::size_t k = g.id(i, j);
+      if (!std::isnan(g.cross_h[k])) {
+        const std::size_t other = g.id(i + 1, j);
+        const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
+        rim_h_at[k] = s < N ? g.snap[s] : Vec2{g.cross_h[k], g.y(j)};
+        rim_h[k] = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(rim_h_at[k].x, rim_h_at[k].y, 0), 0, true);
+      }
+      if (!std::isnan(g.cross_v[k])) {
+        const std::size_t other = g.id(i, j + 1);
+        const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
+        rim_v_at[k] = s < N ? g.snap[s] : Vec2{g.x(i), g.cross_v[k]};
+        rim_v[k] = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(rim_v_at[k].x, rim_v_at[k].y, 0), 0, true);
+      }
     }
 
   struct Item {
@@ -335,15 +437,17 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
         const std::size_t k = g.id(ci[q], cj[q]);
         if (g.inside[k]) poly.push_back({front[k], back[k], g.x(ci[q]), g.y(cj[q]), u[k]});
         std::uint32_t rv = UINT32_MAX;
-        double rx = 0, ry = 0;
+        Vec2 at;
         switch (q) {
-          case 0: rv = rim_h[g.id(i, j)], rx = g.cross_h[g.id(i, j)], ry = g.y(j); break;
-          case 1: rv = rim_v[g.id(i + 1, j)], rx = g.x(i + 1), ry = g.cross_v[g.id(i + 1, j)]; break;
-          case 2: rv = rim_h[g.id(i, j + 1)], rx = g.cross_h[g.id(i, j + 1)], ry = g.y(j + 1); break;
-          case 3: rv = rim_v[g.id(i, j)], rx = g.x(i), ry = g.cross_v[g.id(i, j)]; break;
+          case 0: rv = rim_h[g.id(i, j)], at = rim_h_at[g.id(i, j)]; break;
+          case 1: rv = rim_v[g.id(i + 1, j)], at = rim_v_at[g.id(i + 1, j)]; break;
+          case 2: rv = rim_h[g.id(i, j + 1)], at = rim_h_at[g.id(i, j + 1)]; break;
+          case 3: rv = rim_v[g.id(i, j)], at = rim_v_at[g.id(i, j)]; break;
         }
-        if (rv != UINT32_MAX) poly.push_back({rv, rv, rx, ry, 0.0});
+        // The two edges at a snapped corner bring its one rim vertex twice: keep it once.
+        if (rv != UINT32_MAX && (poly.empty() || poly.back().f != rv)) poly.push_back({rv, rv, at.x, at.y, 0.0});
       }
+      if (poly.size() > 1 && poly.front().f == poly.back().f) poly.pop_back();
       if (n_in == 4) {  // a whole cell: two triangles
         add_tri(poly[0], poly[1], poly[2]);
         add_tri(poly[0], poly[2], poly[3]);

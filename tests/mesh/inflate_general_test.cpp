@@ -55,32 +55,40 @@ std::vector<Vec2> spiral() {
 
 }  // namespace
 
+// No slivers: grid nodes the outline passes within 0.2 spacings of snap onto it, so no cut
+// cell has two points closer than that. Without the snapping these outlines — straight
+// edges along grid lines, corners on nodes — had angles of 0° to 0.3°; with it the least
+// angle is 1.5°–7.4° at SLS 1–4 (the steep triangles between the rim, z = 0, and the first
+// nodes of z = IC·√u, which rises vertically there). The bound leaves a third of that.
+constexpr double kMinAngleDeg = 1.0;
+
 TEST(InflateGeneral, AnyOutlineIsAClosedManifold) {
   const auto auto_ = InflateMethod::automatic;
   {
     Model m = model_of({kC}, auto_);
     EXPECT_EQ(m.method_used, InflateMethod::general);  // the sweep cannot mesh a "C"
-    expect_closed_manifold(m.mesh, 1, 0);
+    EXPECT_GT(expect_closed_manifold(m.mesh, 1, 0).min_angle_deg, kMinAngleDeg);
   }
-  for (const auto& shape : {star({512, 384}, 300, 120, 5), kY, kHand, spiral()}) {
-    Model m = model_of({shape}, auto_);
-    EXPECT_EQ(m.method_used, InflateMethod::general);
-    expect_closed_manifold(m.mesh, 1, 0);
-  }
+  for (double sls : {1.0, 2.0, 4.0})
+    for (const auto& shape : {kC, star({512, 384}, 300, 120, 5), kY, kHand, spiral()}) {
+      Model m = model_of({shape}, auto_, 0.5, sls);
+      EXPECT_EQ(m.method_used, InflateMethod::general);
+      EXPECT_GT(expect_closed_manifold(m.mesh, 1, 0).min_angle_deg, kMinAngleDeg) << "SLS " << sls;
+    }
 }
 
 TEST(InflateGeneral, HolesAndSeveralObjects) {
   // A ring: the inner outline drawn in the silhouette phase is a hole → genus 1.
   Model ring = model_of({test::circle({512, 384}, 250), test::circle({512, 384}, 110)}, InflateMethod::automatic);
   EXPECT_EQ(ring.method_used, InflateMethod::general);
-  expect_closed_manifold(ring.mesh, 1, 1);
+  EXPECT_GT(expect_closed_manifold(ring.mesh, 1, 1).min_angle_deg, kMinAngleDeg);
   // Two blobs: two objects in one mesh.
   Model two = model_of({test::circle({280, 384}, 150), test::ellipse({750, 384}, 180, 120)}, InflateMethod::general);
-  expect_closed_manifold(two.mesh, 2, 0);
+  EXPECT_GT(expect_closed_manifold(two.mesh, 2, 0).min_angle_deg, kMinAngleDeg);
   // A ring with an island in its hole: 2 objects, genus 1 in total.
   Model island = model_of({test::circle({512, 384}, 300), test::circle({512, 384}, 180), test::circle({512, 384}, 80)},
                           InflateMethod::general);
-  expect_closed_manifold(island.mesh, 2, 1);
+  EXPECT_GT(expect_closed_manifold(island.mesh, 2, 1).min_angle_deg, kMinAngleDeg);
 }
 
 // A disk with IC = 1 is still a sphere: −Δu = 4 has the solution u = r² − ρ², so z = √u.
@@ -167,3 +175,4 @@ TEST(InflateGeneral, IsDeterministic) {
   ASSERT_EQ(a.mesh.vertices.size(), b.mesh.vertices.size());
   for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) ASSERT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
 }
+
