@@ -101,7 +101,7 @@ struct Grid {
   }
 
   // Where the outline passes within kSnap·h of a node, a cut cell would have two points
-  // that close — the slivers of a plain cut-cell mesh (angles down to 1e-6°) and a badly
+  // that close — the slivers of a plain cut-cell mesh (angles down to 0°) and a badly
   // conditioned 1/θ in the operator. Such a node moves onto the outline instead: it leaves
   // the domain, and its edges to inside nodes end at it (θ = 1) through one shared rim
   // vertex placed at its nearest crossing, which lies on the outline. Only where the rim
@@ -125,8 +125,8 @@ struct Grid {
         if (j > 0) consider(cross_v[id(i, j - 1)], false);
       }
     // A snapped node's inside neighbours (E, N, W, S) must be none or one contiguous arc of
-    // one to three, and a cell between two of them whose far corner is outside (a saddle once the
-    // node is out) must have its centre inside, so the mesher makes it one polygon.
+    // one to three, and a cell between two of them whose far corner is outside (a saddle
+    // once the node is out) must have its centre inside, so the mesher makes it one polygon.
     auto one_arc = [&](int i, int j) {
       static constexpr int di[4] = {1, 0, -1, 0}, dj[4] = {0, 1, 0, -1};
       bool nb[4];
