@@ -9,15 +9,15 @@
 //
 // Needs qemu-system-x86_64, a static busybox and the guest kernel (scripts/guest-kernel.sh);
 // skipped without them unless SKETCH_REQUIRE_LIVE=1 (scripts/test.sh sets it), then failed.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -32,7 +32,8 @@ namespace fs = std::filesystem;
 namespace {
 
 const std::string kAlmond = std::string(SKETCH_SOURCE_DIR) + "/examples/almond.hid.txt";
-const std::string kPenPartner = (test::bundled_traces() / "recordings" / "Wacom_PenPartner__hidrecord.hid.txt").string();
+const std::string kPenPartner =
+    (test::bundled_traces() / "recordings" / "Wacom_PenPartner__hidrecord.hid.txt").string();
 
 std::string kernel_dir() {
   const char* e = std::getenv("SKETCH_GUEST_KERNEL");
@@ -41,7 +42,8 @@ std::string kernel_dir() {
 
 // What is missing to run the guest, or empty.
 std::string missing_tools() {
-  if (std::system("command -v qemu-system-x86_64 >/dev/null 2>&1") != 0) return "qemu-system-x86_64 (qemu-system-x86)";
+  if (std::system("command -v qemu-system-x86_64 >/dev/null 2>&1") != 0)
+    return "qemu-system-x86_64 (qemu-system-x86)";
   if (std::system("command -v busybox >/dev/null 2>&1") != 0) return "busybox (busybox-static)";
   if (!fs::exists(kernel_dir() + "/vmlinuz")) return "the guest kernel (scripts/guest-kernel.sh)";
   return {};
@@ -61,8 +63,8 @@ std::vector<LiveSample> json_samples(const std::string& jsonl) {
   while (std::getline(in, line)) {
     const auto j = nlohmann::json::parse(line, nullptr, false);
     if (j.is_discarded() || j.value("type", "") != "sample") continue;
-    out.push_back({j["device"].get<int>(), !j["stroke"].is_null(), j["t_us"].get<std::int64_t>(), j["x"].get<double>(),
-                   j["y"].get<double>(), j["pressure"].get<double>()});
+    out.push_back({j["device"].get<int>(), !j["stroke"].is_null(), j["t_us"].get<std::int64_t>(),
+                   j["x"].get<double>(), j["y"].get<double>(), j["pressure"].get<double>()});
   }
   return out;
 }
@@ -106,7 +108,8 @@ std::size_t mid_stroke_report(const hid::Trace& t) {
 TEST(Live, UhidTabletsThroughTheKernel) {
   if (const std::string m = missing_tools(); !m.empty()) {
     const char* req = std::getenv("SKETCH_REQUIRE_LIVE");
-    if (req && std::string(req) == "1") FAIL() << "SKETCH_REQUIRE_LIVE=1 but this machine lacks " << m;
+    if (req && std::string(req) == "1")
+      FAIL() << "SKETCH_REQUIRE_LIVE=1 but this machine lacks " << m;
     GTEST_SKIP() << "needs " << m;
   }
   auto almond = hid::read_trace_file(kAlmond);
@@ -116,14 +119,17 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   ASSERT_GT(unplug_after, 0u);
 
   test::TempDir dir;
-  const std::string initrd = (dir / "guest.cpio.gz").string(), serial = (dir / "serial.log").string();
-  const std::string make = fmt::format("bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} 2>&1", SKETCH_SOURCE_DIR,
-                                       initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY, UHID_REPLAY_BINARY,
-                                       unplug_after, kAlmond, kPenPartner);
+  const std::string initrd = (dir / "guest.cpio.gz").string(),
+                    serial = (dir / "serial.log").string();
+  const std::string make =
+      fmt::format("bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} 2>&1",
+                  SKETCH_SOURCE_DIR, initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY,
+                  UHID_REPLAY_BINARY, unplug_after, kAlmond, kPenPartner);
   ASSERT_EQ(std::system(make.c_str()), 0) << make;
   // TCG (no KVM on CI machines): two emulated CPUs, the serial console on stdout.
   const std::string qemu = fmt::format(
-      "timeout 600 qemu-system-x86_64 -M q35 -m 512 -smp 2 -nographic -no-reboot -net none -kernel {}/vmlinuz "
+      "timeout 600 qemu-system-x86_64 -M q35 -m 512 -smp 2 -nographic -no-reboot -net none -kernel "
+      "{}/vmlinuz "
       "-initrd {} -append 'console=ttyS0 quiet panic=-1' </dev/null >{} 2>&1",
       kernel_dir(), initrd, serial);
   ASSERT_EQ(std::system(qemu.c_str()), 0) << qemu;
@@ -135,11 +141,16 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   while (std::getline(in, line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     // The console's first line starts with the firmware's terminal escapes.
-    if (const auto at = line.find("@@ FILE "); at != std::string::npos) current = line.substr(at + 8), files[current];
-    else if (line == "@@ END") current.clear();
-    else if (line == "@@ DONE") done = true;
-    else if (line.rfind("@@ FAIL", 0) == 0) ADD_FAILURE() << line;
-    else if (!current.empty()) files[current] += line + "\n";
+    if (const auto at = line.find("@@ FILE "); at != std::string::npos)
+      current = line.substr(at + 8), files[current];
+    else if (line == "@@ END")
+      current.clear();
+    else if (line == "@@ DONE")
+      done = true;
+    else if (line.rfind("@@ FAIL", 0) == 0)
+      ADD_FAILURE() << line;
+    else if (!current.empty())
+      files[current] += line + "\n";
   }
   ASSERT_TRUE(done) << "the guest did not finish; serial log: " << serial;
   const std::string context = "\nsketchd.log:\n" + files["sketchd.log"] + "listen.txt (head):\n" +
@@ -150,10 +161,12 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   EXPECT_EQ(files["list.txt"].find("permission"), std::string::npos) << files["list.txt"];
 
   // The same as a user without access: the reason and the way out.
-  EXPECT_NE(files["list-nobody.txt"].find("permission denied: install the udev rules"), std::string::npos)
+  EXPECT_NE(files["list-nobody.txt"].find("permission denied: install the udev rules"),
+            std::string::npos)
       << files["list-nobody.txt"];
   // The device table's init for the Deco 01: the XP-Pen output report.
-  EXPECT_NE(files["replay1.log"].find("OUTPUT 02 b0 02"), std::string::npos) << files["replay1.log"];
+  EXPECT_NE(files["replay1.log"].find("OUTPUT 02 b0 02"), std::string::npos)
+      << files["replay1.log"];
 
   // --record: one hid-recorder trace per live device, the reports byte for byte.
   auto recording = [&](const std::string& prefix) -> std::optional<hid::Trace> {
@@ -167,7 +180,8 @@ TEST(Live, UhidTabletsThroughTheKernel) {
       }
     return std::nullopt;
   };
-  auto check_recording = [&](const std::string& prefix, const hid::Trace& original, std::size_t reports) {
+  auto check_recording = [&](const std::string& prefix, const hid::Trace& original,
+                             std::size_t reports) {
     auto rec = recording(prefix);
     ASSERT_TRUE(rec) << "no recording " << prefix;
     ASSERT_EQ(rec->devices.size(), 1u);
@@ -218,21 +232,27 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   const auto want2 = decoded_samples(first_reports(*pen, unplug_after));
   ASSERT_FALSE(want2.empty());
   ASSERT_TRUE(want2.back().sample.stroke.has_value());  // the unplug is mid-stroke
-  EXPECT_NE(files["replay2.log"].find(fmt::format("SENT {}", unplug_after)), std::string::npos) << files["replay2.log"];
+  EXPECT_NE(files["replay2.log"].find(fmt::format("SENT {}", unplug_after)), std::string::npos)
+      << files["replay2.log"];
   ASSERT_EQ(dev2.size(), want2.size()) << context;
   for (std::size_t i = 0; i < want2.size(); ++i) {
     ASSERT_DOUBLE_EQ(dev2[i].x, want2[i].sample.x) << i;
     ASSERT_DOUBLE_EQ(dev2[i].y, want2[i].sample.y) << i;
   }
   const std::string& text = files["listen.txt"];
-  EXPECT_NE(text.find("device 2 added: Wacom PenStation2 (056a:0061)"), std::string::npos) << context;
-  EXPECT_TRUE(std::regex_search(text, std::regex(R"(stroke \d+ ends on device 2 at \d+ us \(device lost\))"))) << context;
+  EXPECT_NE(text.find("device 2 added: Wacom PenStation2 (056a:0061)"), std::string::npos)
+      << context;
+  EXPECT_TRUE(std::regex_search(
+      text, std::regex(R"(stroke \d+ ends on device 2 at \d+ us \(device lost\))")))
+      << context;
   EXPECT_NE(text.find("device 2 removed"), std::string::npos) << context;
 
   // 3. Vendor init from the device table: the Graphire4's feature report reached the
   //    device before its reports were read; the daemon, still running, opened it.
-  EXPECT_NE(files["replay3.log"].find("SET_REPORT 02 02"), std::string::npos) << files["replay3.log"];
-  EXPECT_NE(text.find("device 3 added: Wacom Graphire4 4x5 (056a:0015)"), std::string::npos) << context;
+  EXPECT_NE(files["replay3.log"].find("SET_REPORT 02 02"), std::string::npos)
+      << files["replay3.log"];
+  EXPECT_NE(text.find("device 3 added: Wacom Graphire4 4x5 (056a:0015)"), std::string::npos)
+      << context;
   EXPECT_NE(text.find("device 3 removed"), std::string::npos) << context;
 
   // SIGTERM: a clean exit.

@@ -39,7 +39,8 @@ std::int64_t now_us() {
 bool write_event(int fd, const uhid_event& ev) {
   const ssize_t n = ::write(fd, &ev, sizeof ev);
   if (n != static_cast<ssize_t>(sizeof ev)) {
-    std::fprintf(stderr, "uhid-replay: write to /dev/uhid failed: %s\n", n < 0 ? std::strerror(errno) : "short write");
+    std::fprintf(stderr, "uhid-replay: write to /dev/uhid failed: %s\n",
+                 n < 0 ? std::strerror(errno) : "short write");
     return false;
   }
   return true;
@@ -61,8 +62,12 @@ bool handle(int fd, bool& opened) {
   const ssize_t n = ::read(fd, &ev, sizeof ev);
   if (n < 0) return errno == EAGAIN || errno == EINTR;
   switch (ev.type) {
-    case UHID_OPEN: opened = true; break;
-    case UHID_CLOSE: opened = false; break;
+    case UHID_OPEN:
+      opened = true;
+      break;
+    case UHID_CLOSE:
+      opened = false;
+      break;
     case UHID_OUTPUT:
       std::printf("OUTPUT %s\n", hex(ev.u.output.data, ev.u.output.size).c_str());
       break;
@@ -83,7 +88,8 @@ bool handle(int fd, bool& opened) {
       if (!write_event(fd, r)) return false;
       break;
     }
-    default: break;  // START, STOP
+    default:
+      break;  // START, STOP
   }
   std::fflush(stdout);
   return true;
@@ -124,28 +130,41 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
-    if (a == "--speed") speed = std::atof(next());
-    else if (a == "--unplug-after") unplug_after = std::atol(next());
-    else if (a == "--hold-ms") hold_ms = std::atol(next());
-    else if (a == "--wait-file") wait_file = next();
+    if (a == "--speed")
+      speed = std::atof(next());
+    else if (a == "--unplug-after")
+      unplug_after = std::atol(next());
+    else if (a == "--hold-ms")
+      hold_ms = std::atol(next());
+    else if (a == "--wait-file")
+      wait_file = next();
     else if (a == "--id") {
       unsigned long v = 0, p = 0;
-      if (std::sscanf(next(), "%lx:%lx", &v, &p) != 2) return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;
+      if (std::sscanf(next(), "%lx:%lx", &v, &p) != 2)
+        return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;
       vid = static_cast<long>(v), pid = static_cast<long>(p);
-    } else path = a;
+    } else
+      path = a;
   }
   if (path.empty() || !(speed > 0)) {
-    std::fprintf(stderr,
-                 "usage: uhid-replay TRACE [--id VID:PID] [--speed X] [--unplug-after N] [--hold-ms MS] "
-                 "[--wait-file PATH]\n");
+    std::fprintf(
+        stderr,
+        "usage: uhid-replay TRACE [--id VID:PID] [--speed X] [--unplug-after N] [--hold-ms MS] "
+        "[--wait-file PATH]\n");
     return 2;
   }
   auto trace = sketch::hid::read_trace_file(path);
-  if (!trace) return std::fprintf(stderr, "uhid-replay: %s:%zu: %s\n", path.c_str(), trace.error().position, trace.error().reason.c_str()), 1;
+  if (!trace)
+    return std::fprintf(stderr, "uhid-replay: %s:%zu: %s\n", path.c_str(), trace.error().position,
+                        trace.error().reason.c_str()),
+           1;
   if (trace->devices.empty() || !trace->devices[0].has_descriptor)
-    return std::fprintf(stderr, "uhid-replay: %s: no device with a report descriptor\n", path.c_str()), 1;
+    return std::fprintf(stderr, "uhid-replay: %s: no device with a report descriptor\n",
+                        path.c_str()),
+           1;
   const sketch::hid::TraceDevice& d = trace->devices[0];
-  if (d.descriptor.size() > HID_MAX_DESCRIPTOR_SIZE) return std::fprintf(stderr, "uhid-replay: descriptor too long\n"), 1;
+  if (d.descriptor.size() > HID_MAX_DESCRIPTOR_SIZE)
+    return std::fprintf(stderr, "uhid-replay: descriptor too long\n"), 1;
 
   const int fd = ::open("/dev/uhid", O_RDWR | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return std::fprintf(stderr, "uhid-replay: /dev/uhid: %s\n", std::strerror(errno)), 1;
@@ -153,7 +172,8 @@ int main(int argc, char** argv) {
   create.type = UHID_CREATE2;
   std::snprintf(reinterpret_cast<char*>(create.u.create2.name), sizeof create.u.create2.name, "%s",
                 d.name.empty() ? "uhid-replay" : d.name.c_str());
-  std::snprintf(reinterpret_cast<char*>(create.u.create2.phys), sizeof create.u.create2.phys, "uhid-replay/input0");
+  std::snprintf(reinterpret_cast<char*>(create.u.create2.phys), sizeof create.u.create2.phys,
+                "uhid-replay/input0");
   create.u.create2.rd_size = static_cast<__u16>(d.descriptor.size());
   create.u.create2.bus = static_cast<__u16>(d.bus.value_or(3));
   create.u.create2.vendor = static_cast<__u32>(vid >= 0 ? vid : d.vendor_id.value_or(0));
@@ -163,7 +183,8 @@ int main(int argc, char** argv) {
 
   bool opened = false;
   for (int i = 0; !wait_file.empty() && ::access(wait_file.c_str(), F_OK) != 0; ++i) {
-    if (i == 600) return std::fprintf(stderr, "uhid-replay: %s did not appear in 60 s\n", wait_file.c_str()), 1;
+    if (i == 600)
+      return std::fprintf(stderr, "uhid-replay: %s did not appear in 60 s\n", wait_file.c_str()), 1;
     serve(fd, opened, now_us() + 100'000);
   }
   if (!serve(fd, opened, -1)) return 1;
