@@ -3,12 +3,12 @@
 # VM may have no uhid, so the tests boot this one in QEMU and make virtual tablets with
 # /dev/uhid there. Downloads the linux-image package that linux-image-amd64 depends on
 # (apt-get download: nothing is installed on the host) and keeps only vmlinuz and the
-# three modules the guest loads. Idempotent: prints the directory and exits when present.
+# modules the guest loads. Idempotent: prints the directory and exits when present.
 #
 #   scripts/guest-kernel.sh [DIR]    (default: $SKETCH_GUEST_KERNEL or /var/cache/sketchform/guest-kernel)
 set -euo pipefail
 dir="${1:-${SKETCH_GUEST_KERNEL:-/var/cache/sketchform/guest-kernel}}"
-if [[ -f "$dir/vmlinuz" && -f "$dir/modules/uhid.ko" ]]; then
+if [[ -f "$dir/vmlinuz" && -f "$dir/modules/uhid.ko" && -f "$dir/modules/vhci-hcd.ko" ]]; then
   echo "$dir"
   exit 0
 fi
@@ -26,11 +26,15 @@ trap 'rm -rf "$work"' EXIT
 dpkg-deb -x "$work"/"$pkg"_*.deb "$work/root"
 mkdir -p "$dir/modules"
 cp "$work"/root/boot/vmlinuz-* "$dir/vmlinuz"
-hid="$(echo "$work"/root/lib/modules/*/kernel/drivers/hid)"
-for m in hid uhid hid-generic; do
-  if [[ -f "$hid/$m.ko" ]]; then cp "$hid/$m.ko" "$dir/modules/"
-  elif [[ -f "$hid/$m.ko.xz" ]]; then xz -dc "$hid/$m.ko.xz" >"$dir/modules/$m.ko"
-  else echo "guest-kernel: $pkg has no $m module" >&2; exit 1
+drivers="$(echo "$work"/root/lib/modules/*/kernel/drivers)"
+# HID and uhid; USB core, the USB/IP virtual host controller and usbhid (a whole emulated
+# USB tablet), in the order the guest loads them.
+for m in hid/hid hid/uhid hid/hid-generic usb/common/usb-common usb/core/usbcore usb/usbip/usbip-core \
+         usb/usbip/vhci-hcd hid/usbhid/usbhid; do
+  name="${m##*/}"
+  if [[ -f "$drivers/$m.ko" ]]; then cp "$drivers/$m.ko" "$dir/modules/"
+  elif [[ -f "$drivers/$m.ko.xz" ]]; then xz -dc "$drivers/$m.ko.xz" >"$dir/modules/$name.ko"
+  else echo "guest-kernel: $pkg has no $name module" >&2; exit 1
   fi
 done
 echo "$pkg" >"$dir/package"

@@ -81,11 +81,14 @@ add_dependencies(e2e_tests sketchd sketch_cli)
 # missing, unless SKETCH_REQUIRE_LIVE=1.
 add_executable(uhid-replay live/uhid_replay.cpp)
 target_link_libraries(uhid-replay PRIVATE sketch_hid sketch_warnings)
+add_executable(usbip-tablet live/usbip_tablet.cpp)
+target_link_libraries(usbip-tablet PRIVATE sketch_hid sketch_warnings)
 sketch_test(live_tests live/live_test.cpp)
 target_link_libraries(live_tests PRIVATE sketch_hid nlohmann_json::nlohmann_json)
 target_compile_definitions(live_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>"
-                           SKETCH_BINARY="$<TARGET_FILE:sketch_cli>" UHID_REPLAY_BINARY="$<TARGET_FILE:uhid-replay>")
-add_dependencies(live_tests sketchd sketch_cli uhid-replay)
+                           SKETCH_BINARY="$<TARGET_FILE:sketch_cli>" UHID_REPLAY_BINARY="$<TARGET_FILE:uhid-replay>"
+                           USBIP_TABLET_BINARY="$<TARGET_FILE:usbip-tablet>")
+add_dependencies(live_tests sketchd sketch_cli uhid-replay usbip-tablet)
 
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)

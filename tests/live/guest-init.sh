@@ -9,7 +9,9 @@ mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
 mount -t tmpfs tmpfs /run
 mount -t tmpfs tmpfs /tmp
-for m in hid uhid hid-generic; do insmod /lib/modules/$m.ko || echo "@@ FAIL insmod $m"; done
+for m in hid uhid hid-generic usb-common usbcore usbip-core vhci-hcd usbhid; do
+  insmod /lib/modules/$m.ko || echo "@@ FAIL insmod $m"
+done
 
 # Waits up to 30 s for a file to exist / to contain a pattern.
 wait_file() { i=0; while [ ! -e "$1" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done; }
@@ -51,12 +53,18 @@ sleep 0.5
 uhid-replay --speed 4 --id 056a:0015 --unplug-after 50 $PEN >/tmp/replay3.log 2>&1
 sleep 0.5
 
+# 4. A whole USB tablet through the kernel's USB stack (USB/IP): the device table's init
+#    reads its parameter string 200 with libusb, which switches it to vendor mode and
+#    gives the ranges; at the end it is unplugged.
+usbip-tablet --speed 4 --after-string 200 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
+sleep 0.5
+
 kill -TERM $D
 wait $D
 echo "sketchd exit $?" >/tmp/exit.txt
 wait $L1 $L2
 echo
-for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log exit.txt; do
+for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log exit.txt; do
   echo "@@ FILE $f"
   cat /tmp/$f
   echo "@@ END"

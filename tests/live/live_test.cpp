@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -103,6 +104,60 @@ std::size_t mid_stroke_report(const hid::Trace& t) {
   return 0;
 }
 
+// A Huion in vendor mode, made from the almond's samples: an opaque vendor report
+// descriptor (report 8, as the tablets' interface 0 has), the v2 reports (status, X, Y,
+// pressure, high bytes of X and Y, tilt) and the parameter string 200 that gives the
+// ranges — the id 256c:006d is shared by several models, so the device table has none.
+hid::Trace huion_from(const std::vector<hid::PenEvent>& samples) {
+  hid::Trace t;
+  t.devices.resize(1);
+  hid::TraceDevice& d = t.devices[0];
+  d.name = "Huion Tablet_H640P";
+  d.bus = 3, d.vendor_id = 0x256c, d.product_id = 0x006d;
+  d.descriptor = {0x06, 0x00, 0xff, 0x09, 0x01, 0xa1, 0x01, 0x85, 0x08, 0x75, 0x08, 0x95,
+                  0x0b, 0x15, 0x00, 0x26, 0xff, 0x00, 0x09, 0x01, 0x81, 0x02, 0xc0};
+  d.has_descriptor = true;
+  constexpr int kX = 40000, kY = 25000, kP = 8191, kLpi = 5080;
+  d.strings[200] = {18,
+                    0x03,
+                    kX & 0xff,
+                    (kX >> 8) & 0xff,
+                    0,
+                    kY & 0xff,
+                    (kY >> 8) & 0xff,
+                    0,
+                    kP & 0xff,
+                    kP >> 8,
+                    kLpi & 0xff,
+                    kLpi >> 8,
+                    0,
+                    0,
+                    0,
+                    0,
+                    0,
+                    0};
+  for (const auto& e : samples) {
+    const auto x = static_cast<int>(std::lround(e.sample.x * kX));
+    const auto y = static_cast<int>(std::lround(e.sample.y * kY));
+    const auto p = static_cast<int>(std::lround(e.sample.pressure * kP));
+    const std::uint8_t status = 0x80 | (e.sample.stroke ? 0x01 : 0x00);
+    const std::uint8_t r[12] = {0x08,
+                                status,
+                                std::uint8_t(x),
+                                std::uint8_t(x >> 8),
+                                std::uint8_t(y),
+                                std::uint8_t(y >> 8),
+                                std::uint8_t(p),
+                                std::uint8_t(p >> 8),
+                                std::uint8_t(x >> 16),
+                                std::uint8_t(y >> 16),
+                                0,
+                                0};
+    d.add_event(e.t_us, r);
+  }
+  return t;
+}
+
 }  // namespace
 
 TEST(Live, UhidTabletsThroughTheKernel) {
@@ -119,12 +174,18 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   ASSERT_GT(unplug_after, 0u);
 
   test::TempDir dir;
+  const hid::Trace huion = huion_from(decoded_samples(*almond));
+  const std::string huion_file = (dir / "huion-usb.hid.txt").string();
+  {
+    std::ofstream out(huion_file);
+    hid::write_trace(out, huion);
+  }
   const std::string initrd = (dir / "guest.cpio.gz").string(),
                     serial = (dir / "serial.log").string();
-  const std::string make =
-      fmt::format("bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} 2>&1",
-                  SKETCH_SOURCE_DIR, initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY,
-                  UHID_REPLAY_BINARY, unplug_after, kAlmond, kPenPartner);
+  const std::string make = fmt::format(
+      "bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} {} {} 2>&1", SKETCH_SOURCE_DIR,
+      initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY, UHID_REPLAY_BINARY, USBIP_TABLET_BINARY,
+      unplug_after, kAlmond, kPenPartner, huion_file);
   ASSERT_EQ(std::system(make.c_str()), 0) << make;
   // TCG (no KVM on CI machines): two emulated CPUs, the serial console on stdout.
   const std::string qemu = fmt::format(
@@ -134,6 +195,9 @@ TEST(Live, UhidTabletsThroughTheKernel) {
       kernel_dir(), initrd, serial);
   ASSERT_EQ(std::system(qemu.c_str()), 0) << qemu;
 
+  // SKETCH_LIVE_LOG=FILE keeps the guest's console (the temporary directory goes).
+  if (const char* keep = std::getenv("SKETCH_LIVE_LOG"); keep && *keep)
+    fs::copy_file(serial, keep, fs::copy_options::overwrite_existing);
   std::ifstream in(serial);
   std::map<std::string, std::string> files;
   std::string line, current;
@@ -254,6 +318,27 @@ TEST(Live, UhidTabletsThroughTheKernel) {
   EXPECT_NE(text.find("device 3 added: Wacom Graphire4 4x5 (056a:0015)"), std::string::npos)
       << context;
   EXPECT_NE(text.find("device 3 removed"), std::string::npos) << context;
+
+  // 4. The USB tablet: the daemon read its parameter string 200 through libusb before
+  //    the tablet sent anything (it starts its vendor reports only then), decoded them as
+  //    huion-v2 with the string's ranges — every sample equal to the offline decode of
+  //    the same reports and string — and saw the USB unplug.
+  EXPECT_NE(files["usbip.log"].find("STRING 200"), std::string::npos) << files["usbip.log"];
+  EXPECT_NE(files["usbip.log"].find(fmt::format("SENT {}", want.size())), std::string::npos)
+      << files["usbip.log"];
+  const auto want4 = decoded_samples(huion);
+  std::vector<LiveSample> dev4;
+  for (const auto& s : live)
+    if (s.device == 4) dev4.push_back(s);
+  ASSERT_EQ(dev4.size(), want4.size()) << context << files["usbip.log"];
+  for (std::size_t i = 0; i < want4.size(); ++i) {
+    ASSERT_DOUBLE_EQ(dev4[i].x, want4[i].sample.x) << i;
+    ASSERT_DOUBLE_EQ(dev4[i].y, want4[i].sample.y) << i;
+    ASSERT_DOUBLE_EQ(dev4[i].pressure, want4[i].sample.pressure) << i;
+  }
+  EXPECT_NE(text.find("device 4 added"), std::string::npos) << context;
+  EXPECT_NE(text.find("device 4 removed"), std::string::npos) << context;
+  EXPECT_NE(files["sketchd.log"].find("huion-v2"), std::string::npos) << context;
 
   // SIGTERM: a clean exit.
   EXPECT_EQ(files["exit.txt"], "sketchd exit 0\n") << context;

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Builds the initramfs the live tests boot in QEMU: busybox, the freshly built sketchd,
-# sketch and uhid-replay with the shared libraries they link (copied from this machine),
-# the guest kernel's hid/uhid/hid-generic modules, the traces, and tests/live/guest-init.sh
+# sketch, uhid-replay and usbip-tablet with the shared libraries they link (copied from this machine),
+# the guest kernel's HID, uhid, USB and USB/IP modules, the traces, and tests/live/guest-init.sh
 # as /init.
 #
-#   make-guest.sh OUT.cpio.gz KERNEL_DIR SKETCHD SKETCH UHID_REPLAY UNPLUG_AFTER TRACE...
+#   make-guest.sh OUT.cpio.gz KERNEL_DIR SKETCHD SKETCH UHID_REPLAY USBIP_TABLET UNPLUG_AFTER TRACE...
 set -euo pipefail
-out="$1" kernel="$2" sketchd="$3" sketch="$4" replay="$5" unplug_after="$6"
-shift 6
+out="$1" kernel="$2" sketchd="$3" sketch="$4" replay="$5" usbip="$6" unplug_after="$7"
+shift 7
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 busybox="$(command -v busybox || true)"
 [[ -n "$busybox" ]] && file -L "$busybox" | grep -q 'statically linked' || {
@@ -19,7 +19,7 @@ trap 'rm -rf "$root"' EXIT
 chmod 755 "$root"  # mktemp made it 0700: the guest's unprivileged user must get in
 mkdir -p "$root"/{bin,usr/bin,proc,sys,dev,tmp,run,data,lib/modules}
 cp "$busybox" "$root/bin/busybox"
-for bin in "$sketchd" "$sketch" "$replay"; do
+for bin in "$sketchd" "$sketch" "$replay" "$usbip"; do
   cp "$bin" "$root/usr/bin/"
   # Every library the program loads, at the same path, and the dynamic loader.
   ldd "$bin" | awk '/=> \// {print $3} /^\t\/lib/ {print $1}' | while read -r lib; do
