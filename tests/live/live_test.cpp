@@ -160,7 +160,7 @@ hid::Trace huion_from(const std::vector<hid::PenEvent>& samples) {
 
 }  // namespace
 
-TEST(Live, UhidTabletsThroughTheKernel) {
+TEST(Live, TabletsThroughARealKernel) {
   if (const std::string m = missing_tools(); !m.empty()) {
     const char* req = std::getenv("SKETCH_REQUIRE_LIVE");
     if (req && std::string(req) == "1")
