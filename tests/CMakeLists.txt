@@ -83,8 +83,12 @@ add_executable(uhid-replay live/uhid_replay.cpp)
 target_link_libraries(uhid-replay PRIVATE sketch_hid sketch_warnings)
 add_executable(usbip-tablet live/usbip_tablet.cpp)
 target_link_libraries(usbip-tablet PRIVATE sketch_hid sketch_warnings)
-sketch_test(live_tests live/live_test.cpp)
-target_link_libraries(live_tests PRIVATE sketch_hid nlohmann_json::nlohmann_json)
+# Alone (RUN_SERIAL): the guest's emulated CPUs must not be starved by other tests, or a
+# reader falls behind the kernel's hidraw buffer (64 reports), which drops what overflows.
+add_executable(live_tests live/live_test.cpp)
+target_link_libraries(live_tests PRIVATE sketch_model sketch_test_support GTest::gtest_main sketch_warnings
+                      sketch_hid nlohmann_json::nlohmann_json)
+gtest_discover_tests(live_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 target_compile_definitions(live_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>"
                            SKETCH_BINARY="$<TARGET_FILE:sketch_cli>" UHID_REPLAY_BINARY="$<TARGET_FILE:uhid-replay>"
                            USBIP_TABLET_BINARY="$<TARGET_FILE:usbip-tablet>")

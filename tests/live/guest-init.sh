@@ -22,7 +22,7 @@ PEN=/data/Wacom_PenPartner__hidrecord.hid.txt
 
 # 1. A tablet plugged in before the daemon starts: --list sees it, the daemon opens it at
 #    start-up (and records it), and its reports reach two clients (binary and JSON).
-uhid-replay --speed 4 --wait-file /tmp/go1 /data/almond.hid.txt >/tmp/replay1.log 2>&1 &
+uhid-replay --speed 2 --wait-file /tmp/go1 /data/almond.hid.txt >/tmp/replay1.log 2>&1 &
 R1=$!
 wait_file /sys/class/hidraw/hidraw0
 sketchd --list >/tmp/list.txt 2>&1
@@ -56,7 +56,7 @@ sleep 0.5
 # 4. A whole USB tablet through the kernel's USB stack (USB/IP): the device table's init
 #    reads its parameter string 200 with libusb, which switches it to vendor mode and
 #    gives the ranges; at the end it is unplugged.
-usbip-tablet --speed 4 --after-string 200 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
+usbip-tablet --speed 2 --after-string 200 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
 sleep 0.5
 
 kill -TERM $D

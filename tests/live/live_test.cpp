@@ -284,10 +284,10 @@ TEST(Live, TabletsThroughARealKernel) {
       ASSERT_GE(dev1[i].t_us, dev1[i - 1].t_us) << i;
     }
   }
-  // Timestamps are taken at read: the span follows the replay (recorded span / --speed 4),
+  // Timestamps are taken at read: the span follows the replay (recorded span / --speed 2),
   // within what an emulated machine's scheduling adds or a late first read removes.
   const double span = double(dev1.back().t_us - dev1.front().t_us);
-  const double recorded = double(want.back().t_us - want.front().t_us) / 4;
+  const double recorded = double(want.back().t_us - want.front().t_us) / 2;
   EXPECT_GT(span, 0.7 * recorded);
   EXPECT_LT(span, 2.0 * recorded);
 
