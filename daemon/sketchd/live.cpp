@@ -217,8 +217,10 @@ void LiveDevices::scan() {
     fmt::print(stderr, "sketchd: {} ({}, {})\n", c.path, dev->decoder->info().name, dev->decoder->protocol());
     const std::string path = c.path;
     loop_.add(dev->fd, EPOLLIN, [this, path](std::uint32_t ev) {
-      if (ev & (EPOLLERR | EPOLLHUP)) return close_device(path, hid::StrokeEndReason::device_lost);
-      on_readable(path);
+      // An unplugged node still hands out the reports it holds (EPOLLIN with EPOLLHUP):
+      // they are read first, so an unplug loses nothing that reached the node.
+      if (ev & EPOLLIN) on_readable(path);
+      if ((ev & (EPOLLERR | EPOLLHUP)) && devices_.count(path)) close_device(path, hid::StrokeEndReason::device_lost);
     });
     devices_[path] = std::move(dev);
   }

@@ -44,8 +44,8 @@ touch /tmp/go1
 wait $R1
 
 # 2. Hotplug: a second tablet appears while the daemon runs, then is unplugged in the
-#    middle of a stroke.
-uhid-replay --speed 4 --unplug-after "$(cat /data/unplug_after)" $PEN >/tmp/replay2.log 2>&1
+#    middle of a stroke, its last reports written back to back just before.
+uhid-replay --speed 4 --unplug-after "$(cat /data/unplug_after)" --burst-end 60 $PEN >/tmp/replay2.log 2>&1
 sleep 0.5
 
 # 3. A tablet the device table initializes (Graphire4: feature report 02 02), here the
@@ -55,8 +55,9 @@ sleep 0.5
 
 # 4. A whole USB tablet through the kernel's USB stack (USB/IP): the device table's init
 #    reads its parameter string 200 with libusb, which switches it to vendor mode and
-#    gives the ranges; at the end it is unplugged.
-usbip-tablet --speed 2 --after-string 200 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
+#    gives the ranges; its last 64 reports come back to back and it is unplugged at once,
+#    so reports are still queued in the kernel when the device goes.
+usbip-tablet --speed 2 --after-string 200 --burst-end 64 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
 sleep 0.5
 
 kill -TERM $D

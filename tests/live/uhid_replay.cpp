@@ -4,7 +4,7 @@
 // Test helper for tests/live (runs inside the QEMU guest); not installed.
 //
 //   uhid-replay TRACE [--id VID:PID] [--speed X] [--unplug-after N] [--hold-ms MS]
-//               [--wait-file PATH]
+//               [--wait-file PATH] [--burst-end N]
 //
 // Waits until someone opens the hidraw node (UHID_OPEN) and, with --wait-file, until PATH
 // exists (the test's clients are connected), then sends the trace's reports
@@ -12,7 +12,9 @@
 // after the N-th report (mid-stroke, if the trace is in a stroke there); otherwise the
 // device stays --hold-ms after the last report, then goes. Feature and output reports the
 // host sends are printed ("SET_REPORT 02 02") and acknowledged; GET_REPORT is answered
-// with an error, as a device without that report would.
+// with an error, as a device without that report would. --burst-end N writes the last N
+// reports (before the end or the unplug) back to back: they are still queued in the
+// kernel when the device goes, and must not be lost.
 #include <fcntl.h>
 #include <linux/uhid.h>
 #include <poll.h>
@@ -118,7 +120,7 @@ bool serve(int fd, bool& opened, std::int64_t until_us) {
 int main(int argc, char** argv) {
   std::string path;
   double speed = 1;
-  long unplug_after = -1, hold_ms = 300;
+  long unplug_after = -1, hold_ms = 300, burst_end = 0;
   long vid = -1, pid = -1;
   std::string wait_file;
   for (int i = 1; i < argc; ++i) {
@@ -136,6 +138,8 @@ int main(int argc, char** argv) {
       unplug_after = std::atol(next());
     else if (a == "--hold-ms")
       hold_ms = std::atol(next());
+    else if (a == "--burst-end")
+      burst_end = std::atol(next());
     else if (a == "--wait-file")
       wait_file = next();
     else if (a == "--id") {
@@ -150,7 +154,7 @@ int main(int argc, char** argv) {
     std::fprintf(
         stderr,
         "usage: uhid-replay TRACE [--id VID:PID] [--speed X] [--unplug-after N] [--hold-ms MS] "
-        "[--wait-file PATH]\n");
+        "[--wait-file PATH] [--burst-end N]\n");
     return 2;
   }
   auto trace = sketch::hid::read_trace_file(path);
@@ -192,8 +196,12 @@ int main(int argc, char** argv) {
   long sent = 0;
   const std::int64_t t0 = now_us();
   const std::int64_t first = d.events.empty() ? 0 : d.events.front().t_us;
+  const long total = unplug_after >= 0 ? std::min<long>(unplug_after, long(d.events.size()))
+                                       : long(d.events.size());
   for (const auto& e : d.events) {
-    if (!serve(fd, opened, t0 + static_cast<std::int64_t>((e.t_us - first) / speed))) return 1;
+    const bool burst = sent + burst_end >= total;
+    if (!burst && !serve(fd, opened, t0 + static_cast<std::int64_t>((e.t_us - first) / speed)))
+      return 1;
     const auto data = d.data(e);
     uhid_event in{};
     in.type = UHID_INPUT2;

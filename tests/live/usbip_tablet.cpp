@@ -6,10 +6,12 @@
 // to vendor mode) — and plays the trace's reports on its interrupt IN endpoint. Test helper
 // for tests/live (runs inside the QEMU guest); not installed.
 //
-//   usbip-tablet TRACE [--speed X] [--after-string N]
+//   usbip-tablet TRACE [--speed X] [--after-string N] [--burst-end N]
 //
 // With --after-string N the reports start only once string descriptor N was read, as a
-// Huion starts its vendor reports. When the reports are played the tablet is unplugged
+// Huion starts its vendor reports. --burst-end N sends the last N reports back to back, as
+// fast as the host takes them, and unplugs right after: reports still queued in the
+// kernel when the device goes must not be lost. When the reports are played the tablet is unplugged
 // (the socket closes and vhci-hcd disconnects the device). Prints each string descriptor
 // request ("STRING 200") and "SENT n" at the end.
 #include <arpa/inet.h>
@@ -89,6 +91,7 @@ int main(int argc, char** argv) {
   std::string path;
   double speed = 1;
   int after_string = -1;
+  std::size_t burst_end = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--speed" && i + 1 < argc)
@@ -99,7 +102,8 @@ int main(int argc, char** argv) {
       path = a;
   }
   if (path.empty() || !(speed > 0)) {
-    std::fprintf(stderr, "usage: usbip-tablet TRACE [--speed X] [--after-string N]\n");
+    std::fprintf(stderr,
+                 "usage: usbip-tablet TRACE [--speed X] [--after-string N] [--burst-end N]\n");
     return 2;
   }
   auto trace = sketch::hid::read_trace_file(path);
@@ -198,7 +202,8 @@ int main(int argc, char** argv) {
       if (t0 < 0) t0 = now_us() + 200'000;  // let the opener finish its set-up
       const std::int64_t due =
           t0 + static_cast<std::int64_t>((d.events[next].t_us - first) / speed);
-      const std::int64_t wait = due - now_us();
+      const bool burst = next + burst_end >= d.events.size();
+      const std::int64_t wait = burst ? 0 : due - now_us();
       if (wait <= 0) {
         const auto data = d.data(d.events[next++]);
         if (!reply(fd, in_urbs.front(), 0, {data.begin(), data.end()})) break;
