@@ -80,9 +80,9 @@ add_dependencies(e2e_tests sketchd sketch_cli)
 # virtual tablets from traces (tests/live). Skipped where QEMU or the guest kernel is
 # missing, unless SKETCH_REQUIRE_LIVE=1.
 add_executable(uhid-replay live/uhid_replay.cpp)
-target_link_libraries(uhid-replay PRIVATE sketch_hid sketch_warnings)
+target_link_libraries(uhid-replay PRIVATE sketch_hid CLI11::CLI11 sketch_warnings)
 add_executable(usbip-tablet live/usbip_tablet.cpp)
-target_link_libraries(usbip-tablet PRIVATE sketch_hid sketch_warnings)
+target_link_libraries(usbip-tablet PRIVATE sketch_hid CLI11::CLI11 sketch_warnings)
 # Alone (RUN_SERIAL): the guest's emulated CPUs must not be starved by other tests, or a
 # reader falls behind the kernel's hidraw buffer (64 reports), which drops what overflows.
 add_executable(live_tests live/live_test.cpp)

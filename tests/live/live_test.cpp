@@ -114,45 +114,25 @@ hid::Trace huion_from(const std::vector<hid::PenEvent>& samples) {
   hid::TraceDevice& d = t.devices[0];
   d.name = "Huion Tablet_H640P";
   d.bus = 3, d.vendor_id = 0x256c, d.product_id = 0x006d;
+  // clang-format off
   d.descriptor = {0x06, 0x00, 0xff, 0x09, 0x01, 0xa1, 0x01, 0x85, 0x08, 0x75, 0x08, 0x95,
                   0x0b, 0x15, 0x00, 0x26, 0xff, 0x00, 0x09, 0x01, 0x81, 0x02, 0xc0};
   d.has_descriptor = true;
   constexpr int kX = 40000, kY = 25000, kP = 8191, kLpi = 5080;
-  d.strings[200] = {18,
-                    0x03,
-                    kX & 0xff,
-                    (kX >> 8) & 0xff,
-                    0,
-                    kY & 0xff,
-                    (kY >> 8) & 0xff,
-                    0,
-                    kP & 0xff,
-                    kP >> 8,
-                    kLpi & 0xff,
-                    kLpi >> 8,
-                    0,
-                    0,
-                    0,
-                    0,
-                    0,
-                    0};
+  d.strings[200] = {18, 0x03, kX & 0xff, (kX >> 8) & 0xff, 0, kY & 0xff, (kY >> 8) & 0xff, 0,
+                    kP & 0xff, kP >> 8, kLpi & 0xff, kLpi >> 8, 0, 0, 0, 0, 0, 0};
+  // clang-format on
   for (const auto& e : samples) {
     const auto x = static_cast<int>(std::lround(e.sample.x * kX));
     const auto y = static_cast<int>(std::lround(e.sample.y * kY));
     const auto p = static_cast<int>(std::lround(e.sample.pressure * kP));
     const std::uint8_t status = 0x80 | (e.sample.stroke ? 0x01 : 0x00);
-    const std::uint8_t r[12] = {0x08,
-                                status,
-                                std::uint8_t(x),
-                                std::uint8_t(x >> 8),
-                                std::uint8_t(y),
-                                std::uint8_t(y >> 8),
-                                std::uint8_t(p),
-                                std::uint8_t(p >> 8),
-                                std::uint8_t(x >> 16),
-                                std::uint8_t(y >> 16),
-                                0,
-                                0};
+    // clang-format off
+    const std::uint8_t r[12] = {0x08, status, std::uint8_t(x), std::uint8_t(x >> 8),
+                                std::uint8_t(y), std::uint8_t(y >> 8), std::uint8_t(p),
+                                std::uint8_t(p >> 8), std::uint8_t(x >> 16), std::uint8_t(y >> 16),
+                                0, 0};
+    // clang-format on
     d.add_event(e.t_us, r);
   }
   return t;

@@ -16,10 +16,12 @@
 // reports (before the end or the unplug) back to back: they are still queued in the
 // kernel when the device goes, and must not be lost.
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <linux/uhid.h>
 #include <poll.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -48,16 +50,6 @@ bool write_event(int fd, const uhid_event& ev) {
   return true;
 }
 
-std::string hex(const std::uint8_t* p, std::size_t n) {
-  std::string s;
-  char b[4];
-  for (std::size_t i = 0; i < n; ++i) {
-    std::snprintf(b, sizeof b, i ? " %02x" : "%02x", p[i]);
-    s += b;
-  }
-  return s;
-}
-
 // Handles what the kernel sends; returns false when the device can no longer be used.
 bool handle(int fd, bool& opened) {
   uhid_event ev{};
@@ -71,10 +63,12 @@ bool handle(int fd, bool& opened) {
       opened = false;
       break;
     case UHID_OUTPUT:
-      std::printf("OUTPUT %s\n", hex(ev.u.output.data, ev.u.output.size).c_str());
+      fmt::print("OUTPUT {:02x}\n",
+                 fmt::join(ev.u.output.data, ev.u.output.data + ev.u.output.size, " "));
       break;
     case UHID_SET_REPORT: {
-      std::printf("SET_REPORT %s\n", hex(ev.u.set_report.data, ev.u.set_report.size).c_str());
+      fmt::print("SET_REPORT {:02x}\n",
+                 fmt::join(ev.u.set_report.data, ev.u.set_report.data + ev.u.set_report.size, " "));
       uhid_event r{};
       r.type = UHID_SET_REPORT_REPLY;
       r.u.set_report_reply.id = ev.u.set_report.id;
@@ -118,44 +112,25 @@ bool serve(int fd, bool& opened, std::int64_t until_us) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string path;
+  std::string path, wait_file, id;
   double speed = 1;
   long unplug_after = -1, hold_ms = 300, burst_end = 0;
+  CLI::App app{"uhid-replay: a hid-recorder trace as a virtual HID device through /dev/uhid"};
+  app.add_option("trace", path, "hid-recorder trace")->required();
+  app.add_option("--id", id, "Present the device as VID:PID (hex)");
+  app.add_option("--speed", speed, "Replay speed factor")->check(CLI::PositiveNumber);
+  app.add_option("--unplug-after", unplug_after,
+                 "Destroy the device right after this many reports");
+  app.add_option("--hold-ms", hold_ms, "Keep the device this long after the last report");
+  app.add_option("--wait-file", wait_file, "Start the reports only once this file exists");
+  app.add_option("--burst-end", burst_end, "Send the last N reports back to back");
+  CLI11_PARSE(app, argc, argv);
   long vid = -1, pid = -1;
-  std::string wait_file;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "uhid-replay: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--speed")
-      speed = std::atof(next());
-    else if (a == "--unplug-after")
-      unplug_after = std::atol(next());
-    else if (a == "--hold-ms")
-      hold_ms = std::atol(next());
-    else if (a == "--burst-end")
-      burst_end = std::atol(next());
-    else if (a == "--wait-file")
-      wait_file = next();
-    else if (a == "--id") {
-      unsigned long v = 0, p = 0;
-      if (std::sscanf(next(), "%lx:%lx", &v, &p) != 2)
-        return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;
-      vid = static_cast<long>(v), pid = static_cast<long>(p);
-    } else
-      path = a;
-  }
-  if (path.empty() || !(speed > 0)) {
-    std::fprintf(
-        stderr,
-        "usage: uhid-replay TRACE [--id VID:PID] [--speed X] [--unplug-after N] [--hold-ms MS] "
-        "[--wait-file PATH] [--burst-end N]\n");
-    return 2;
+  if (!id.empty()) {
+    unsigned long v = 0, p = 0;
+    if (std::sscanf(id.c_str(), "%lx:%lx", &v, &p) != 2)
+      return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;
+    vid = static_cast<long>(v), pid = static_cast<long>(p);
   }
   auto trace = sketch::hid::read_trace_file(path);
   if (!trace)

@@ -16,10 +16,12 @@
 // request ("STRING 200") and "SENT n" at the end.
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -92,20 +94,12 @@ int main(int argc, char** argv) {
   double speed = 1;
   int after_string = -1;
   std::size_t burst_end = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--speed" && i + 1 < argc)
-      speed = std::atof(argv[++i]);
-    else if (a == "--after-string" && i + 1 < argc)
-      after_string = std::atoi(argv[++i]);
-    else
-      path = a;
-  }
-  if (path.empty() || !(speed > 0)) {
-    std::fprintf(stderr,
-                 "usage: usbip-tablet TRACE [--speed X] [--after-string N] [--burst-end N]\n");
-    return 2;
-  }
+  CLI::App app{"usbip-tablet: a USB tablet emulated over USB/IP (vhci-hcd) from a trace"};
+  app.add_option("trace", path, "hid-recorder trace (with its string descriptors)")->required();
+  app.add_option("--speed", speed, "Replay speed factor")->check(CLI::PositiveNumber);
+  app.add_option("--after-string", after_string, "Start the reports once this string was read");
+  app.add_option("--burst-end", burst_end, "Send the last N reports back to back");
+  CLI11_PARSE(app, argc, argv);
   auto trace = sketch::hid::read_trace_file(path);
   if (!trace || trace->devices.empty() || !trace->devices[0].has_descriptor) {
     std::fprintf(stderr, "usbip-tablet: %s: no device with a report descriptor\n", path.c_str());
@@ -115,58 +109,16 @@ int main(int argc, char** argv) {
   const std::uint16_t vid = static_cast<std::uint16_t>(d.vendor_id.value_or(0));
   const std::uint16_t pid = static_cast<std::uint16_t>(d.product_id.value_or(0));
   const auto rlen = static_cast<std::uint16_t>(d.descriptor.size());
-  const std::vector<std::uint8_t> device_desc = {18,
-                                                 0x01,
-                                                 0x00,
-                                                 0x02,
-                                                 0,
-                                                 0,
-                                                 0,
-                                                 64,
-                                                 std::uint8_t(vid),
-                                                 std::uint8_t(vid >> 8),
-                                                 std::uint8_t(pid),
-                                                 std::uint8_t(pid >> 8),
-                                                 0x00,
-                                                 0x01,
-                                                 1,
-                                                 2,
-                                                 0,
-                                                 1};
-  const std::vector<std::uint8_t> config_desc = {9,
-                                                 0x02,
-                                                 34,
-                                                 0,
-                                                 1,
-                                                 1,
-                                                 0,
-                                                 0x80,
-                                                 50,  // configuration
-                                                 9,
-                                                 0x04,
-                                                 0,
-                                                 0,
-                                                 1,
-                                                 3,
-                                                 0,
-                                                 0,
-                                                 0,  // interface: HID
-                                                 9,
-                                                 0x21,
-                                                 0x11,
-                                                 0x01,
-                                                 0,
-                                                 1,
-                                                 0x22,
-                                                 std::uint8_t(rlen),
-                                                 std::uint8_t(rlen >> 8),  // HID
-                                                 7,
-                                                 0x05,
-                                                 0x81,
-                                                 0x03,
-                                                 64,
-                                                 0,
-                                                 1};  // interrupt IN, 1 ms
+  // clang-format off
+  const std::vector<std::uint8_t> device_desc = {
+      18, 0x01, 0x00, 0x02, 0, 0, 0, 64, std::uint8_t(vid), std::uint8_t(vid >> 8),
+      std::uint8_t(pid), std::uint8_t(pid >> 8), 0x00, 0x01, 1, 2, 0, 1};
+  const std::vector<std::uint8_t> config_desc = {
+      9, 0x02, 34, 0, 1, 1, 0, 0x80, 50,                                         // configuration
+      9, 0x04, 0, 0, 1, 3, 0, 0, 0,                                              // interface: HID
+      9, 0x21, 0x11, 0x01, 0, 1, 0x22, std::uint8_t(rlen), std::uint8_t(rlen >> 8),  // HID
+      7, 0x05, 0x81, 0x03, 64, 0, 1};                                            // interrupt IN, 1 ms
+  // clang-format on
 
   int sv[2];
   if (::socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0)
@@ -286,9 +238,7 @@ int main(int argc, char** argv) {
                (type == 0x21 && request == 0x0a) || (type == 0x02 && request == 1)) {
       // SET_CONFIGURATION, SET_INTERFACE, HID SET_IDLE, CLEAR_FEATURE(halt): done
     } else if (type == 0x21 && request == 0x09) {  // HID SET_REPORT
-      std::printf("SET_REPORT");
-      for (auto b : out) std::printf(" %02x", b);
-      std::printf("\n");
+      fmt::print("SET_REPORT {:02x}\n", fmt::join(out, " "));
       std::fflush(stdout);
     } else {
       status = kStall;
