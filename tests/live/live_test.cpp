@@ -70,6 +70,22 @@ std::vector<LiveSample> json_samples(const std::string& jsonl) {
   return out;
 }
 
+// One device's live samples against the offline decode of what it sent: the same values,
+// in order, with timestamps that never go back.
+void expect_same_samples(const std::vector<LiveSample>& got, const std::vector<hid::PenEvent>& want,
+                         const std::string& context) {
+  ASSERT_EQ(got.size(), want.size()) << context;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    ASSERT_DOUBLE_EQ(got[i].x, want[i].sample.x) << i;
+    ASSERT_DOUBLE_EQ(got[i].y, want[i].sample.y) << i;
+    ASSERT_DOUBLE_EQ(got[i].pressure, want[i].sample.pressure) << i;
+    ASSERT_EQ(got[i].in_stroke, want[i].sample.stroke.has_value()) << i;
+    if (i) {
+      ASSERT_GE(got[i].t_us, got[i - 1].t_us) << i;
+    }
+  }
+}
+
 std::vector<hid::PenEvent> decoded_samples(const hid::Trace& t) {
   std::vector<hid::PenEvent> out;
   for (const auto& e : hid::decode_trace(t).events)
@@ -247,26 +263,14 @@ TEST(Live, TabletsThroughARealKernel) {
   check_recording("056a-0061-", *pen, unplug_after);
 
   // 1. The device present at start: every sample equal to the offline decode, in order.
-  const auto live = json_samples(files["listen.jsonl"]);
+  std::map<int, std::vector<LiveSample>> live;
+  for (const auto& sample : json_samples(files["listen.jsonl"]))
+    live[sample.device].push_back(sample);
   const auto want = decoded_samples(*almond);
-  std::vector<LiveSample> dev1, dev2;
-  for (const auto& s : live) {
-    if (s.device == 1) dev1.push_back(s);
-    if (s.device == 2) dev2.push_back(s);
-  }
-  ASSERT_EQ(dev1.size(), want.size()) << context;
-  for (std::size_t i = 0; i < want.size(); ++i) {
-    ASSERT_DOUBLE_EQ(dev1[i].x, want[i].sample.x) << i;
-    ASSERT_DOUBLE_EQ(dev1[i].y, want[i].sample.y) << i;
-    ASSERT_DOUBLE_EQ(dev1[i].pressure, want[i].sample.pressure) << i;
-    ASSERT_EQ(dev1[i].in_stroke, want[i].sample.stroke.has_value()) << i;
-    if (i) {
-      ASSERT_GE(dev1[i].t_us, dev1[i - 1].t_us) << i;
-    }
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[1], want, context));
   // Timestamps are taken at read: the span follows the replay (recorded span / --speed 2),
   // within what an emulated machine's scheduling adds or a late first read removes.
-  const double span = double(dev1.back().t_us - dev1.front().t_us);
+  const double span = double(live[1].back().t_us - live[1].front().t_us);
   const double recorded = double(want.back().t_us - want.front().t_us) / 2;
   EXPECT_GT(span, 0.7 * recorded);
   EXPECT_LT(span, 2.0 * recorded);
@@ -278,11 +282,7 @@ TEST(Live, TabletsThroughARealKernel) {
   ASSERT_TRUE(want2.back().sample.stroke.has_value());  // the unplug is mid-stroke
   EXPECT_NE(files["replay2.log"].find(fmt::format("SENT {}", unplug_after)), std::string::npos)
       << files["replay2.log"];
-  ASSERT_EQ(dev2.size(), want2.size()) << context;
-  for (std::size_t i = 0; i < want2.size(); ++i) {
-    ASSERT_DOUBLE_EQ(dev2[i].x, want2[i].sample.x) << i;
-    ASSERT_DOUBLE_EQ(dev2[i].y, want2[i].sample.y) << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[2], want2, context));
   const std::string& text = files["listen.txt"];
   EXPECT_NE(text.find("device 2 added: Wacom PenStation2 (056a:0061)"), std::string::npos)
       << context;
@@ -307,15 +307,7 @@ TEST(Live, TabletsThroughARealKernel) {
   EXPECT_NE(files["usbip.log"].find(fmt::format("SENT {}", want.size())), std::string::npos)
       << files["usbip.log"];
   const auto want4 = decoded_samples(huion);
-  std::vector<LiveSample> dev4;
-  for (const auto& s : live)
-    if (s.device == 4) dev4.push_back(s);
-  ASSERT_EQ(dev4.size(), want4.size()) << context << files["usbip.log"];
-  for (std::size_t i = 0; i < want4.size(); ++i) {
-    ASSERT_DOUBLE_EQ(dev4[i].x, want4[i].sample.x) << i;
-    ASSERT_DOUBLE_EQ(dev4[i].y, want4[i].sample.y) << i;
-    ASSERT_DOUBLE_EQ(dev4[i].pressure, want4[i].sample.pressure) << i;
-  }
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[4], want4, context + files["usbip.log"]));
   EXPECT_NE(text.find("device 4 added"), std::string::npos) << context;
   EXPECT_NE(text.find("device 4 removed"), std::string::npos) << context;
   EXPECT_NE(files["sketchd.log"].find("huion-v2"), std::string::npos) << context;
