@@ -33,6 +33,12 @@ double percentile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(q * (v.size() - 1))];
 }
 
+void report_latency(benchmark::State& state, const std::vector<double>& latencies_us) {
+  state.counters["p50_us"] = percentile(latencies_us, 0.50);
+  state.counters["p99_us"] = percentile(latencies_us, 0.99);
+  state.counters["samples"] = double(latencies_us.size());
+}
+
 void BM_Latency(benchmark::State& state) {
   const int clients = static_cast<int>(state.range(0));
   std::vector<double> all;
@@ -58,9 +64,7 @@ void BM_Latency(benchmark::State& state) {
     for (auto& v : lat) all.insert(all.end(), v.begin(), v.end());
     state.SetIterationTime(1);
   }
-  state.counters["p50_us"] = percentile(all, 0.50);
-  state.counters["p99_us"] = percentile(all, 0.99);
-  state.counters["samples"] = double(all.size());
+  report_latency(state, all);
 }
 
 // The floor under BM_Latency on this machine: the least a daemon could do. A forked
@@ -109,9 +113,7 @@ void BM_LatencyFloor(benchmark::State& state) {
     for (auto& v : lat) all.insert(all.end(), v.begin(), v.end());
     state.SetIterationTime(1);
   }
-  state.counters["p50_us"] = percentile(all, 0.50);
-  state.counters["p99_us"] = percentile(all, 0.99);
-  state.counters["samples"] = double(all.size());
+  report_latency(state, all);
 }
 
 void BM_Throughput(benchmark::State& state) {
