@@ -21,18 +21,6 @@
 
 namespace {
 
-// The STROKE_END reasons of the wire protocol (docs/protocol.md), as `sketch listen` prints them.
-const char* end_reason(int reason) {
-  switch (reason) {
-    case 0: return "tip up";
-    case 1: return "proximity out";
-    case 2: return "tool change";
-    case 3: return "device lost";
-    case 4: return "end of input";
-    default: return "unknown reason";
-  }
-}
-
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
@@ -170,7 +158,8 @@ int run_listen(const ListenOptions& o) {
         else if (begin)
           fmt::print("stroke {} begins on device {} at {} us\n", st.stroke, st.device, st.t_us);
         else
-          fmt::print("stroke {} ends on device {} at {} us ({})\n", st.stroke, st.device, st.t_us, end_reason(st.reason));
+          fmt::print("stroke {} ends on device {} at {} us ({})\n", st.stroke, st.device, st.t_us,
+                     sketch::hid::to_string(static_cast<sketch::hid::StrokeEndReason>(st.reason)));
         break;
       }
       case SKETCH_EVENT_SAMPLE: {

@@ -287,7 +287,7 @@ TEST(Live, TabletsThroughARealKernel) {
   EXPECT_NE(text.find("device 2 added: Wacom PenStation2 (056a:0061)"), std::string::npos)
       << context;
   EXPECT_TRUE(std::regex_search(
-      text, std::regex(R"(stroke \d+ ends on device 2 at \d+ us \(device lost\))")))
+      text, std::regex(R"(stroke \d+ ends on device 2 at \d+ us \(device_lost\))")))
       << context;
   EXPECT_NE(text.find("device 2 removed"), std::string::npos) << context;
 
