@@ -399,21 +399,16 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
     return snap_v[k];
   };
   std::vector<Vec2> rim_h_at(N), rim_v_at(N);
+  auto make_rim = [&](std::size_t k, std::size_t other, Vec2 crossing, std::uint32_t& vertex, Vec2& at) {
+    const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
+    at = s < N ? g.snap[s] : crossing;
+    vertex = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(at.x, at.y, 0), 0, true);
+  };
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t k = g.id(i, j);
-      if (!std::isnan(g.cross_h[k])) {
-        const std::size_t other = g.id(i + 1, j);
-        const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
-        rim_h_at[k] = s < N ? g.snap[s] : Vec2{g.cross_h[k], g.y(j)};
-        rim_h[k] = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(rim_h_at[k].x, rim_h_at[k].y, 0), 0, true);
-      }
-      if (!std::isnan(g.cross_v[k])) {
-        const std::size_t other = g.id(i, j + 1);
-        const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
-        rim_v_at[k] = s < N ? g.snap[s] : Vec2{g.x(i), g.cross_v[k]};
-        rim_v[k] = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(rim_v_at[k].x, rim_v_at[k].y, 0), 0, true);
-      }
+      if (!std::isnan(g.cross_h[k])) make_rim(k, g.id(i + 1, j), {g.cross_h[k], g.y(j)}, rim_h[k], rim_h_at[k]);
+      if (!std::isnan(g.cross_v[k])) make_rim(k, g.id(i, j + 1), {g.x(i), g.cross_v[k]}, rim_v[k], rim_v_at[k]);
     }
 
   struct Item {
