@@ -69,12 +69,10 @@ int read_packet(sketch_client* c, int timeout_ms) {
                                               : static_cast<int>(std::max<std::int64_t>(0, deadline - now_ms()));
     first = false;
     if (timeout_ms > 0 && left == 0) return 0;
-    if (left != 0 && !use_poll) {
-      if (left != c->rcvtimeo_ms) {
-        timeval tv{left < 0 ? 0 : left / 1000, left < 0 ? 0 : (left % 1000) * 1000};
-        if (::setsockopt(c->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) != 0) use_poll = true;
-        else c->rcvtimeo_ms = left;
-      }
+    if (left != 0 && !use_poll && left != c->rcvtimeo_ms) {
+      timeval tv{left < 0 ? 0 : left / 1000, left < 0 ? 0 : (left % 1000) * 1000};
+      if (::setsockopt(c->fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv) != 0) use_poll = true;
+      else c->rcvtimeo_ms = left;
     }
     const int flags = left == 0 || use_poll ? MSG_DONTWAIT : MSG_WAITFORONE;
     n = ::recvmmsg(c->fd, msgs, sketch_client::kBatch, flags, nullptr);
