@@ -20,7 +20,7 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_LIBDIR_BASE lib)
 # Installed programs find libsketch.so beside them (prefix installs and /usr alike).
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
-set(SKETCH_DEVICE_TABLE ${CMAKE_SOURCE_DIR}/daemon/data/devices.json)
+set(SKETCH_DEVICE_TABLE ${CMAKE_SOURCE_DIR}/hid/data/devices.json)
 set(SKETCH_UDEV_RULES ${CMAKE_BINARY_DIR}/udev/70-sketchd.rules)
 
 # Warnings apply to our targets only, through this interface library.
@@ -51,9 +51,13 @@ set(SKETCH_SHARED_TRACES "${CMAKE_SOURCE_DIR}/../shared/traces" CACHE PATH
     "Folder with the shared HID recordings (tests skip what is missing)")
 
 enable_testing()
-add_subdirectory(libsketch)
+# One layer per folder, every arrow pointing one way (docs/architecture.md):
+#   proto ← hid ← daemon;  proto ← libsketch;  {hid, libsketch} ← tools;  libsketch ← viewer
+add_subdirectory(proto)
+add_subdirectory(hid)
 add_subdirectory(daemon)
-add_subdirectory(libsketch/tools)  # the `sketch` tool needs both libraries
+add_subdirectory(libsketch)
+add_subdirectory(tools)
 if(SKETCH_BUILD_VIEWER)
   add_subdirectory(viewer)
 endif()

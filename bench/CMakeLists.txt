@@ -9,14 +9,14 @@ endfunction()
 
 sketch_bench(bench_inflate bench_inflate.cpp)
 # Measured as the programs run: with their huge-page allocation functions.
-target_sources(bench_inflate PRIVATE $<TARGET_OBJECTS:sketch_huge_pages>)
+target_sources(bench_inflate PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
 sketch_bench(bench_decode bench_decode.cpp)
 target_link_libraries(bench_decode PRIVATE sketch_hid GTest::gtest)
 target_compile_definitions(bench_decode PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")
 sketch_bench(bench_shading bench_shading.cpp)
 sketch_bench(bench_sketchd bench_sketchd.cpp)
-target_link_libraries(bench_sketchd PRIVATE sketch_session)
+target_link_libraries(bench_sketchd PRIVATE sketch_proto)
 target_compile_definitions(bench_sketchd PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
 add_dependencies(bench_sketchd sketchd)

@@ -44,15 +44,18 @@ void BM_DecodeReports(benchmark::State& state) {
     return;
   }
   std::vector<std::unique_ptr<DeviceDecoder>> decoders;
+  std::size_t undecodable = 0;
   for (const auto& t : traces) {
     std::string why;
     decoders.push_back(DeviceDecoder::create(t.device, 1, t.options, why));
+    undecodable += !decoders.back();
   }
-  std::vector<PenEvent> events;
+  std::vector<TabletEvent> events;
   events.reserve(1 << 16);
   std::size_t reports = 0;
   for (auto _ : state) {
     for (std::size_t i = 0; i < traces.size(); ++i) {
+      if (!decoders[i]) continue;
       const TraceDevice& d = traces[i].device;
       for (const TraceEvent& e : d.events) {
         decoders[i]->feed(d.data(e), e.t_us, events);
@@ -63,7 +66,8 @@ void BM_DecodeReports(benchmark::State& state) {
     benchmark::DoNotOptimize(events.data());
   }
   state.counters["reports/s"] = benchmark::Counter(static_cast<double>(reports), benchmark::Counter::kIsRate);
-  state.counters["recordings"] = static_cast<double>(traces.size());
+  state.counters["recordings"] = static_cast<double>(traces.size() - undecodable);
+  state.counters["undecodable"] = static_cast<double>(undecodable);
 }
 
 // The whole path including descriptor parsing and the decoder set-up, per trace.

@@ -1,16 +1,6 @@
-# sketch_session: the session record set (no geometry); the daemon links only this.
-add_library(sketch_session
-  src/session.cpp
-  src/wire.cpp
-  src/client.cpp)
-target_compile_definitions(sketch_session PRIVATE SKETCH_VERSION="${PROJECT_VERSION}")
-target_include_directories(sketch_session PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(sketch_session PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json sketch_warnings)
-
-# sketch_model: silhouette → mesh → shading → model, on OpenMesh.
+# sketch_model: session → silhouette → mesh → shading → model → files, on OpenMesh.
 add_library(sketch_model
+  src/huge_pages.cpp
   src/polygon.cpp
   src/silhouette.cpp
   src/inflate.cpp
@@ -31,8 +21,14 @@ target_include_directories(sketch_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(sketch_model PUBLIC _USE_MATH_DEFINES)
-target_link_libraries(sketch_model PUBLIC sketch_session OpenMeshCore
+target_link_libraries(sketch_model PUBLIC sketch_proto OpenMeshCore
                       PRIVATE PkgConfig::STB PkgConfig::PNG sketch_warnings)
+
+# The programs' global allocation functions: large blocks through the same huge-page
+# allocator as the mesh buffers (sketch/huge_pages.hpp). Linked into executables only,
+# never into the library, and not under the sanitizers (which bring their own allocator).
+add_library(sketch_huge_pages_new OBJECT src/huge_pages_new.cpp)
+target_link_libraries(sketch_huge_pages_new PRIVATE sketch_model sketch_warnings)
 
 # libsketch: the installed shared library (libsketch.so) — both static parts whole, with
 # their private dependencies resolved inside it. find_package(libsketch) gives
@@ -42,7 +38,7 @@ set_target_properties(libsketch PROPERTIES OUTPUT_NAME sketch VERSION ${PROJECT_
                       SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME libsketch)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/libsketch_so.cpp "// libsketch.so is the two static parts, whole.\n")
 target_sources(libsketch PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/libsketch_so.cpp)
-target_link_libraries(libsketch PRIVATE -Wl,--whole-archive sketch_model sketch_session -Wl,--no-whole-archive)
+target_link_libraries(libsketch PRIVATE -Wl,--whole-archive sketch_model sketch_proto -Wl,--no-whole-archive)
 target_include_directories(libsketch INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 install(TARGETS libsketch EXPORT libsketchTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT runtime)
@@ -59,3 +55,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libsketchConfig.cmake ${CMAKE_CURRENT_
 file(RELATIVE_PATH SKETCH_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(libsketch.pc.in ${CMAKE_CURRENT_BINARY_DIR}/libsketch.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libsketch.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The model's command-line options, declared once for every front-end (sketch, the
+# viewer). Header-only; not installed.
+add_library(sketch_model_cli INTERFACE)
+target_include_directories(sketch_model_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(sketch_model_cli INTERFACE sketch_model CLI11::CLI11)

@@ -12,7 +12,7 @@ rows = []
 for e in gallery:
     name, ic, sls = e["name"], e["ic"], e["sls"]
     extra = ["--thickness", str(e["thickness"])] if "thickness" in e else []
-    mesh = subprocess.run([f"{bin_}/libsketch/tools/sketch", "mesh", f"examples/{name}.jsonl", "-o", f"/tmp/gallery-{name}.off",
+    mesh = subprocess.run([f"{bin_}/tools/sketch", "mesh", f"examples/{name}.jsonl", "-o", f"/tmp/gallery-{name}.off",
                            "--ic", str(ic), "--sls", str(sls), "--tec", str(sls)] + extra,
                           check=True, capture_output=True, text=True).stdout
     method = re.search(r"(sweep|general) method", mesh).group(1)

@@ -22,13 +22,13 @@ sock="$run/samples.sock"
 if ((live)); then
   "$bin/daemon/sketchd" --socket "$sock" &
   echo "run-example: sketchd is reading your tablet; draw the outline, then shade inside it (stops 5 s after you rest the pen)"
-  "$bin/libsketch/tools/sketch" run --socket "$sock" --out out --until-idle 5 --ic 0.6
+  "$bin/tools/sketch" run --socket "$sock" --out out --until-idle 5 --ic 0.6
   kill -TERM %1 2>/dev/null || true
 else
   trace=examples/almond.hid.txt
   "$bin/daemon/sketchd" --socket "$sock" --replay "$trace" --speed 8 --wait-clients 1 --exit-when-done &
   echo "run-example: sketchd replays $trace (XP-Pen Deco 01 reports) at 8x on $sock"
-  "$bin/libsketch/tools/sketch" run --socket "$sock" --out out --ic 0.6
+  "$bin/tools/sketch" run --socket "$sock" --out out --ic 0.6
 fi
 wait || true
 t2=$(ms)

@@ -7,7 +7,8 @@ target_compile_definitions(sketch_test_support INTERFACE
   SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")
 
-# One executable per area; test files mirror the code they test.
+# One executable per layer; the folders mirror the code they test (proto, hid, daemon,
+# libsketch, tools, viewer, live, fuzz).
 function(sketch_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE sketch_model sketch_test_support GTest::gtest_main
@@ -15,30 +16,35 @@ function(sketch_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+sketch_test(proto_tests
+  proto/events_test.cpp
+  proto/session_test.cpp
+  proto/wire_test.cpp)
+
 sketch_test(libsketch_tests
-  session/session_test.cpp
-  mesh/polygon_test.cpp
-  mesh/inflate_test.cpp
-  mesh/inflate_general_test.cpp
-  mesh/trimesh_test.cpp)
+  libsketch/polygon_test.cpp
+  libsketch/inflate_test.cpp
+  libsketch/inflate_general_test.cpp
+  libsketch/trimesh_test.cpp)
 
 sketch_test(shading_tests
-  shading/sfs_test.cpp
-  shading/canvas_test.cpp
-  shading/heightfield_test.cpp
-  shading/image_test.cpp)
+  libsketch/shading/sfs_test.cpp
+  libsketch/shading/canvas_test.cpp
+  libsketch/shading/heightfield_test.cpp
+  libsketch/shading/image_test.cpp)
 pkg_check_modules(STB_TEST REQUIRED IMPORTED_TARGET stb)
 target_link_libraries(shading_tests PRIVATE PkgConfig::STB_TEST)
 
 sketch_test(hid_tests
   hid/trace_test.cpp
   hid/descriptor_test.cpp
-  hid/pen_test.cpp
+  hid/parser_test.cpp
+  hid/usb_id_test.cpp
   hid/device_table_test.cpp
   hid/recordings_test.cpp)
 target_link_libraries(hid_tests PRIVATE sketch_hid)
 
-sketch_test(sketchd_tests sketchd/sketchd_test.cpp)
+sketch_test(sketchd_tests daemon/sketchd_test.cpp)
 target_link_libraries(sketchd_tests PRIVATE sketch_hid)
 target_compile_definitions(sketchd_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
 add_dependencies(sketchd_tests sketchd)
@@ -70,7 +76,7 @@ if(SKETCH_BUILD_VIEWER)
   add_dependencies(viewer_render_tests sketch_viewer)
 endif()
 
-sketch_test(e2e_tests e2e/e2e_test.cpp)
+sketch_test(e2e_tests tools/e2e_test.cpp)
 target_link_libraries(e2e_tests PRIVATE sketch_hid nlohmann_json::nlohmann_json)
 target_compile_definitions(e2e_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>"
                            SKETCH_BINARY="$<TARGET_FILE:sketch_cli>")
@@ -108,7 +114,7 @@ function(sketch_cli_test name rc)
   endif()
   string(REPLACE ";" "|" cmd "$<TARGET_FILE:sketch_cli>;${A_ARGS}")
   add_test(NAME sketch_cli.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmd}" ${defs}
-           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/expect.cmake)
 endfunction()
 
 set(EX ${CMAKE_SOURCE_DIR}/examples)
@@ -123,20 +129,20 @@ sketch_cli_test(mesh_missing_file 1 ARGS mesh ${CLI_OUT}/does-not-exist.jsonl -o
                 ERR "cannot open file")
 sketch_cli_test(mesh_bad_extension 1 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/x.fbx ERR "must end in")
 sketch_cli_test(mesh_bad_light 1 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/x.obj --light 1,2 ERR "light")
-sketch_cli_test(mesh_bad_session 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad.jsonl -o ${CLI_OUT}/x.obj
+sketch_cli_test(mesh_bad_session 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/bad.jsonl -o ${CLI_OUT}/x.obj
                 ERR "bad.jsonl:3: \"x\" = 1.5 is outside")
-sketch_cli_test(mesh_not_monotone 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/c_shape.jsonl -o ${CLI_OUT}/x.obj
+sketch_cli_test(mesh_not_monotone 1 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/c_shape.jsonl -o ${CLI_OUT}/x.obj
                 --inflate sweep ERR "not monotone")
-sketch_cli_test(mesh_any_shape 0 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/cli/c_shape.jsonl -o ${CLI_OUT}/c.obj --sls 2
+sketch_cli_test(mesh_any_shape 0 ARGS mesh ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/c_shape.jsonl -o ${CLI_OUT}/c.obj --sls 2
                 OUT "closed manifold \\(euler 2, 1 part\\).*general method")
 sketch_cli_test(usage_error 2 ARGS mesh)
-sketch_cli_test(sfs_pgm 0 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/cli/ramp.pgm -o ${CLI_OUT}/ramp.pfm
+sketch_cli_test(sfs_pgm 0 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/ramp.pgm -o ${CLI_OUT}/ramp.pfm
                 --png ${CLI_OUT}/ramp.png --light 1,1,1 --iterations 5 OUT "8x4 depth after 5 sweeps")
-sketch_cli_test(sfs_not_an_image 1 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad.jsonl -o ${CLI_OUT}/x.pfm
+sketch_cli_test(sfs_not_an_image 1 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/bad.jsonl -o ${CLI_OUT}/x.pfm
                 ERR "not a PGM or PNG")
 sketch_cli_test(decode_bundled 0 ARGS decode ${CMAKE_SOURCE_DIR}/tests/data/traces/recordings/Wacom_PenPartner__hidrecord.hid.txt
                 -o ${CLI_OUT}/penpartner.jsonl OUT "wacom-graphire\\): 874 reports, 746 samples, 3 strokes")
-sketch_cli_test(decode_needs_protocol 1 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_descriptor.txt
+sketch_cli_test(decode_needs_protocol 1 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/no_descriptor.txt
                 ERR "no_descriptor.txt:2: E: before any R:")
-sketch_cli_test(decode_forced 0 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/cli/no_descriptor.txt --protocol wacom-bpt
+sketch_cli_test(decode_forced 0 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/no_descriptor.txt --protocol wacom-bpt
                 --device 056a:037a -o ${CLI_OUT}/bpt.jsonl OUT "wacom-bpt\\): 3 reports, 2 samples, 1 strokes")

@@ -1,10 +1,10 @@
 cmake_policy(VERSION 3.25)
-# Generates 70-sketchd.rules from the device table (daemon/data/devices.json): the rules
+# Generates 70-sketchd.rules from the device table (hid/data/devices.json): the rules
 # are never maintained by hand.  cmake -DTABLE=devices.json -DOUT=70-sketchd.rules -P this
 file(READ "${TABLE}" json)
 string(JSON n LENGTH "${json}" devices)
 math(EXPR last "${n} - 1")
-set(out "# Generated from daemon/data/devices.json by udev/generate-rules.cmake. Do not edit.
+set(out "# Generated from hid/data/devices.json by udev/generate-rules.cmake. Do not edit.
 #
 # Gives the user at the seat access to the tablets Sketchform supports: their hidraw
 # nodes (sketchd reads them) and their USB device nodes (libusb reads the string

@@ -1,32 +1,11 @@
 #include "sketch/indexed_mesh.hpp"
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <new>
 #include <cmath>
 #include <numeric>
 
 namespace sketch {
-
-namespace {
-constexpr std::size_t kHugeThreshold = std::size_t(2) << 20;  // 2 MiB: one huge page
-}
-
-void* huge_page_allocate(std::size_t bytes) {
-  if (bytes < kHugeThreshold) return ::operator new(bytes);
-  const std::size_t rounded = (bytes + kHugeThreshold - 1) / kHugeThreshold * kHugeThreshold;
-  void* p = ::mmap(nullptr, rounded, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED) throw std::bad_alloc();
-  ::madvise(p, rounded, MADV_HUGEPAGE);  // a hint: harmless where THP is off
-  return p;
-}
-
-void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
-  if (bytes < kHugeThreshold) return ::operator delete(p);
-  const std::size_t rounded = (bytes + kHugeThreshold - 1) / kHugeThreshold * kHugeThreshold;
-  ::munmap(p, rounded);
-}
 
 std::uint32_t IndexedMesh::add_vertex(const Vec3& p, std::int8_t side_of_vertex, bool rim) {
   vertices.push_back(p);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <string>
 
 namespace sketch {
 
@@ -41,30 +43,35 @@ struct ChordVertices {
 
 class LoopMesher {
  public:
-  LoopMesher(const Polygon& loop, SweepAxis axis, const InflateParams& p, IndexedMesh& out)
+  LoopMesher(const Polygon& loop, SweepAxis axis, const InflateParams& p, IndexedMesh* out)
       : axis_(axis), p_(p), out_(out) {
     uv_.reserve(loop.size());
     for (const Vec2& q : loop) uv_.push_back(axis == SweepAxis::x ? q : Vec2{q.y, q.x});
   }
 
-  void run() {
+  // The slab edges of this loop (Eq. 3.1/3.2), or why the sweep cannot mesh it.
+  std::optional<std::string> plan(std::vector<Chord>& chords) const {
     double u_min = std::numeric_limits<double>::max(), u_max = -u_min;
     for (const Vec2& q : uv_) u_min = std::min(u_min, q.x), u_max = std::max(u_max, q.x);
     const double span = u_max - u_min;
-    if (!(span > 1e-6)) throw ModelError("silhouette has no extent along the sweep axis");
+    if (!(span > 1e-6)) return "silhouette has no extent along the sweep axis";
 
-    // Eq. 3.1/3.2: lines SLS apart from the minimum; the last regular line keeps at least
-    // a quarter SLS from the maximum so the closing slab is not a sliver.
-    std::vector<Chord> chords;
+    // Lines SLS apart from the minimum; the last regular line keeps at least a quarter
+    // SLS from the maximum so the closing slab is not a sliver.
+    chords.clear();
     chords.push_back(end_chord(u_min));
+    std::optional<std::string> refusal;
     for (long k = 1;; ++k) {
       double u = u_min + static_cast<double>(k) * p_.sls_px;
       if (u >= u_max - 0.25 * p_.sls_px) break;
-      chords.push_back(interior_chord(u));
+      if ((refusal = interior_chord(u, chords))) return refusal;
     }
-    if (chords.size() == 1) chords.push_back(interior_chord(u_min + 0.5 * span));
+    if (chords.size() == 1 && (refusal = interior_chord(u_min + 0.5 * span, chords))) return refusal;
     chords.push_back(end_chord(u_max));
+    return std::nullopt;
+  }
 
+  void build(const std::vector<Chord>& chords) {
     // Exact sizes up front: the mesh of a large silhouette is tens of megabytes, and
     // growing it by doubling costs more than building it.
     std::size_t n_vertices = 0, n_triangles = 0;
@@ -75,7 +82,7 @@ class LoopMesher {
       if (i > 0) n_triangles += 2 * static_cast<std::size_t>(segments[i - 1] + segments[i]);
     }
     n_triangles += 2 * static_cast<std::size_t>(segments.front() + segments.back());  // caps
-    out_.reserve(out_.vertices.size() + n_vertices, out_.triangles.size() + n_triangles);
+    out_->reserve(out_->vertices.size() + n_vertices, out_->triangles.size() + n_triangles);
 
     std::vector<ChordVertices> verts;
     verts.reserve(chords.size());
@@ -104,7 +111,8 @@ class LoopMesher {
     return {u_end, lo, hi};
   }
 
-  Chord interior_chord(double u) const {
+  // Appends the slab edge on the line at u, or says why there is none.
+  std::optional<std::string> interior_chord(double u, std::vector<Chord>& chords) const {
     for (int attempt = 0; attempt < 3; ++attempt) {
       double vs[2];
       int count = 0;
@@ -119,15 +127,18 @@ class LoopMesher {
         }
       }
       if (count != 2)
-        throw ModelError(fmt::format(
+        return fmt::format(
             "silhouette is not monotone along the sweep axis: the sweep line {} = {:.1f} "
             "crosses it {} times (the sweep method needs exactly 2)",
-            line_name(), u, count));
+            line_name(), u, count);
       Chord c{u, std::min(vs[0], vs[1]), std::max(vs[0], vs[1])};
-      if (c.length() > 1e-7) return c;
+      if (c.length() > 1e-7) {
+        chords.push_back(c);
+        return std::nullopt;
+      }
       u += 1e-3 * p_.sls_px;  // the line grazes a pinch point: move it off
     }
-    throw ModelError(fmt::format("silhouette pinches to zero width at {} = {:.1f}", line_name(), u));
+    return fmt::format("silhouette pinches to zero width at {} = {:.1f}", line_name(), u);
   }
 
   // Points TEC apart (Fig. 3.9), spread evenly so no end segment is short; at least one
@@ -141,7 +152,7 @@ class LoopMesher {
     const double len = c.length();
     const long m = segment_count(c);
     if (m == 0) {  // the tip of the silhouette: one rim vertex
-      std::uint32_t v = out_.add_vertex(to_mesh(c.u, c.v_lo, 0.0), 0, true);
+      std::uint32_t v = out_->add_vertex(to_mesh(c.u, c.v_lo, 0.0), 0, true);
       cv.front = cv.back = {v};
       return cv;
     }
@@ -151,22 +162,22 @@ class LoopMesher {
     for (long j = 0; j <= m; ++j) {
       const double v = j == m ? c.v_hi : c.v_lo + len * static_cast<double>(j) / m;
       if (j == 0 || j == m) {
-        cv.front[j] = cv.back[j] = out_.add_vertex(to_mesh(c.u, v, 0.0), 0, true);
+        cv.front[j] = cv.back[j] = out_->add_vertex(to_mesh(c.u, v, 0.0), 0, true);
         continue;
       }
       const double z = section_height(half, v - mid, p_);
-      cv.front[j] = out_.add_vertex(to_mesh(c.u, v, z), +1, false);
-      cv.back[j] = out_.add_vertex(to_mesh(c.u, v, -z), -1, false);
+      cv.front[j] = out_->add_vertex(to_mesh(c.u, v, z), +1, false);
+      cv.back[j] = out_->add_vertex(to_mesh(c.u, v, -z), -1, false);
     }
     return cv;
   }
 
   // Adds a triangle whose normal points along `want` (front: +z seen in projection).
   void add_oriented(std::uint32_t a, std::uint32_t b, std::uint32_t c, const Vec3& want) {
-    const Vec3& pa = out_.vertices[a];
-    Vec3 n = OpenMesh::cross(out_.vertices[b] - pa, out_.vertices[c] - pa);
+    const Vec3& pa = out_->vertices[a];
+    Vec3 n = OpenMesh::cross(out_->vertices[b] - pa, out_->vertices[c] - pa);
     if (OpenMesh::dot(n, want) < 0) std::swap(b, c);
-    out_.triangles.push_back({a, b, c});
+    out_->triangles.push_back({a, b, c});
   }
 
   // Fig. 3.12 improved: walk both slab edges by their arc-length parameter and always
@@ -212,55 +223,51 @@ class LoopMesher {
   std::vector<Vec2> uv_;
   SweepAxis axis_;
   const InflateParams& p_;
-  IndexedMesh& out_;
+  IndexedMesh* out_;  // null while only planning
 };
 
-void check_params(const InflateParams& p) {
+std::optional<std::string> param_refusal(const InflateParams& p) {
   auto bad = [](double v) { return !std::isfinite(v) || v <= 0; };
-  if (bad(p.sls_px)) throw ModelError("SLS must be a positive number of pixels");
-  if (bad(p.tec_px)) throw ModelError("TEC must be a positive number of pixels");
-  if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
-  if (p.ic == 0 && bad(p.thickness_px))
-    throw ModelError("IC = 0 needs a positive --thickness");
+  if (bad(p.sls_px)) return "SLS must be a positive number of pixels";
+  if (bad(p.tec_px)) return "TEC must be a positive number of pixels";
+  if (!std::isfinite(p.ic) || p.ic < 0) return "IC must be a number >= 0";
+  if (p.ic == 0 && bad(p.thickness_px)) return "IC = 0 needs a positive --thickness";
+  return std::nullopt;
+}
+
+// Every loop's slab edges, or the first reason the sweep cannot mesh the loops.
+std::optional<std::string> plan_sweep(const std::vector<Polygon>& loops, SweepAxis axis, const InflateParams& params,
+                                      std::vector<std::vector<Chord>>& plans) {
+  if (auto r = param_refusal(params)) return r;
+  if (loops.empty()) return "no silhouette to inflate";
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    if (loops[i].size() < 3) return "silhouette has fewer than 3 points after resampling";
+    for (std::size_t j = i + 1; j < loops.size(); ++j)
+      if (loops_overlap(loops[i], loops[j]))
+        return fmt::format(
+            "outlines {} and {} overlap or nest: the sweep method cannot make holes or "
+            "overlapping parts",
+            i + 1, j + 1);
+  }
+  plans.assign(loops.size(), {});
+  for (std::size_t i = 0; i < loops.size(); ++i)
+    if (auto r = LoopMesher(loops[i], axis, params, nullptr).plan(plans[i])) return r;
+  return std::nullopt;
 }
 
 }  // namespace
 
-bool sweepable(const std::vector<Polygon>& loops, SweepAxis axis) {
-  for (std::size_t i = 0; i < loops.size(); ++i)
-    for (std::size_t j = i + 1; j < loops.size(); ++j)
-      if (loops_overlap(loops[i], loops[j])) return false;
-  for (const Polygon& l : loops) {
-    // Monotone along u ⇔ u turns around exactly twice going round the polygon.
-    int turns = 0, dir = 0;
-    for (std::size_t k = 0, n = l.size(); k <= n; ++k) {
-      const Vec2 a = l[k % n], b = l[(k + 1) % n];
-      const double du = axis == SweepAxis::x ? b.x - a.x : b.y - a.y;
-      const int d = du > 0 ? 1 : (du < 0 ? -1 : 0);
-      if (d == 0) continue;
-      if (dir != 0 && d != dir) ++turns;
-      dir = d;
-    }
-    if (turns > 2) return false;
-  }
-  return true;
+std::optional<std::string> sweep_refusal(const std::vector<Polygon>& loops, SweepAxis axis,
+                                         const InflateParams& params) {
+  std::vector<std::vector<Chord>> plans;
+  return plan_sweep(loops, axis, params, plans);
 }
 
-IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
-                          const InflateParams& params) {
-  check_params(params);
-  if (loops.empty()) throw ModelError("no silhouette to inflate");
-  for (std::size_t i = 0; i < loops.size(); ++i) {
-    if (loops[i].size() < 3) throw ModelError("silhouette has fewer than 3 points after resampling");
-    for (std::size_t j = i + 1; j < loops.size(); ++j)
-      if (loops_overlap(loops[i], loops[j]))
-        throw ModelError(fmt::format(
-            "outlines {} and {} overlap or nest: the sweep method cannot make holes or "
-            "overlapping parts",
-            i + 1, j + 1));
-  }
+IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis, const InflateParams& params) {
+  std::vector<std::vector<Chord>> plans;
+  if (auto refusal = plan_sweep(loops, axis, params, plans)) throw ModelError(*refusal);
   IndexedMesh mesh;
-  for (const auto& loop : loops) LoopMesher(loop, axis, params, mesh).run();
+  for (std::size_t i = 0; i < loops.size(); ++i) LoopMesher(loops[i], axis, params, &mesh).build(plans[i]);
   return mesh;
 }
 

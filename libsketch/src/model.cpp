@@ -29,21 +29,13 @@ Model build_model(const Session& session, const ModelParams& params) {
   model.axis = choose_sweep_axis(sil.loops);
   // auto: the sweep wherever it can mesh the outlines (its own test: every sweep line
   // crosses each loop exactly twice — a pen's wobble along a flat end does not count),
-  // the general method otherwise.
-  bool use_sweep = params.method == InflateMethod::sweep;
-  if (params.method == InflateMethod::automatic && sweepable(sil.loops, model.axis)) use_sweep = true;
-  if (params.method == InflateMethod::automatic && !use_sweep) {
-    try {
-      model.mesh = inflate_sweep(sil.loops, model.axis, params.inflate);
-      use_sweep = true;
-    } catch (const ModelError&) {
-      use_sweep = false;  // not monotone, or nested outlines: the general method
-    }
-  } else if (use_sweep) {
-    model.mesh = inflate_sweep(sil.loops, model.axis, params.inflate);
-  }
+  // the general method otherwise (not monotone, a pinch, nested outlines).
+  const bool use_sweep = params.method == InflateMethod::sweep ||
+                         (params.method == InflateMethod::automatic &&
+                          !sweep_refusal(sil.loops, model.axis, params.inflate));
   model.method_used = use_sweep ? InflateMethod::sweep : InflateMethod::general;
-  if (!use_sweep) model.mesh = inflate_general(sil.loops, params.inflate);
+  model.mesh = use_sweep ? inflate_sweep(sil.loops, model.axis, params.inflate)
+                         : inflate_general(sil.loops, params.inflate);
   model.timings.push_back({"inflate", ms_since(t0)});
   model.loops = std::move(sil.loops);
 

@@ -4,7 +4,7 @@
 
 #include <set>
 
-#include "hid/pen.hpp"
+#include "hid/parser.hpp"
 
 using namespace sketch::hid;
 
@@ -12,17 +12,14 @@ TEST(DeviceTable, ParsesAndIsConsistent) {
   const auto& table = device_table();
   ASSERT_GE(table.size(), 25u);
   std::set<std::pair<int, int>> ids;
-  const auto protocols = protocol_names();
   for (const auto& e : table) {
     EXPECT_TRUE(ids.insert({e.vendor_id, e.product_id}).second) << e.name << ": duplicate id";
-    EXPECT_NE(std::find(protocols.begin(), protocols.end(), e.protocol), protocols.end()) << e.name;
-    if (!e.vendor_protocol.empty()) {
-      EXPECT_NE(std::find(protocols.begin(), protocols.end(), e.vendor_protocol), protocols.end()) << e.name;
-    }
+    EXPECT_NE(find_protocol(e.protocol), nullptr) << e.name;
+    if (!e.vendor_protocol.empty()) { EXPECT_NE(find_protocol(e.vendor_protocol), nullptr) << e.name; }
     // Vendor protocols have opaque descriptors: the table must give their ranges, or the
     // device must have a parameter string to read them from.
     if (e.protocol != "generic") { EXPECT_TRUE(e.x_max && e.y_max && e.pressure_max) << e.name; }
-    if (!e.vendor_protocol.empty()) { EXPECT_TRUE((e.x_max && e.y_max) || e.param_string) << e.name; }
+    if (!e.vendor_protocol.empty()) { EXPECT_TRUE((e.x_max && e.y_max) || e.param_string != ParamString::none) << e.name; }
     EXPECT_TRUE(is_tablet_vendor(e.vendor_id)) << e.name;
   }
   EXPECT_NE(find_device(0x28bd, 0x0042), nullptr);

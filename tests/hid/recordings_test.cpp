@@ -63,9 +63,9 @@ TEST(Recordings, XpPenDeco01ReachesFullScaleExactly) {
   EXPECT_EQ(e.y_max, 15875);
   double x_top = 0, p_top = 0;
   for (const auto& ev : decode_file(coords).events)
-    if (ev.type == PenEvent::Type::sample) x_top = std::max(x_top, ev.sample.x);
+    if (const auto* smp = std::get_if<Sample>(&ev)) x_top = std::max(x_top, smp->x);
   for (const auto& ev : decode_file(pressure).events)
-    if (ev.type == PenEvent::Type::sample) p_top = std::max(p_top, ev.sample.pressure);
+    if (const auto* smp = std::get_if<Sample>(&ev)) p_top = std::max(p_top, smp->pressure);
   EXPECT_EQ(x_top, 1.0);  // 25400 / 25400
   EXPECT_EQ(p_top, 1.0);  // 8191 / 8191
   EXPECT_EQ(raw_extent(test::load_trace(pressure).devices[0]).p_max, 8191);
@@ -91,7 +91,7 @@ TEST(Recordings, HuionHs610FirmwareModeUsesTheDescriptor) {
   EXPECT_EQ(d.devices[0].stats.clamped, 0u);
   double tilt = 0;
   for (const auto& ev : d.events)
-    if (ev.type == PenEvent::Type::sample) tilt = std::max(tilt, std::abs(ev.sample.tilt_x));
+    if (const auto* smp = std::get_if<Sample>(&ev)) tilt = std::max(tilt, std::abs(smp->tilt_x));
   EXPECT_GT(tilt, 30.0);   // a tilt recording
   EXPECT_LE(tilt, 60.0);   // Huion sends degrees, ±60, whatever it declares
 }
@@ -290,30 +290,24 @@ TEST_P(EveryRecording, DecodesToAValidBalancedSession) {
   std::uint64_t last_seq = 0;
   std::set<std::pair<int, int>> open;
   std::size_t samples = 0;
-  for (const PenEvent& e : d.events) {
-    EXPECT_GE(e.t_us, last_t) << "timestamps go backwards";
-    last_t = e.t_us;
-    switch (e.type) {
-      case PenEvent::Type::stroke_begin:
-        EXPECT_TRUE(open.insert({e.device, e.stroke}).second) << "stroke begins twice";
-        EXPECT_EQ(open.size(), 1u) << "nested strokes";
-        break;
-      case PenEvent::Type::stroke_end:
-        EXPECT_EQ(open.erase({e.device, e.stroke}), 1u) << "stroke_end without begin";
-        break;
-      case PenEvent::Type::sample: {
-        ++samples;
-        const Sample& s = e.sample;
-        EXPECT_GT(s.seq, last_seq);
-        last_seq = s.seq;
-        EXPECT_TRUE(s.x >= 0 && s.x <= 1 && s.y >= 0 && s.y <= 1 && s.pressure >= 0 && s.pressure <= 1);
-        EXPECT_TRUE(std::abs(s.tilt_x) <= 90 && std::abs(s.tilt_y) <= 90);
-        if (s.stroke) {
-          EXPECT_TRUE(open.count({s.device, *s.stroke})) << "sample outside its stroke";
-        }
-        break;
+  for (const TabletEvent& e : d.events) {
+    EXPECT_GE(time_of(e), last_t) << "timestamps go backwards";
+    last_t = time_of(e);
+    if (const auto* b = std::get_if<StrokeBegin>(&e)) {
+      EXPECT_TRUE(open.insert({b->device, b->stroke}).second) << "stroke begins twice";
+      EXPECT_EQ(open.size(), 1u) << "nested strokes";
+    } else if (const auto* end = std::get_if<StrokeEnd>(&e)) {
+      EXPECT_EQ(open.erase({end->device, end->stroke}), 1u) << "stroke_end without begin";
+    } else if (const auto* smp = std::get_if<Sample>(&e)) {
+      ++samples;
+      const Sample& s = *smp;
+      EXPECT_GT(s.seq, last_seq);
+      last_seq = s.seq;
+      EXPECT_TRUE(s.x >= 0 && s.x <= 1 && s.y >= 0 && s.y <= 1 && s.pressure >= 0 && s.pressure <= 1);
+      EXPECT_TRUE(std::abs(s.tilt_x) <= 90 && std::abs(s.tilt_y) <= 90);
+      if (s.stroke) {
+        EXPECT_TRUE(open.count({s.device, *s.stroke})) << "sample outside its stroke";
       }
-      default: break;
     }
   }
   EXPECT_TRUE(open.empty()) << "a stroke was left open";

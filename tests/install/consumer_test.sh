@@ -9,11 +9,16 @@ prefix="$tmp/prefix"
 cmake --install "$build" --prefix "$prefix" >/dev/null
 libdir="$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$build/CMakeCache.txt")"
 for f in bin/sketchd bin/sketch "$libdir/libsketch.so" include/sketch/session.hpp include/sketch/client.h \
+         include/sketch/client.hpp include/sketch/events.hpp include/sketch/errors.hpp include/sketch/model.hpp \
          "$libdir/cmake/libsketch/libsketchConfig.cmake" "$libdir/pkgconfig/libsketch.pc" \
          lib/udev/rules.d/70-sketchd.rules lib/systemd/user/sketchd.socket lib/systemd/user/sketchd.service \
          lib/systemd/system/sketchd-kiosk.socket lib/systemd/system/sketchd-kiosk.service; do
   [[ -e "$prefix/$f" ]] || { echo "missing from the install: $f"; exit 1; }
 done
+# Only the public API is installed: the wire encoding and the socket path stay private.
+if find "$prefix/include" -name 'wire.hpp' -o -name 'socket_path.hpp' -o -name 'model_cli.hpp' | grep -q .; then
+  echo "an internal header was installed:"; find "$prefix/include" -name '*.hpp' | sed "s#$prefix/##"; exit 1
+fi
 [[ -e "$prefix/bin/sketch-viewer" || ! -e "$build/viewer/sketch-viewer" ]] || { echo "missing: bin/sketch-viewer"; exit 1; }
 grep -q "ExecStart=$prefix/bin/sketchd" "$prefix/lib/systemd/user/sketchd.service"
 # Installed programs run from the prefix (they find libsketch.so through their RPATH).

@@ -72,24 +72,24 @@ std::vector<LiveSample> json_samples(const std::string& jsonl) {
 
 // One device's live samples against the offline decode of what it sent: the same values,
 // in order, with timestamps that never go back.
-void expect_same_samples(const std::vector<LiveSample>& got, const std::vector<hid::PenEvent>& want,
+void expect_same_samples(const std::vector<LiveSample>& got, const std::vector<Sample>& want,
                          const std::string& context) {
   ASSERT_EQ(got.size(), want.size()) << context;
   for (std::size_t i = 0; i < want.size(); ++i) {
-    ASSERT_DOUBLE_EQ(got[i].x, want[i].sample.x) << i;
-    ASSERT_DOUBLE_EQ(got[i].y, want[i].sample.y) << i;
-    ASSERT_DOUBLE_EQ(got[i].pressure, want[i].sample.pressure) << i;
-    ASSERT_EQ(got[i].in_stroke, want[i].sample.stroke.has_value()) << i;
+    ASSERT_DOUBLE_EQ(got[i].x, want[i].x) << i;
+    ASSERT_DOUBLE_EQ(got[i].y, want[i].y) << i;
+    ASSERT_DOUBLE_EQ(got[i].pressure, want[i].pressure) << i;
+    ASSERT_EQ(got[i].in_stroke, want[i].stroke.has_value()) << i;
     if (i) {
       ASSERT_GE(got[i].t_us, got[i - 1].t_us) << i;
     }
   }
 }
 
-std::vector<hid::PenEvent> decoded_samples(const hid::Trace& t) {
-  std::vector<hid::PenEvent> out;
+std::vector<Sample> decoded_samples(const hid::Trace& t) {
+  std::vector<Sample> out;
   for (const auto& e : hid::decode_trace(t).events)
-    if (e.type == hid::PenEvent::Type::sample) out.push_back(e);
+    if (const auto* s = std::get_if<Sample>(&e)) out.push_back(*s);
   return out;
 }
 
@@ -105,15 +105,15 @@ hid::Trace first_reports(const hid::Trace& t, std::size_t n) {
 std::size_t mid_stroke_report(const hid::Trace& t) {
   std::string why;
   auto dec = hid::DeviceDecoder::create(t.devices[0], 1, {}, why);
-  std::vector<hid::PenEvent> ev;
+  std::vector<TabletEvent> ev;
   std::size_t open_since = 0;
   bool open = false;
   for (std::size_t i = 0; i < t.devices[0].events.size(); ++i) {
     ev.clear();
     dec->feed(t.devices[0].data(t.devices[0].events[i]), t.devices[0].events[i].t_us, ev);
     for (const auto& e : ev) {
-      if (e.type == hid::PenEvent::Type::stroke_begin) open = true, open_since = i;
-      if (e.type == hid::PenEvent::Type::stroke_end) open = false;
+      if (std::holds_alternative<StrokeBegin>(e)) open = true, open_since = i;
+      if (std::holds_alternative<StrokeEnd>(e)) open = false;
     }
     if (open && i - open_since == 8) return i + 1;
   }
@@ -124,7 +124,7 @@ std::size_t mid_stroke_report(const hid::Trace& t) {
 // descriptor (report 8, as the tablets' interface 0 has), the v2 reports (status, X, Y,
 // pressure, high bytes of X and Y, tilt) and the parameter string 200 that gives the
 // ranges — the id 256c:006d is shared by several models, so the device table has none.
-hid::Trace huion_from(const std::vector<hid::PenEvent>& samples) {
+hid::Trace huion_from(const std::vector<Sample>& samples) {
   hid::Trace t;
   t.devices.resize(1);
   hid::TraceDevice& d = t.devices[0];
@@ -139,10 +139,10 @@ hid::Trace huion_from(const std::vector<hid::PenEvent>& samples) {
                     kP & 0xff, kP >> 8, kLpi & 0xff, kLpi >> 8, 0, 0, 0, 0, 0, 0};
   // clang-format on
   for (const auto& e : samples) {
-    const auto x = static_cast<int>(std::lround(e.sample.x * kX));
-    const auto y = static_cast<int>(std::lround(e.sample.y * kY));
-    const auto p = static_cast<int>(std::lround(e.sample.pressure * kP));
-    const std::uint8_t status = 0x80 | (e.sample.stroke ? 0x01 : 0x00);
+    const auto x = static_cast<int>(std::lround(e.x * kX));
+    const auto y = static_cast<int>(std::lround(e.y * kY));
+    const auto p = static_cast<int>(std::lround(e.pressure * kP));
+    const std::uint8_t status = 0x80 | (e.stroke ? 0x01 : 0x00);
     // clang-format off
     const std::uint8_t r[12] = {0x08, status, std::uint8_t(x), std::uint8_t(x >> 8),
                                 std::uint8_t(y), std::uint8_t(y >> 8), std::uint8_t(p),
@@ -279,7 +279,7 @@ TEST(Live, TabletsThroughARealKernel) {
   //    stroke ended as "device lost", the device reported removed.
   const auto want2 = decoded_samples(first_reports(*pen, unplug_after));
   ASSERT_FALSE(want2.empty());
-  ASSERT_TRUE(want2.back().sample.stroke.has_value());  // the unplug is mid-stroke
+  ASSERT_TRUE(want2.back().stroke.has_value());  // the unplug is mid-stroke
   EXPECT_NE(files["replay2.log"].find(fmt::format("SENT {}", unplug_after)), std::string::npos)
       << files["replay2.log"];
   ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[2], want2, context));

@@ -43,6 +43,14 @@ inline hid::Trace load_trace(const std::filesystem::path& p, bool allow_missing_
   return t ? std::move(*t) : hid::Trace{};
 }
 
+// The XP-Pen Deco 01 report-7 descriptor the examples are made from (its one copy,
+// tests/data/descriptors/XPPen_Deco01_report7.hid.txt).
+inline std::vector<std::uint8_t> deco01_descriptor() {
+  const auto t = load_trace(std::filesystem::path(SKETCH_SOURCE_DIR) / "tests" / "data" / "descriptors" /
+                            "XPPen_Deco01_report7.hid.txt");
+  return t.devices.empty() ? std::vector<std::uint8_t>{} : t.devices.front().descriptor;
+}
+
 // Every recording in the shared corpus plus the bundled ones (by file name, deduplicated).
 inline std::vector<std::filesystem::path> all_recordings() {
   std::vector<std::filesystem::path> out;

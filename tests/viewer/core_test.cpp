@@ -17,8 +17,8 @@ using namespace sketch::viewer;
 
 namespace {
 void draw(Document& d, const std::vector<Vec2>& pts, Tool tool = Tool::pen, double pressure = 1.0) {
-  d.begin_stroke(tool, {pts.front(), pressure, 0});
-  for (std::size_t i = 1; i < pts.size(); ++i) d.extend_stroke({pts[i], pressure, std::int64_t(i) * 1000});
+  d.begin_stroke(tool, d.pad_sample(pts.front(), pressure, 0));
+  for (std::size_t i = 1; i < pts.size(); ++i) d.extend_stroke(d.pad_sample(pts[i], pressure, std::int64_t(i) * 1000));
   d.end_stroke();
 }
 }  // namespace
@@ -76,7 +76,7 @@ TEST(Document, SessionRoundTripAndModel) {
   back.load(read_session_file(path.string()));
   std::filesystem::remove(path);
   ASSERT_EQ(back.strokes().size(), 2u);
-  EXPECT_NEAR(back.strokes()[0].points[10].canvas.x, d.strokes()[0].points[10].canvas.x, 1e-9);
+  EXPECT_NEAR(back.canvas_point(back.strokes()[0].samples[10]).x, d.canvas_point(d.strokes()[0].samples[10]).x, 1e-9);
   ModelParams p;
   p.inflate.sls_px = p.inflate.tec_px = 4;
   EXPECT_TRUE(analyze(build_model(back.to_session(), p).mesh).closed_manifold());
@@ -94,12 +94,12 @@ TEST(Replay, StrokesAppearWithTheirOriginalTiming) {
   b.stroke(test::circle({512, 384}, 50));
   const std::size_t n = b.session.strokes[0].samples.size();
   Document d;
-  SessionPlayer p(b.session, {}, 2.0);  // twice as fast
+  SessionPlayer p(b.session, 2.0);  // twice as fast
   EXPECT_EQ(p.duration_us(), static_cast<std::int64_t>((n - 1) * 1000 / 2));
   p.advance(d, 0);
   EXPECT_TRUE(d.drawing());
   p.advance(d, 50'000);  // 50 ms at ×2 = 100 samples
-  EXPECT_EQ(d.current()->points.size(), 101u);
+  EXPECT_EQ(d.current()->samples.size(), 101u);
   EXPECT_FALSE(p.advance(d, 10'000'000));
   EXPECT_FALSE(d.drawing());
   EXPECT_EQ(d.strokes().size(), 1u);

@@ -110,6 +110,35 @@ TEST(ViewerRender, WireframeHasEdgePixelsAndShadedIsNotBlank) {
   EXPECT_GT(edges_wire, 20 * (edges_shaded + 1)); // the overlay draws edges
 }
 
+// --flat shades each triangle with its own normal: on a coarse mesh the facets show as
+// runs of one colour, where smooth shading changes from pixel to pixel.
+TEST(ViewerRender, FlatShadingShowsTheFacets) {
+  SKIP_WITHOUT_XVFB();
+  sketch::test::TempDir dir;
+  const std::vector<std::string> args = {"--size", "1024x768", "--view", "front", "--ic", "1", "--sls", "24",
+                                         "--material", "gray"};
+  Png smooth = render(dir, kDisk, args);
+  std::vector<std::string> flat_args = args;
+  flat_args.push_back("--flat");
+  Png flat = render(dir, kDisk, flat_args);
+  ASSERT_GT(smooth.w, 0);
+  ASSERT_GT(flat.w, 0);
+  auto equal_neighbours = [](const Png& p) {
+    std::size_t same = 0, pairs = 0;
+    for (int y = 0; y < p.h; ++y)
+      for (int x = 0; x + 1 < p.w; ++x) {
+        if (p.background(x, y) || p.background(x + 1, y)) continue;
+        const std::uint8_t* a = &p.px[(std::size_t(y) * p.w + x) * 4];
+        ++pairs;
+        same += a[0] == a[4] && a[1] == a[5] && a[2] == a[6];
+      }
+    return double(same) / double(std::max<std::size_t>(pairs, 1));
+  };
+  const double s = equal_neighbours(smooth), f = equal_neighbours(flat);
+  EXPECT_GT(f, 0.9) << "flat facets are single colours";
+  EXPECT_GT(f - s, 0.1) << "smooth " << s << ", flat " << f;
+}
+
 TEST(ViewerRender, BadSessionIsAOneLineError) {
   SKIP_WITHOUT_XVFB();
   sketch::test::TempDir dir;

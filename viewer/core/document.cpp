@@ -6,18 +6,37 @@
 
 namespace sketch::viewer {
 
-void Document::begin_stroke(Tool tool, PadPoint p) {
-  if (phase_ == Phase::silhouette && tool == Tool::eraser) return;
-  current_ = PadStroke{phase_, tool, {p}};
+Sample Document::pad_sample(Vec2 p, double pressure, std::int64_t t_us) const {
+  Sample s;
+  s.device = kPadDevice;
+  s.t_us = t_us;
+  s.x = std::clamp(p.x / canvas_.width, 0.0, 1.0);
+  s.y = std::clamp(p.y / canvas_.height, 0.0, 1.0);
+  s.pressure = std::clamp(pressure, 0.0, 1.0);
+  return s;
 }
 
-void Document::extend_stroke(PadPoint p) {
-  if (current_) current_->points.push_back(p);
+void Document::begin_stroke(Tool tool, const Sample& first) {
+  if (phase_ == Phase::silhouette && tool == Tool::eraser) return;
+  Stroke st;
+  st.device = kPadDevice;
+  st.phase = phase_;
+  st.tool = tool;
+  st.ended = true;
+  current_ = std::move(st);
+  extend_stroke(first);
+}
+
+void Document::extend_stroke(const Sample& s) {
+  if (!current_) return;
+  Sample& added = current_->samples.emplace_back(s);
+  added.device = kPadDevice;
+  added.tool = current_->tool;
 }
 
 void Document::end_stroke() {
   if (!current_) return;
-  if (!current_->points.empty()) {
+  if (!current_->samples.empty()) {
     strokes_.push_back(std::move(*current_));
     redo_.clear();
     ++revision_;
@@ -49,40 +68,23 @@ void Document::clear() {
 
 std::size_t Document::silhouette_strokes() const {
   return static_cast<std::size_t>(
-      std::count_if(strokes_.begin(), strokes_.end(), [](const PadStroke& s) { return s.phase == Phase::silhouette; }));
+      std::count_if(strokes_.begin(), strokes_.end(), [](const Stroke& s) { return s.phase == Phase::silhouette; }));
 }
 
 Session Document::to_session(bool include_current) const {
   Session s;
   DeviceInfo pad;
-  pad.id = 1;
+  pad.id = kPadDevice;
   pad.name = "sketch-viewer pad";
   pad.max_pressure = 1;
   s.devices.push_back(pad);
   std::uint64_t seq = 0;
-  int id = 0;
-  auto add = [&](const PadStroke& ps) {
-    Stroke st;
-    st.device = 1;
-    st.id = ++id;
-    st.phase = ps.phase;
-    st.tool = ps.tool;
-    st.ended = true;
-    for (const PadPoint& p : ps.points) {
-      Sample smp;
-      smp.device = 1;
-      smp.stroke = st.id;
-      smp.seq = ++seq;
-      smp.t_us = p.t_us;
-      smp.x = std::clamp(p.canvas.x / canvas_.width, 0.0, 1.0);
-      smp.y = std::clamp(p.canvas.y / canvas_.height, 0.0, 1.0);
-      smp.pressure = std::clamp(p.pressure, 0.0, 1.0);
-      smp.tool = ps.tool;
-      st.samples.push_back(smp);
-    }
+  auto add = [&](const Stroke& ps) {
+    Stroke& st = s.strokes.emplace_back(ps);
+    st.id = static_cast<int>(s.strokes.size());
+    for (Sample& smp : st.samples) smp.stroke = st.id, smp.seq = ++seq;
     st.t_begin_us = st.samples.empty() ? 0 : st.samples.front().t_us;
     st.t_end_us = st.samples.empty() ? 0 : st.samples.back().t_us;
-    s.strokes.push_back(std::move(st));
   };
   for (const auto& ps : strokes_) add(ps);
   if (include_current && current_) add(*current_);
@@ -100,9 +102,17 @@ void Document::load(const Session& session) {
   clear();
   for (const Stroke& st : session.strokes) {
     const CanvasMapping map = canvas_mapping(session.device(st.device), canvas_);
-    PadStroke ps{st.phase, st.tool, {}};
-    for (const Sample& s : st.samples) ps.points.push_back({map(s.x, s.y), s.pressure, s.t_us});
-    if (!ps.points.empty()) strokes_.push_back(std::move(ps));
+    Stroke ps;
+    ps.device = kPadDevice;
+    ps.phase = st.phase;
+    ps.tool = st.tool;
+    ps.ended = true;
+    for (const Sample& s : st.samples) {
+      Sample p = pad_sample(map(s.x, s.y), s.pressure, s.t_us);
+      p.tool = st.tool;
+      ps.samples.push_back(p);
+    }
+    if (!ps.samples.empty()) strokes_.push_back(std::move(ps));
   }
   ++revision_;
 }

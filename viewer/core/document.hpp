@@ -1,6 +1,7 @@
-// The drawing: what the artist did, as strokes on the sketch pad canvas, in the phases of
-// the thesis (Fig. 3.2: silhouette, then shading), with undo/redo. The drawing is the
-// document: a session file saves it and the model is regenerated from it.
+// The drawing: what the artist did, as strokes of the vocabulary's samples on the sketch
+// pad, in the phases of the thesis (Fig. 3.2: silhouette, then shading), with undo/redo.
+// The pad is a device of its own (id 1) whose samples are normalized over the canvas; a
+// session file saves the drawing and the model is regenerated from it.
 #pragma once
 
 #include <optional>
@@ -13,20 +14,10 @@
 
 namespace sketch::viewer {
 
-struct PadPoint {
-  Vec2 canvas;            // canvas pixels, y down
-  double pressure = 1.0;  // [0,1]
-  std::int64_t t_us = 0;
-};
-
-struct PadStroke {
-  Phase phase = Phase::silhouette;
-  Tool tool = Tool::pen;
-  std::vector<PadPoint> points;
-};
-
 class Document {
  public:
+  static constexpr int kPadDevice = 1;
+
   explicit Document(CanvasSize canvas = {}) : canvas_(canvas) {}
 
   CanvasSize canvas() const { return canvas_; }
@@ -35,37 +26,42 @@ class Document {
   void set_phase(Phase p) { phase_ = p; }
   void toggle_phase() { phase_ = phase_ == Phase::silhouette ? Phase::shading : Phase::silhouette; }
 
+  // A pad sample at a point of the canvas (pixels, y down), clamped onto the canvas.
+  Sample pad_sample(Vec2 canvas_px, double pressure, std::int64_t t_us) const;
+  // Where a pad sample lies on the canvas (pixels).
+  Vec2 canvas_point(const Sample& s) const { return {s.x * canvas_.width, s.y * canvas_.height}; }
+
   // A stroke in progress; tool eraser removes shading (in the silhouette phase the eraser
   // is ignored: outlines are undone, not erased).
-  void begin_stroke(Tool tool, PadPoint p);
-  void extend_stroke(PadPoint p);
+  void begin_stroke(Tool tool, const Sample& first);
+  void extend_stroke(const Sample& s);
   void end_stroke();
   bool drawing() const { return current_.has_value(); }
-  const std::optional<PadStroke>& current() const { return current_; }
+  const std::optional<Stroke>& current() const { return current_; }
 
-  const std::vector<PadStroke>& strokes() const { return strokes_; }
+  const std::vector<Stroke>& strokes() const { return strokes_; }
   bool can_undo() const { return !strokes_.empty(); }
   bool can_redo() const { return !redo_.empty(); }
   void undo();
   void redo();
-  void clear();  // undoable as one step? No: clear empties the undo history (a new drawing)
+  void clear();  // a new drawing: empties the undo history too
 
   // Stroke counts, and a revision that changes whenever the drawing does.
   std::size_t silhouette_strokes() const;
   std::uint64_t revision() const { return revision_; }
 
-  // The drawing as a session (device = the pad, normalized over the canvas, with phase
-  // markers) — what `sketch mesh` reads and what the model is built from.
+  // The drawing as a session (the pad device, its strokes, phase markers) — what
+  // `sketch mesh` reads and what the model is built from.
   Session to_session(bool include_current = false) const;
   void save(const std::string& path) const;
-  // Loads a session file into the drawing (replacing it); throws InputError.
+  // Loads a session into the drawing (replacing it), mapped onto the pad like the pen.
   void load(const Session& session);
 
  private:
   CanvasSize canvas_;
   Phase phase_ = Phase::silhouette;
-  std::vector<PadStroke> strokes_, redo_;
-  std::optional<PadStroke> current_;
+  std::vector<Stroke> strokes_, redo_;
+  std::optional<Stroke> current_;
   std::uint64_t revision_ = 0;
 };
 

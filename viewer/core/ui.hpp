@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "render/renderer.hpp"
+#include "core/rect.hpp"
 
 namespace sketch::viewer {
 

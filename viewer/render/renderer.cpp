@@ -171,7 +171,7 @@ Renderer::~Renderer() {
 }
 
 void Renderer::set_mesh(const IndexedMesh& mesh, bool smooth) {
-  (void)smooth;  // flat shading is chosen per draw (screen-space derivatives)
+  smooth_ = smooth;  // flat shading uses screen-space derivatives (no per-face upload)
   const std::vector<Vec3> normals = vertex_normals(mesh);
   std::vector<float> v;
   v.reserve(mesh.vertices.size() * 6);
@@ -220,7 +220,7 @@ void Renderer::draw_mesh(const Rect& vp, const Camera& cam, Material material, b
   glUniformMatrix4fv(glGetUniformLocation(mesh_prog_, "view"), 1, GL_FALSE, view.data());
   glUniformMatrix4fv(glGetUniformLocation(mesh_prog_, "proj"), 1, GL_FALSE, proj.data());
   glUniform1i(glGetUniformLocation(mesh_prog_, "material"), static_cast<int>(material));
-  glUniform1i(glGetUniformLocation(mesh_prog_, "flat_shading"), 0);
+  glUniform1i(glGetUniformLocation(mesh_prog_, "flat_shading"), smooth_ ? 0 : 1);
   const Vec3 c = bounds_.center();
   glUniform3f(glGetUniformLocation(mesh_prog_, "model_center"), float(c[0]), float(c[1]), float(c[2]));
   glUniform4f(glGetUniformLocation(mesh_prog_, "override_color"), 0, 0, 0, 0);

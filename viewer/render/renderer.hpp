@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/camera.hpp"
+#include "core/rect.hpp"
 #include "sketch/image.hpp"
 #include "sketch/indexed_mesh.hpp"
 
@@ -16,15 +17,6 @@ namespace sketch::viewer {
 enum class Material { clay, gray, wood, normals };
 Material parse_material(const std::string& name);  // throws std::invalid_argument
 
-struct Rect {
-  int x = 0, y = 0, w = 0, h = 0;  // pixels, origin top-left
-  bool contains(double px, double py) const { return px >= x && py >= y && px < x + w && py < y + h; }
-};
-
-struct Color {
-  float r = 0, g = 0, b = 0, a = 1;
-};
-
 class Renderer {
  public:
   Renderer();  // needs a current GL 3.3 core context; throws std::runtime_error
@@ -32,7 +24,7 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // Uploads (replaces) the model; `smooth` uses vertex normals, else flat per face.
+  // Uploads (replaces) the model; `smooth` shades with vertex normals, else flat per face.
   void set_mesh(const IndexedMesh& mesh, bool smooth);
   bool has_mesh() const { return index_count_ > 0; }
   std::size_t gpu_bytes() const { return gpu_bytes_; }
@@ -59,6 +51,7 @@ class Renderer {
   unsigned canvas_tex_ = 0;
   int fb_w_ = 0, fb_h_ = 0;
   std::size_t index_count_ = 0, gpu_bytes_ = 0;
+  bool smooth_ = true;
   Bounds bounds_;
 };
 

@@ -7,30 +7,14 @@
 
 #include <OpenMesh/Core/Geometry/VectorT.hh>
 
+#include "sketch/huge_pages.hpp"
+
 namespace sketch {
 
 using Vec3 = OpenMesh::Vec3d;
 using Triangle = std::array<std::uint32_t, 3>;
 
-// Large buffers ask the kernel for transparent huge pages (madvise(MADV_HUGEPAGE)): a
-// million-triangle mesh is ~28 MB written once, and on machines where a first-touch page
-// fault is expensive (virtual machines) the 4 KiB faults cost more than building the
-// mesh (docs/performance.md). Small buffers are ordinary allocations.
-void* huge_page_allocate(std::size_t bytes);
-void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
-
-template <class T>
-struct HugePageAllocator {
-  using value_type = T;
-  HugePageAllocator() = default;
-  template <class U>
-  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}  // NOLINT(google-explicit-constructor)
-  T* allocate(std::size_t n) { return static_cast<T*>(huge_page_allocate(n * sizeof(T))); }
-  void deallocate(T* p, std::size_t n) noexcept { huge_page_deallocate(p, n * sizeof(T)); }
-  template <class U>
-  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
-};
-
+// Mesh buffers are written once and can be large: huge pages (sketch/huge_pages.hpp).
 template <class T>
 using MeshVector = std::vector<T, HugePageAllocator<T>>;
 

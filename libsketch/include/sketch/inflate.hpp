@@ -2,6 +2,7 @@
 // Eq. 3.1–3.3, Fig. 3.7–3.12), made watertight.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,7 +23,7 @@ enum class SweepAxis { x, y };  // the axis the sweep advances along
 struct InflateParams {
   double sls_px = 1.0;        // Sweep Line Spacing (Eq. 3.1/3.2)
   double tec_px = 1.0;        // Triangulation Edge Constant (Fig. 3.9)
-  double ic = 0.2;            // Inflation Constant (Eq. 3.3): 0 flat, 1 round sections
+  double ic = 0.6;            // Inflation Constant (Eq. 3.3): 0 flat, 1 round sections (the thesis's objects, Ch. 4)
   double thickness_px = 2.0;  // slab thickness used when ic == 0
 };
 
@@ -46,9 +47,11 @@ struct GeneralReport {
 IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflateParams& params,
                             GeneralReport* report = nullptr);
 
-// Whether every loop is monotone along `axis` (so the sweep method can mesh it) and no
-// loop lies inside another.
-bool sweepable(const std::vector<Polygon>& loops, SweepAxis axis);
+// Why the sweep method cannot mesh these loops with these parameters (a loop not monotone
+// along `axis`, a pinch, nested or overlapping loops, a bad parameter), or nullopt when
+// inflate_sweep will succeed: the question `--inflate auto` asks.
+std::optional<std::string> sweep_refusal(const std::vector<Polygon>& loops, SweepAxis axis,
+                                         const InflateParams& params);
 
 // The cross-section height of Eq. 3.3 at offset d from the midpoint of a slab edge of
 // half-length l, or the rounded slab of `thickness_px` when ic == 0.

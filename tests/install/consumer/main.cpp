@@ -1,5 +1,6 @@
 // A tiny program outside the project: reads a session file through the installed libsketch.
 #include <sketch/client.h>
+#include <sketch/client.hpp>
 #include <sketch/session.hpp>
 
 #include <cstdio>

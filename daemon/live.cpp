@@ -1,0 +1,273 @@
+#include "live.hpp"
+
+#include <fcntl.h>
+#include <hidapi/hidapi.h>
+#include <libudev.h>
+#include <libusb-1.0/libusb.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <iterator>
+#include <set>
+
+#include "log.hpp"
+
+namespace sketch::daemon {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string node_name(const std::string& path) { return fs::path(path).filename().string(); }
+
+// hidapi 0.13 (Debian 12) has no hid_get_report_descriptor: read it from sysfs, which
+// holds what HIDIOCGRDESC returns.
+std::optional<std::vector<std::uint8_t>> sysfs_descriptor(const std::string& path) {
+  std::ifstream in("/sys/class/hidraw/" + node_name(path) + "/device/report_descriptor", std::ios::binary);
+  if (!in) return std::nullopt;
+  return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The USB bus and device numbers behind a hidraw node (…/device is the HID device, two
+// levels below the USB device directory that has busnum/devnum).
+std::optional<std::pair<int, int>> usb_address(const std::string& path) {
+  std::error_code ec;
+  fs::path dev = fs::canonical("/sys/class/hidraw/" + node_name(path) + "/device", ec);
+  for (int up = 0; !ec && up < 4 && !dev.empty(); ++up, dev = dev.parent_path()) {
+    std::ifstream b(dev / "busnum"), d(dev / "devnum");
+    int bus = 0, num = 0;
+    if (b >> bus && d >> num) return std::make_pair(bus, num);
+  }
+  return std::nullopt;
+}
+
+// Raw string descriptor (bLength, 0x03, payload) through libusb, without detaching the
+// kernel driver: reading string 200 (Huion) or 100 (UC-Logic v1) switches tablets into
+// vendor mode, which hidraw cannot do.
+std::optional<std::vector<std::uint8_t>> read_string_descriptor(int bus, int devnum, int index) {
+  libusb_context* ctx = nullptr;
+  if (libusb_init(&ctx) != 0) return std::nullopt;
+  std::optional<std::vector<std::uint8_t>> out;
+  libusb_device** list = nullptr;
+  const ssize_t n = libusb_get_device_list(ctx, &list);
+  for (ssize_t i = 0; i < n; ++i) {
+    if (libusb_get_bus_number(list[i]) != bus || libusb_get_device_address(list[i]) != devnum) continue;
+    libusb_device_handle* h = nullptr;
+    if (libusb_open(list[i], &h) == 0) {
+      unsigned char buf[256];
+      const int r = libusb_get_string_descriptor(h, static_cast<std::uint8_t>(index), 0x0409, buf, sizeof buf);
+      if (r > 2) out = std::vector<std::uint8_t>(buf, buf + r);
+      libusb_close(h);
+    }
+  }
+  if (list) libusb_free_device_list(list, 1);
+  libusb_exit(ctx);
+  return out;
+}
+
+}  // namespace
+
+struct LiveDevices::Open {
+  int fd = -1;
+  std::string path;
+  hid::DeviceDescription description;  // descriptor, ids, strings: what the decoder needs
+  std::unique_ptr<hid::DeviceDecoder> decoder;
+  std::ofstream record;
+  std::int64_t first_us = -1;
+};
+
+std::vector<Candidate> enumerate_tablets() {
+  std::vector<Candidate> out;
+  if (hid_init() != 0) return out;
+  hid_device_info* list = hid_enumerate(0, 0);
+  std::set<std::string> seen;
+  for (hid_device_info* d = list; d; d = d->next) {
+    // hidapi 0.13 lists a node once per top-level collection (usage page/usage pair);
+    // sketchd opens nodes, so each is listed once.
+    if (!d->path || !seen.insert(d->path).second) continue;
+    Candidate c;
+    c.path = d->path ? d->path : "";
+    c.vendor_id = d->vendor_id;
+    c.product_id = d->product_id;
+    c.interface = d->interface_number;
+    if (d->product_string) {
+      std::wstring w(d->product_string);
+      c.name.assign(w.begin(), w.end());
+    }
+    c.in_table = hid::find_device(c.vendor_id, c.product_id) != nullptr;
+    if (auto desc = sysfs_descriptor(c.path)) {
+      auto parsed = hid::parse_descriptor(*desc);
+      c.has_pen = parsed && !hid::find_pen_reports(*parsed).empty();
+    }
+    if (!c.in_table && !c.has_pen) continue;  // not a tablet (keyboard, mouse, ...)
+    const int fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd >= 0) {
+      c.openable = true;
+      ::close(fd);
+    } else {
+      c.problem = errno == EACCES ? "permission denied: install the udev rules (udev/70-sketchd.rules) and replug"
+                                  : std::strerror(errno);
+    }
+    out.push_back(c);
+  }
+  hid_free_enumeration(list);
+  return out;
+}
+
+LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id)
+    : loop_(loop), pub_(pub), opt_(std::move(o)), next_id_(next_id) {
+  hid_init();
+  // Hotplug through libudev, not libusb: a hidraw node appears only after the kernel
+  // driver bound the interface, and libudev tells us exactly then (subsystem hidraw);
+  // libusb's hotplug fires for the USB device earlier, before there is anything to open.
+  // Events come from udevd once its rules have run (the node then has its permissions);
+  // a system without udevd (a minimal kiosk image, an initramfs, a container) gets the
+  // kernel's own uevents, sent after devtmpfs made the node.
+  udev_ = udev_new();
+  const bool udevd = ::access("/run/udev/control", F_OK) == 0;
+  if (udev_) monitor_ = udev_monitor_new_from_netlink(udev_, udevd ? "udev" : "kernel");
+  if (monitor_ && udev_monitor_filter_add_match_subsystem_devtype(monitor_, "hidraw", nullptr) == 0 &&
+      udev_monitor_enable_receiving(monitor_) == 0) {
+    const int fd = udev_monitor_get_fd(monitor_);
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+    loop_.add(fd, EPOLLIN, [this](std::uint32_t) {
+      while (udev_device* dev = udev_monitor_receive_device(monitor_)) {
+        const char* action = udev_device_get_action(dev);
+        const char* node = udev_device_get_devnode(dev);
+        if (action && node && std::strcmp(action, "remove") == 0 && devices_.count(node))
+          close_device(node, StrokeEndReason::device_lost);
+        udev_device_unref(dev);
+        if (action && std::strcmp(action, "add") == 0) scan();
+      }
+    });
+  } else if (opt_.verbose) {
+    log("no udev monitor: tablets plugged in later are not picked up");
+  }
+}
+
+LiveDevices::~LiveDevices() {
+  stop(StrokeEndReason::end_of_input);
+  if (monitor_) {
+    loop_.remove(udev_monitor_get_fd(monitor_));
+    udev_monitor_unref(monitor_);
+  }
+  if (udev_) udev_unref(udev_);
+  hid_exit();
+}
+
+void LiveDevices::scan() {
+  for (const Candidate& c : enumerate_tablets()) {
+    if (devices_.count(c.path)) continue;
+    if (!c.openable) {
+      if (unopenable_.insert(c.path).second) log("{} ({:04x}:{:04x}): {}", c.path, c.vendor_id, c.product_id, c.problem);
+      continue;
+    }
+    auto dev = std::make_unique<Open>();
+    dev->path = c.path;
+    dev->description.vendor_id = c.vendor_id;
+    dev->description.product_id = c.product_id;
+    dev->description.bus = 3;
+    dev->description.interface = c.interface;
+    dev->description.name = c.name;
+    if (auto desc = sysfs_descriptor(c.path)) {
+      dev->description.descriptor = *desc;
+      dev->description.has_descriptor = true;
+    }
+    // Vendor initialization, as data in the device table.
+    const hid::DeviceEntry* entry = hid::find_device(c.vendor_id, c.product_id);
+    if (entry) {
+      for (const hid::InitStep& step : entry->init) {
+        if (step.interface >= 0 && step.interface != c.interface) continue;
+        if (step.kind == hid::InitStep::Kind::read_string) {
+          if (auto addr = usb_address(c.path))
+            if (auto s = read_string_descriptor(addr->first, addr->second, step.string_index))
+              dev->description.strings[step.string_index] = *s;
+        } else if (hid_device* h = hid_open_path(c.path.c_str())) {
+          const int r = step.kind == hid::InitStep::Kind::feature_report
+                            ? hid_send_feature_report(h, step.bytes.data(), step.bytes.size())
+                            : hid_write(h, step.bytes.data(), step.bytes.size());
+          if (r < 0 && opt_.verbose) log("{}: init report failed", c.path);
+          hid_close(h);
+        }
+      }
+      // After a vendor switch the node's descriptor may have changed (uclogic rewrites it).
+      if (auto desc = sysfs_descriptor(c.path)) dev->description.descriptor = *desc;
+    }
+    std::string why;
+    dev->decoder = hid::DeviceDecoder::create(dev->description, next_id_, {}, why);
+    if (!dev->decoder) {
+      if (opt_.verbose) log("{}: not a pen interface: {}", c.path, why);
+      continue;
+    }
+    dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (dev->fd < 0) continue;
+    ++next_id_;
+    if (!opt_.record_dir.empty()) {
+      fs::create_directories(opt_.record_dir);
+      const fs::path file = fs::path(opt_.record_dir) /
+                            fmt::format("{:04x}-{:04x}-{}-{}.hid.txt", c.vendor_id, c.product_id, node_name(c.path),
+                                        monotonic_us() / 1'000'000);
+      dev->record.open(file);
+      hid::write_trace_header(dev->record, dev->description);
+      dev->record.flush();
+    }
+    pub_.add_device(dev->decoder->info());
+    log("{} ({}, {})", c.path, dev->decoder->info().name, dev->decoder->protocol());
+    const std::string path = c.path;
+    loop_.add(dev->fd, EPOLLIN, [this, path](std::uint32_t ev) {
+      // An unplugged node still hands out the reports it holds (EPOLLIN with EPOLLHUP):
+      // they are read first, so an unplug loses nothing that reached the node.
+      if (ev & EPOLLIN) on_readable(path);
+      if ((ev & (EPOLLERR | EPOLLHUP)) && devices_.count(path)) close_device(path, StrokeEndReason::device_lost);
+    });
+    devices_[path] = std::move(dev);
+  }
+}
+
+void LiveDevices::on_readable(const std::string& path) {
+  auto it = devices_.find(path);
+  if (it == devices_.end()) return;
+  Open& d = *it->second;
+  std::uint8_t buf[4096];
+  std::vector<TabletEvent> events;
+  while (true) {
+    const ssize_t n = ::read(d.fd, buf, sizeof buf);
+    if (n < 0 && (errno == EAGAIN || errno == EINTR)) return;
+    if (n <= 0) return close_device(path, StrokeEndReason::device_lost);  // unplugged (ENODEV)
+    const std::int64_t now = monotonic_us();  // the timestamp of the read
+    if (d.first_us < 0) d.first_us = now;
+    if (d.record.is_open()) {
+      hid::write_trace_event(d.record, now - d.first_us, {buf, static_cast<std::size_t>(n)});
+      d.record.flush();
+    }
+    events.clear();
+    const hid::ReportResult r = d.decoder->feed({buf, static_cast<std::size_t>(n)}, now, events);
+    if (r.kind == hid::ReportKind::malformed) bugs_.bug(Culprit::device, path, r.reason, now);
+    pub_.publish(events);
+  }
+}
+
+void LiveDevices::close_device(const std::string& path, StrokeEndReason why) {
+  auto it = devices_.find(path);
+  if (it == devices_.end()) return;
+  Open& d = *it->second;
+  std::vector<TabletEvent> events;
+  d.decoder->finish(monotonic_us(), why, events);  // an unplug mid-stroke ends the stroke
+  pub_.publish(events);
+  pub_.remove_device(d.decoder->info().id);
+  loop_.remove(d.fd);
+  ::close(d.fd);
+  log("{} removed", path);
+  bugs_.forget(path);
+  devices_.erase(it);
+}
+
+void LiveDevices::stop(StrokeEndReason why) {
+  while (!devices_.empty()) close_device(devices_.begin()->first, why);
+}
+
+}  // namespace sketch::daemon

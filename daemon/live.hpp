@@ -1,0 +1,64 @@
+// Live tablets: enumeration with hidapi (hidraw backend), reading the hidraw nodes in the
+// epoll loop, hotplug through a libudev monitor, vendor initialization (libusb for string
+// descriptors, hidapi for output/feature reports), and recording to hid-recorder traces.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "hid/decode.hpp"
+#include "log.hpp"
+#include "loop.hpp"
+#include "publisher.hpp"
+
+struct udev;
+struct udev_monitor;
+
+namespace sketch::daemon {
+
+struct LiveOptions {
+  std::string record_dir;  // empty: no recording
+  bool verbose = false;
+};
+
+// What enumeration found, for --list.
+struct Candidate {
+  std::string path, name;
+  std::uint16_t vendor_id = 0, product_id = 0;
+  int interface = -1;
+  bool in_table = false, has_pen = false, openable = false;
+  std::string problem;  // why it cannot be used
+};
+
+std::vector<Candidate> enumerate_tablets();
+
+class LiveDevices {
+ public:
+  LiveDevices(Loop& loop, Publisher& publisher, LiveOptions options, int& next_device_id);
+  ~LiveDevices();
+  void scan();  // opens every tablet not yet open
+  // Ends open strokes and reports every device removed (shutdown).
+  void stop(StrokeEndReason why);
+  std::size_t open_devices() const { return devices_.size(); }
+
+ private:
+  struct Open;
+  void on_readable(const std::string& path);
+  void close_device(const std::string& path, StrokeEndReason why);
+
+  Loop& loop_;
+  Publisher& pub_;
+  LiveOptions opt_;
+  int& next_id_;
+  std::map<std::string, std::unique_ptr<Open>> devices_;
+  struct udev* udev_ = nullptr;
+  struct udev_monitor* monitor_ = nullptr;
+  std::set<std::string> unopenable_;  // told once that they cannot be opened
+  RateLimitedLog bugs_;                // device bugs, one message a minute per device
+};
+
+}  // namespace sketch::daemon

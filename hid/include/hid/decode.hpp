@@ -1,0 +1,83 @@
+// A device's reports → the vocabulary's events (sketch/events.hpp). The same decoder runs
+// in `sketch decode` (a whole trace), `sketchd --replay` and a live device.
+#pragma once
+
+#include <iosfwd>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "hid/device.hpp"
+#include "hid/parser.hpp"
+#include "hid/strokes.hpp"
+#include "hid/trace.hpp"
+#include "sketch/events.hpp"
+
+namespace sketch::hid {
+
+struct DecodeOptions {
+  std::string protocol;                    // force a protocol (traces without a descriptor)
+  std::optional<std::uint16_t> vendor_id;  // override or supply the ids
+  std::optional<std::uint16_t> product_id;
+  bool use_libwacom = true;
+};
+
+// One device, ready to turn its reports into events.
+class DeviceDecoder {
+ public:
+  // Returns nullptr with `why` when no parser fits the device.
+  static std::unique_ptr<DeviceDecoder> create(const DeviceDescription& device, int device_id,
+                                               const DecodeOptions& options, std::string& why);
+
+  // One report read at t_us → events appended to `out`.
+  ReportResult feed(std::span<const std::uint8_t> report, std::int64_t t_us, std::vector<TabletEvent>& out) {
+    PenFrame frame;
+    ReportResult r = parser_->parse(report, frame);
+    if (r.kind == ReportKind::pen) segmenter_->feed(frame, t_us, out);
+    return r;
+  }
+  void finish(std::int64_t t_us, StrokeEndReason why, std::vector<TabletEvent>& out) {
+    segmenter_->finish(t_us, why, out);
+  }
+
+  // Replaces the ranges (before the first report).
+  void set_ranges(const PenRanges& r);
+
+  const DeviceInfo& info() const { return info_; }
+  const PenRanges& ranges() const { return segmenter_->ranges(); }
+  const char* protocol() const { return parser_->protocol(); }
+  const SegmenterStats& stats() const { return segmenter_->stats(); }
+
+ private:
+  std::unique_ptr<PenParser> parser_;
+  std::unique_ptr<StrokeSegmenter> segmenter_;
+  DeviceInfo info_;
+};
+
+struct DeviceSummary {
+  DeviceInfo info;
+  std::string protocol, ranges_source;
+  std::size_t reports = 0, pen_reports = 0, other_reports = 0, malformed_reports = 0;
+  std::map<std::string, std::size_t> not_parsed;  // reason → count (other and malformed)
+  SegmenterStats stats;
+  std::string error;  // set when the device could not be decoded at all
+};
+
+struct Decoded {
+  std::vector<DeviceSummary> devices;
+  // Events of all devices in time order; samples carry their stream seq (1, 2, ...).
+  std::vector<TabletEvent> events;
+};
+
+Decoded decode_trace(const Trace& trace, const DecodeOptions& options = {});
+
+// Session-format JSON Lines of a decoded trace: header, device records, then stroke and
+// sample records in time order (hover samples have "stroke": null).
+void write_session_jsonl(std::ostream& out, const Decoded& decoded);
+
+// One line per device: reports, samples, strokes, and what could not be parsed and why.
+std::string summary_text(const Decoded& decoded);
+
+}  // namespace sketch::hid

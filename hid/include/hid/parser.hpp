@@ -1,0 +1,92 @@
+// Pen reports → pen frames: one parser per protocol family (hid/src/parsers/<family>.cpp),
+// found by name in one registry, chosen from the device table.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hid/descriptor.hpp"
+#include "hid/device_table.hpp"
+
+namespace sketch::hid {
+
+// What one report said about the pen, in device units.
+struct PenFrame {
+  bool in_range = false;  // in proximity (hovering or touching)
+  bool tip = false;       // tip switch (or pressure above threshold where there is none)
+  bool has_tip_bit = true;
+  bool barrel = false, barrel2 = false, barrel3 = false;
+  bool eraser = false;    // the eraser end (Eraser or Invert)
+  std::int64_t x = 0, y = 0, pressure = 0;
+  double tilt_x_deg = 0, tilt_y_deg = 0;
+  std::uint64_t serial = 0;
+};
+
+enum class ReportKind {
+  pen,       // a pen frame was produced
+  other,     // a report of this device that is not pen data (pad buttons, mouse mode, ...)
+  malformed  // a pen report that cannot be right (too short, garbage); see reason
+};
+
+struct ReportResult {
+  ReportKind kind = ReportKind::other;
+  const char* reason = "";  // static string: why a report was not a pen frame
+};
+
+struct PenRanges {
+  std::int64_t x_min = 0, x_max = 0, y_min = 0, y_max = 0, pressure_max = 0;
+  std::optional<double> width_mm, height_mm;
+  std::string source;  // where the ranges came from: "device table", "parameter string", ...
+  bool known() const { return x_max > x_min && y_max > y_min && pressure_max > 0; }
+};
+
+class PenParser {
+ public:
+  virtual ~PenParser() = default;
+  // `report` includes the report ID byte when the protocol uses report IDs.
+  virtual ReportResult parse(std::span<const std::uint8_t> report, PenFrame& out) = 0;
+  virtual const char* protocol() const = 0;
+  // Ranges as far as the protocol/descriptor knows them (may be unknown).
+  virtual PenRanges native_ranges() const = 0;
+};
+
+// One protocol of the registry: its name (as --protocol and the device table spell it),
+// what it is, the pen report's IDs and shortest length, and how to make its parser.
+struct Protocol {
+  std::string_view name;
+  std::string_view summary;            // one line, for --help and docs/devices.md
+  std::vector<std::uint8_t> report_ids;  // the pen reports' IDs (empty: from the descriptor)
+  std::size_t min_length = 0;            // shortest pen report, ID byte included
+  std::string short_reason;              // "... shorter than N bytes"
+  // Vendor protocols: a parser for reports in device units of `ranges`. Empty for the
+  // descriptor-driven generic protocol.
+  std::unique_ptr<PenParser> (*make)(const Protocol& self, const PenRanges& ranges) = nullptr;
+};
+
+const std::vector<Protocol>& protocols();
+const Protocol* find_protocol(std::string_view name);
+// "generic, wacom-bpt, ..." for messages and --help.
+std::string protocol_list();
+
+// Chooses and builds the parser for a device: a descriptor with a digitizer pen report
+// gets the generic parser (with the entry's quirks); an opaque one gets the protocol of
+// the device-table entry. Returns nullptr with `why` filled when nothing fits.
+std::unique_ptr<PenParser> make_pen_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
+                                           bool has_descriptor, const std::string& forced_protocol, std::string& why);
+
+// Ranges in order of trust: the device table (quirks first), then the tablet's own
+// parameter string, then what the protocol/descriptor declares.
+PenRanges resolve_ranges(const PenRanges& native, const DeviceEntry* entry, const std::optional<PenRanges>& param_string);
+
+// The ranges a UC-Logic/Huion parameter string gives (hid-uclogic-params.c): the v1
+// layout of string 100 (le16 X, Y, pressure, resolution at 2, 4, 8, 10) or the v2
+// layout of string 200 (le24 X @2, le24 Y @5, le16 pressure @8, le16 resolution @10).
+// `raw` is the whole descriptor: bLength, 0x03, data. nullopt when it does not parse.
+std::optional<PenRanges> parse_param_string(ParamString layout, std::span<const std::uint8_t> raw);
+
+}  // namespace sketch::hid

@@ -1,0 +1,51 @@
+// Pen frames → the vocabulary's samples and strokes (sketch/events.hpp), normalized. A
+// stroke begins at tip down and ends at tip up, proximity out, tool change or device loss
+// — always ended, never left open.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hid/parser.hpp"
+#include "sketch/events.hpp"
+
+namespace sketch::hid {
+
+struct SegmenterStats {
+  std::size_t samples = 0, strokes = 0, clamped = 0, timestamp_restarts = 0;
+};
+
+class StrokeSegmenter {
+ public:
+  // `tip_threshold` (fraction of full pressure) decides tip down on tablets without a tip
+  // bit; 2 % is above the resting noise of every recording we have.
+  StrokeSegmenter(int device_id, const PenRanges& ranges, double tip_threshold = 0.02);
+
+  // Feeds one frame read at `t_us`. Timestamps are made monotonic: a time earlier than
+  // the last one (a restarted recording) continues 1 µs after it, and is counted.
+  void feed(const PenFrame& frame, std::int64_t t_us, std::vector<TabletEvent>& out);
+  // Ends an open stroke and leaves proximity (device loss, end of a trace, shutdown).
+  void finish(std::int64_t t_us, StrokeEndReason why, std::vector<TabletEvent>& out);
+
+  const SegmenterStats& stats() const { return stats_; }
+  const PenRanges& ranges() const { return ranges_; }
+  bool stroke_open() const { return stroke_open_; }
+
+ private:
+  std::int64_t monotonic(std::int64_t t_us);
+  void end_stroke(std::int64_t t, StrokeEndReason why, std::vector<TabletEvent>& out);
+  void leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<TabletEvent>& out);
+  double norm(std::int64_t v, std::int64_t lo, std::int64_t hi);
+
+  int device_;
+  PenRanges ranges_;
+  double tip_threshold_;
+  bool in_range_ = false, stroke_open_ = false, have_time_ = false;
+  Tool tool_ = Tool::pen;
+  std::uint32_t buttons_ = 0;
+  int stroke_ = 0;
+  std::int64_t last_out_ = 0, offset_ = 0;
+  SegmenterStats stats_;
+};
+
+}  // namespace sketch::hid

@@ -1,0 +1,188 @@
+#include "hid/decode.hpp"
+
+#include "hid/libwacom.hpp"
+#include "sketch/session.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <ostream>
+#include <sstream>
+
+namespace sketch::hid {
+
+namespace {
+
+// The parameter string the device table names, if the device gave it (live: read at init;
+// traces: "#   S C8: 13 03 70 C6 ..." comment lines written by sketchd --record and by the
+// DIGImend conversions).
+std::optional<PenRanges> param_ranges(const DeviceDescription& d, const DeviceEntry* entry) {
+  if (!entry || entry->param_string == ParamString::none) return std::nullopt;
+  auto it = d.strings.find(string_index(entry->param_string));
+  if (it == d.strings.end()) return std::nullopt;
+  return parse_param_string(entry->param_string, it->second);
+}
+
+}  // namespace
+
+std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& device, int device_id,
+                                                     const DecodeOptions& o, std::string& why) {
+  const std::uint16_t vid = o.vendor_id.value_or(static_cast<std::uint16_t>(device.vendor_id.value_or(0)));
+  const std::uint16_t pid = o.product_id.value_or(static_cast<std::uint16_t>(device.product_id.value_or(0)));
+  const DeviceEntry* entry = find_device(vid, pid);
+  auto parser = make_pen_parser(entry, device.descriptor, device.has_descriptor, o.protocol, why);
+  if (!parser) return nullptr;
+
+  // Vendor-mode Huion devices may also carry the v2 string (200) when the entry's
+  // primary string is v1, so try both.
+  // A v2 parameter string (200) describes vendor-mode coordinates only; a v1 string
+  // (100) describes the firmware-mode report as well (Huion 580, XP-Pen Deco 01).
+  std::optional<PenRanges> params = param_ranges(device, entry);
+  const bool vendor_mode = std::string(parser->protocol()) != "generic";
+  if (params && !vendor_mode && entry->param_string == ParamString::uclogic_v2) params.reset();
+  PenRanges ranges = resolve_ranges(parser->native_ranges(), entry, params);
+
+  auto dec = std::unique_ptr<DeviceDecoder>(new DeviceDecoder);
+  dec->info_.id = device_id;
+  dec->info_.vendor_id = vid;
+  dec->info_.product_id = pid;
+  dec->info_.name = entry ? entry->name : (device.name.empty() ? "unknown tablet" : device.name);
+  if (o.use_libwacom && vid) {
+    if (auto lw = libwacom_lookup(vid, pid)) {
+      if (!entry && !lw->name.empty()) dec->info_.name = lw->name;
+      if (!ranges.width_mm && lw->width_mm > 0) ranges.width_mm = lw->width_mm, ranges.height_mm = lw->height_mm;
+    }
+  }
+  dec->info_.width_mm = ranges.width_mm;
+  dec->info_.height_mm = ranges.height_mm;
+  dec->info_.max_pressure = static_cast<int>(ranges.pressure_max);
+  dec->info_.x_max = ranges.x_max, dec->info_.y_max = ranges.y_max;
+  dec->parser_ = std::move(parser);
+  dec->segmenter_ = std::make_unique<StrokeSegmenter>(device_id, ranges);
+  return dec;
+}
+
+namespace {
+
+// Without known ranges (a vendor-mode capture with no parameter string and no table
+// entry), normalize by the extent the trace itself reaches, and say so.
+void observe_ranges(const TraceDevice& d, PenParser& parser, PenRanges& r) {
+  PenFrame f;
+  std::int64_t xm = 0, ym = 0, pm = 0;
+  for (const auto& e : d.events) {
+    if (parser.parse(d.data(e), f).kind != ReportKind::pen || !f.in_range) continue;
+    xm = std::max(xm, f.x), ym = std::max(ym, f.y), pm = std::max(pm, f.pressure);
+  }
+  if (r.x_max <= r.x_min) r.x_max = std::max<std::int64_t>(xm, 1);
+  if (r.y_max <= r.y_min) r.y_max = std::max<std::int64_t>(ym, 1);
+  if (r.pressure_max <= 0) r.pressure_max = std::max<std::int64_t>(pm, 1);
+  r.source = "observed extent of this trace (no range known)";
+}
+
+}  // namespace
+
+void DeviceDecoder::set_ranges(const PenRanges& r) {
+  segmenter_ = std::make_unique<StrokeSegmenter>(info_.id, r);
+  info_.max_pressure = static_cast<int>(r.pressure_max);
+  info_.x_max = r.x_max, info_.y_max = r.y_max;
+}
+
+Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
+  Decoded out;
+  int next_id = 1;
+  std::vector<std::vector<TabletEvent>> per_device;
+  for (const TraceDevice& d : trace.devices) {
+    DeviceSummary sum;
+    sum.reports = d.events.size();
+    std::string why;
+    auto dec = DeviceDecoder::create(d, next_id, o, why);
+    if (!dec) {
+      sum.error = why;
+      sum.info.id = next_id++;
+      sum.info.name = d.name;
+      out.devices.push_back(sum);
+      per_device.emplace_back();
+      continue;
+    }
+    if (!dec->ranges().known()) {
+      // Rebuild with observed ranges (a fresh parser: parsers keep protocol state).
+      std::string ignored;
+      const DeviceEntry* entry = find_device(dec->info().vendor_id, dec->info().product_id);
+      auto probe = make_pen_parser(entry, d.descriptor, d.has_descriptor, o.protocol, ignored);
+      PenRanges r = dec->ranges();
+      if (probe) observe_ranges(d, *probe, r);
+      dec->set_ranges(r);
+    }
+    ++next_id;
+    std::vector<TabletEvent> events;
+    events.reserve(d.events.size() + 16);
+    for (const TraceEvent& e : d.events) {
+      ReportResult r = dec->feed(d.data(e), e.t_us, events);
+      if (r.kind == ReportKind::pen) {
+        ++sum.pen_reports;
+      } else {
+        (r.kind == ReportKind::other ? sum.other_reports : sum.malformed_reports)++;
+        ++sum.not_parsed[r.reason];
+      }
+    }
+    dec->finish(d.events.empty() ? 0 : d.events.back().t_us, StrokeEndReason::end_of_input, events);
+    sum.info = dec->info();
+    sum.protocol = dec->protocol();
+    sum.ranges_source = dec->ranges().source;
+    sum.stats = dec->stats();
+    out.devices.push_back(sum);
+    per_device.push_back(std::move(events));
+  }
+  // Merge devices by time (stable within a device), then number the samples.
+  std::size_t total = 0;
+  for (const auto& v : per_device) total += v.size();
+  out.events.reserve(total);
+  for (auto& v : per_device) out.events.insert(out.events.end(), v.begin(), v.end());
+  if (per_device.size() > 1)
+    std::stable_sort(out.events.begin(), out.events.end(),
+                     [](const TabletEvent& a, const TabletEvent& b) { return time_of(a) < time_of(b); });
+  std::uint64_t seq = 0;
+  for (auto& e : out.events)
+    if (auto* s = std::get_if<Sample>(&e)) s->seq = ++seq;
+  return out;
+}
+
+void write_session_jsonl(std::ostream& out, const Decoded& d) {
+  out << session_header_json() << '\n';
+  for (const auto& dev : d.devices)
+    if (dev.error.empty()) out << record_json(dev.info) << '\n';
+  for (const auto& e : d.events) {
+    if (std::holds_alternative<Proximity>(e)) continue;  // no session record: hover samples show it
+    out << record_json(to_event(e)) << '\n';
+  }
+}
+
+std::string summary_text(const Decoded& d) {
+  std::ostringstream s;
+  for (const auto& dev : d.devices) {
+    if (!dev.error.empty()) {
+      s << fmt::format("device {} ({}): {} reports, not decoded: {}\n", dev.info.id, dev.info.name,
+                       dev.reports, dev.error);
+      continue;
+    }
+    s << fmt::format("device {} ({}, {:04x}:{:04x}, {}): {} reports, {} samples, {} strokes; ranges from {}",
+                     dev.info.id, dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.protocol,
+                     dev.reports, dev.stats.samples, dev.stats.strokes, dev.ranges_source);
+    if (dev.stats.clamped) s << fmt::format("; {} values clamped to range", dev.stats.clamped);
+    if (dev.stats.timestamp_restarts)
+      s << fmt::format("; timestamps restarted {} times (made monotonic)", dev.stats.timestamp_restarts);
+    if (!dev.not_parsed.empty()) {
+      s << fmt::format("; {} reports not parsed:", dev.other_reports + dev.malformed_reports);
+      bool first = true;
+      for (const auto& [why, n] : dev.not_parsed) {
+        s << (first ? " " : ", ") << n << " " << why;
+        first = false;
+      }
+    }
+    s << '\n';
+  }
+  return s.str();
+}
+
+}  // namespace sketch::hid

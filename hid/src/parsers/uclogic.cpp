@@ -1,0 +1,88 @@
+// UC-Logic and the brands built on its firmware (Huion, Gaomon, Veikk, ...): their vendor
+// reports and parameter strings (hid-uclogic-params.c, hid-uclogic-rdesc.c; the
+// hid-bpf-uclogic protocol notes; OpenTabletDriver's UCLogic parsers).
+#include "parsers/families.hpp"
+
+namespace sketch::hid::parsers {
+
+namespace {
+
+// v1 pen, report 7: the in-range bit is inverted (uclogic_params_pen_init_v1,
+// UCLOGIC_PARAMS_PEN_INRANGE_INVERTED).
+class HuionV1Parser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    PenFrame f;
+    const std::uint8_t s = d[1];
+    f.in_range = (s & 0x40) == 0;
+    f.tip = s & 0x01;
+    f.barrel = s & 0x02;
+    f.barrel2 = s & 0x04;
+    f.x = le16(d, 2), f.y = le16(d, 4), f.pressure = le16(d, 6);
+    out = f;
+    return kPen;
+  }
+};
+
+// v2 vendor mode, report 8 on interface 0 (hid-bpf-uclogic doc/protocol_v2.md,
+// uclogic_params_pen_init_v2): X/Y 16 bits at 2/4 plus high bytes at 8/9 ("fragmented
+// hires"), tilt at 10/11 with Y flipped relative to firmware mode.
+class HuionV2Parser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    // Interface 0 in vendor mode sends nothing but report 8: another ID is garbage.
+    if (!d.empty() && !is_pen_id(d[0])) return malformed("report ID is not the vendor report 8");
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    const std::uint8_t s = d[1];
+    if (s & 0x70) return other("pad, dial or touch-strip report");
+    PenFrame f;
+    f.in_range = s & 0x80;
+    f.tip = s & 0x01;
+    f.barrel = s & 0x02;
+    f.barrel2 = s & 0x04;
+    f.barrel3 = s & 0x08;
+    f.x = le16(d, 2), f.y = le16(d, 4), f.pressure = le16(d, 6);
+    if (d.size() >= 10) f.x |= std::int64_t(d[8]) << 16, f.y |= std::int64_t(d[9]) << 16;
+    if (d.size() >= 12) f.tilt_x_deg = s8(d[10]), f.tilt_y_deg = -static_cast<double>(s8(d[11]));
+    out = f;
+    return kPen;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<PenParser> make_huion_v1(const Protocol& p, const PenRanges& r) { return make<HuionV1Parser>(p, r); }
+std::unique_ptr<PenParser> make_huion_v2(const Protocol& p, const PenRanges& r) { return make<HuionV2Parser>(p, r); }
+
+}  // namespace sketch::hid::parsers
+
+namespace sketch::hid {
+
+std::optional<PenRanges> parse_param_string(ParamString layout, std::span<const std::uint8_t> raw) {
+  using parsers::le16;
+  PenRanges r;
+  switch (layout) {
+    case ParamString::none: return std::nullopt;
+    case ParamString::uclogic_v1:
+      if (raw.size() < 12 || raw[1] != 0x03) return std::nullopt;
+      r.x_max = le16(raw, 2), r.y_max = le16(raw, 4), r.pressure_max = le16(raw, 8);
+      break;
+    case ParamString::uclogic_v2:
+      // Rejected when it is plain UTF-16 text (a tablet without the v2 block).
+      if (raw.size() < 18 || raw[1] != 0x03) return std::nullopt;
+      r.x_max = raw[2] | (std::int64_t(raw[3]) << 8) | (std::int64_t(raw[4]) << 16);
+      r.y_max = raw[5] | (std::int64_t(raw[6]) << 8) | (std::int64_t(raw[7]) << 16);
+      r.pressure_max = le16(raw, 8);
+      break;
+  }
+  const double lpi = le16(raw, 10);
+  if (lpi > 0) r.width_mm = r.x_max / lpi * 25.4, r.height_mm = r.y_max / lpi * 25.4;
+  r.source = layout == ParamString::uclogic_v1 ? "parameter string 100" : "parameter string 200";
+  if (!r.known()) return std::nullopt;
+  return r;
+}
+
+}  // namespace sketch::hid

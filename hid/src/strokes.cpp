@@ -1,0 +1,102 @@
+#include "hid/strokes.hpp"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace sketch::hid {
+
+StrokeSegmenter::StrokeSegmenter(int device_id, const PenRanges& ranges, double tip_threshold)
+    : device_(device_id), ranges_(ranges), tip_threshold_(tip_threshold) {}
+
+std::int64_t StrokeSegmenter::monotonic(std::int64_t t) {
+  std::int64_t out = t + offset_;
+  if (have_time_ && out < last_out_) {  // the clock went back: a restarted recording
+    ++stats_.timestamp_restarts;
+    offset_ = last_out_ + 1 - t;
+    out = last_out_ + 1;
+  }
+  have_time_ = true;
+  last_out_ = out;
+  return out;
+}
+
+double StrokeSegmenter::norm(std::int64_t v, std::int64_t lo, std::int64_t hi) {
+  if (hi <= lo) return 0;
+  double x = static_cast<double>(v - lo) / static_cast<double>(hi - lo);
+  if (x < 0 || x > 1) {
+    ++stats_.clamped;
+    x = std::clamp(x, 0.0, 1.0);
+  }
+  return x;
+}
+
+void StrokeSegmenter::end_stroke(std::int64_t t, StrokeEndReason why, std::vector<TabletEvent>& out) {
+  if (!stroke_open_) return;
+  out.emplace_back(StrokeEnd{device_, stroke_, t, why});
+  stroke_open_ = false;
+}
+
+void StrokeSegmenter::leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<TabletEvent>& out) {
+  if (!in_range_) return;
+  end_stroke(t, why, out);  // stroke_end before proximity out
+  out.emplace_back(Proximity{device_, t, false});
+  in_range_ = false;
+}
+
+void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<TabletEvent>& out) {
+  const std::int64_t t = monotonic(t_raw);
+  if (!f.in_range) return leave_proximity(t, StrokeEndReason::proximity_out, out);
+
+  std::uint32_t flags = 0;
+  const Tool tool = f.eraser ? Tool::eraser : Tool::pen;
+  if (!in_range_) {
+    in_range_ = true;
+    tool_ = tool;
+    flags |= kProximityIn;
+    out.emplace_back(Proximity{device_, t, true});
+  } else if (tool != tool_) {
+    end_stroke(t, StrokeEndReason::tool_change, out);
+    tool_ = tool;
+    flags |= kToolChange;
+  }
+
+  const double pressure = norm(f.pressure, 0, ranges_.pressure_max);
+  const bool down = f.has_tip_bit ? f.tip : pressure >= tip_threshold_;
+  if (down && !stroke_open_) {
+    ++stroke_;
+    ++stats_.strokes;
+    stroke_open_ = true;
+    flags |= kTipDown;
+    out.emplace_back(StrokeBegin{device_, stroke_, t});
+  } else if (!down && stroke_open_) {
+    end_stroke(t, StrokeEndReason::tip_up, out);
+    flags |= kTipUp;
+  }
+
+  const std::uint32_t buttons = (f.barrel ? 1u : 0u) | (f.barrel2 ? 2u : 0u) | (f.barrel3 ? 4u : 0u);
+  if (buttons != buttons_) flags |= kButtonsChange;
+  buttons_ = buttons;
+
+  Sample& s = std::get<Sample>(out.emplace_back(std::in_place_type<Sample>));
+  s.flags = flags;
+  s.pressure_raw = static_cast<std::uint32_t>(std::clamp<std::int64_t>(f.pressure, 0, UINT32_MAX));
+  s.device = device_;
+  if (stroke_open_) s.stroke = stroke_;
+  s.t_us = t;
+  s.x = norm(f.x, ranges_.x_min, ranges_.x_max);
+  s.y = norm(f.y, ranges_.y_min, ranges_.y_max);
+  s.pressure = stroke_open_ ? pressure : 0.0;
+  s.tilt_x = std::clamp(f.tilt_x_deg, -90.0, 90.0);
+  s.tilt_y = std::clamp(f.tilt_y_deg, -90.0, 90.0);
+  s.buttons = buttons;
+  s.tool = tool_;
+  ++stats_.samples;
+}
+
+void StrokeSegmenter::finish(std::int64_t t_raw, StrokeEndReason why, std::vector<TabletEvent>& out) {
+  const std::int64_t t = monotonic(t_raw);
+  end_stroke(t, why, out);
+  leave_proximity(t, why, out);
+}
+
+}  // namespace sketch::hid

@@ -1,0 +1,80 @@
+// The model's options as every front-end spells them (`sketch mesh`, `sketch run`, the
+// viewer): declared once, with one set of defaults — the library's own (ModelParams) —
+// and one validation. Header-only, for the project's programs (CLI11); not installed.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "sketch/model.hpp"
+
+namespace sketch::cli {
+
+// Text as typed; model_params() validates it.
+struct ModelOptions {
+  ModelParams defaults;
+  std::string canvas = "1024x768";
+  double irc = defaults.irc_px, sls = defaults.inflate.sls_px, ic = defaults.inflate.ic;
+  double tec = 0;  // 0: as SLS
+  double thickness = defaults.inflate.thickness_px;
+  std::string inflate = "auto";
+  double depth = defaults.shading.apply.depth_px;
+  std::string light = "0,0,1";
+  int iterations = defaults.shading.sfs.iterations;
+  std::string precision = "f64";
+  std::string brush = "medium";
+  bool no_shading = false, emboss = false, both_sides = false;
+  std::string displace = "z";
+};
+
+// Adds the model options to a command.
+inline void add_model_options(CLI::App& app, ModelOptions& o) {
+  app.add_option("--canvas", o.canvas, "Canvas size WxH in pixels")->capture_default_str();
+  app.add_option("--irc", o.irc, "Input Point Resampling Constant, px")->capture_default_str();
+  app.add_option("--sls", o.sls, "Sweep Line Spacing, px")->capture_default_str();
+  app.add_option("--tec", o.tec, "Triangulation Edge Constant, px (default: the SLS)");
+  app.add_option("--ic", o.ic, "Inflation Constant (0 flat, 1 round)")->capture_default_str();
+  app.add_option("--thickness", o.thickness, "Slab thickness when IC = 0, px")->capture_default_str();
+  app.add_option("--inflate", o.inflate, "auto (sweep where it can, else general), sweep or general")
+      ->capture_default_str();
+  app.add_option("--depth", o.depth, "Height-field depth D, px (Eq. 3.4)")->capture_default_str();
+  app.add_option("--light", o.light, "SFS light direction X,Y,Z")->capture_default_str();
+  app.add_option("--iterations", o.iterations, "SFS sweeps")->capture_default_str();
+  app.add_option("--precision", o.precision, "SFS arithmetic: f64 or f32")->capture_default_str();
+  app.add_option("--brush", o.brush, "Brush: small, medium, large or a radius in px")->capture_default_str();
+  app.add_flag("--no-shading", o.no_shading, "Ignore the shading strokes");
+  app.add_flag("--emboss", o.emboss, "Ink raises the surface instead of carving it");
+  app.add_flag("--both-sides", o.both_sides, "Apply the height field to the back half too");
+  app.add_option("--displace", o.displace, "Move vertices along z or the normal")->capture_default_str();
+}
+
+inline Precision parse_precision(const std::string& p) {
+  if (p == "f64") return Precision::f64;
+  if (p == "f32") return Precision::f32;
+  throw std::invalid_argument("--precision must be f32 or f64");
+}
+
+// The parameters, or std::invalid_argument naming the option.
+inline ModelParams model_params(const ModelOptions& o) {
+  ModelParams p;
+  p.canvas = parse_canvas_size(o.canvas);
+  p.irc_px = o.irc;
+  p.inflate = {o.sls, o.tec > 0 ? o.tec : o.sls, o.ic, o.thickness};
+  p.method = parse_inflate_method(o.inflate);
+  p.shading.enabled = !o.no_shading;
+  p.shading.brush = parse_brush(o.brush);
+  p.shading.sfs.light = parse_light(o.light);
+  p.shading.sfs.iterations = o.iterations;
+  p.shading.sfs.precision = parse_precision(o.precision);
+  if (!std::isfinite(o.depth) || o.depth < 0) throw std::invalid_argument("--depth must be >= 0 px");
+  p.shading.apply.depth_px = o.depth;
+  p.shading.apply.emboss = o.emboss;
+  p.shading.apply.both_sides = o.both_sides;
+  if (o.displace != "z" && o.displace != "normal") throw std::invalid_argument("--displace must be z or normal");
+  p.shading.apply.displace = o.displace == "z" ? Displace::z : Displace::normal;
+  return p;
+}
+
+}  // namespace sketch::cli

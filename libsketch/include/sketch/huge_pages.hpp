@@ -1,0 +1,30 @@
+// Large buffers ask the kernel for transparent huge pages (madvise(MADV_HUGEPAGE)): a
+// million-triangle mesh is ~28 MB written once, and on machines where a first-touch page
+// fault is expensive (virtual machines) the 4 KiB faults cost more than building the
+// mesh (docs/performance.md). The one mechanism: the mesh buffers use it through
+// HugePageAllocator, and the programs' global operator new (huge_pages_new.cpp) sends
+// its largest blocks through it too, which reaches OpenMesh's arrays.
+#pragma once
+
+#include <cstddef>
+
+namespace sketch {
+
+// Blocks of 2 MiB (one huge page) and more are mapped and advised; smaller ones are
+// ordinary allocations. Deallocate with the size given to allocate.
+void* huge_page_allocate(std::size_t bytes);
+void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
+
+template <class T>
+struct HugePageAllocator {
+  using value_type = T;
+  HugePageAllocator() = default;
+  template <class U>
+  HugePageAllocator(const HugePageAllocator<U>&) noexcept {}  // NOLINT(google-explicit-constructor)
+  T* allocate(std::size_t n) { return static_cast<T*>(huge_page_allocate(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t n) noexcept { huge_page_deallocate(p, n * sizeof(T)); }
+  template <class U>
+  bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+};
+
+}  // namespace sketch

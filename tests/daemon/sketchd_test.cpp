@@ -1,0 +1,430 @@
+// sketchd end to end: a replayed trace on a temporary socket, real clients.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "hid/decode.hpp"
+#include "sketch/client.h"
+#include "sketch/model.hpp"
+#include "sketch/session.hpp"
+#include "proto/wire.hpp"
+#include "support/process.hpp"
+#include "support/traces.hpp"
+
+using namespace sketch;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kTrace = (test::bundled_traces() / "recordings" / "Wacom_PenPartner__hidrecord.hid.txt").string();
+const std::string kAlmondTrace = std::string(SKETCH_SOURCE_DIR) + "/examples/almond.hid.txt";
+
+struct Received {
+  std::vector<sketch_event> samples, strokes;
+  std::uint64_t dropped = 0;
+  int devices = 0, removed = 0, end = 0;
+};
+
+// Reads until the daemon closes (or `stop_after` samples, or the replay's device is gone).
+Received receive(sketch_client* c, long stop_after = -1, bool until_removed = false) {
+  Received r;
+  sketch_event ev;
+  while ((r.end = sketch_client_next(c, &ev, 20000)) == 1) {
+    switch (ev.type) {
+      case SKETCH_EVENT_SAMPLE: r.samples.push_back(ev); break;
+      case SKETCH_EVENT_STROKE_BEGIN:
+      case SKETCH_EVENT_STROKE_END: r.strokes.push_back(ev); break;
+      case SKETCH_EVENT_DROPPED: r.dropped += ev.u.dropped.count; break;
+      case SKETCH_EVENT_DEVICE: ++r.devices; break;
+      case SKETCH_EVENT_DEVICE_REMOVED: ++r.removed; break;
+    }
+    if (stop_after >= 0 && static_cast<long>(r.samples.size()) >= stop_after) break;
+    if (until_removed && r.removed > 0) break;
+  }
+  return r;
+}
+
+hid::Decoded decode(const std::string& path) {
+  auto t = hid::read_trace_file(path);
+  EXPECT_TRUE(t);
+  return hid::decode_trace(*t);
+}
+
+std::vector<const Sample*> decoded_samples(const hid::Decoded& d) {
+  std::vector<const Sample*> out;
+  for (const auto& e : d.events)
+    if (const auto* s = std::get_if<Sample>(&e)) out.push_back(s);
+  return out;
+}
+
+class Daemon {
+ public:
+  Daemon(const test::TempDir& dir, std::vector<std::string> extra)
+      : socket_((dir / "run/samples.sock").string()), json_((dir / "run/samples.jsonl.sock").string()) {
+    std::vector<std::string> argv = {SKETCHD_BINARY, "--socket", socket_};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    proc_ = std::make_unique<test::Process>(argv, (dir / "sketchd.log").string());
+    log_ = (dir / "sketchd.log").string();
+    ready_ = test::wait_for_file(socket_) && test::wait_for_file(json_);
+  }
+  const std::string& socket() const { return socket_; }
+  const std::string& json_socket() const { return json_; }
+  bool ready() const { return ready_; }
+  test::Process& process() { return *proc_; }
+  std::string log() const {
+    std::ifstream in(log_);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+
+ private:
+  std::string socket_, json_, log_;
+  std::unique_ptr<test::Process> proc_;
+  bool ready_ = false;
+};
+
+sketch_client* connect(const std::string& path) {
+  int err = 0;
+  sketch_client* c = sketch_client_connect(path.c_str(), &err);
+  EXPECT_NE(c, nullptr) << sketch_client_strerror(err);
+  return c;
+}
+
+int raw_connect(const std::string& path, int type) {
+  int fd = ::socket(AF_UNIX, type | SOCK_CLOEXEC, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::strcpy(a.sun_path, path.c_str());
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+// The next packet on `fd` read as an ERROR record: nullopt when none arrives, the packet
+// is malformed, or its first record is something else.
+std::optional<wire::Error> receive_error(int fd) {
+  std::vector<std::uint8_t> buf(4096);
+  const ssize_t n = ::recv(fd, buf.data(), buf.size(), 0);
+  std::vector<wire::Record> recs;
+  if (n <= 0 || !wire::records({buf.data(), static_cast<std::size_t>(n)}, recs) || recs.empty())
+    return std::nullopt;
+  return wire::read_error(recs.front());
+}
+
+}  // namespace
+
+class FanOut : public ::testing::TestWithParam<int> {};
+
+// 1, 8 and 64 clients each receive exactly the sample sequence `sketch decode` produces,
+// in order, with strictly increasing seq.
+TEST_P(FanOut, EveryClientGetsExactlyTheDecodedSamples) {
+  const int n = GetParam();
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--wait-clients", std::to_string(n), "--exit-when-done"});
+  ASSERT_TRUE(d.ready()) << d.log();
+  const hid::Decoded want = decode(kTrace);
+  const auto expected = decoded_samples(want);
+  std::vector<Received> got(n);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < n; ++i)
+    threads.emplace_back([&, i] {
+      sketch_client* c = connect(d.socket());
+      if (!c) return;
+      got[i] = receive(c);
+      sketch_client_close(c);
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+  for (int i = 0; i < n; ++i) {
+    const Received& r = got[i];
+    EXPECT_EQ(r.end, -SKETCH_CLIENT_ECLOSED);
+    EXPECT_EQ(r.dropped, 0u);
+    EXPECT_EQ(r.devices, 1);
+    EXPECT_EQ(r.removed, 1);
+    ASSERT_EQ(r.samples.size(), expected.size()) << "client " << i;
+    for (std::size_t k = 0; k < expected.size(); ++k) {
+      const auto& s = r.samples[k].u.sample;
+      const auto& e = *expected[k];
+      ASSERT_EQ(s.seq, e.seq);
+      ASSERT_EQ(s.x, e.x);
+      ASSERT_EQ(s.y, e.y);
+      ASSERT_EQ(s.pressure, e.pressure);
+      ASSERT_EQ(s.stroke, e.stroke ? static_cast<std::uint32_t>(*e.stroke) : 0u);
+      ASSERT_EQ(s.tool, e.tool == Tool::eraser ? 1 : 0);
+      ASSERT_EQ(s.buttons, e.buttons);
+      if (k) {
+        ASSERT_GT(s.seq, r.samples[k - 1].u.sample.seq);
+        ASSERT_GE(s.t_us, r.samples[k - 1].u.sample.t_us);
+      }
+    }
+    EXPECT_EQ(r.strokes.size(), 2 * want.devices[0].stats.strokes);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Clients, FanOut, ::testing::Values(1, 8, 64));
+
+// sketch_client_next waits inside one blocking recvmmsg bounded by SO_RCVTIMEO; a timeout
+// still returns 0 after (not before) the time asked, 0 ms still only polls, and a socket
+// the application made non-blocking (for its own poll loop) still waits and still reads
+// every sample.
+TEST(Sketchd, ClientTimeoutsHoldWithBlockingAndNonBlockingSockets) {
+  using clock = std::chrono::steady_clock;
+  test::TempDir dir;
+  Daemon idle(dir, {});  // live mode, no tablet: nothing will come
+  ASSERT_TRUE(idle.ready()) << idle.log();
+  sketch_client* c = connect(idle.socket());
+  ASSERT_NE(c, nullptr);
+  sketch_event ev;
+  for (bool nonblocking : {false, true}) {
+    if (nonblocking) {
+      const int fd = sketch_client_fd(c);
+      ASSERT_EQ(::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK), 0);
+    }
+    auto t0 = clock::now();
+    EXPECT_EQ(sketch_client_next(c, &ev, 0), 0);
+    EXPECT_LT(clock::now() - t0, 1s);
+    for (int ms : {120, 40}) {  // a changed timeout is a changed SO_RCVTIMEO
+      t0 = clock::now();
+      EXPECT_EQ(sketch_client_next(c, &ev, ms), 0) << "nonblocking " << nonblocking;
+      const auto waited = clock::now() - t0;
+      EXPECT_GE(waited, std::chrono::milliseconds(ms)) << "nonblocking " << nonblocking;
+      EXPECT_LT(waited, std::chrono::milliseconds(ms) + 2s);
+    }
+  }
+  sketch_client_close(c);
+  idle.process().signal(SIGTERM);
+  EXPECT_EQ(idle.process().wait(), 0);
+
+  test::TempDir dir2;
+  Daemon d(dir2, {"--replay", kTrace, "--speed", "25", "--wait-clients", "1", "--exit-when-done"});
+  ASSERT_TRUE(d.ready()) << d.log();
+  c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  const int fd = sketch_client_fd(c);
+  ASSERT_EQ(::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK), 0);
+  const Received r = receive(c);
+  EXPECT_EQ(r.end, -SKETCH_CLIENT_ECLOSED);
+  EXPECT_EQ(r.samples.size(), decoded_samples(decode(kTrace)).size());
+  sketch_client_close(c);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+// A client that never reads neither slows nor breaks the others; it loses motion samples,
+// never stroke begin/end, and is told how many it lost.
+TEST(Sketchd, StalledClientLosesSamplesAndIsTold) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--queue", "64", "--wait-clients", "2", "--exit-when-done", "-v"});
+  ASSERT_TRUE(d.ready()) << d.log();
+  const auto want = decode(kTrace);
+  const std::size_t total = decoded_samples(want).size();
+  sketch_client* stalled = connect(d.socket());
+  sketch_client* reader = connect(d.socket());
+  ASSERT_TRUE(stalled && reader);
+  // The kernel holds only net.unix.max_dgram_qlen packets for a client (10 by default),
+  // so with --queue 64 the daemon starts dropping after ~74 packets (of 874), while the
+  // reader has room to spare even on a loaded machine.
+  // The reader gets everything while the other one sleeps (the daemon then waits for the
+  // stalled queue to drain before it exits, so read up to the end of the replay only).
+  Received r = receive(reader, -1, true);
+  EXPECT_EQ(r.end, 1) << sketch_client_strerror(r.end) << d.log();
+  EXPECT_EQ(r.samples.size(), total);
+  EXPECT_EQ(r.dropped, 0u);
+  std::this_thread::sleep_for(200ms);
+  Received s = receive(stalled);  // it finally reads
+  EXPECT_EQ(s.end, -SKETCH_CLIENT_ECLOSED) << sketch_client_strerror(s.end);
+  EXPECT_GT(s.dropped, 0u);
+  EXPECT_EQ(s.samples.size() + s.dropped, total);
+  EXPECT_EQ(s.strokes.size(), r.strokes.size());  // stroke begin/end all there
+  sketch_client_close(stalled);
+  sketch_client_close(reader);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+TEST(Sketchd, LateClientLearnsTheDevicesAlreadyPresent) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "1", "--loop"});
+  ASSERT_TRUE(d.ready());
+  std::this_thread::sleep_for(100ms);  // the replay (and its device) started before we came
+  sketch_client* c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  sketch_event ev;
+  ASSERT_EQ(sketch_client_next(c, &ev, 5000), 1);
+  EXPECT_EQ(ev.type, SKETCH_EVENT_DEVICE);
+  EXPECT_STREQ(ev.u.device.name, "Wacom PenStation2");
+  EXPECT_EQ(ev.u.device.vendor_id, 0x056a);
+  EXPECT_EQ(ev.u.device.x_max, 3250);
+  sketch_client_close(c);
+  d.process().signal(SIGTERM);
+  EXPECT_EQ(d.process().wait(), 0);
+}
+
+TEST(Sketchd, ClientKilledMidStreamCostsNothing) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "25", "--wait-clients", "2", "--exit-when-done"});
+  ASSERT_TRUE(d.ready());
+  sketch_client* quitter = connect(d.socket());
+  sketch_client* reader = connect(d.socket());
+  Received q = receive(quitter, 20);
+  EXPECT_EQ(q.samples.size(), 20u);
+  sketch_client_close(quitter);  // gone mid-stream
+  Received r = receive(reader);
+  EXPECT_EQ(r.samples.size(), decoded_samples(decode(kTrace)).size());
+  sketch_client_close(reader);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+TEST(Sketchd, SecondDaemonOnTheSameSocketRefuses) {
+  test::TempDir dir;
+  Daemon first(dir, {"--replay", kTrace, "--wait-clients", "1"});
+  ASSERT_TRUE(first.ready());
+  test::Process second({SKETCHD_BINARY, "--socket", first.socket(), "--replay", kTrace}, (dir / "second.log").string());
+  EXPECT_EQ(second.wait(), 1);
+  std::ifstream log(dir / "second.log");
+  std::string line;
+  std::getline(log, line);
+  EXPECT_THAT(line, ::testing::HasSubstr("already running on"));
+  first.process().signal(SIGTERM);
+  EXPECT_EQ(first.process().wait(), 0);
+}
+
+TEST(Sketchd, StaleSocketIsRecovered) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "run");
+  const std::string path = (dir / "run/samples.sock").string();
+  {  // a socket file nobody listens on: what a crashed daemon leaves behind
+    int fd = ::socket(AF_UNIX, SOCK_SEQPACKET, 0);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::strcpy(a.sun_path, path.c_str());
+    ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ::close(fd);
+  }
+  ASSERT_TRUE(std::filesystem::exists(path));
+  Daemon d(dir, {"--replay", kTrace, "--speed", "50", "--wait-clients", "1", "--exit-when-done"});
+  ASSERT_TRUE(d.ready());
+  sketch_client* c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  EXPECT_FALSE(receive(c).samples.empty());
+  sketch_client_close(c);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+TEST(Sketchd, SigtermMidStrokeEndsTheStrokeAndRemovesTheSocket) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "1", "--wait-clients", "1"});
+  ASSERT_TRUE(d.ready());
+  sketch_client* c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  sketch_event ev;
+  bool in_stroke = false;
+  while (!in_stroke && sketch_client_next(c, &ev, 20000) == 1) in_stroke = ev.type == SKETCH_EVENT_STROKE_BEGIN;
+  ASSERT_TRUE(in_stroke);
+  d.process().signal(SIGTERM);
+  bool ended = false;
+  int removed = 0, r;
+  while ((r = sketch_client_next(c, &ev, 20000)) == 1) {
+    if (ev.type == SKETCH_EVENT_STROKE_END) {
+      ended = true;
+      EXPECT_EQ(ev.u.stroke.reason, SKETCH_STROKE_END_END_OF_INPUT);
+    }
+    if (ev.type == SKETCH_EVENT_DEVICE_REMOVED) {
+      EXPECT_TRUE(ended) << "stroke_end must come before device_removed";
+      ++removed;
+    }
+  }
+  EXPECT_TRUE(ended);
+  EXPECT_EQ(removed, 1);
+  EXPECT_EQ(r, -SKETCH_CLIENT_ECLOSED);
+  sketch_client_close(c);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+  EXPECT_FALSE(std::filesystem::exists(d.socket()));
+  EXPECT_FALSE(std::filesystem::exists(d.json_socket()));
+}
+
+TEST(Sketchd, MalformedHelloGetsAClearErrorAndAClosedConnection) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kTrace, "--speed", "50", "--wait-clients", "1", "--exit-when-done"});
+  ASSERT_TRUE(d.ready());
+  for (std::string junk : {std::string("hello?"), std::string("\x01\x00\x02\x00", 4), std::string(3, '\0')}) {
+    int fd = raw_connect(d.socket(), SOCK_SEQPACKET);
+    ASSERT_GE(fd, 0);
+    ASSERT_GT(::send(fd, junk.data(), junk.size(), 0), 0);
+    auto err = receive_error(fd);
+    ASSERT_TRUE(err);
+    EXPECT_THAT(err->message, ::testing::HasSubstr("HELLO"));
+    char byte;
+    EXPECT_EQ(::recv(fd, &byte, 1, 0), 0);  // then closed
+    ::close(fd);
+  }
+  // A wrong major version is refused by name.
+  {
+    int fd = raw_connect(d.socket(), SOCK_SEQPACKET);
+    wire::Writer w;
+    w.hello({9, 0, 0});
+    ::send(fd, w.bytes().data(), w.bytes().size(), 0);
+    auto err = receive_error(fd);
+    ASSERT_TRUE(err);
+    EXPECT_THAT(err->message, ::testing::HasSubstr("9.0 is not supported"));
+    ::close(fd);
+  }
+  // The daemon is unharmed and serves a real client.
+  sketch_client* c = connect(d.socket());
+  ASSERT_NE(c, nullptr);
+  EXPECT_FALSE(receive(c).samples.empty());
+  sketch_client_close(c);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+// The JSON Lines socket: no handshake, exactly the session format, and a capture of it is
+// a session file that `sketch mesh` models.
+TEST(Sketchd, JsonStreamIsASessionFile) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kAlmondTrace, "--as-fast-as-possible", "--wait-clients", "1", "--exit-when-done"});
+  ASSERT_TRUE(d.ready());
+  const int fd = raw_connect(d.json_socket(), SOCK_STREAM);
+  ASSERT_GE(fd, 0);
+  std::string text;
+  char buf[65536];
+  ssize_t n;
+  while ((n = ::recv(fd, buf, sizeof buf, 0)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+  EXPECT_EQ(text.rfind("{\"type\":\"session\",\"version\":1}\n", 0), 0u);
+  std::istringstream in(text);
+  Session s = read_session(in, "capture");
+  EXPECT_EQ(s.strokes.size(), 15u);  // the almond: outline + 14 shading strokes
+  // The same records as `sketch decode` writes.
+  std::ostringstream dec;
+  hid::write_session_jsonl(dec, decode(kAlmondTrace));
+  Session offline = [&] {
+    std::istringstream i(dec.str());
+    return read_session(i, "decode");
+  }();
+  ASSERT_EQ(offline.strokes.size(), s.strokes.size());
+  for (std::size_t k = 0; k < s.strokes.size(); ++k) ASSERT_EQ(offline.strokes[k].samples.size(), s.strokes[k].samples.size());
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 3;
+  p.inflate.ic = 0.6;
+  Model m = build_model(s, p);
+  EXPECT_TRUE(analyze(m.mesh).closed_manifold());
+}
+
+TEST(Sketchd, BadTraceIsAOneLineError) {
+  test::TempDir dir;
+  std::ofstream(dir / "bad.txt") << "R: 2 05\n";
+  test::Process p({SKETCHD_BINARY, "--socket", (dir / "s.sock").string(), "--replay", (dir / "bad.txt").string()},
+                  (dir / "log").string());
+  EXPECT_EQ(p.wait(), 1);
+  std::ifstream log(dir / "log");
+  std::string all((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(all, ::testing::HasSubstr("bad.txt:1: R: declares 2 bytes"));
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 1);
+}

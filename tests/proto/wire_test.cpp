@@ -1,0 +1,98 @@
+// The binary encoding: every event survives a round trip field by field; readers skip
+// what they do not know and refuse what is cut short.
+#include "proto/wire.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace sketch;
+using namespace sketch::wire;
+
+namespace {
+
+Event round_trip(const Event& in) {
+  Writer w;
+  w.event(in);
+  std::vector<Record> recs;
+  EXPECT_TRUE(records(w.bytes(), recs));
+  EXPECT_EQ(recs.size(), 1u);
+  bool known = false;
+  auto out = read_event(recs.at(0), known);
+  EXPECT_TRUE(known);
+  EXPECT_TRUE(out);
+  return out ? *out : Event{};
+}
+
+}  // namespace
+
+TEST(Wire, EveryEventRoundTrips) {
+  DeviceInfo d{5, "Wacom Intuos S", 0x056a, 0x0374, 152.0, 95.0, 4095, 15200, 9500};
+  const auto dd = std::get<DeviceInfo>(round_trip(d));
+  EXPECT_EQ(dd.id, 5);
+  EXPECT_EQ(dd.name, d.name);
+  EXPECT_EQ(dd.vendor_id, 0x056a);
+  EXPECT_EQ(dd.product_id, 0x0374);
+  EXPECT_FLOAT_EQ(float(*dd.width_mm), 152.0f);
+  EXPECT_EQ(dd.x_max, 15200);
+  EXPECT_EQ(dd.y_max, 9500);
+  EXPECT_EQ(dd.max_pressure, 4095);
+  EXPECT_FALSE(std::get<DeviceInfo>(round_trip(DeviceInfo{1, "", 0, 0, {}, {}, 0, 0, 0})).width_mm);
+
+  Sample s;
+  s.device = 5, s.stroke = 9, s.seq = 1234567890123ull, s.t_us = -5, s.x = 0.1, s.y = 0.9, s.pressure = 0.33;
+  s.tilt_x = -45.5, s.tilt_y = 10.25, s.buttons = 5, s.tool = Tool::eraser, s.pressure_raw = 70000;
+  s.flags = kProximityIn | kTipDown;
+  const auto ss = std::get<Sample>(round_trip(s));
+  EXPECT_EQ(ss.device, 5);
+  EXPECT_EQ(*ss.stroke, 9);
+  EXPECT_EQ(ss.seq, s.seq);
+  EXPECT_EQ(ss.t_us, -5);
+  EXPECT_EQ(ss.x, 0.1);  // f64 on the wire: exact
+  EXPECT_EQ(ss.pressure, 0.33);
+  EXPECT_EQ(ss.tilt_x, -45.5);  // f32 on the wire: exact for these
+  EXPECT_EQ(ss.buttons, 5u);
+  EXPECT_EQ(ss.tool, Tool::eraser);
+  EXPECT_EQ(ss.pressure_raw, 70000u);
+  EXPECT_EQ(ss.flags, s.flags);
+  s.stroke.reset();
+  EXPECT_FALSE(std::get<Sample>(round_trip(s)).stroke);  // hover: stroke 0 on the wire
+
+  const auto se = std::get<StrokeEnd>(round_trip(StrokeEnd{2, 3, 44, StrokeEndReason::device_lost}));
+  EXPECT_EQ(se.stroke, 3);
+  EXPECT_EQ(se.reason, StrokeEndReason::device_lost);
+  EXPECT_EQ(std::get<StrokeBegin>(round_trip(StrokeBegin{2, 3, 40})).t_us, 40);
+  EXPECT_TRUE(std::get<Proximity>(round_trip(Proximity{2, 7, true})).in);
+  const auto pad = std::get<PadEvent>(round_trip(PadEvent{2, 8, PadControl::strip, 1, -1, 13}));
+  EXPECT_EQ(pad.control, PadControl::strip);
+  EXPECT_EQ(pad.value, -1);
+  EXPECT_EQ(pad.max, 13);
+  EXPECT_EQ(std::get<DeviceRemoved>(round_trip(DeviceRemoved{2})).device, 2);
+  EXPECT_EQ(std::get<Dropped>(round_trip(Dropped{77})).count, 77u);
+}
+
+TEST(Wire, ReadersSkipTheUnknownAndRefuseTheShort) {
+  Writer w;
+  w.stroke_begin({1, 2, 3});
+  std::vector<std::uint8_t> bytes = w.bytes();
+  // A newer minor version appends a field: ignored.
+  bytes.insert(bytes.end(), {0xaa, 0xbb});
+  bytes[2] = static_cast<std::uint8_t>(bytes.size());
+  std::vector<Record> recs;
+  ASSERT_TRUE(records(bytes, recs));
+  bool known = false;
+  EXPECT_EQ(std::get<StrokeBegin>(*read_event(recs[0], known)).stroke, 2);
+  // A record type this reader does not know.
+  const std::vector<std::uint8_t> unknown = {0x99, 0x00, 0x06, 0x00, 1, 2};
+  ASSERT_TRUE(records(unknown, recs));
+  EXPECT_FALSE(read_event(recs[0], known));
+  EXPECT_FALSE(known);
+  // A sample cut short is malformed, not unknown.
+  w.clear();
+  w.sample(Sample{});
+  std::vector<std::uint8_t> cut(w.bytes().begin(), w.bytes().end() - 4);
+  cut[2] = static_cast<std::uint8_t>(cut.size());
+  ASSERT_TRUE(records(cut, recs));
+  EXPECT_FALSE(read_event(recs[0], known));
+  EXPECT_TRUE(known);
+  // A length running past the packet.
+  EXPECT_FALSE(records(std::vector<std::uint8_t>{0x20, 0x00, 0xff, 0x00}, recs));
+}

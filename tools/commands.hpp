@@ -1,0 +1,27 @@
+// The `sketch` command's subcommands, one file each. Each adds its options to the app and
+// returns what runs it (after parsing); bad input throws with a one-line reason.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <functional>
+
+namespace sketch::tools {
+
+struct Command {
+  CLI::App* app;             // the subcommand
+  std::function<int()> run;  // its work, once parsed: the exit status
+};
+
+Command add_mesh(CLI::App& app);
+Command add_decode(CLI::App& app);
+Command add_sfs(CLI::App& app);
+Command add_listen(CLI::App& app);
+Command add_run(CLI::App& app);
+
+using Clock = std::chrono::steady_clock;
+inline double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace sketch::tools

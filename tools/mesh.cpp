@@ -1,0 +1,72 @@
+// `sketch mesh SESSION -o OUT`: a session → its model → a mesh file, with one summary line.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "sketch/image.hpp"
+#include "sketch/model_cli.hpp"
+#include "sketch/trimesh.hpp"
+
+namespace sketch::tools {
+
+namespace {
+
+struct MeshOptions {
+  std::string session, output, heightfield;
+  cli::ModelOptions model;
+};
+
+int run_mesh(const MeshOptions& o) {
+  auto t0 = Clock::now();
+  const ModelParams params = cli::model_params(o.model);
+  if (!is_supported_mesh_extension(o.output))
+    throw MeshIOError(fmt::format("{}: output must end in .obj, .ply, .stl or .off", o.output));
+
+  Session session = read_session_file(o.session);
+  const double read_ms = ms_since(t0);
+  Model model = build_model(session, params);
+
+  t0 = Clock::now();
+  TriMesh mesh = to_trimesh(model.mesh);
+  const double openmesh_ms = ms_since(t0);
+
+  t0 = Clock::now();
+  if (auto dir = std::filesystem::path(o.output).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
+  write_mesh(mesh, o.output);
+  const double write_ms = ms_since(t0);
+
+  if (!o.heightfield.empty()) {
+    if (model.height_field.pixels.empty()) model.height_field = Image(params.canvas.width, params.canvas.height, 0.0f);
+    write_pfm(o.heightfield, model.height_field);
+  }
+  const MeshReport r = analyze(model.mesh);
+  std::string stages = fmt::format("read {:.1f}", read_ms);
+  for (const auto& s : model.timings) stages += fmt::format(", {} {:.1f}", s.stage, s.ms);
+  stages += fmt::format(", openmesh {:.1f}, write {:.1f}", openmesh_ms, write_ms);
+  const std::string shading =
+      model.shading_strokes == 0
+          ? std::string()
+          : fmt::format(", {} shading strokes moved {} vertices up to {:.2f} px", model.shading_strokes,
+                        model.shading.moved, model.shading.max_displacement);
+  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg, {} method{}; ms: {}\n",
+             o.output, r.vertices, r.triangles, r.closed_manifold() ? "closed manifold" : "NOT closed", r.euler,
+             r.components, r.components == 1 ? "" : "s", r.min_angle_deg,
+             model.method_used == InflateMethod::sweep ? "sweep" : "general", shading, stages);
+  return r.closed_manifold() ? 0 : 3;
+}
+
+}  // namespace
+
+Command add_mesh(CLI::App& app) {
+  auto o = std::make_shared<MeshOptions>();
+  auto* cmd = app.add_subcommand("mesh", "Inflate a session's silhouette into a closed mesh");
+  cmd->add_option("session", o->session, "Session file (JSON Lines)")->required();
+  cmd->add_option("-o,--output", o->output, "Output mesh: .obj, .ply, .stl or .off")->required();
+  cli::add_model_options(*cmd, o->model);
+  cmd->add_option("--heightfield", o->heightfield, "Also write the height field as PFM");
+  return {cmd, [o] { return run_mesh(*o); }};
+}
+
+}  // namespace sketch::tools

@@ -1,0 +1,25 @@
+// sketch-viewer's options: the model's own (declared once for every front-end,
+// sketch/model_cli.hpp) and the viewer's.
+#pragma once
+
+#include <string>
+
+#include "sketch/model_cli.hpp"
+
+namespace sketch::viewer {
+
+struct Options {
+  std::string open, replay, attract, socket, render, screenshot, size = "1280x720", view = "iso", material = "clay";
+  std::string save_dir = ".", layout = "model";
+  double speed = 1, idle_reset = 90;
+  int soak = 0;
+  bool kiosk = false, wireframe = false, flat = false, no_pen = false;
+  cli::ModelOptions model;
+};
+
+// The full model, and the live preview while the pen moves (the thesis's coarser SLS =
+// TEC = 4, §4.2.2).
+ModelParams full_params(const Options& o);
+ModelParams preview_params(const Options& o);
+
+}  // namespace sketch::viewer
