@@ -91,7 +91,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<LiveDevices> live;
     if (!replay_path.empty()) {
       hid::TraceReadOptions ro;
-      ro.allow_missing_descriptor = !protocol.empty();
+      ro.allow_missing_descriptor = true;  // decoded from its ids and the table, or refused by the decoder
       auto trace = hid::read_trace_file(replay_path, ro);
       if (!trace) throw InputError(replay_path, trace.error().position, trace.error().reason);
       replay.decode.protocol = protocol;

@@ -18,6 +18,9 @@ add_library(sketch_hid
   src/parsers/wacom.cpp
   src/parsers/uclogic.cpp
   src/parsers/xppen.cpp
+  src/parsers/kye.cpp
+  src/parsers/veikk.cpp
+  src/parsers/others.cpp
   src/strokes.cpp
   src/decode.cpp
   src/libwacom.cpp

@@ -41,6 +41,7 @@ sketch_test(hid_tests
   hid/parser_test.cpp
   hid/usb_id_test.cpp
   hid/device_table_test.cpp
+  hid/every_model_test.cpp
   hid/recordings_test.cpp)
 target_link_libraries(hid_tests PRIVATE sketch_hid)
 
@@ -143,6 +144,6 @@ sketch_cli_test(sfs_not_an_image 1 ARGS sfs ${CMAKE_CURRENT_SOURCE_DIR}/tools/cl
 sketch_cli_test(decode_bundled 0 ARGS decode ${CMAKE_SOURCE_DIR}/tests/data/traces/recordings/Wacom_PenPartner__hidrecord.hid.txt
                 -o ${CLI_OUT}/penpartner.jsonl OUT "wacom-graphire\\): 874 reports, 746 samples, 3 strokes")
 sketch_cli_test(decode_needs_protocol 1 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/no_descriptor.txt
-                ERR "no_descriptor.txt:2: E: before any R:")
+                ERR "no_descriptor.txt: nothing decoded: no report descriptor and no device ids \\(I: line\\): give --device VID:PID or --protocol NAME")
 sketch_cli_test(decode_forced 0 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/no_descriptor.txt --protocol wacom-bpt
                 --device 056a:037a -o ${CLI_OUT}/bpt.jsonl OUT "wacom-bpt\\): 3 reports, 2 samples, 1 strokes")

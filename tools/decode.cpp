@@ -24,7 +24,7 @@ int run_decode(const DecodeOptions& o) {
   hid::TraceReadOptions ropts;
   hid::DecodeOptions dopts;
   dopts.protocol = o.protocol;
-  if (!o.protocol.empty()) ropts.allow_missing_descriptor = true;
+  ropts.allow_missing_descriptor = true;  // decoded from its ids and the table, or refused by the decoder
   if (!o.device.empty()) {
     const auto id = hid::parse_usb_id(o.device);
     if (!id) throw std::invalid_argument(fmt::format("--device \"{}\" must be VID:PID in hex", o.device));
@@ -36,6 +36,10 @@ int run_decode(const DecodeOptions& o) {
   const hid::Decoded decoded = hid::decode_trace(*trace, dopts);
   bool any = false;
   for (const auto& d : decoded.devices) any = any || d.error.empty();
+  if (!any) {  // one line, and no half a session
+    std::string why = decoded.devices.empty() ? "no device" : decoded.devices.front().error;
+    throw std::runtime_error(fmt::format("{}: nothing decoded: {}", o.trace, why));
+  }
   if (o.output.empty() || o.output == "-") {
     hid::write_session_jsonl(std::cout, decoded);
     fmt::print(stderr, "{}", hid::summary_text(decoded));
@@ -46,10 +50,6 @@ int run_decode(const DecodeOptions& o) {
     out.close();
     if (!out) throw std::runtime_error(fmt::format("{}: write failed", o.output));
     if (!o.quiet) fmt::print("{}", hid::summary_text(decoded));
-  }
-  if (!any) {
-    std::string why = decoded.devices.empty() ? "no device" : decoded.devices.front().error;
-    throw std::runtime_error(fmt::format("{}: nothing decoded: {}", o.trace, why));
   }
   return 0;
 }

@@ -30,12 +30,19 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
                                                      const DecodeOptions& o, std::string& why) {
   const std::uint16_t vid = o.vendor_id.value_or(static_cast<std::uint16_t>(device.vendor_id.value_or(0)));
   const std::uint16_t pid = o.product_id.value_or(static_cast<std::uint16_t>(device.product_id.value_or(0)));
-  const DeviceEntry* entry = find_device(vid, pid);
+  const bool have_ids = o.vendor_id || device.vendor_id;
+  const DeviceMatch match = have_ids ? match_device(vid, pid, device) : DeviceMatch{};
+  const DeviceEntry* entry = match.entry;
+  if (!device.has_descriptor && o.protocol.empty() && !entry) {
+    why = have_ids ? fmt::format("no report descriptor, and {:04x}:{:04x} is not in the device table: give --protocol "
+                                 "NAME (sketch devices lists the protocols)",
+                                 vid, pid)
+                   : "no report descriptor and no device ids (I: line): give --device VID:PID or --protocol NAME";
+    return nullptr;
+  }
   auto parser = make_pen_parser(entry, device.descriptor, device.has_descriptor, o.protocol, why);
   if (!parser) return nullptr;
 
-  // Vendor-mode Huion devices may also carry the v2 string (200) when the entry's
-  // primary string is v1, so try both.
   // A v2 parameter string (200) describes vendor-mode coordinates only; a v1 string
   // (100) describes the firmware-mode report as well (Huion 580, XP-Pen Deco 01).
   std::optional<PenRanges> params = param_ranges(device, entry);
@@ -54,38 +61,22 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
       if (!ranges.width_mm && lw->width_mm > 0) ranges.width_mm = lw->width_mm, ranges.height_mm = lw->height_mm;
     }
   }
+  // Where no range is known, the one rule decode, replay and live share: the extent of
+  // the values received so far, widened as it grows (StrokeSegmenter), and said so.
+  if (!ranges.known()) {
+    ranges.source = "estimated from the values received so far (no range known)";
+    dec->info_.ranges_estimated = true;
+  }
   dec->info_.width_mm = ranges.width_mm;
   dec->info_.height_mm = ranges.height_mm;
   dec->info_.max_pressure = static_cast<int>(ranges.pressure_max);
   dec->info_.x_max = ranges.x_max, dec->info_.y_max = ranges.y_max;
+  dec->info_.protocol = parser->protocol();
+  dec->match_why_ = entry ? fmt::format("{} ({}): {}", entry->name, entry->source, match.why)
+                          : "not in the device table";
   dec->parser_ = std::move(parser);
   dec->segmenter_ = std::make_unique<StrokeSegmenter>(device_id, ranges);
   return dec;
-}
-
-namespace {
-
-// Without known ranges (a vendor-mode capture with no parameter string and no table
-// entry), normalize by the extent the trace itself reaches, and say so.
-void observe_ranges(const TraceDevice& d, PenParser& parser, PenRanges& r) {
-  PenFrame f;
-  std::int64_t xm = 0, ym = 0, pm = 0;
-  for (const auto& e : d.events) {
-    if (parser.parse(d.data(e), f).kind != ReportKind::pen || !f.in_range) continue;
-    xm = std::max(xm, f.x), ym = std::max(ym, f.y), pm = std::max(pm, f.pressure);
-  }
-  if (r.x_max <= r.x_min) r.x_max = std::max<std::int64_t>(xm, 1);
-  if (r.y_max <= r.y_min) r.y_max = std::max<std::int64_t>(ym, 1);
-  if (r.pressure_max <= 0) r.pressure_max = std::max<std::int64_t>(pm, 1);
-  r.source = "observed extent of this trace (no range known)";
-}
-
-}  // namespace
-
-void DeviceDecoder::set_ranges(const PenRanges& r) {
-  segmenter_ = std::make_unique<StrokeSegmenter>(info_.id, r);
-  info_.max_pressure = static_cast<int>(r.pressure_max);
-  info_.x_max = r.x_max, info_.y_max = r.y_max;
 }
 
 Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
@@ -105,15 +96,6 @@ Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
       per_device.emplace_back();
       continue;
     }
-    if (!dec->ranges().known()) {
-      // Rebuild with observed ranges (a fresh parser: parsers keep protocol state).
-      std::string ignored;
-      const DeviceEntry* entry = find_device(dec->info().vendor_id, dec->info().product_id);
-      auto probe = make_pen_parser(entry, d.descriptor, d.has_descriptor, o.protocol, ignored);
-      PenRanges r = dec->ranges();
-      if (probe) observe_ranges(d, *probe, r);
-      dec->set_ranges(r);
-    }
     ++next_id;
     std::vector<TabletEvent> events;
     events.reserve(d.events.size() + 16);
@@ -130,6 +112,8 @@ Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
     sum.info = dec->info();
     sum.protocol = dec->protocol();
     sum.ranges_source = dec->ranges().source;
+    sum.family = dec->family();
+    sum.match = dec->match_why();
     sum.stats = dec->stats();
     out.devices.push_back(sum);
     per_device.push_back(std::move(events));
@@ -146,6 +130,11 @@ Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
   for (auto& e : out.events)
     if (auto* s = std::get_if<Sample>(&e)) s->seq = ++seq;
   return out;
+}
+
+std::string_view DeviceDecoder::family() const {
+  const Protocol* p = find_protocol(parser_->protocol());
+  return p ? p->family : std::string_view("unknown");
 }
 
 void write_session_jsonl(std::ostream& out, const Decoded& d) {
@@ -166,8 +155,8 @@ std::string summary_text(const Decoded& d) {
                        dev.reports, dev.error);
       continue;
     }
-    s << fmt::format("device {} ({}, {:04x}:{:04x}, {}): {} reports, {} samples, {} strokes; ranges from {}",
-                     dev.info.id, dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.protocol,
+    s << fmt::format("device {} ({}, {:04x}:{:04x}, {} {}): {} reports, {} samples, {} strokes; ranges from {}",
+                     dev.info.id, dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.family, dev.protocol,
                      dev.reports, dev.stats.samples, dev.stats.strokes, dev.ranges_source);
     if (dev.stats.clamped) s << fmt::format("; {} values clamped to range", dev.stats.clamped);
     if (dev.stats.timestamp_restarts)

@@ -6,7 +6,7 @@
 namespace sketch::hid {
 
 StrokeSegmenter::StrokeSegmenter(int device_id, const PenRanges& ranges, double tip_threshold)
-    : device_(device_id), ranges_(ranges), tip_threshold_(tip_threshold) {}
+    : device_(device_id), ranges_(ranges), tip_threshold_(tip_threshold), estimate_(!ranges.known()) {}
 
 std::int64_t StrokeSegmenter::monotonic(std::int64_t t) {
   std::int64_t out = t + offset_;
@@ -47,6 +47,11 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Ta
   const std::int64_t t = monotonic(t_raw);
   if (!f.in_range) return leave_proximity(t, StrokeEndReason::proximity_out, out);
 
+  if (estimate_) {  // no range known: the extent so far, widened as it grows
+    if (!f.x_scale) ranges_.x_max = std::max(ranges_.x_max, f.x);
+    if (!f.y_scale) ranges_.y_max = std::max(ranges_.y_max, f.y);
+    ranges_.pressure_max = std::max(ranges_.pressure_max, f.pressure);
+  }
   std::uint32_t flags = 0;
   const Tool tool = f.eraser ? Tool::eraser : Tool::pen;
   if (!in_range_) {
@@ -83,8 +88,8 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Ta
   s.device = device_;
   if (stroke_open_) s.stroke = stroke_;
   s.t_us = t;
-  s.x = norm(f.x, ranges_.x_min, ranges_.x_max);
-  s.y = norm(f.y, ranges_.y_min, ranges_.y_max);
+  s.x = f.x_scale ? norm(f.x, 0, f.x_scale) : norm(f.x, ranges_.x_min, ranges_.x_max);
+  s.y = f.y_scale ? norm(f.y, 0, f.y_scale) : norm(f.y, ranges_.y_min, ranges_.y_max);
   s.pressure = stroke_open_ ? pressure : 0.0;
   s.tilt_x = std::clamp(f.tilt_x_deg, -90.0, 90.0);
   s.tilt_y = std::clamp(f.tilt_y_deg, -90.0, 90.0);

@@ -293,6 +293,6 @@ const char* sketch_client_strerror(int e) {
   }
 }
 
-const char* sketch_client_version(void) { return SKETCH_VERSION " (protocol 1.0)"; }
+const char* sketch_client_version(void) { return SKETCH_VERSION " (protocol 1.1)"; }
 
 }  // extern "C"

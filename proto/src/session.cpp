@@ -175,6 +175,8 @@ DeviceInfo read_device(const LineReader& r, const json& obj) {
   d.max_pressure = static_cast<int>(r.integer(obj, "max_pressure", false));
   d.x_max = r.integer(obj, "x_max", false);
   d.y_max = r.integer(obj, "y_max", false);
+  if (auto it = obj.find("protocol"); it != obj.end() && it->is_string()) d.protocol = *it;
+  if (auto it = obj.find("ranges_estimated"); it != obj.end() && it->is_boolean()) d.ranges_estimated = *it;
   return d;
 }
 
@@ -303,6 +305,8 @@ std::string device_json(const DeviceInfo& d) {
     j["x_max"] = d.x_max;
     j["y_max"] = d.y_max;
   }
+  if (!d.protocol.empty()) j["protocol"] = d.protocol;
+  if (d.ranges_estimated) j["ranges_estimated"] = true;
   return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 

@@ -64,6 +64,11 @@ void Writer::device(const DeviceInfo& m) {
   const std::size_t n = std::min<std::size_t>(m.name.size(), 255);
   put(static_cast<std::uint16_t>(n));
   buf_.insert(buf_.end(), m.name.begin(), m.name.begin() + static_cast<long>(n));
+  // 1.1: the protocol and the flags (bit 0: ranges estimated).
+  const std::size_t np = std::min<std::size_t>(m.protocol.size(), 63);
+  put(static_cast<std::uint8_t>(np));
+  buf_.insert(buf_.end(), m.protocol.begin(), m.protocol.begin() + static_cast<long>(np));
+  put(static_cast<std::uint8_t>(m.ranges_estimated ? 1 : 0));
   end(at);
 }
 void Writer::device_removed(const DeviceRemoved& m) {
@@ -191,6 +196,12 @@ std::optional<Event> read_event(const Record& r, bool& known) {
       if (w > 0 && h > 0) m.width_mm = w, m.height_mm = h;
       m.x_max = xm, m.y_max = ym, m.max_pressure = pm;
       m.name.assign(rest.begin(), rest.begin() + n);
+      // 1.1 fields, when the daemon is new enough to send them.
+      rest = rest.subspan(n);
+      if (!rest.empty() && rest.size() >= 1u + rest[0] + 1u) {
+        m.protocol.assign(rest.begin() + 1, rest.begin() + 1 + rest[0]);
+        m.ranges_estimated = rest[1 + rest[0]] & 1;
+      }
       return m;
     }
     case Type::device_removed: {

@@ -27,8 +27,9 @@ struct RawExtent {
 RawExtent raw_extent(const TraceDevice& d, const std::string& protocol = "", std::uint16_t vid = 0,
                      std::uint16_t pid = 0) {
   std::string why;
-  const DeviceEntry* e = find_device(vid ? vid : static_cast<std::uint16_t>(d.vendor_id.value_or(0)),
-                                     pid ? pid : static_cast<std::uint16_t>(d.product_id.value_or(0)));
+  const DeviceEntry* e = match_device(vid ? vid : static_cast<std::uint16_t>(d.vendor_id.value_or(0)),
+                                      pid ? pid : static_cast<std::uint16_t>(d.product_id.value_or(0)), d)
+                             .entry;
   auto p = make_pen_parser(e, d.descriptor, d.has_descriptor, protocol, why);
   EXPECT_TRUE(p) << why;
   RawExtent r;
@@ -46,8 +47,10 @@ RawExtent raw_extent(const TraceDevice& d, const std::string& protocol = "", std
   return r;
 }
 
+// As `sketch decode` reads them: captures without a descriptor are decoded from their
+// ids and the device table.
 Decoded decode_file(const std::filesystem::path& p, DecodeOptions o = {}) {
-  auto t = test::load_trace(p, !o.protocol.empty());
+  auto t = test::load_trace(p, true);
   return decode_trace(t, o);
 }
 
@@ -164,7 +167,7 @@ TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
     by_caption[caption].push_back(bytes);
   }
   std::string why;
-  const DeviceEntry* entry = find_device(0x256c, 0x2008);
+  const DeviceEntry* entry = find_device(0x256c, 0x2008);  // ours (the overlay comes first)
   ASSERT_NE(entry, nullptr);
   auto vendor = make_pen_parser(entry, {}, false, "huion-v2", why);
   auto firmware = make_pen_parser(entry, firmware_desc, true, "", why);
@@ -228,11 +231,18 @@ TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
     if (t.devices.empty() || !t.devices[0].has_descriptor) continue;
     const TraceDevice& dev = t.devices[0];
     std::string why;
-    const DeviceEntry* entry =
-        find_device(static_cast<std::uint16_t>(dev.vendor_id.value_or(0)), static_cast<std::uint16_t>(dev.product_id.value_or(0)));
+    const DeviceEntry* entry = match_device(static_cast<std::uint16_t>(dev.vendor_id.value_or(0)),
+                                            static_cast<std::uint16_t>(dev.product_id.value_or(0)), dev)
+                                   .entry;
     auto parser = make_pen_parser(entry, dev.descriptor, true, "", why);
     if (!parser || std::string(parser->protocol()) != "generic") continue;
-    const bool inverted_in_range = entry && !entry->quirks.in_range_inverted_reports.empty();
+    // Huion v1 report 7 (the 006e tablets): hid-tools reads the in-range bit as declared,
+    // but after the switch to proprietary mode (the "proprietary" recordings) it means out
+    // of range; in firmware mode (the K26) it means what it says, which the parser learns
+    // at the first tip down — reports before that are not compared.
+    const bool learned_in_range = entry && !entry->quirks.in_range_polarity_learned_reports.empty();
+    const bool proprietary = path.filename().string().find("proprietary") != std::string::npos;
+    bool settled = false;
     std::ifstream in(path);
     std::string line, pending;
     std::size_t event = 0;
@@ -258,10 +268,13 @@ TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
       if (want.count("Tip Switch")) { EXPECT_EQ(f.tip, want["Tip Switch"] != 0) << where; }
       if (want.count("Button")) { EXPECT_EQ(f.tip, want["Button"] != 0) << where; }
       if (want.count("In Range")) {
-        if (inverted_in_range && dev.data(dev.events[k])[0] == 7)
+        const bool report7 = dev.data(dev.events[k])[0] == 7;
+        settled = settled || f.tip;
+        if (learned_in_range && report7 && proprietary) {
           EXPECT_NE(f.in_range, want["In Range"] != 0) << where;  // the firmware lie
-        else
+        } else if (!(learned_in_range && report7) || settled) {
           EXPECT_EQ(f.in_range, want["In Range"] != 0) << where;
+        }
       }
       if (want.count("X Tilt")) { EXPECT_DOUBLE_EQ(f.tilt_x_deg, want["X Tilt"]) << where; }
       if (want.count("Y Tilt")) { EXPECT_DOUBLE_EQ(f.tilt_y_deg, want["Y Tilt"]) << where; }

@@ -31,6 +31,8 @@
 #include <string>
 
 #include "hid/trace.hpp"
+#include "hid/usb_id.hpp"
+#include "sketch/errors.hpp"
 
 namespace {
 
@@ -127,15 +129,14 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   long vid = -1, pid = -1;
   if (!id.empty()) {
-    unsigned long v = 0, p = 0;
-    if (std::sscanf(id.c_str(), "%lx:%lx", &v, &p) != 2)
-      return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;
-    vid = static_cast<long>(v), pid = static_cast<long>(p);
+    const auto usb = sketch::hid::parse_usb_id(id);
+    if (!usb) return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;
+    vid = usb->vendor_id, pid = usb->product_id;
   }
   auto trace = sketch::hid::read_trace_file(path);
   if (!trace)
-    return std::fprintf(stderr, "uhid-replay: %s:%zu: %s\n", path.c_str(), trace.error().position,
-                        trace.error().reason.c_str()),
+    return std::fprintf(stderr, "uhid-replay: %s\n",
+                        sketch::located(path, trace.error().position, trace.error().reason).c_str()),
            1;
   if (trace->devices.empty() || !trace->devices[0].has_descriptor)
     return std::fprintf(stderr, "uhid-replay: %s: no device with a report descriptor\n",

@@ -36,7 +36,7 @@ TEST(Events, TabletEventsAreCheapAndCarryTheirDeviceAndTime) {
   const TabletEvent e = s;
   EXPECT_EQ(time_of(e), 99);
   EXPECT_EQ(device_of(to_event(e)), 4);
-  EXPECT_EQ(device_of(DeviceInfo{7, "x", 0, 0, {}, {}, 0, 0, 0}), 7);
+  EXPECT_EQ(device_of(DeviceInfo{7, "x", 0, 0, {}, {}, 0, 0, 0, "", false}), 7);
   EXPECT_EQ(device_of(PhaseChange{Phase::shading}), 0);
   EXPECT_EQ(time_of(StrokeEnd{1, 2, 33, StrokeEndReason::tip_up}), 33);
 }

@@ -191,7 +191,7 @@ TEST(Session, RecordsNameTheirReasonAndPadControl) {
 // does not fit the stream, and applies the thesis's default phases when finished.
 TEST(SessionRecorder, BuildsTheSessionFromEvents) {
   SessionRecorder r;
-  EXPECT_FALSE(r.add(DeviceInfo{1, "pad", 0, 0, {}, {}, 1, 0, 0}));
+  EXPECT_FALSE(r.add(DeviceInfo{1, "pad", 0, 0, {}, {}, 1, 0, 0, "", false}));
   // A client that joins in the middle of a stroke: its tail opens the stroke.
   Sample tail;
   tail.device = 1, tail.stroke = 4, tail.t_us = 10, tail.x = 0.5, tail.y = 0.5;

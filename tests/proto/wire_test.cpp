@@ -25,7 +25,7 @@ Event round_trip(const Event& in) {
 }  // namespace
 
 TEST(Wire, EveryEventRoundTrips) {
-  DeviceInfo d{5, "Wacom Intuos S", 0x056a, 0x0374, 152.0, 95.0, 4095, 15200, 9500};
+  DeviceInfo d{5, "Wacom Intuos S", 0x056a, 0x0374, 152.0, 95.0, 4095, 15200, 9500, "generic", true};
   const auto dd = std::get<DeviceInfo>(round_trip(d));
   EXPECT_EQ(dd.id, 5);
   EXPECT_EQ(dd.name, d.name);
@@ -35,7 +35,9 @@ TEST(Wire, EveryEventRoundTrips) {
   EXPECT_EQ(dd.x_max, 15200);
   EXPECT_EQ(dd.y_max, 9500);
   EXPECT_EQ(dd.max_pressure, 4095);
-  EXPECT_FALSE(std::get<DeviceInfo>(round_trip(DeviceInfo{1, "", 0, 0, {}, {}, 0, 0, 0})).width_mm);
+  EXPECT_EQ(dd.protocol, "generic");  // 1.1 fields
+  EXPECT_TRUE(dd.ranges_estimated);
+  EXPECT_FALSE(std::get<DeviceInfo>(round_trip(DeviceInfo{1, "", 0, 0, {}, {}, 0, 0, 0, "", false})).width_mm);
 
   Sample s;
   s.device = 5, s.stroke = 9, s.seq = 1234567890123ull, s.t_us = -5, s.x = 0.1, s.y = 0.9, s.pressure = 0.33;

@@ -42,23 +42,24 @@ class DeviceDecoder {
     segmenter_->finish(t_us, why, out);
   }
 
-  // Replaces the ranges (before the first report).
-  void set_ranges(const PenRanges& r);
-
   const DeviceInfo& info() const { return info_; }
   const PenRanges& ranges() const { return segmenter_->ranges(); }
   const char* protocol() const { return parser_->protocol(); }
+  std::string_view family() const;
+  // Which table entry the device matched and why (or that it is not in the table).
+  const std::string& match_why() const { return match_why_; }
   const SegmenterStats& stats() const { return segmenter_->stats(); }
 
  private:
   std::unique_ptr<PenParser> parser_;
   std::unique_ptr<StrokeSegmenter> segmenter_;
   DeviceInfo info_;
+  std::string match_why_;
 };
 
 struct DeviceSummary {
   DeviceInfo info;
-  std::string protocol, ranges_source;
+  std::string protocol, family, ranges_source, match;
   std::size_t reports = 0, pen_reports = 0, other_reports = 0, malformed_reports = 0;
   std::map<std::string, std::size_t> not_parsed;  // reason → count (other and malformed)
   SegmenterStats stats;

@@ -23,6 +23,9 @@ struct PenFrame {
   bool barrel = false, barrel2 = false, barrel3 = false;
   bool eraser = false;    // the eraser end (Eraser or Invert)
   std::int64_t x = 0, y = 0, pressure = 0;
+  // When not 0, x and y are in a full scale of their own (a firmware mode that normalizes
+  // to 0..32767), not in the device's ranges.
+  std::int64_t x_scale = 0, y_scale = 0;
   double tilt_x_deg = 0, tilt_y_deg = 0;
   std::uint64_t serial = 0;
 };
@@ -59,16 +62,18 @@ class PenParser {
 // what it is, the pen report's IDs and shortest length, and how to make its parser.
 struct Protocol {
   std::string_view name;
+  std::string_view family;             // "Wacom", "UC-Logic/Huion", "XP-Pen", "KYE/Genius", ...
   std::string_view summary;            // one line, for --help and docs/devices.md
   std::vector<std::uint8_t> report_ids;  // the pen reports' IDs (empty: from the descriptor)
   std::size_t min_length = 0;            // shortest pen report, ID byte included
   std::string short_reason;              // "... shorter than N bytes"
-  // Vendor protocols: a parser for reports in device units of `ranges`. Empty for the
-  // descriptor-driven generic protocol.
-  std::unique_ptr<PenParser> (*make)(const Protocol& self, const PenRanges& ranges) = nullptr;
+  // Vendor protocols: a parser for reports in device units of `ranges`, with the device's
+  // quirks. Empty for the descriptor-driven generic protocol.
+  std::unique_ptr<PenParser> (*make)(const Protocol& self, const PenRanges& ranges, const Quirks& quirks) = nullptr;
 };
 
 const std::vector<Protocol>& protocols();
+// By name; "xppen-v2" is the old name of "xppen".
 const Protocol* find_protocol(std::string_view name);
 // "generic, wacom-bpt, ..." for messages and --help.
 std::string protocol_list();
@@ -79,8 +84,8 @@ std::string protocol_list();
 std::unique_ptr<PenParser> make_pen_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
                                            bool has_descriptor, const std::string& forced_protocol, std::string& why);
 
-// Ranges in order of trust: the device table (quirks first), then the tablet's own
-// parameter string, then what the protocol/descriptor declares.
+// Ranges in order of trust: the device table's quirks (measured firmware lies), the
+// tablet's own parameter string, the table's nominal ranges, what the descriptor declares.
 PenRanges resolve_ranges(const PenRanges& native, const DeviceEntry* entry, const std::optional<PenRanges>& param_string);
 
 // The ranges a UC-Logic/Huion parameter string gives (hid-uclogic-params.c): the v1

@@ -18,7 +18,8 @@ struct SegmenterStats {
 class StrokeSegmenter {
  public:
   // `tip_threshold` (fraction of full pressure) decides tip down on tablets without a tip
-  // bit; 2 % is above the resting noise of every recording we have.
+  // bit; 2 % is above the resting noise of every recording we have. Ranges that are not
+  // known() are estimated: the extent of the values so far, widened as they grow.
   StrokeSegmenter(int device_id, const PenRanges& ranges, double tip_threshold = 0.02);
 
   // Feeds one frame read at `t_us`. Timestamps are made monotonic: a time earlier than
@@ -40,6 +41,7 @@ class StrokeSegmenter {
   int device_;
   PenRanges ranges_;
   double tip_threshold_;
+  bool estimate_;
   bool in_range_ = false, stroke_open_ = false, have_time_ = false;
   Tool tool_ = Tool::pen;
   std::uint32_t buttons_ = 0;

@@ -44,8 +44,9 @@ struct Trace {
 
 struct TraceReadOptions {
   // Accept E: lines for a device that has no R: line (captures without a descriptor,
-  // decoded with an explicitly chosen protocol). Off by default: an E: before any R: is
-  // an error, as in hid-replay.
+  // decoded from their ids and the device table, or with a chosen protocol; sketch decode
+  // and sketchd --replay do). Off by default: an E: before any R: is an error, as in
+  // hid-replay.
   bool allow_missing_descriptor = false;
 };
 

@@ -16,12 +16,13 @@ class GenericParser final : public PenParser {
       : desc_(std::move(desc)), quirks_(entry ? entry->quirks : Quirks{}) {
     pens_ = find_pen_reports(desc_);
     data_offset_ = desc_.uses_report_ids ? 1 : 0;
+    auto listed = [](const std::vector<int>& ids, int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
     for (const auto& p : pens_) {
-      const bool inverted =
-          quirks_.in_range_inverted ||
-          std::find(quirks_.in_range_inverted_reports.begin(), quirks_.in_range_inverted_reports.end(),
-                    p.report_id) != quirks_.in_range_inverted_reports.end();
-      inverted_.push_back(inverted);
+      // A learned polarity starts inverted and is settled by the first report with the tip
+      // down (the pen is then in range, whatever the bit says).
+      const bool learned = listed(quirks_.in_range_polarity_learned_reports, p.report_id);
+      inverted_.push_back(learned || quirks_.in_range_inverted || listed(quirks_.in_range_inverted_reports, p.report_id));
+      unsettled_.push_back(learned);
     }
   }
 
@@ -66,12 +67,15 @@ class GenericParser final : public PenParser {
     fr.x = get(p.x) - p.x->logical_min;
     fr.y = get(p.y) - p.y->logical_min;
     fr.pressure = p.pressure ? std::max<std::int64_t>(0, get(p.pressure)) : 0;
-    if (p.in_range)
-      fr.in_range = bit(p.in_range) != inverted_[k];
-    else if (p.sense)
+    if (p.in_range) {
+      const bool range_bit = bit(p.in_range);
+      if (unsettled_[k] && p.tip && bit(p.tip)) inverted_[k] = !range_bit, unsettled_[k] = false;
+      fr.in_range = range_bit != inverted_[k];
+    } else if (p.sense) {
       fr.in_range = bit(p.sense);
-    else
+    } else {
       fr.in_range = true;  // mouse-mode pens report only while in proximity
+    }
     if (p.tip) {
       fr.tip = bit(p.tip);
     } else if (p.button1) {
@@ -111,7 +115,7 @@ class GenericParser final : public PenParser {
   ReportDescriptor desc_;
   Quirks quirks_;
   std::vector<PenFields> pens_;
-  std::vector<bool> inverted_;
+  std::vector<bool> inverted_, unsettled_;
   std::size_t data_offset_ = 0;
 };
 

@@ -7,8 +7,14 @@ namespace sketch::hid::parsers {
 
 namespace {
 
-// v1 pen, report 7: the in-range bit is inverted (uclogic_params_pen_init_v1,
-// UCLOGIC_PARAMS_PEN_INRANGE_INVERTED).
+// v1 pen (hid-uclogic-params.c uclogic_params_pen_init_v1; hid-uclogic-rdesc.c v1
+// template): report 7, 8 bytes, tip, barrel, 2nd barrel in byte 1, X @2, Y @4, pressure
+// @6. Its in-range bit 6 is inverted (1 = out) once the tablet was switched to its
+// proprietary mode by reading string 100, and not in firmware mode (the Huion K26
+// recording): the first report with the tip down says which, the inverted reading
+// until then. The same tablets (and the UC-Logic TWHA60, DrawImage G3, KYE's) send the
+// same layout as report 9 before any switch, with bit 7 as in range where the firmware
+// has one at all.
 class HuionV1Parser final : public VendorParser {
  public:
   using VendorParser::VendorParser;
@@ -16,13 +22,42 @@ class HuionV1Parser final : public VendorParser {
     if (auto r = check(d); r.kind != ReportKind::pen) return r;
     PenFrame f;
     const std::uint8_t s = d[1];
-    f.in_range = (s & 0x40) == 0;
+    if (d[0] == 0x07) {
+      const bool bit = s & 0x40;
+      if (!polarity_known_ && (s & 0x01)) inverted_ = !bit, polarity_known_ = true;
+      f.in_range = bit != inverted_;
+    } else {
+      f.in_range = report9_.in_range(s & 0x80);
+    }
     f.tip = s & 0x01;
     f.barrel = s & 0x02;
     f.barrel2 = s & 0x04;
     f.x = le16(d, 2), f.y = le16(d, 4), f.pressure = le16(d, 6);
-    out = f;
-    return kPen;
+    return done(d, f, out);
+  }
+
+ private:
+  bool polarity_known_ = false, inverted_ = true;
+  BitOnceSeen report9_;
+};
+
+// OpenTabletDriver's plain tablet report, for tablets it reads without a parser of their
+// own: X @2, Y @4, pressure @6, buttons in byte 1, no tip or proximity bit (the pressure
+// threshold decides). `Skip` drops a leading byte first.
+template <std::size_t Skip>
+class PlainTabletParser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> report, PenFrame& out) override {
+    if (report.size() < Skip + 8) return report.empty() ? malformed("empty report") : malformed(protocol_.short_reason.c_str());
+    const auto d = report.subspan(Skip);
+    PenFrame f;
+    f.in_range = true;
+    f.has_tip_bit = false;
+    f.barrel = d[1] & 0x02;
+    f.barrel2 = d[1] & 0x04;
+    f.x = le16(d, 2), f.y = le16(d, 4), f.pressure = le16(d, 6);
+    return done(report, f, out);
   }
 };
 
@@ -47,15 +82,14 @@ class HuionV2Parser final : public VendorParser {
     f.x = le16(d, 2), f.y = le16(d, 4), f.pressure = le16(d, 6);
     if (d.size() >= 10) f.x |= std::int64_t(d[8]) << 16, f.y |= std::int64_t(d[9]) << 16;
     if (d.size() >= 12) f.tilt_x_deg = s8(d[10]), f.tilt_y_deg = -static_cast<double>(s8(d[11]));
-    out = f;
-    return kPen;
+    return done(d, f, out);
   }
 };
 
 }  // namespace
 
-std::unique_ptr<PenParser> make_huion_v1(const Protocol& p, const PenRanges& r) { return make<HuionV1Parser>(p, r); }
-std::unique_ptr<PenParser> make_huion_v2(const Protocol& p, const PenRanges& r) { return make<HuionV2Parser>(p, r); }
+const Factory huion_v1 = make<HuionV1Parser>, huion_v2 = make<HuionV2Parser>, tablet = make<PlainTabletParser<0>>,
+              tablet_skip1 = make<PlainTabletParser<1>>;
 
 }  // namespace sketch::hid::parsers
 

@@ -15,7 +15,7 @@ class WacomBptParser final : public VendorParser {
     if (auto r = check(d); r.kind != ReportKind::pen) return r;
     PenFrame f;
     const std::uint8_t s = d[1];
-    f.in_range = (s & 0x40) != 0;        // proximity: X/Y are valid
+    f.in_range = (s & 0x40) != 0;  // proximity: X/Y are valid
     const bool ready = (s & 0x20) != 0;  // pressure and buttons are valid
     if (f.in_range) {
       f.x = le16(d, 2), f.y = le16(d, 4);
@@ -27,8 +27,7 @@ class WacomBptParser final : public VendorParser {
         f.eraser = s & 0x08;
       }
     }
-    out = f;
-    return kPen;
+    return done(d, f, out);
   }
 };
 
@@ -79,8 +78,7 @@ class WacomIntuosParser final : public VendorParser {
     f.eraser = eraser_;
     f.serial = serial_;
     last_x_ = f.x, last_y_ = f.y;
-    out = f;
-    return kPen;
+    return done(d, f, out);
   }
 
  private:
@@ -108,8 +106,7 @@ class WacomGraphireParser final : public VendorParser {
       f.barrel = s & 0x02;
       f.barrel2 = s & 0x04;
     }
-    out = f;
-    return kPen;
+    return done(d, f, out);
   }
 };
 
@@ -134,22 +131,121 @@ class WacomPenPartnerParser final : public VendorParser {
       f.tip = p > -80 && !f.eraser;
       f.barrel = d[5] & 0x40;
     }
-    out = f;
-    return kPen;
+    return done(d, f, out);
+  }
+};
+
+// Intuos Pro 2 / Intuos (CTL-4100, CTL-6100) / Cintiq Pro "HID generic" pen report 0x10,
+// for captures without their descriptor (OpenTabletDriver IntuosV2Report; the PTH-660
+// descriptor in ../shared/docs/hid-protocols.md §3.2.5): X u24 @2, Y u24 @5, pressure
+// @8, tilt @10/@11; byte 1 tip, barrel, 2nd barrel, eraser, invert, in range, sense.
+class WacomIntuosV2Parser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    const std::uint8_t s = d[1];
+    PenFrame f;
+    f.in_range = (s & 0x60) != 0;
+    f.tip = s & 0x01;
+    f.barrel = s & 0x02;
+    f.barrel2 = s & 0x04;
+    f.eraser = (s & 0x18) != 0;
+    f.x = le24(d, 2), f.y = le24(d, 5), f.pressure = le16(d, 8);
+    if (d.size() >= 12) f.tilt_x_deg = s8(d[10]), f.tilt_y_deg = s8(d[11]);
+    return done(d, f, out);
+  }
+};
+
+// Intuos (2020s, CTL-x100 Bluetooth generation) report 0x1f (OpenTabletDriver
+// IntuosV3Report): state in byte 2, X @3, Y @5, pressure @7, tilt @9/@11.
+class WacomIntuosV3Parser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    const std::uint8_t s = d[2];
+    PenFrame f;
+    f.in_range = true;  // the report comes only while the pen is in proximity
+    f.tip = s & 0x01;
+    f.barrel = s & 0x02;
+    f.barrel2 = s & 0x04;
+    f.x = le16(d, 3), f.y = le16(d, 5), f.pressure = le16(d, 7);
+    f.tilt_x_deg = s8(d[9]), f.tilt_y_deg = s8(d[11]);
+    return done(d, f, out);
+  }
+};
+
+// PL pen displays (wacom_pl_irq): 7-bit packed coordinates, signed pressure, and one bit
+// that is the eraser or the second button depending on how the pen entered.
+class WacomPlParser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    PenFrame f;
+    f.in_range = d[1] & 0x40;
+    if (!f.in_range) {
+      entered_ = false;
+      return done(d, f, out);
+    }
+    if (!entered_) eraser_ = d[4] & 0x20, entered_ = true;
+    f.x = ((d[1] & 0x03) << 14) + (d[2] << 7) + d[3];
+    f.y = ((d[4] & 0x03) << 14) + (d[5] << 7) + d[6];
+    f.pressure = ((d[7] ^ 0x40) << 2) + ((d[4] & 0x40) >> 5) + ((d[4] & 0x04) >> 2);
+    f.tip = d[4] & 0x08;
+    f.barrel = d[4] & 0x10;
+    f.barrel2 = (d[4] & 0x20) && !eraser_;
+    f.eraser = eraser_;
+    return done(d, f, out);
+  }
+
+ private:
+  bool entered_ = false, eraser_ = false;
+};
+
+// PTU pen displays (wacom_ptu_irq): tip, barrel, eraser, 2nd barrel, proximity in byte 1.
+class WacomPtuParser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    const std::uint8_t s = d[1];
+    PenFrame f;
+    f.in_range = s & 0x20;
+    f.tip = s & 0x01;
+    f.barrel = s & 0x02;
+    f.eraser = s & 0x04;
+    f.barrel2 = s & 0x10;
+    f.x = le16(d, 2), f.y = le16(d, 4), f.pressure = le16(d, 6);
+    return done(d, f, out);
+  }
+};
+
+// Bamboo Pad, report 0x10 with sub-report 1 for the pen (OpenTabletDriver BambooPad).
+class WacomBambooPadParser final : public VendorParser {
+ public:
+  using VendorParser::VendorParser;
+  ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (auto r = check(d); r.kind != ReportKind::pen) return r;
+    if (d[1] != 0x01) return other("pad or touch report");
+    const std::uint8_t s = d[2];
+    PenFrame f;
+    f.in_range = true;
+    f.tip = s & 0x01;
+    f.barrel = s & 0x02;
+    f.eraser = s & 0x08;
+    f.x = le16(d, 3), f.y = le16(d, 5), f.pressure = le16(d, 7);
+    return done(d, f, out);
   }
 };
 
 }  // namespace
 
-std::unique_ptr<PenParser> make_wacom_bpt(const Protocol& p, const PenRanges& r) { return make<WacomBptParser>(p, r); }
-std::unique_ptr<PenParser> make_wacom_intuos(const Protocol& p, const PenRanges& r) {
-  return make<WacomIntuosParser>(p, r);
-}
-std::unique_ptr<PenParser> make_wacom_graphire(const Protocol& p, const PenRanges& r) {
-  return make<WacomGraphireParser>(p, r);
-}
-std::unique_ptr<PenParser> make_wacom_penpartner(const Protocol& p, const PenRanges& r) {
-  return make<WacomPenPartnerParser>(p, r);
-}
+const Factory wacom_bpt = make<WacomBptParser>, wacom_intuos = make<WacomIntuosParser>,
+              wacom_intuos_v2 = make<WacomIntuosV2Parser>, wacom_intuos_v3 = make<WacomIntuosV3Parser>,
+              wacom_graphire = make<WacomGraphireParser>, wacom_penpartner = make<WacomPenPartnerParser>,
+              wacom_pl = make<WacomPlParser>, wacom_ptu = make<WacomPtuParser>,
+              wacom_bamboo_pad = make<WacomBambooPadParser>;
 
 }  // namespace sketch::hid::parsers

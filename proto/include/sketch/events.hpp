@@ -69,6 +69,8 @@ struct DeviceInfo {
   std::optional<double> width_mm, height_mm;  // the active area, when known
   int max_pressure = 0;                       // device units of full pressure
   std::int64_t x_max = 0, y_max = 0;          // device units of the active area (0: unknown)
+  std::string protocol;                       // the protocol family's parser ("huion-v2", ...)
+  bool ranges_estimated = false;              // no range known: estimated from what it sent so far
 };
 
 struct DeviceRemoved {
