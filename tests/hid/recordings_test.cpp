@@ -54,7 +54,159 @@ Decoded decode_file(const std::filesystem::path& p, DecodeOptions o = {}) {
   return decode_trace(t, o);
 }
 
+struct Decoded1 {
+  Decoded d;
+  double x_min = 2, x_max = -1, y_min = 2, y_max = -1, p_max = 0;
+  std::size_t samples = 0, strokes = 0;
+  const DeviceSummary& dev() const { return d.devices.at(0); }
+};
+
+// A recording decoded the way `sketch decode` does it, and the extent of its samples.
+Decoded1 decode1(const std::filesystem::path& p) {
+  Decoded1 r{decode_file(p)};
+  for (const auto& ev : r.d.events) {
+    if (std::holds_alternative<StrokeBegin>(ev)) ++r.strokes;
+    const auto* s = std::get_if<Sample>(&ev);
+    if (!s) continue;
+    ++r.samples;
+    r.x_min = std::min(r.x_min, s->x), r.x_max = std::max(r.x_max, s->x);
+    r.y_min = std::min(r.y_min, s->y), r.y_max = std::max(r.y_max, s->y);
+    r.p_max = std::max(r.p_max, s->pressure);
+  }
+  return r;
+}
+
 }  // namespace
+
+// ---- the families the project had not read before (one recording each, ../shared/traces
+// README): exact values from the raw bytes and the table's ranges.
+
+// KYE/Genius: the firmware descriptor has no pen; hid-kye's layout (report 9 before the
+// DataFormat 2 switch) reaches exactly the kernel's maxima 15360 x 10240.
+TEST(Recordings, KyeEasyPenM406ByTheKernelsLayout) {
+  SKETCH_REQUIRE_TRACE(path, "KYE_EasyPen_M406__dumps_pen_coords.hid.txt");
+  RawExtent raw = raw_extent(test::load_trace(path).devices[0]);
+  EXPECT_EQ(raw.x_min, 0);
+  EXPECT_EQ(raw.x_max, 15360);
+  EXPECT_EQ(raw.y_max, 10240);
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "kye");
+  EXPECT_EQ(r.dev().family, "KYE/Genius");
+  EXPECT_EQ(r.dev().ranges_source, "device table");
+  EXPECT_EQ(r.x_max, 1.0);  // 15360 / 15360
+  EXPECT_EQ(r.y_max, 1.0);  // 10240 / 10240
+  EXPECT_EQ(r.dev().stats.clamped, 0u);
+  EXPECT_EQ(r.samples, 401u);  // 407 reports, 6 with the pen out of range (bit 7 clear)
+  EXPECT_EQ(r.strokes, 6u);
+  EXPECT_DOUBLE_EQ(*r.dev().info.width_mm, 6 * 25.4);  // the kernel's 6 x 4 inches
+}
+
+// KYE MousePen: its descriptor does describe report 0x10, with maxima of 32767 that the
+// tablet exceeds (hid-kye's comment); the family's layout with 40960 x 30720 does not.
+TEST(Recordings, KyeMousePenBeyondItsDescriptorsMaxima) {
+  SKETCH_REQUIRE_TRACE(path, "KYE_MousePen_i608X_v2__dumps2_pen_coords.hid.txt");
+  RawExtent raw = raw_extent(test::load_trace(path).devices[0]);
+  EXPECT_EQ(raw.x_max, 40950);  // in range; the 4 out-of-range reports park at 40951
+  EXPECT_EQ(raw.y_max, 30720);
+  EXPECT_EQ(raw.p_max, 494);
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "kye");
+  EXPECT_EQ(r.dev().stats.clamped, 0u);
+  EXPECT_DOUBLE_EQ(r.x_max, 40950.0 / 40960.0);
+  EXPECT_EQ(r.y_max, 1.0);
+  EXPECT_DOUBLE_EQ(r.p_max, 494.0 / 2047.0);
+  EXPECT_EQ(r.strokes, 7u);
+  EXPECT_EQ(r.dev().not_parsed.at("not a pen report"), 1u);  // the report 7 at the start
+}
+
+// UC-Logic TWHA60 (Monoprice MP1060-HA60): no descriptor, only its ids; the firmware's
+// report 9 in the v1 layout, bit 7 in range, 39999 x 24999 as OpenTabletDriver has it.
+TEST(Recordings, UcLogicTwha60FromItsIdsAlone) {
+  SKETCH_REQUIRE_TRACE(path, "UC-Logic_TWHA60_v2__dumps1_pen_coords.hid.txt");
+  EXPECT_FALSE(test::load_trace(path, true).devices.at(0).has_descriptor);
+  RawExtent raw = raw_extent(test::load_trace(path, true).devices[0]);
+  EXPECT_EQ(raw.x_max, 39999);
+  EXPECT_EQ(raw.y_max, 24999);
+  EXPECT_EQ(raw.p_max, 605);
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "huion-v1");
+  EXPECT_EQ(r.dev().info.name, "Monoprice MP1060-HA60");
+  EXPECT_EQ(r.x_max, 1.0);
+  EXPECT_EQ(r.y_max, 1.0);
+  EXPECT_DOUBLE_EQ(r.p_max, 605.0 / 1023.0);
+  EXPECT_EQ(r.samples, 1796u);  // 1800 reports, 4 out of range between strokes
+  EXPECT_EQ(r.strokes, 8u);
+}
+
+// UC-Logic DrawImage G3: no descriptor; its report 9 has no in-range bit and carries X/Y
+// in a scale of 2047 (the table's report scale), not its 45720 x 30480 device units.
+TEST(Recordings, UcLogicDrawImageG3ReportNineScale) {
+  SKETCH_REQUIRE_TRACE(path, "UC-Logic_DrawImage_G3__dumps_pen_coords.hid.txt");
+  RawExtent raw = raw_extent(test::load_trace(path, true).devices[0]);
+  EXPECT_EQ(raw.x_max, 2047);
+  EXPECT_EQ(raw.y_max, 2047);
+  EXPECT_EQ(raw.in_range, 983u);  // every report: the firmware has no in-range bit
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "huion-v1");
+  EXPECT_EQ(r.x_max, 1.0);  // 2047 / 2047
+  EXPECT_EQ(r.y_max, 1.0);
+  EXPECT_DOUBLE_EQ(r.p_max, 573.0 / 2047.0);
+  EXPECT_EQ(r.strokes, 5u);
+}
+
+// XP-Pen Artist 15.6 Pro: no descriptor; report 7 in the XP-Pen layout, hovering only
+// (no tip in the capture). The digitizer reaches past the screen's 34416 x 19359: those
+// values are clamped to the screen, and counted.
+TEST(Recordings, XpPenArtist156ProHoversPastItsScreen) {
+  SKETCH_REQUIRE_TRACE(path, "XP-Pen_Artist_15.6_Pro__dumps_pen_coords.hid.txt");
+  RawExtent raw = raw_extent(test::load_trace(path, true).devices[0]);
+  EXPECT_EQ(raw.x_max, 35689);
+  EXPECT_EQ(raw.y_max, 20598);
+  EXPECT_EQ(raw.tip, 0u);
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "xppen");
+  EXPECT_EQ(r.samples, 752u);  // 756 reports, 4 with 0xc0: the pen left
+  EXPECT_EQ(r.strokes, 0u);
+  EXPECT_EQ(r.dev().stats.clamped, 13u);
+  EXPECT_EQ(r.x_max, 1.0);
+  EXPECT_DOUBLE_EQ(r.y_min, 78.0 / 19359.0);
+}
+
+// XP-Pen Deco 01 V2: its firmware report 7 is normalized to 32767 (the report scale),
+// the parameter string 100 in the capture gives the vendor mode's 25400 x 15875.
+TEST(Recordings, XpPenDeco01V2FirmwareReportSeven) {
+  SKETCH_REQUIRE_TRACE(path, "XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt");
+  RawExtent raw = raw_extent(test::load_trace(path).devices[0]);
+  EXPECT_EQ(raw.x_max, 32767);
+  EXPECT_EQ(raw.y_max, 32767);
+  EXPECT_EQ(raw.p_max, 8191);
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "xppen");
+  EXPECT_EQ(r.dev().ranges_source, "parameter string 100");
+  EXPECT_EQ(r.dev().info.x_max, 25400);
+  EXPECT_EQ(r.x_max, 1.0);  // 32767 / 32767
+  EXPECT_EQ(r.y_max, 1.0);
+  EXPECT_EQ(r.p_max, 1.0);  // 8191 / 8191
+  EXPECT_EQ(r.dev().stats.clamped, 0u);
+  EXPECT_EQ(r.strokes, 4u);
+}
+
+// Huion K26 on 256c:006e: report 7 in firmware mode, where the in-range bit means what
+// it says (the Huion 580 in proprietary mode has it inverted): learned at the first tip.
+TEST(Recordings, HuionK26InRangeAsDeclared) {
+  SKETCH_REQUIRE_TRACE(path, "Huion_K26__dumps_pen_coords_1.hid.txt");
+  const Decoded1 r = decode1(path);
+  EXPECT_EQ(r.dev().protocol, "generic");
+  EXPECT_EQ(r.dev().ranges_source, "report descriptor");
+  EXPECT_EQ(r.dev().info.x_max, 32000);
+  EXPECT_EQ(r.dev().info.y_max, 24000);
+  EXPECT_EQ(r.x_max, 1.0);
+  EXPECT_EQ(r.y_max, 1.0);
+  EXPECT_EQ(r.strokes, 6u);
+  // 4511 reports: 3367 with the tip (0xc1), 1138 hovering (0xc0), 6 out (0x80); the hover
+  // reports before the first tip are read with the inverted polarity, as out of range.
+  EXPECT_EQ(r.samples, 4199u);
+}
 
 TEST(Recordings, XpPenDeco01ReachesFullScaleExactly) {
   SKETCH_REQUIRE_TRACE(coords, "XP-Pen_Deco_01__dumps_pen_coords.hid.txt");
