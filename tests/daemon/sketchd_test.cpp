@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 
+#include <fmt/format.h>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -12,6 +13,7 @@
 
 #include "hid/decode.hpp"
 #include "sketch/client.h"
+#include "sketch/client.hpp"
 #include "sketch/model.hpp"
 #include "sketch/session.hpp"
 #include "proto/wire.hpp"
@@ -428,3 +430,105 @@ TEST(Sketchd, BadTraceIsAOneLineError) {
   EXPECT_THAT(all, ::testing::HasSubstr("bad.txt:1: R: declares 2 bytes"));
   EXPECT_EQ(std::count(all.begin(), all.end(), '\n'), 1);
 }
+
+// ---- decode = replay, over every recording
+
+// `sketchd --replay` of a recording publishes what `sketch decode` of it gives: the same
+// devices (ranges, protocol, whether the ranges are estimated), and per device the same
+// samples (x, y, pressure, tilt, buttons, tool, stroke) and strokes, in the same order.
+class ReplayOfEveryRecording : public ::testing::TestWithParam<std::filesystem::path> {};
+
+TEST_P(ReplayOfEveryRecording, EqualsItsDecode) {
+  const auto& path = GetParam();
+  const test::RecordingHints h = test::recording_hints(path);
+  hid::DecodeOptions o;
+  std::vector<std::string> args = {"--replay", path.string(), "--as-fast-as-possible", "--wait-clients", "1",
+                                   "--exit-when-done"};
+  if (!h.protocol.empty()) {
+    o.protocol = h.protocol, o.vendor_id = h.vendor_id, o.product_id = h.product_id;
+    args.insert(args.end(), {"--protocol", h.protocol, "--device", fmt::format("{:04x}:{:04x}", h.vendor_id, h.product_id)});
+  }
+  hid::TraceReadOptions ro;
+  ro.allow_missing_descriptor = true;
+  const auto trace = hid::read_trace_file(path.string(), ro);
+  ASSERT_TRUE(trace);
+  const hid::Decoded want = hid::decode_trace(*trace, o);
+
+  test::TempDir dir;
+  Daemon d(dir, args);
+  ASSERT_TRUE(d.ready()) << d.log();
+  int err = 0;
+  auto c = Client::connect(d.socket(), &err);
+  ASSERT_NE(c, nullptr) << sketch_client_strerror(err);
+  std::vector<Event> got;
+  Event ev;
+  int r;
+  while ((r = c->next(ev, 20000)) == 1) got.push_back(ev);
+  EXPECT_EQ(r, -SKETCH_CLIENT_ECLOSED);
+  c.reset();
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+
+  // Devices: every decodable one, with the same description.
+  std::vector<DeviceInfo> devices;
+  for (const auto& e : got)
+    if (const auto* i = std::get_if<DeviceInfo>(&e)) devices.push_back(*i);
+  std::vector<const hid::DeviceSummary*> decodable;
+  for (const auto& s : want.devices)
+    if (s.error.empty()) decodable.push_back(&s);
+  ASSERT_EQ(devices.size(), decodable.size());
+  for (std::size_t k = 0; k < devices.size(); ++k) {
+    const DeviceInfo& a = devices[k];
+    const DeviceInfo& b = decodable[k]->info;
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.vendor_id, b.vendor_id);
+    EXPECT_EQ(a.product_id, b.product_id);
+    EXPECT_EQ(a.max_pressure, b.max_pressure);
+    EXPECT_EQ(a.x_max, b.x_max);
+    EXPECT_EQ(a.y_max, b.y_max);
+    EXPECT_EQ(a.protocol, b.protocol);
+    EXPECT_EQ(a.ranges_estimated, b.ranges_estimated);
+  }
+
+  // Per device (replay interleaves devices by time, as decode does, but seq numbers are
+  // the stream's): the same sequence of samples and stroke boundaries.
+  auto per_device = [](auto&& events, int device) {
+    std::vector<std::string> out;
+    for (const auto& e : events) {
+      std::visit(
+          [&](const auto& x) {
+            using T = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<T, Sample>) {
+              if (x.device != device) return;
+              out.push_back(fmt::format("s {} {} {} {} {} {} {} {} {}", x.stroke.value_or(0), x.x, x.y, x.pressure,
+                                        x.pressure_raw, static_cast<float>(x.tilt_x), static_cast<float>(x.tilt_y),
+                                        x.buttons, static_cast<int>(x.tool)));
+            } else if constexpr (std::is_same_v<T, StrokeBegin>) {
+              if (x.device == device) out.push_back(fmt::format("b {}", x.stroke));
+            } else if constexpr (std::is_same_v<T, StrokeEnd>) {
+              if (x.device == device) out.push_back(fmt::format("e {} {}", x.stroke, static_cast<int>(x.reason)));
+            }
+          },
+          e);
+    }
+    return out;
+  };
+  std::size_t total = 0;
+  for (const auto* s : decodable) {
+    const auto a = per_device(got, s->info.id);
+    const auto b = per_device(want.events, s->info.id);
+    ASSERT_EQ(a.size(), b.size()) << "device " << s->info.id;
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "device " << s->info.id << ", event " << k;
+    total += a.size();
+  }
+  EXPECT_GT(total, 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shared, ReplayOfEveryRecording, ::testing::ValuesIn(test::all_recordings()),
+                         [](const auto& info) {
+                           std::string n = info.param.stem().string();
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ReplayOfEveryRecording);

@@ -443,9 +443,9 @@ class EveryRecording : public ::testing::TestWithParam<std::filesystem::path> {}
 TEST_P(EveryRecording, DecodesToAValidBalancedSession) {
   const auto& path = GetParam();
   DecodeOptions o;
-  std::string name = path.filename().string();
-  if (name.find("no_descriptor") != std::string::npos) o.protocol = "wacom-bpt", o.vendor_id = 0x056a, o.product_id = 0x037a;
-  if (name.find("Kamvas13Gen3") != std::string::npos) o.protocol = "huion-v2", o.vendor_id = 0x256c, o.product_id = 0x2008;
+  const std::string name = path.filename().string();
+  if (const auto h = test::recording_hints(path); !h.protocol.empty())
+    o.protocol = h.protocol, o.vendor_id = h.vendor_id, o.product_id = h.product_id;
   Decoded d = decode_file(path, o);
   ASSERT_FALSE(d.devices.empty());
   ASSERT_TRUE(d.devices[0].error.empty()) << d.devices[0].error;

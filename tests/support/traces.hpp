@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -68,6 +69,20 @@ inline std::vector<std::filesystem::path> all_recordings() {
   scan(bundled_traces() / "recordings");
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// What a recording needs besides itself: the two captures without descriptor or ids
+// (their names say which tablet they are) get the protocol and ids a user would give with
+// --protocol and --device. Empty for every other recording.
+struct RecordingHints {
+  std::string protocol;
+  std::uint16_t vendor_id = 0, product_id = 0;
+};
+inline RecordingHints recording_hints(const std::filesystem::path& p) {
+  const std::string n = p.filename().string();
+  if (n.find("no_descriptor") != std::string::npos) return {"wacom-bpt", 0x056a, 0x037a};
+  if (n.find("Kamvas13Gen3") != std::string::npos) return {"huion-v2", 0x256c, 0x2008};
+  return {};
 }
 
 }  // namespace sketch::test
