@@ -14,6 +14,7 @@
 #include <iterator>
 #include <set>
 
+#include "hid/libwacom.hpp"
 #include "log.hpp"
 
 namespace sketch::daemon {
@@ -45,28 +46,59 @@ std::optional<std::pair<int, int>> usb_address(const std::string& path) {
   return std::nullopt;
 }
 
-// Raw string descriptor (bLength, 0x03, payload) through libusb, without detaching the
-// kernel driver: reading string 200 (Huion) or 100 (UC-Logic v1) switches tablets into
-// vendor mode, which hidraw cannot do.
-std::optional<std::vector<std::uint8_t>> read_string_descriptor(int bus, int devnum, int index) {
+// Raw string descriptors (bLength, 0x03, payload) through libusb, in one open of the
+// USB device and without detaching the kernel driver: the strings that tell models
+// sharing an id apart, and the parameter strings — reading string 200 (Huion) or 100
+// (UC-Logic v1) switches tablets into vendor mode, which hidraw cannot do. `problem` says
+// why nothing could be read (the USB node's permissions, most often).
+std::map<int, std::vector<std::uint8_t>> read_string_descriptors(int bus, int devnum, const std::vector<int>& indices,
+                                                                 std::string& problem) {
+  std::map<int, std::vector<std::uint8_t>> out;
+  if (indices.empty()) return out;
   libusb_context* ctx = nullptr;
-  if (libusb_init(&ctx) != 0) return std::nullopt;
-  std::optional<std::vector<std::uint8_t>> out;
+  if (libusb_init(&ctx) != 0) {
+    problem = "libusb could not start";
+    return out;
+  }
   libusb_device** list = nullptr;
   const ssize_t n = libusb_get_device_list(ctx, &list);
+  problem = "its USB device was not found";
   for (ssize_t i = 0; i < n; ++i) {
     if (libusb_get_bus_number(list[i]) != bus || libusb_get_device_address(list[i]) != devnum) continue;
     libusb_device_handle* h = nullptr;
-    if (libusb_open(list[i], &h) == 0) {
-      unsigned char buf[256];
-      const int r = libusb_get_string_descriptor(h, static_cast<std::uint8_t>(index), 0x0409, buf, sizeof buf);
-      if (r > 2) out = std::vector<std::uint8_t>(buf, buf + r);
-      libusb_close(h);
+    const int r = libusb_open(list[i], &h);
+    if (r != 0) {
+      problem = r == LIBUSB_ERROR_ACCESS
+                    ? fmt::format("permission denied on /dev/bus/usb/{:03}/{:03}: install the udev rules and replug", bus, devnum)
+                    : fmt::format("USB device: {}", libusb_strerror(static_cast<libusb_error>(r)));
+      break;
     }
+    problem.clear();
+    for (int index : indices) {
+      unsigned char buf[256];
+      const int len = libusb_get_string_descriptor(h, static_cast<std::uint8_t>(index), 0x0409, buf, sizeof buf);
+      if (len > 2) out[index] = std::vector<std::uint8_t>(buf, buf + len);
+    }
+    libusb_close(h);
+    break;
   }
   if (list) libusb_free_device_list(list, 1);
   libusb_exit(ctx);
   return out;
+}
+
+// The strings a node's USB device gives, read once per address: every interface of one
+// tablet shares them, and each libusb open costs milliseconds.
+std::map<int, std::vector<std::uint8_t>> identifying_strings_of(const std::string& path, std::uint16_t vid,
+                                                                std::uint16_t pid, std::string& problem) {
+  const std::vector<int> wanted = hid::identifying_strings(vid, pid);
+  if (wanted.empty()) return {};
+  const auto addr = usb_address(path);
+  if (!addr) {
+    problem = "not a USB device: its strings cannot be read";
+    return {};
+  }
+  return read_string_descriptors(addr->first, addr->second, wanted, problem);
 }
 
 }  // namespace
@@ -90,20 +122,40 @@ std::vector<Candidate> enumerate_tablets() {
     // sketchd opens nodes, so each is listed once.
     if (!d->path || !seen.insert(d->path).second) continue;
     Candidate c;
-    c.path = d->path ? d->path : "";
+    c.path = d->path;
     c.vendor_id = d->vendor_id;
     c.product_id = d->product_id;
     c.interface = d->interface_number;
     if (d->product_string) {
       std::wstring w(d->product_string);
-      c.name.assign(w.begin(), w.end());
+      for (wchar_t ch : w) c.name += ch < 0x80 ? static_cast<char>(ch) : '?';
     }
-    c.in_table = hid::find_device(c.vendor_id, c.product_id) != nullptr;
-    if (auto desc = sysfs_descriptor(c.path)) {
-      auto parsed = hid::parse_descriptor(*desc);
-      c.has_pen = parsed && !hid::find_pen_reports(*parsed).empty();
+    hid::DeviceDescription& desc = c.description;
+    desc.vendor_id = c.vendor_id;
+    desc.product_id = c.product_id;
+    desc.bus = 3;
+    desc.interface = c.interface;
+    desc.name = c.name;
+    if (auto bytes = sysfs_descriptor(c.path)) desc.descriptor = *bytes, desc.has_descriptor = true;
+    const bool in_table = hid::find_device(c.vendor_id, c.product_id) != nullptr;
+    if (auto lw = hid::libwacom_lookup(c.vendor_id, c.product_id)) c.libwacom = lw->name;
+    if (!in_table && c.libwacom.empty()) {
+      // Not a tablet we know: a tablet still when it describes a pen (generic decode).
+      c.pen = hid::pen_interface(desc, nullptr);
+      if (!c.pen.pen) continue;  // a keyboard, a mouse, ...
     }
-    if (!c.in_table && !c.has_pen) continue;  // not a tablet (keyboard, mouse, ...)
+    std::string strings_problem;
+    if (in_table) desc.strings = identifying_strings_of(c.path, c.vendor_id, c.product_id, strings_problem);
+    const hid::DeviceMatch m = hid::match_device(c.vendor_id, c.product_id, desc);
+    c.entry = m.entry;
+    if (m.entry)
+      c.match = fmt::format("{} ({}): {}", m.entry->name, m.entry->source, m.why);
+    else if (in_table)
+      c.match = fmt::format("none of the {} entries for {:04x}:{:04x} fits{}", m.candidates, c.vendor_id, c.product_id,
+                            strings_problem.empty() ? "" : " (string descriptors: " + strings_problem + ")");
+    else
+      c.match = "not in the device table" + (c.libwacom.empty() ? "" : fmt::format("; libwacom knows it as {}", c.libwacom));
+    c.pen = hid::pen_interface(desc, c.entry);
     const int fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (fd >= 0) {
       c.openable = true;
@@ -112,7 +164,7 @@ std::vector<Candidate> enumerate_tablets() {
       c.problem = errno == EACCES ? "permission denied: install the udev rules (udev/70-sketchd.rules) and replug"
                                   : std::strerror(errno);
     }
-    out.push_back(c);
+    out.push_back(std::move(c));
   }
   hid_free_enumeration(list);
   return out;
@@ -160,33 +212,39 @@ LiveDevices::~LiveDevices() {
 }
 
 void LiveDevices::scan() {
-  for (const Candidate& c : enumerate_tablets()) {
+  for (Candidate& c : enumerate_tablets()) {
     if (devices_.count(c.path)) continue;
+    if (!c.pen.pen) {
+      if (opt_.verbose && skipped_.insert(c.path).second) log("{}: not the pen: {}", c.path, c.pen.why);
+      continue;
+    }
     if (!c.openable) {
       if (unopenable_.insert(c.path).second) log("{} ({:04x}:{:04x}): {}", c.path, c.vendor_id, c.product_id, c.problem);
       continue;
     }
     auto dev = std::make_unique<Open>();
     dev->path = c.path;
-    dev->description.vendor_id = c.vendor_id;
-    dev->description.product_id = c.product_id;
-    dev->description.bus = 3;
-    dev->description.interface = c.interface;
-    dev->description.name = c.name;
-    if (auto desc = sysfs_descriptor(c.path)) {
-      dev->description.descriptor = *desc;
-      dev->description.has_descriptor = true;
-    }
-    // Vendor initialization, as data in the device table.
-    const hid::DeviceEntry* entry = hid::find_device(c.vendor_id, c.product_id);
-    if (entry) {
+    dev->description = std::move(c.description);
+    // Vendor initialization of the entry the device matched, as data in the device table.
+    if (const hid::DeviceEntry* entry = c.entry) {
+      std::vector<int> strings;
+      for (const hid::InitStep& step : entry->init)
+        if (step.kind == hid::InitStep::Kind::read_string && (step.interface < 0 || step.interface == c.interface))
+          strings.push_back(step.string_index);
+      if (!strings.empty()) {
+        std::string problem;
+        if (auto addr = usb_address(c.path)) {
+          for (auto& [index, raw] : read_string_descriptors(addr->first, addr->second, strings, problem))
+            dev->description.strings[index] = std::move(raw);
+        } else {
+          problem = "not a USB device";
+        }
+        if (!problem.empty()) log("{}: cannot switch it to its vendor reports: {}", c.path, problem);
+      }
       for (const hid::InitStep& step : entry->init) {
         if (step.interface >= 0 && step.interface != c.interface) continue;
-        if (step.kind == hid::InitStep::Kind::read_string) {
-          if (auto addr = usb_address(c.path))
-            if (auto s = read_string_descriptor(addr->first, addr->second, step.string_index))
-              dev->description.strings[step.string_index] = *s;
-        } else if (hid_device* h = hid_open_path(c.path.c_str())) {
+        if (step.kind == hid::InitStep::Kind::read_string) continue;
+        if (hid_device* h = hid_open_path(c.path.c_str())) {
           const int r = step.kind == hid::InitStep::Kind::feature_report
                             ? hid_send_feature_report(h, step.bytes.data(), step.bytes.size())
                             : hid_write(h, step.bytes.data(), step.bytes.size());
@@ -200,7 +258,7 @@ void LiveDevices::scan() {
     std::string why;
     dev->decoder = hid::DeviceDecoder::create(dev->description, next_id_, {}, why);
     if (!dev->decoder) {
-      if (opt_.verbose) log("{}: not a pen interface: {}", c.path, why);
+      if (skipped_.insert(c.path).second) log("{}: cannot decode it: {}", c.path, why);
       continue;
     }
     dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -216,7 +274,9 @@ void LiveDevices::scan() {
       dev->record.flush();
     }
     pub_.add_device(dev->decoder->info());
-    log("{} ({}, {})", c.path, dev->decoder->info().name, dev->decoder->protocol());
+    log("{}: {}, {} {} (matched {}; {})", c.path, dev->decoder->info().name, dev->decoder->family(),
+        dev->decoder->protocol(), dev->decoder->match_why(), c.pen.why);
+    if (!c.pen.caveat.empty()) log("{}: {}", c.path, c.pen.caveat);
     const std::string path = c.path;
     loop_.add(dev->fd, EPOLLIN, [this, path](std::uint32_t ev) {
       // An unplugged node still hands out the reports it holds (EPOLLIN with EPOLLHUP):

@@ -25,12 +25,17 @@ struct LiveOptions {
   bool verbose = false;
 };
 
-// What enumeration found, for --list.
+// What enumeration found, for --list and for opening: one hidraw node of a tablet.
 struct Candidate {
   std::string path, name;
   std::uint16_t vendor_id = 0, product_id = 0;
   int interface = -1;
-  bool in_table = false, has_pen = false, openable = false;
+  hid::DeviceDescription description;  // ids, descriptor and the identifying strings read
+  const hid::DeviceEntry* entry = nullptr;  // the table entry it matched, if any
+  std::string match;                         // why that entry (ids, strings), or why none
+  std::string libwacom;                      // libwacom's name for it, if libwacom knows it
+  hid::InterfaceVerdict pen;                 // whether this node carries the pen, and why
+  bool openable = false;
   std::string problem;  // why it cannot be used
 };
 
@@ -58,6 +63,7 @@ class LiveDevices {
   struct udev* udev_ = nullptr;
   struct udev_monitor* monitor_ = nullptr;
   std::set<std::string> unopenable_;  // told once that they cannot be opened
+  std::set<std::string> skipped_;     // nodes that are not the pen, told once (verbose)
   RateLimitedLog bugs_;                // device bugs, one message a minute per device
 };
 

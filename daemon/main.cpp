@@ -24,16 +24,23 @@ using namespace sketch::daemon;
 
 namespace {
 
+// One paragraph per hidraw node of a tablet: what it is, which table entry it matched and
+// why, whether it is the pen, and whether sketchd can open it.
 int list_tablets() {
   const auto found = enumerate_tablets();
   if (found.empty()) {
-    fmt::print("no tablets found (hidraw devices of the device table or with a digitizer pen collection)\n");
+    fmt::print("no tablets found (hidraw devices of the device table, known to libwacom, or with a digitizer pen "
+               "collection)\n");
     return 0;
   }
-  for (const auto& c : found)
-    fmt::print("{}  {:04x}:{:04x}  interface {}  {}{}  {}\n", c.path, c.vendor_id, c.product_id, c.interface,
-               c.name.empty() ? "(no name)" : c.name, c.in_table ? "" : "  [not in the device table]",
-               c.openable ? "ok" : "cannot open: " + c.problem);
+  for (const auto& c : found) {
+    fmt::print("{}  {:04x}:{:04x}  interface {}  {}\n", c.path, c.vendor_id, c.product_id, c.interface,
+               c.name.empty() ? "(no name)" : c.name);
+    fmt::print("  matched: {}\n", c.match);
+    fmt::print("  {}: {}\n", c.pen.pen ? "pen" : "not the pen", c.pen.why);
+    if (!c.pen.caveat.empty()) fmt::print("  caveat: {}\n", c.pen.caveat);
+    fmt::print("  {}\n", c.openable ? "can be opened" : "cannot open: " + c.problem);
+  }
   return 0;
 }
 

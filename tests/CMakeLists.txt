@@ -40,6 +40,7 @@ sketch_test(hid_tests
   hid/descriptor_test.cpp
   hid/parser_test.cpp
   hid/usb_id_test.cpp
+  hid/pen_interface_test.cpp
   hid/device_table_test.cpp
   hid/every_model_test.cpp
   hid/recordings_test.cpp)

@@ -24,7 +24,69 @@ std::optional<PenRanges> param_ranges(const DeviceDescription& d, const DeviceEn
   return parse_param_string(entry->param_string, it->second);
 }
 
+std::string id_list(const std::vector<std::uint8_t>& ids) {
+  std::string s;
+  for (std::uint8_t id : ids) s += fmt::format("{}{}", s.empty() ? "" : ", ", id);
+  return s;
+}
+
+InterfaceVerdict yes(std::string why) { return {true, std::move(why), {}}; }
+InterfaceVerdict no(std::string why) { return {false, std::move(why), {}}; }
+
 }  // namespace
+
+InterfaceVerdict pen_interface(const DeviceDescription& d, const DeviceEntry* entry) {
+  const Protocol* vendor = nullptr;
+  if (entry) {
+    const std::string& name = !entry->vendor_protocol.empty() ? entry->vendor_protocol : entry->protocol;
+    if (name != "generic") vendor = find_protocol(name);
+  }
+  if (!d.has_descriptor) {
+    if (vendor) return yes(fmt::format("no report descriptor: the table's {} layout", vendor->name));
+    return no("no report descriptor, and the device table names no protocol for it");
+  }
+  auto desc = parse_descriptor(d.descriptor);
+  if (!desc) return no(fmt::format("report descriptor: byte {}: {}", desc.error().position, desc.error().reason));
+  std::vector<std::uint8_t> pen_ids;
+  for (const PenFields& f : find_pen_reports(*desc))
+    if (!f.is_touch) pen_ids.push_back(f.report_id);
+  std::vector<std::uint8_t> declared;
+  if (vendor)
+    for (const ReportInfo& r : desc->reports)
+      if (r.type == ReportType::input &&
+          std::find(vendor->report_ids.begin(), vendor->report_ids.end(), r.id) != vendor->report_ids.end())
+        declared.push_back(r.id);
+  if (!pen_ids.empty()) {
+    InterfaceVerdict v{true,
+                       fmt::format("declares digitizer pen report{} {}", pen_ids.size() > 1 ? "s" : "", id_list(pen_ids)),
+                       {}};
+    if (vendor && entry->quirks.prefer_protocol && desc->uses_report_ids && declared.empty() &&
+        !vendor->report_ids.empty())
+      v.caveat = fmt::format("the descriptor declares none of the {} layout's reports ({}): the kernel drops them "
+                             "unless the vendor's driver (hid-uclogic, hid-kye) fixes the descriptor",
+                             vendor->name, id_list(vendor->report_ids));
+    return v;
+  }
+  if (entry && entry->interface >= 0) {
+    if (d.interface == entry->interface)
+      return yes(fmt::format("interface {}, the pen's in the device table", d.interface));
+    return no(fmt::format("interface {}; the device table has the pen on interface {}", d.interface, entry->interface));
+  }
+  if (!vendor)
+    return no(entry ? "declares no pen report, and the device table names no vendor protocol"
+                    : "declares no pen report (a keyboard, mouse or pad interface)");
+  if (!declared.empty())
+    return yes(fmt::format("declares report{} {} of the {} layout", declared.size() > 1 ? "s" : "", id_list(declared),
+                           vendor->name));
+  // A vendor-defined application collection: the interface the vendor reports arrive on
+  // (their descriptor describes them as opaque bytes, or not at all).
+  for (const Field& f : desc->fields)
+    if (f.type == ReportType::input && (f.application >> 16) >= 0xff00)
+      return yes(fmt::format("a vendor-defined interface (usage page {:04x}): the {} layout", f.application >> 16,
+                           vendor->name));
+  return no(fmt::format("declares none of the {} layout's reports ({}) and no pen report", vendor->name,
+                        vendor->report_ids.empty() ? "any" : id_list(vendor->report_ids)));
+}
 
 std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& device, int device_id,
                                                      const DecodeOptions& o, std::string& why) {

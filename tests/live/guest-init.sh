@@ -60,12 +60,28 @@ sleep 0.5
 usbip-tablet --speed 2 --after-string 200 --burst-end 64 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
 sleep 0.5
 
+# 5. One recording per vendor family read by its layout, not its descriptor (when the
+#    shared corpus was there to copy them from): KYE's report 0x10 with the table's init
+#    feature report; a UC-Logic v1 tablet as a whole USB device, whose parameter string
+#    100 switches it to its proprietary report 7; an XP-Pen Deco 01 V2's report 7.
+if [ -e /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt ]; then
+  uhid-replay --speed 4 /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt >/tmp/replay-kye.log 2>&1
+  sleep 0.5
+  usbip-tablet --speed 4 --after-string 100 /data/Huion_580__dumps_proprietary_pen_pressure.hid.txt \
+    >/tmp/usbip-580.log 2>&1
+  sleep 0.5
+  uhid-replay --speed 4 /data/XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt >/tmp/replay-deco2.log 2>&1
+  sleep 0.5
+fi
+
 kill -TERM $D
 wait $D
 echo "sketchd exit $?" >/tmp/exit.txt
 wait $L1 $L2
 echo
-for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log exit.txt; do
+for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log \
+         replay-kye.log usbip-580.log replay-deco2.log exit.txt; do
+  [ -e /tmp/$f ] || continue
   echo "@@ FILE $f"
   cat /tmp/$f
   echo "@@ END"

@@ -178,10 +178,42 @@ TEST(Live, TabletsThroughARealKernel) {
   }
   const std::string initrd = (dir / "guest.cpio.gz").string(),
                     serial = (dir / "serial.log").string();
+  // The family recordings of stage 5 come from the shared corpus (their licence keeps
+  // them out of tests/data); without it the stage is skipped and said so.
+  const std::vector<std::string> family_names = {"KYE_EasyPen_M406__dumps_pen_coords.hid.txt",
+                                                 "Huion_580__dumps_proprietary_pen_pressure.hid.txt",
+                                                 "XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt"};
+  std::vector<fs::path> families;
+  for (const auto& n : family_names)
+    if (auto p = test::find_trace(n); !p.empty()) families.push_back(p);
+  if (families.size() != family_names.size()) {
+    std::printf("stage 5 (KYE, UC-Logic v1, XP-Pen v2 recordings) skipped: shared traces not at %s\n",
+                test::shared_traces().c_str());
+    families.clear();
+  }
+  // The Deco 01 V2's capture has its interface-1 descriptor, which declares reports 1, 6
+  // and 9 while the pen sends report 7; a kernel drops reports of undeclared IDs before
+  // hidraw (hid-uclogic fixes the descriptor on a real machine). The guest's copy declares
+  // report 7 as an opaque vendor report after the original items — nothing else changes,
+  // and the offline decode of both is the same (checked below).
+  std::string family_args;
+  for (std::size_t k = 0; k < families.size(); ++k) {
+    if (k == 2) {
+      hid::Trace t = *hid::read_trace_file(families[k].string());
+      const std::vector<std::uint8_t> report7 = {0x06, 0x00, 0xff, 0x09, 0x01, 0xa1, 0x01, 0x85, 0x07, 0x75, 0x08,
+                                                 0x95, 0x09, 0x15, 0x00, 0x26, 0xff, 0x00, 0x09, 0x01, 0x81, 0x02,
+                                                 0xc0};
+      t.devices[0].descriptor.insert(t.devices[0].descriptor.end(), report7.begin(), report7.end());
+      families[k] = dir / families[k].filename();
+      std::ofstream out(families[k]);
+      hid::write_trace(out, t);
+    }
+    family_args += " '" + families[k].string() + "'";
+  }
   const std::string make = fmt::format(
-      "bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} {} {} 2>&1", SKETCH_SOURCE_DIR,
+      "bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} {} {}{} 2>&1", SKETCH_SOURCE_DIR,
       initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY, UHID_REPLAY_BINARY, USBIP_TABLET_BINARY,
-      unplug_after, kAlmond, kPenPartner, huion_file);
+      unplug_after, kAlmond, kPenPartner, huion_file, family_args);
   ASSERT_EQ(std::system(make.c_str()), 0) << make;
   // TCG (no KVM on CI machines): two emulated CPUs, the serial console on stdout.
   const std::string qemu = fmt::format(
@@ -311,6 +343,52 @@ TEST(Live, TabletsThroughARealKernel) {
   EXPECT_NE(text.find("device 4 added"), std::string::npos) << context;
   EXPECT_NE(text.find("device 4 removed"), std::string::npos) << context;
   EXPECT_NE(files["sketchd.log"].find("huion-v2"), std::string::npos) << context;
+
+  // --list names the entry the tablet matched and why, and that its node is the pen.
+  EXPECT_NE(files["list.txt"].find("matched: XP-Pen Deco 01 (overlay): 28bd:0042"), std::string::npos)
+      << files["list.txt"];
+  EXPECT_NE(files["list.txt"].find("pen: declares digitizer pen report 7"), std::string::npos) << files["list.txt"];
+
+  // 5. A recording of each family read by its layout: every sample equal to the offline
+  //    decode of what the device could tell (a uhid device has no USB strings), and the
+  //    table's init where it has one.
+  if (!families.empty()) {
+    auto load = [&](const fs::path& p, bool keep_strings) {
+      hid::TraceReadOptions ro;
+      auto t = hid::read_trace_file(p.string(), ro);
+      EXPECT_TRUE(t) << p;
+      if (t && !keep_strings) t->devices[0].strings.clear();
+      return t ? *t : hid::Trace{};
+    };
+    const hid::Trace kye = load(families[0], false), huion580 = load(families[1], true),
+                     deco2 = load(families[2], false);
+    // (The Deco 01 V2 goes in with its report 7 declared: see deco2_declared below.)
+    EXPECT_NE(files["replay-kye.log"].find("SET_REPORT 05 12 10 11 12 00 00 00"), std::string::npos)
+        << files["replay-kye.log"];
+    ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[5], decoded_samples(kye), context + files["replay-kye.log"]));
+    EXPECT_NE(text.find("device 5 added: Genius EasyPen M406 (0458:5005)"), std::string::npos) << context;
+    EXPECT_NE(files["sketchd.log"].find("KYE/Genius kye"), std::string::npos) << context;
+
+    EXPECT_NE(files["usbip-580.log"].find("STRING 100"), std::string::npos) << files["usbip-580.log"];
+    ASSERT_NO_FATAL_FAILURE(
+        expect_same_samples(live[6], decoded_samples(huion580), context + files["usbip-580.log"]));
+    EXPECT_NE(text.find("device 6 added"), std::string::npos) << context;
+
+    {
+      const auto declared = decoded_samples(deco2);
+      hid::Trace original = *hid::read_trace_file(test::find_trace(family_names[2]).string());
+      original.devices[0].strings.clear();
+      const auto as_captured = decoded_samples(original);
+      ASSERT_EQ(declared.size(), as_captured.size());
+      for (std::size_t i = 0; i < declared.size(); ++i) {
+        ASSERT_EQ(declared[i].x, as_captured[i].x);
+        ASSERT_EQ(declared[i].pressure, as_captured[i].pressure);
+      }
+      ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[7], declared, context + files["replay-deco2.log"]));
+    }
+    EXPECT_NE(text.find("device 7 added"), std::string::npos) << context;
+    EXPECT_NE(files["sketchd.log"].find("XP-Pen xppen"), std::string::npos) << context;
+  }
 
   // SIGTERM: a clean exit.
   EXPECT_EQ(files["exit.txt"], "sketchd exit 0\n") << context;

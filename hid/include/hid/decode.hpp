@@ -24,6 +24,19 @@ struct DecodeOptions {
   bool use_libwacom = true;
 };
 
+// Whether one interface (one hidraw node) of a device carries the pen, decided before any
+// report arrives: a tablet exposes several nodes (pen, pad keys as a keyboard, a mouse
+// mode), and only the pen's is opened. `entry` is the table entry the device matched.
+struct InterfaceVerdict {
+  bool pen = false;
+  std::string why;  // "declares digitizer pen report 7", "declares no pen report (...)"
+  // Set when the node is the pen but a kernel without the vendor's driver will not hand
+  // its reports on: the descriptor declares none of the report IDs the table's layout
+  // reads, and the kernel drops reports of undeclared IDs before hidraw.
+  std::string caveat;
+};
+InterfaceVerdict pen_interface(const DeviceDescription& device, const DeviceEntry* entry);
+
 // One device, ready to turn its reports into events.
 class DeviceDecoder {
  public:
