@@ -12,6 +12,7 @@ add_library(sketch_hid
   src/trace.cpp
   src/descriptor.cpp
   src/device_table.cpp
+  src/device_docs.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp
   src/parsers/registry.cpp
   src/parsers/generic.cpp

@@ -18,6 +18,7 @@ Command add_decode(CLI::App& app);
 Command add_sfs(CLI::App& app);
 Command add_listen(CLI::App& app);
 Command add_run(CLI::App& app);
+Command add_devices(CLI::App& app);
 
 using Clock = std::chrono::steady_clock;
 inline double ms_since(Clock::time_point t0) {

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string(SKETCH_VERSION));
   using namespace sketch::tools;
-  const std::vector<Command> commands = {add_mesh(app), add_decode(app), add_sfs(app), add_listen(app), add_run(app)};
+  const std::vector<Command> commands = {add_mesh(app), add_decode(app), add_sfs(app), add_listen(app), add_run(app),
+                                         add_devices(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

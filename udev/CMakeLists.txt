@@ -1,9 +1,9 @@
-# udev rules, generated from the device table at build time.
+# udev rules, generated from the device table at build time by `sketch devices
+# --udev-rules` (hid::udev_rules): never maintained by hand.
 add_custom_command(
   OUTPUT ${SKETCH_UDEV_RULES}
-  COMMAND ${CMAKE_COMMAND} -DTABLE=${SKETCH_DEVICE_TABLE} -DOUT=${SKETCH_UDEV_RULES}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/generate-rules.cmake
-  DEPENDS ${SKETCH_DEVICE_TABLE} ${CMAKE_CURRENT_SOURCE_DIR}/generate-rules.cmake
+  COMMAND $<TARGET_FILE:sketch_cli> devices --udev-rules -o ${SKETCH_UDEV_RULES}
+  DEPENDS sketch_cli ${SKETCH_DEVICE_TABLE}
   COMMENT "Generating 70-sketchd.rules from the device table")
 add_custom_target(udev_rules ALL DEPENDS ${SKETCH_UDEV_RULES})
 install(FILES ${SKETCH_UDEV_RULES} DESTINATION ${CMAKE_INSTALL_LIBDIR_BASE}/udev/rules.d)

@@ -6,12 +6,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <map>
 #include <regex>
 #include <set>
 #include <tuple>
 
+#include "hid/device_docs.hpp"
 #include "hid/parser.hpp"
 
 using namespace sketch::hid;
@@ -136,5 +140,30 @@ TEST(DeviceTable, BadDataNamesTheEntry) {
     FAIL();
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("Broken"), std::string::npos);
+  }
+}
+
+// docs/devices.md is what `sketch devices --markdown` makes of the table: regenerate it
+// with that command when the table changes.
+TEST(DeviceTable, DevicesPageIsCurrent) {
+  std::ifstream in(std::string(SKETCH_SOURCE_DIR) + "/docs/devices.md");
+  ASSERT_TRUE(in) << "docs/devices.md missing";
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_TRUE(page == sketch::hid::devices_markdown(sketch::hid::device_table()))
+      << "docs/devices.md differs from the device table: run build/release/tools/sketch devices --markdown -o "
+         "docs/devices.md";
+}
+
+// Every entry is in the text listing and the JSON, and the JSON parses with one object
+// per entry and the family of its protocol.
+TEST(DeviceTable, ListingsNameEveryEntry) {
+  const auto& table = sketch::hid::device_table();
+  const std::string text = sketch::hid::devices_text(table);
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), table.size());
+  const auto j = nlohmann::json::parse(sketch::hid::devices_json(table));
+  ASSERT_EQ(j.size(), table.size());
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    EXPECT_EQ(j[k]["name"], table[k].name);
+    EXPECT_NE(j[k]["family"], "?") << table[k].name;
   }
 }

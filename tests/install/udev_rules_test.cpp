@@ -3,11 +3,13 @@
 // every line parses as udev rule syntax (Debian 12's udevadm has no offline verify).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
 
+#include "hid/device_docs.hpp"
 #include "hid/device_table.hpp"
 
 namespace {
@@ -64,6 +66,17 @@ TEST(UdevRules, EveryTableDeviceIsMatchedAndTheRulesParse) {
     std::snprintf(id, sizeof id, "%04x:%04x", e.vendor_id, e.product_id);
     EXPECT_TRUE(hidraw.count(id)) << e.name << " " << id << ": no hidraw rule";
     EXPECT_TRUE(usb.count(id)) << e.name << " " << id << ": no USB device rule";
+  }
+  // The vendors the rules once left out (UC-Logic, KYE, VEIKK, Waltop) are there.
+  for (const char* vendor : {"5543:", "0458:", "2feb:", "172f:"}) {
+    const bool any = std::any_of(hidraw.begin(), hidraw.end(), [&](const std::string& id) { return id.rfind(vendor, 0) == 0; });
+    EXPECT_TRUE(any) << vendor;
+  }
+  // The file is what `sketch devices --udev-rules` makes of the table.
+  {
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_TRUE(text == sketch::hid::udev_rules(sketch::hid::device_table()));
   }
   // The commented kiosk variant is there, with group access and never 0666.
   bool kiosk = false;
