@@ -26,9 +26,8 @@ std::vector<Loaded> load_all() {
     if (!t) continue;
     Loaded l;
     l.device = t->devices.at(0);
-    const std::string n = p.filename().string();
-    if (n.find("no_descriptor") != std::string::npos) l.options.protocol = "wacom-bpt", l.options.vendor_id = 0x056a, l.options.product_id = 0x037a;
-    if (n.find("Kamvas13Gen3") != std::string::npos) l.options.protocol = "huion-v2", l.options.vendor_id = 0x256c, l.options.product_id = 0x2008;
+    if (const auto h = test::recording_hints(p); !h.protocol.empty())
+      l.options.protocol = h.protocol, l.options.vendor_id = h.vendor_id, l.options.product_id = h.product_id;
     l.options.use_libwacom = false;
     out.push_back(std::move(l));
   }

@@ -4,6 +4,7 @@
 
 #include "hid/decode.hpp"
 #include "hid/device_table.hpp"
+#include "hid/libwacom.hpp"
 #include "support/traces.hpp"
 
 using namespace sketch;
@@ -122,4 +123,23 @@ TEST(PenInterface, UndeclaredVendorReportsAreACaveat) {
   SKETCH_REQUIRE_TRACE(kye, "KYE_EasyPen_M406__dumps_pen_coords.hid.txt");
   const Trace k = test::load_trace(kye);
   EXPECT_EQ(pen_interface(k.devices[0], match_device(0x0458, 0x5005, k.devices[0]).entry).caveat, "");
+}
+
+// A tablet libwacom knows and the table does not (Wacom DTH-1152, 056a:035a): its node
+// is the pen when its descriptor says so, and it decodes generically with libwacom's
+// name (and libwacom's size where the descriptor declares none; this one does).
+TEST(PenInterface, LibwacomKnowsWhatTheTableDoesNot) {
+  if (!hid::libwacom_lookup(0x056a, 0x035a)) GTEST_SKIP() << "libwacom's database does not know 056a:035a here";
+  ASSERT_EQ(find_device(0x056a, 0x035a), nullptr) << "the table learned it: pick another id";
+  const Trace pth = test::load_trace(test::bundled_traces() / "descriptors" / "wacom_pth660_v145_056a_0357.hid.txt");
+  ASSERT_FALSE(pth.devices.empty());
+  DeviceDescription d = pth.devices[0];
+  d.vendor_id = 0x056a, d.product_id = 0x035a;
+  EXPECT_TRUE(pen_interface(d, nullptr).pen);
+  std::string why;
+  auto dec = DeviceDecoder::create(d, 1, {}, why);
+  ASSERT_NE(dec, nullptr) << why;
+  EXPECT_STREQ(dec->protocol(), "generic");
+  const auto lw = hid::libwacom_lookup(0x056a, 0x035a);
+  EXPECT_EQ(dec->info().name, lw->name);
 }
