@@ -2,12 +2,27 @@
 // with the device table's quirks for firmware that lies.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "parsers/families.hpp"
 
 namespace sketch::hid::parsers {
 
 namespace {
+
+// The pen fields the parser reads, in one order: each report's values are extracted into
+// an array indexed by these.
+enum Slot { kX, kY, kPressure, kInRange, kSense, kTip, kButton1, kBarrel, kButton2, kSecondaryBarrel, kButton3,
+            kEraser, kInvert, kSecondaryTip, kXTilt, kYTilt, kSerial, kSlots };
+
+// A field compiled for extraction: a 64-bit little-endian read at `byte`, a shift and a
+// mask (fields are at most 32 bits, so shift + size <= 39 bits fit the read).
+struct Compiled {
+  std::uint32_t byte = 0;
+  std::uint8_t shift = 0, bits = 0;
+  bool is_signed = false;
+  std::uint64_t mask = 0;  // 0: the report has no such field (value 0)
+};
 
 // Generic digitizer, driven by the report descriptor (HID Usage Tables ch. 16).
 class GenericParser final : public PenParser {
@@ -23,6 +38,7 @@ class GenericParser final : public PenParser {
       const bool learned = listed(quirks_.in_range_polarity_learned_reports, p.report_id);
       inverted_.push_back(learned || quirks_.in_range_inverted || listed(quirks_.in_range_inverted_reports, p.report_id));
       unsettled_.push_back(learned);
+      compile(p);
     }
   }
 
@@ -50,72 +66,126 @@ class GenericParser final : public PenParser {
       if (desc_.uses_report_ids && !desc_.report(id)) return malformed("report ID not in the descriptor");
       return other("not a pen report");
     }
-    const PenFields& p = pens_[k];
-    bool short_report = false;
-    auto get = [&](const Field* f) -> std::int64_t {
-      if (!f) return 0;
-      auto v = f->extract(report, data_offset_);
-      if (!v) {
-        short_report = true;
-        return 0;
+    const PenReport& pr = reports_[k];
+    // Every field lies within the report (else it is malformed): one unaligned load per
+    // field where 8 bytes remain from its first byte, bytes one by one near the end.
+    if (report.size() < pr.need_bytes) return malformed("report shorter than its descriptor says");
+    const std::uint8_t* data = report.data();
+    const std::size_t size = report.size();
+    std::int64_t v[kSlots];
+    for (int f = 0; f < kSlots; ++f) {
+      const Compiled& c = pr.fields[f];
+      std::uint64_t w = 0;
+      if (c.byte + 8 <= size) {
+        std::memcpy(&w, data + c.byte, sizeof w);
+      } else {
+        for (std::size_t i = c.byte; i < size && i < c.byte + 8; ++i) w |= std::uint64_t(data[i]) << (8 * (i - c.byte));
       }
-      return *v;
-    };
-    auto bit = [&](const Field* f) { return get(f) != 0; };
+      const std::uint64_t raw = (w >> c.shift) & c.mask;
+      v[f] = c.is_signed && ((raw >> (c.bits - 1)) & 1) ? static_cast<std::int64_t>(raw) - (std::int64_t(1) << c.bits)
+                                                        : static_cast<std::int64_t>(raw);
+    }
+    return frame(k, v, out);
+  }
 
+ private:
+  struct PenReport {
+    Compiled fields[kSlots];
+    std::size_t need_bytes = 0;  // the report's length that holds every field
+    // Tilt in degrees, unit 0x14 (English rotation): the logical range mapped onto the
+    // physical one, times 10^exponent; firmware without the unit (Huion, XP-Pen) sends
+    // degrees directly.
+    struct Tilt {
+      bool mapped = false;
+      std::int64_t logical_min = 0;
+      double logical_span = 1, physical_min = 0, physical_span = 0, scale = 1;
+      double degrees(std::int64_t v) const {
+        if (!mapped) return static_cast<double>(v);
+        const double t = static_cast<double>(v - logical_min) / logical_span;
+        return (physical_min + t * physical_span) * scale;
+      }
+    } tilt[2];
+  };
+
+  static const Field* field_of(const PenFields& p, int slot) {
+    const Field* const all[kSlots] = {p.x,      p.y,      p.pressure, p.in_range,         p.sense,   p.tip,
+                                      p.button1, p.barrel, p.button2, p.secondary_barrel, p.button3, p.eraser,
+                                      p.invert,  p.secondary_tip, p.x_tilt, p.y_tilt, p.serial};
+    return all[slot];
+  }
+
+  void compile(const PenFields& p) {
+    PenReport r;
+    for (int f = 0; f < kSlots; ++f) {
+      const Field* fd = field_of(p, f);
+      if (!fd || fd->bit_size == 0 || fd->bit_size > 32) continue;  // extract() gives nothing for these either
+      const std::size_t first_bit = data_offset_ * 8 + fd->bit_offset;
+      Compiled& c = r.fields[f];
+      c.byte = static_cast<std::uint32_t>(first_bit / 8);
+      c.shift = static_cast<std::uint8_t>(first_bit % 8);
+      c.bits = static_cast<std::uint8_t>(fd->bit_size);
+      c.is_signed = fd->is_signed;
+      c.mask = (std::uint64_t(1) << fd->bit_size) - 1;
+      r.need_bytes = std::max(r.need_bytes, (first_bit + fd->bit_size + 7) / 8);
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      const Field* t = axis == 0 ? p.x_tilt : p.y_tilt;
+      if (t && t->unit == 0x14 && t->logical_max > t->logical_min) {
+        auto& m = r.tilt[axis];
+        m.mapped = true;
+        m.logical_min = t->logical_min;
+        m.logical_span = static_cast<double>(t->logical_max - t->logical_min);
+        m.physical_min = static_cast<double>(t->physical_min);
+        m.physical_span = static_cast<double>(t->physical_max - t->physical_min);
+        m.scale = std::pow(10.0, t->unit_exponent);
+      }
+    }
+    reports_.push_back(r);
+  }
+
+  ReportResult frame(std::size_t k, const std::int64_t (&v)[kSlots], PenFrame& out) {
+    const PenFields& p = pens_[k];
+    const PenReport& pr = reports_[k];
     PenFrame fr;
-    fr.x = get(p.x) - p.x->logical_min;
-    fr.y = get(p.y) - p.y->logical_min;
-    fr.pressure = p.pressure ? std::max<std::int64_t>(0, get(p.pressure)) : 0;
+    fr.x = v[kX] - p.x->logical_min;
+    fr.y = v[kY] - p.y->logical_min;
+    fr.pressure = p.pressure ? std::max<std::int64_t>(0, v[kPressure]) : 0;
     if (p.in_range) {
-      const bool range_bit = bit(p.in_range);
-      if (unsettled_[k] && p.tip && bit(p.tip)) inverted_[k] = !range_bit, unsettled_[k] = false;
-      fr.in_range = range_bit != inverted_[k];
+      const bool range_bit = v[kInRange] != 0;
+      if (unsettled_[k] && p.tip && v[kTip] != 0) inverted_[k] = !range_bit, unsettled_[k] = false;
+      fr.in_range = range_bit != static_cast<bool>(inverted_[k]);
     } else if (p.sense) {
-      fr.in_range = bit(p.sense);
+      fr.in_range = v[kSense] != 0;
     } else {
       fr.in_range = true;  // mouse-mode pens report only while in proximity
     }
     if (p.tip) {
-      fr.tip = bit(p.tip);
+      fr.tip = v[kTip] != 0;
     } else if (p.button1) {
-      fr.tip = bit(p.button1);
+      fr.tip = v[kButton1] != 0;
     } else {
       fr.has_tip_bit = false;
     }
-    fr.barrel = bit(p.barrel) || (!p.tip && bit(p.button2));
-    fr.barrel2 = bit(p.secondary_barrel) || (!p.tip && bit(p.button3));
-    bool eraser = bit(p.eraser), invert = bit(p.invert);
-    const bool secondary_tip = bit(p.secondary_tip);
+    fr.barrel = v[kBarrel] != 0 || (!p.tip && v[kButton2] != 0);
+    fr.barrel2 = v[kSecondaryBarrel] != 0 || (!p.tip && v[kButton3] != 0);
+    bool eraser = v[kEraser] != 0, invert = v[kInvert] != 0;
+    const bool secondary_tip = v[kSecondaryTip] != 0;
     if (quirks_.eraser_is_button2) fr.barrel2 = fr.barrel2 || eraser, eraser = false;
     if (quirks_.secondary_tip_is_button2) fr.barrel2 = fr.barrel2 || secondary_tip;
     if (quirks_.invert_is_button3) fr.barrel3 = invert, invert = false;
     fr.eraser = eraser || invert;
-    fr.tilt_x_deg = tilt_degrees(p.x_tilt, get(p.x_tilt));
-    fr.tilt_y_deg = tilt_degrees(p.y_tilt, get(p.y_tilt)) * (quirks_.tilt_y_inverted ? -1 : 1);
-    fr.serial = static_cast<std::uint64_t>(get(p.serial));
-    if (short_report) return malformed("report shorter than its descriptor says");
+    fr.tilt_x_deg = p.x_tilt ? pr.tilt[0].degrees(v[kXTilt]) : 0;
+    fr.tilt_y_deg = (p.y_tilt ? pr.tilt[1].degrees(v[kYTilt]) : 0) * (quirks_.tilt_y_inverted ? -1 : 1);
+    fr.serial = static_cast<std::uint64_t>(v[kSerial]);
     out = fr;
     return kPen;
-  }
-
- private:
-  static double tilt_degrees(const Field* f, std::int64_t v) {
-    if (!f) return 0;
-    // Unit 0x14: English rotation, degrees. Without it firmware (Huion, XP-Pen) sends
-    // degrees directly, whatever physical range it inherited.
-    if (f->unit == 0x14 && f->logical_max > f->logical_min) {
-      double t = static_cast<double>(v - f->logical_min) / static_cast<double>(f->logical_max - f->logical_min);
-      return (f->physical_min + t * static_cast<double>(f->physical_max - f->physical_min)) *
-             std::pow(10.0, f->unit_exponent);
-    }
-    return static_cast<double>(v);
   }
 
   ReportDescriptor desc_;
   Quirks quirks_;
   std::vector<PenFields> pens_;
-  std::vector<bool> inverted_, unsettled_;
+  std::vector<PenReport> reports_;  // pens_[k] compiled
+  std::vector<std::uint8_t> inverted_, unsettled_;
   std::size_t data_offset_ = 0;
 };
 
