@@ -39,10 +39,13 @@ struct Grid {
   bool in(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny && inside[id(i, j)]; }
   bool snapped(std::size_t k) const { return !std::isnan(snap[k].x); }
 
-  Grid(const std::vector<Polygon>& loops, double spacing) : h(spacing) {
+  Grid(const Domain& loops, double spacing) : h(spacing) {
     double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
-    for (const auto& l : loops)
-      for (const Vec2& p : l) lx = std::min(lx, p.x), ly = std::min(ly, p.y), hx = std::max(hx, p.x), hy = std::max(hy, p.y);
+    std::vector<const Region*> all = loops.add;
+    all.insert(all.end(), loops.islands.begin(), loops.islands.end());
+    for (const Region* r : all)
+      for (const auto& l : r->loops)
+        for (const Vec2& p : l) lx = std::min(lx, p.x), ly = std::min(ly, p.y), hx = std::max(hx, p.x), hy = std::max(hy, p.y);
     // Nodes off the polygon's own coordinates by a hair, so no vertex lies on a grid line.
     x0 = std::floor(lx / h) * h - h - 1e-7 * h;
     y0 = std::floor(ly / h) * h - h - 1.3e-7 * h;
@@ -52,18 +55,18 @@ struct Grid {
   }
   // A grid with a given origin and size (the coarser levels of the multigrid: every other
   // node of the finer one).
-  Grid(const std::vector<Polygon>& loops, double spacing, double ox, double oy, int cols, int rows)
+  Grid(const Domain& loops, double spacing, double ox, double oy, int cols, int rows)
       : x0(ox), y0(oy), h(spacing), nx(cols), ny(rows) {
     scan(loops);
   }
 
-  void scan(const std::vector<Polygon>& loops) {
+  void scan(const Domain& loops) {
     inside.assign(std::size_t(nx) * ny, 0);
     cross_h.assign(std::size_t(nx) * ny, kNone);
     cross_v.assign(std::size_t(nx) * ny, kNone);
     std::vector<double> xs;
     for (int j = 0; j < ny; ++j) {  // rows: crossings with y = y(j)
-      line_crossings(loops, y(j), false, xs);
+      loops.crossings(y(j), false, xs);
       std::size_t c = 0;
       for (int i = 0; i < nx; ++i) {
         while (c < xs.size() && xs[c] < x(i)) ++c;
@@ -81,7 +84,7 @@ struct Grid {
     }
     std::vector<double> ys;
     for (int i = 0; i < nx; ++i) {  // columns: crossings with x = x(i)
-      line_crossings(loops, x(i), true, ys);
+      loops.crossings(x(i), true, ys);
       std::size_t c = 0;
       for (int j = 0; j + 1 < ny; ++j) {
         while (c < ys.size() && ys[c] < y(j)) ++c;
@@ -107,7 +110,7 @@ struct Grid {
   // vertex placed at its nearest crossing, which lies on the outline. Only where the rim
   // stays one arc through it: a node between two parts of the domain (a slit thinner than
   // the grid passing through it, a pinhole) keeps its crossings, or the parts would touch.
-  void snap_to_outline(const std::vector<Polygon>& loops) {
+  void snap_to_outline(const Domain& loops) {
     const double lim = kSnap * h;
     const std::size_t n = inside.size();
     std::vector<Vec2> nearest(n, Vec2{kNone, kNone});
@@ -138,9 +141,7 @@ struct Grid {
       for (int q = 0; q < 4; ++q)
         if (nb[q] && nb[(q + 1) % 4] && !in(i + di[q] + di[(q + 1) % 4], j + dj[q] + dj[(q + 1) % 4])) {
           const Vec2 centre{x(i) + 0.5 * h * (di[q] + di[(q + 1) % 4]), y(j) + 0.5 * h * (dj[q] + dj[(q + 1) % 4])};
-          bool centre_in = false;
-          for (const auto& l : loops) centre_in = centre_in != contains(l, centre);
-          if (!centre_in) return false;
+          if (!loops.contains(centre)) return false;
         }
       return true;
     };
@@ -253,7 +254,7 @@ struct Operator {
 // preconditioner of conjugate gradients.
 class Multigrid {
  public:
-  Multigrid(const std::vector<Polygon>& loops, const Grid& fine) {
+  Multigrid(const Domain& loops, const Grid& fine) {
     grids_.push_back(std::make_unique<Grid>(fine));
     ops_.push_back(std::make_unique<Operator>(*grids_.back()));
     while (ops_.back()->size() > 256 && grids_.back()->nx > 8 && grids_.back()->ny > 8) {
@@ -317,7 +318,7 @@ class Multigrid {
 };
 
 // −Δu = 4 by multigrid-preconditioned conjugate gradients to a relative residual of 1e−8.
-std::vector<double> solve_poisson(const std::vector<Polygon>& loops, const Grid& g, std::size_t& iterations) {
+std::vector<double> solve_poisson(const Domain& loops, const Grid& g, std::size_t& iterations) {
   const Multigrid mg(loops, g);
   const Operator& A = mg.fine();
   const std::size_t n = A.size();
@@ -355,19 +356,160 @@ std::vector<double> solve_poisson(const std::vector<Polygon>& loops, const Grid&
   return u;
 }
 
+
+// Distance from p to the polyline (segments between consecutive points).
+double distance_to_polyline(const std::vector<Vec2>& line, Vec2 p) {
+  double best = std::numeric_limits<double>::max();
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+    const Vec2 a = line[k], d = line[k + 1] - a;
+    const double len2 = d.x * d.x + d.y * d.y;
+    const double t = len2 > 0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, distance(p, a + t * d));
+  }
+  if (line.size() == 1) best = distance(p, line[0]);
+  return best;
+}
+
 }  // namespace
 
 IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflateParams& p, GeneralReport* report) {
+  if (loops.empty()) throw ModelError("no silhouette to inflate");
+  PartShape all;
+  all.region.loops = loops;
+  all.region.even_odd = true;  // an outline inside another is a hole, one inside that an island
+  return inflate_parts({all}, {}, p, report);
+}
+
+IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
+                          const InflateParams& p, GeneralReport* report) {
   if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
   if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
   if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
-  if (loops.empty()) throw ModelError("no silhouette to inflate");
-  for (const auto& l : loops)
-    if (l.size() < 3) throw ModelError("silhouette has fewer than 3 points after resampling");
+  if (!std::isfinite(p.raised) || p.raised < 0) throw ModelError("the raised parts' relief must be a number >= 0");
+  if (parts.empty()) throw ModelError("no silhouette to inflate");
+  Domain domain;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const PartShape& part = parts[i];
+    if (part.region.loops.empty()) throw ModelError("a part of the silhouette has no outline");
+    for (const auto& l : part.region.loops)
+      if (l.size() < 3) throw ModelError("silhouette has fewer than 3 points after resampling");
+    if (part.kind != PartShape::Kind::solid &&
+        (part.parent < 0 || static_cast<std::size_t>(part.parent) >= parts.size() || part.parent == static_cast<int>(i)))
+      throw ModelError("a raised part or hole must name the part it is in");
+    const bool island = part.kind == PartShape::Kind::solid && part.parent >= 0 &&
+                        static_cast<std::size_t>(part.parent) < parts.size() &&
+                        parts[static_cast<std::size_t>(part.parent)].kind == PartShape::Kind::hole;
+    (part.kind == PartShape::Kind::hole ? domain.sub : island ? domain.islands : domain.add).push_back(&part.region);
+  }
+  if (domain.add.empty()) throw ModelError("the silhouette is only holes");
 
-  const Grid g(loops, p.sls_px);
+  const Grid g(domain, p.sls_px);
+  const std::size_t N = g.inside.size();
   std::size_t iterations = 0;
-  const std::vector<double> u = solve_poisson(loops, g, iterations);
+
+  // Each part's own inflation, on the nodes of the grid inside its outline (less the
+  // holes in it): u_p with −Δu_p = 4. One part alone (the usual case, and every caller
+  // before drawings had parts) is solved on the whole grid, exactly as before.
+  std::vector<double> uf, ub;  // per node, the front and back "u" the height comes from
+  if (parts.size() == 1 && grooves.empty()) {
+    uf = solve_poisson(domain, g, iterations);
+    ub = uf;
+  } else {
+    auto height_of = [&](double u) { return p.ic > 0 ? p.ic * std::sqrt(std::max(u, 0.0)) : std::max(u, 0.0); };
+    // T_p: a part's height with its raised parts stacked on it (children first: deeper
+    // parts later in `order`, processed from the back).
+    std::vector<int> depth(parts.size(), 0);
+    for (std::size_t i = 0; i < parts.size(); ++i)
+      for (int q = parts[i].kind == PartShape::Kind::solid ? -1 : parts[i].parent, guard = 0; q >= 0 && guard < 64;
+           q = parts[q].kind == PartShape::Kind::solid ? -1 : parts[q].parent, ++guard)
+        ++depth[i];
+    std::vector<std::size_t> order(parts.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return depth[a] < depth[b]; });
+    struct Sub {
+      int i0 = 0, j0 = 0, nx = 0, ny = 0;
+      std::vector<double> t;  // T on the sub-grid's nodes
+    };
+    std::vector<Sub> sub(parts.size());
+    std::vector<Region const*> holes_of;
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      const std::size_t i = *it;
+      const PartShape& part = parts[i];
+      if (part.kind == PartShape::Kind::hole) continue;
+      Domain own;
+      own.add.push_back(&part.region);
+      for (const PartShape& h : parts)
+        if (h.kind == PartShape::Kind::hole && h.parent == static_cast<int>(i)) own.sub.push_back(&h.region);
+      double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+      for (const auto& l : part.region.loops)
+        for (const Vec2& q : l) lx = std::min(lx, q.x), ly = std::min(ly, q.y), hx = std::max(hx, q.x), hy = std::max(hy, q.y);
+      Sub& s = sub[i];
+      s.i0 = std::clamp(static_cast<int>(std::floor((lx - g.x0) / g.h)) - 1, 0, g.nx - 1);
+      s.j0 = std::clamp(static_cast<int>(std::floor((ly - g.y0) / g.h)) - 1, 0, g.ny - 1);
+      const int i1 = std::clamp(static_cast<int>(std::ceil((hx - g.x0) / g.h)) + 1, s.i0, g.nx - 1);
+      const int j1 = std::clamp(static_cast<int>(std::ceil((hy - g.y0) / g.h)) + 1, s.j0, g.ny - 1);
+      s.nx = i1 - s.i0 + 1, s.ny = j1 - s.j0 + 1;
+      const Grid pg(own, g.h, g.x(s.i0), g.y(s.j0), s.nx, s.ny);
+      std::size_t its = 0;
+      const std::vector<double> u = solve_poisson(own, pg, its);
+      iterations += its;
+      s.t.resize(u.size());
+      for (std::size_t k = 0; k < u.size(); ++k) s.t[k] = height_of(u[k]);
+      // Raised parts on this one: their stacked height, scaled, on top.
+      for (std::size_t c = 0; c < parts.size(); ++c) {
+        if (parts[c].kind != PartShape::Kind::raised || parts[c].parent != static_cast<int>(i)) continue;
+        const Sub& cs = sub[c];
+        for (int j = 0; j < cs.ny; ++j)
+          for (int ii = 0; ii < cs.nx; ++ii) {
+            const int gi = cs.i0 + ii - s.i0, gj = cs.j0 + j - s.j0;
+            if (gi < 0 || gj < 0 || gi >= s.nx || gj >= s.ny) continue;
+            s.t[std::size_t(gj) * s.nx + gi] += p.raised * cs.t[std::size_t(j) * cs.nx + ii];
+          }
+      }
+    }
+    // The drawing: where parts overlap, the union keeps the taller surface.
+    std::vector<double> z(N, 0.0);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      if (parts[i].kind != PartShape::Kind::solid) continue;
+      const Sub& s = sub[i];
+      for (int j = 0; j < s.ny; ++j)
+        for (int ii = 0; ii < s.nx; ++ii) {
+          const std::size_t k = g.id(s.i0 + ii, s.j0 + j);
+          z[k] = std::max(z[k], s.t[std::size_t(j) * s.nx + ii]);
+        }
+    }
+    // Grooves cut the front: the height lowered by `depth` of itself at the line, with a
+    // raised-cosine profile out to the groove's half-width.
+    std::vector<double> zf = z;
+    for (const GrooveLine& gr : grooves) {
+      if (gr.points.empty() || !(gr.width_px > 0)) continue;
+      double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+      for (const Vec2& q : gr.points) lx = std::min(lx, q.x), ly = std::min(ly, q.y), hx = std::max(hx, q.x), hy = std::max(hy, q.y);
+      const double w = 0.5 * gr.width_px;
+      const int i0 = std::max(0, static_cast<int>(std::floor((lx - w - g.x0) / g.h)));
+      const int i1 = std::min(g.nx - 1, static_cast<int>(std::ceil((hx + w - g.x0) / g.h)));
+      const int j0 = std::max(0, static_cast<int>(std::floor((ly - w - g.y0) / g.h)));
+      const int j1 = std::min(g.ny - 1, static_cast<int>(std::ceil((hy + w - g.y0) / g.h)));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          const std::size_t k = g.id(i, j);
+          if (!g.inside[k]) continue;
+          const double d = distance_to_polyline(gr.points, {g.x(i), g.y(j)});
+          if (d >= w) continue;
+          const double profile = 0.5 * (1 + std::cos(M_PI * d / w));
+          zf[k] = std::min(zf[k], z[k] * (1 - std::clamp(gr.depth, 0.0, 0.9) * profile));
+        }
+    }
+    uf.resize(N), ub.resize(N);
+    for (std::size_t k = 0; k < N; ++k) {
+      if (p.ic > 0) {
+        uf[k] = (zf[k] / p.ic) * (zf[k] / p.ic);
+        ub[k] = (z[k] / p.ic) * (z[k] / p.ic);
+      } else {
+        uf[k] = ub[k] = z[k];  // IC = 0: the slab's u, the largest of the parts'
+      }
+    }
+  }
 
   IndexedMesh mesh;
   const double r_slab = 0.5 * p.thickness_px;
@@ -380,15 +522,13 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
     return std::max(std::sqrt(std::max(0.0, r_slab * r_slab - inset * inset)), 1e-3 * p.sls_px);
   };
   // Vertices: front/back per inside node, one rim vertex per crossing.
-  const std::size_t N = g.inside.size();
   std::vector<std::uint32_t> front(N, UINT32_MAX), back(N, UINT32_MAX), rim_h(N, UINT32_MAX), rim_v(N, UINT32_MAX);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t k = g.id(i, j);
       if (g.inside[k]) {
-        const double z = height(u[k]);
-        front[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), z), +1, false);
-        back[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), -z), -1, false);
+        front[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), height(uf[k])), +1, false);
+        back[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), -height(ub[k])), -1, false);
       }
     }
   // Rim vertices: one per crossing, or the snapped node's one for every edge at it (made
@@ -413,7 +553,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
 
   struct Item {
     std::uint32_t f, b;  // front and back vertex (equal for rim vertices)
-    double x, y, u;
+    double x, y, uf, ub;
   };
   auto add_tri = [&](const Item& a, const Item& b, const Item& c) {
     mesh.triangles.push_back({a.f, b.f, c.f});  // counter-clockwise in the plane: normal +z
@@ -430,7 +570,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
       poly.clear();
       for (int q = 0; q < 4; ++q) {
         const std::size_t k = g.id(ci[q], cj[q]);
-        if (g.inside[k]) poly.push_back({front[k], back[k], g.x(ci[q]), g.y(cj[q]), u[k]});
+        if (g.inside[k]) poly.push_back({front[k], back[k], g.x(ci[q]), g.y(cj[q]), uf[k], ub[k]});
         std::uint32_t rv = UINT32_MAX;
         Vec2 at;
         switch (q) {
@@ -440,7 +580,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
           case 3: rv = rim_v[g.id(i, j)], at = rim_v_at[g.id(i, j)]; break;
         }
         // The two edges at a snapped corner bring its one rim vertex twice: keep it once.
-        if (rv != UINT32_MAX && (poly.empty() || poly.back().f != rv)) poly.push_back({rv, rv, at.x, at.y, 0.0});
+        if (rv != UINT32_MAX && (poly.empty() || poly.back().f != rv)) poly.push_back({rv, rv, at.x, at.y, 0.0, 0.0});
       }
       if (poly.size() > 1 && poly.front().f == poly.back().f) poly.pop_back();
       if (n_in == 4) {  // a whole cell: two triangles
@@ -451,20 +591,18 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
       auto fan = [&](const std::vector<Item>& pg) {
         // A convex polygon (points on the cell's boundary, in order), fanned from its
         // centroid so no triangle is degenerate when points are collinear on one side.
-        Item c{0, 0, 0, 0, 0};
-        for (const Item& it : pg) c.x += it.x, c.y += it.y, c.u += it.u;
-        c.x /= double(pg.size()), c.y /= double(pg.size()), c.u /= double(pg.size());
-        const double z = height(c.u);
-        c.f = mesh.add_vertex(Vec3(c.x, c.y, z), +1, false);
-        c.b = mesh.add_vertex(Vec3(c.x, c.y, -z), -1, false);
+        Item c{0, 0, 0, 0, 0, 0};
+        for (const Item& it : pg) c.x += it.x, c.y += it.y, c.uf += it.uf, c.ub += it.ub;
+        const double n = double(pg.size());
+        c.x /= n, c.y /= n, c.uf /= n, c.ub /= n;
+        c.f = mesh.add_vertex(Vec3(c.x, c.y, height(c.uf)), +1, false);
+        c.b = mesh.add_vertex(Vec3(c.x, c.y, -height(c.ub)), -1, false);
         for (std::size_t k = 0; k < pg.size(); ++k) add_tri(c, pg[k], pg[(k + 1) % pg.size()]);
       };
       const bool saddle = n_in == 2 && g.in(ci[0], cj[0]) == g.in(ci[2], cj[2]);
       if (saddle) {
-        bool centre_in = false;
         const Vec2 centre{g.x(i) + 0.5 * g.h, g.y(j) + 0.5 * g.h};
-        for (const auto& l : loops) centre_in = centre_in != contains(l, centre);
-        if (!centre_in) {  // two separate corners: two triangles around them
+        if (!domain.contains(centre)) {  // two separate corners: two triangles around them
           // Each inside corner with the two crossings beside it, in the cell's order.
           std::vector<Item> a, b;
           for (std::size_t k = 0; k < poly.size(); ++k) {

@@ -1,5 +1,7 @@
 #include "sketch/model.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <stdexcept>
 
@@ -18,26 +20,69 @@ InflateMethod parse_inflate_method(const std::string& name) {
   throw std::invalid_argument("--inflate must be auto, sweep or general");
 }
 
+std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, const InflateParams& params) {
+  std::size_t other = 0;
+  for (const auto& part : sil.parts) other += part.kind != PartKind::outline;
+  if (other + sil.grooves.size() > 0)
+    return fmt::format(
+        "the sweep method models separate closed outlines only, and this drawing has {} attached part{}, tube{}, "
+        "raised part{}, hole{} or groove{}: use --inflate auto",
+        other + sil.grooves.size(), other + sil.grooves.size() == 1 ? "" : "s", other + sil.grooves.size() == 1 ? "" : "s",
+        other + sil.grooves.size() == 1 ? "" : "s", other + sil.grooves.size() == 1 ? "" : "s",
+        other + sil.grooves.size() == 1 ? "" : "s");
+  // A crossing may only separate side-by-side loops (a figure eight, thesis Fig. 4.6).
+  for (const auto& part : sil.parts) {
+    const auto& loops = part.region.loops;
+    for (std::size_t i = 0; i < loops.size(); ++i)
+      for (std::size_t j = i + 1; j < loops.size(); ++j)
+        if (loops_overlap(loops[i], loops[j])) {
+          // The crossing point both loops share.
+          Vec2 at = loops[i].front();
+          for (const Vec2& v : loops[i])
+            for (const Vec2& w : loops[j])
+              if (distance(v, w) < 1e-6) at = v;
+          return fmt::format(
+              "silhouette crosses itself at ({:.0f}, {:.0f}) (mesh frame, px) and the loops it makes overlap; the "
+              "sweep models only side-by-side loops (a figure eight): use --inflate auto",
+              at.x, at.y);
+        }
+  }
+  for (std::size_t i = 0; i < sil.parts.size(); ++i)
+    for (std::size_t j = i + 1; j < sil.parts.size(); ++j)
+      for (const auto& a : sil.parts[i].region.loops)
+        for (const auto& b : sil.parts[j].region.loops)
+          if (loops_overlap(a, b))
+            return fmt::format("outlines of strokes {} and {} overlap; the sweep cannot join parts: use --inflate auto",
+                               sil.parts[i].strokes.front(), sil.parts[j].strokes.front());
+  return sweep_refusal(sil.loops, axis, params);
+}
+
 Model build_model(const Session& session, const ModelParams& params) {
   Model model;
   auto t0 = std::chrono::steady_clock::now();
-  Silhouette sil = extract_silhouette(session, params.canvas, params.irc_px);
+  SilhouetteOptions so;
+  so.irc_px = params.irc_px;
+  so.inner_holes = params.inner_holes;
+  Silhouette sil = extract_silhouette(session, params.canvas, so);
   model.silhouette = sil.report;
+  model.interpretation = describe(sil);
   model.timings.push_back({"silhouette", ms_since(t0)});
 
   t0 = std::chrono::steady_clock::now();
   model.axis = choose_sweep_axis(sil.loops);
-  // auto: the sweep wherever it can mesh the outlines (its own test: every sweep line
-  // crosses each loop exactly twice — a pen's wobble along a flat end does not count),
-  // the general method otherwise (not monotone, a pinch, nested outlines).
-  const bool use_sweep = params.method == InflateMethod::sweep ||
-                         (params.method == InflateMethod::automatic &&
-                          !sweep_refusal(sil.loops, model.axis, params.inflate));
-  model.method_used = use_sweep ? InflateMethod::sweep : InflateMethod::general;
-  model.mesh = use_sweep ? inflate_sweep(sil.loops, model.axis, params.inflate)
-                         : inflate_general(sil.loops, params.inflate);
+  if (params.method == InflateMethod::sweep) {
+    if (auto why = sweep_refusal(sil, model.axis, params.inflate)) throw ModelError(*why);
+    model.method_used = InflateMethod::sweep;
+    model.mesh = inflate_sweep(sil.loops, model.axis, params.inflate);
+  } else {
+    model.method_used = InflateMethod::general;
+    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate);
+  }
   model.timings.push_back({"inflate", ms_since(t0)});
   model.loops = std::move(sil.loops);
+  model.parts = std::move(sil.parts);
+  model.grooves = std::move(sil.grooves);
+  model.strokes = std::move(sil.strokes);
 
   if (!params.shading.enabled) return model;
   const std::vector<InkStroke> strokes = shading_strokes(session, params.canvas);
@@ -48,7 +93,7 @@ Model build_model(const Session& session, const ModelParams& params) {
   model.canvas = shading_canvas(strokes, params.canvas, params.shading.brush);
   // Ink outside the silhouette is not part of the object: blank it before the SFS so it
   // cannot leak in through the sweeps.
-  const Image mask = silhouette_mask(model.loops, params.canvas);
+  const Image mask = silhouette_mask(model.parts, params.canvas);
   for (std::size_t i = 0; i < mask.pixels.size(); ++i)
     if (mask.pixels[i] < 0.5f) model.canvas.pixels[i] = 1.0f;
   model.timings.push_back({"canvas", ms_since(t0)});

@@ -104,6 +104,104 @@ bool contains(const Polygon& poly, Vec2 p) {
   return inside;
 }
 
+namespace {
+
+// Sorted interval ends (pairs) → their union, touching intervals merged.
+void merge_intervals(std::vector<std::pair<double, double>>& iv, std::vector<double>& out) {
+  std::sort(iv.begin(), iv.end());
+  out.clear();
+  for (const auto& [a, b] : iv) {
+    if (!(b > a)) continue;
+    if (!out.empty() && a <= out.back())
+      out.back() = std::max(out.back(), b);
+    else
+      out.push_back(a), out.push_back(b);
+  }
+}
+
+}  // namespace
+
+void Region::crossings(double at, bool vertical, std::vector<double>& out) const {
+  if (even_odd || loops.size() == 1) {
+    line_crossings(loops, at, vertical, out);
+    if (out.size() % 2) out.pop_back();  // cannot happen for closed loops; keep pairs whole
+    return;
+  }
+  std::vector<std::pair<double, double>> iv;
+  std::vector<double> xs;
+  for (const Polygon& l : loops) {
+    line_crossings(std::vector<Polygon>{l}, at, vertical, xs);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
+  }
+  merge_intervals(iv, out);
+}
+
+bool Region::contains(Vec2 p) const {
+  bool in = false;
+  for (const Polygon& l : loops) {
+    const bool c = sketch::contains(l, p);
+    if (even_odd)
+      in = in != c;
+    else if (c)
+      return true;
+  }
+  return in;
+}
+
+void Domain::crossings(double at, bool vertical, std::vector<double>& out) const {
+  if (add.size() == 1 && sub.empty() && islands.empty()) return add.front()->crossings(at, vertical, out);
+  std::vector<std::pair<double, double>> iv;
+  std::vector<double> xs, plus, minus;
+  for (const Region* r : add) {
+    r->crossings(at, vertical, xs);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
+  }
+  merge_intervals(iv, plus);
+  if (sub.empty() && islands.empty()) {
+    out = plus;
+    return;
+  }
+  iv.clear();
+  for (const Region* r : sub) {
+    r->crossings(at, vertical, xs);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
+  }
+  merge_intervals(iv, minus);
+  // plus minus minus, interval by interval.
+  out.clear();
+  std::size_t m = 0;
+  for (std::size_t k = 0; k + 1 < plus.size(); k += 2) {
+    double a = plus[k];
+    const double b = plus[k + 1];
+    while (m + 1 < minus.size() && minus[m + 1] <= a) m += 2;
+    std::size_t q = m;
+    for (; q + 1 < minus.size() && minus[q] < b; q += 2) {
+      if (minus[q] > a) out.push_back(a), out.push_back(minus[q]);
+      a = std::max(a, minus[q + 1]);
+    }
+    if (a < b) out.push_back(a), out.push_back(b);
+  }
+  if (islands.empty()) return;
+  iv.clear();
+  for (std::size_t k = 0; k + 1 < out.size(); k += 2) iv.push_back({out[k], out[k + 1]});
+  for (const Region* r : islands) {
+    r->crossings(at, vertical, xs);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
+  }
+  merge_intervals(iv, out);
+}
+
+bool Domain::contains(Vec2 p) const {
+  for (const Region* r : islands)
+    if (r->contains(p)) return true;
+  bool in = false;
+  for (const Region* r : add) in = in || r->contains(p);
+  if (!in) return false;
+  for (const Region* r : sub)
+    if (r->contains(p)) return false;
+  return true;
+}
+
 bool loops_overlap(const Polygon& a, const Polygon& b) {
   auto any_inside = [](const Polygon& p, const Polygon& q) {
     for (const Vec2& v : p) {

@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
 #include <stdexcept>
+#include <tuple>
 
 #include "sketch/inflate.hpp"
 
@@ -66,62 +70,507 @@ std::vector<std::vector<Vec2>> silhouette_outlines(const Session& session, Canva
   return outlines;
 }
 
-Silhouette extract_silhouette(const Session& session, CanvasSize canvas, double irc_px) {
-  if (!std::isfinite(irc_px) || irc_px <= 0) throw ModelError("IRC must be a positive number of pixels");
-  Silhouette out;
-  auto outlines = silhouette_outlines(session, canvas, 3.0 * irc_px);
-  if (outlines.empty()) throw ModelError("session has no silhouette stroke");
-  for (const auto& raw : outlines) {
-    ++out.report.strokes;
-    out.report.raw_points += raw.size();
-    for (const Vec2& p : raw)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        throw ModelError("silhouette has a non-finite coordinate");
-    std::vector<Vec2> mesh_pts;
-    mesh_pts.reserve(raw.size());
-    for (const Vec2& p : raw) mesh_pts.push_back(canvas_to_mesh(p, canvas));
-    Polygon poly = resample(mesh_pts, irc_px);
-    out.report.resampled_points += poly.size();
-    if (poly.size() < 3)
-      throw ModelError(fmt::format(
-          "silhouette has {} point{} after resampling with IRC = {} px (needs at least 3)",
-          poly.size(), poly.size() == 1 ? "" : "s", irc_px));
-    const auto crossings = self_crossings(poly);
-    out.report.crossings += crossings.size();
-    auto loops = split_at_crossings(poly);
-    double largest = 0, total = 0;
-    for (const auto& l : loops) {
-      largest = std::max(largest, std::abs(signed_area(l)));
-      total += std::abs(signed_area(l));
+const char* to_string(StrokeRole r) {
+  switch (r) {
+    case StrokeRole::outline: return "outline";
+    case StrokeRole::joined: return "joined";
+    case StrokeRole::attached: return "attached";
+    case StrokeRole::tube: return "tube";
+    case StrokeRole::raised: return "raised";
+    case StrokeRole::hole: return "hole";
+    case StrokeRole::groove: return "groove";
+    case StrokeRole::dot: return "dot";
+  }
+  return "?";
+}
+
+const char* to_string(PartKind k) {
+  switch (k) {
+    case PartKind::outline: return "outline";
+    case PartKind::attached: return "attached";
+    case PartKind::tube: return "tube";
+    case PartKind::raised: return "raised";
+    case PartKind::hole: return "hole";
+  }
+  return "?";
+}
+
+namespace {
+
+double length_of(const std::vector<Vec2>& pts) {
+  double l = 0;
+  for (std::size_t k = 1; k < pts.size(); ++k) l += distance(pts[k - 1], pts[k]);
+  return l;
+}
+
+// Resampling of an open stroke: as resample(), and the last point is kept too (an open
+// stroke's end is where it ends).
+std::vector<Vec2> resample_open(const std::vector<Vec2>& pts, double irc) {
+  std::vector<Vec2> out;
+  for (const Vec2& p : pts)
+    if (out.empty() || distance(out.back(), p) >= irc) out.push_back(p);
+  if (!pts.empty() && out.size() > 1 && distance(out.back(), pts.back()) > 1e-9) {
+    if (distance(out.back(), pts.back()) < 0.5 * irc) out.back() = pts.back();
+    else out.push_back(pts.back());
+  } else if (!pts.empty() && out.size() == 1 && distance(out.front(), pts.back()) > 0) {
+    out.push_back(pts.back());
+  }
+  return out;
+}
+
+// Proper crossing of segments p0p1 and q0q1: the parameter along p and the point.
+std::optional<std::pair<double, Vec2>> segment_crossing(Vec2 p0, Vec2 p1, Vec2 q0, Vec2 q1) {
+  const Vec2 r = p1 - p0, s = q1 - q0;
+  const double den = cross(r, s);
+  if (std::abs(den) < 1e-12) return std::nullopt;
+  const double t = cross(q0 - p0, s) / den, u = cross(q0 - p0, r) / den;
+  if (t <= 0 || t >= 1 || u <= 0 || u >= 1) return std::nullopt;
+  return std::make_pair(t, p0 + t * r);
+}
+
+// One stroke or a chain of joined strokes, on its way to a part.
+struct Piece {
+  std::vector<int> ids;     // session stroke ids, in chain order
+  std::vector<Vec2> pts;    // resampled, mesh frame
+  bool eraser = false;
+  bool closed = false;
+  std::vector<std::string> notes;
+};
+
+// Closes a piece whose ends meet, nearly meet or overshoot each other: an overshoot (the
+// stroke crosses its own beginning near both ends) is trimmed at the crossing; a gap of
+// up to max(2·IRC, 20 % of the stroke's length) is closed by a straight edge.
+void try_close(Piece& p, double irc) {
+  const std::size_t n = p.pts.size();
+  if (n < 3) return;
+  const double L = length_of(p.pts);
+  // Arc length at each point, to tell "near the start" and "near the end".
+  std::vector<double> at(n, 0.0);
+  for (std::size_t k = 1; k < n; ++k) at[k] = at[k - 1] + distance(p.pts[k - 1], p.pts[k]);
+  const double reach = 0.3 * L;
+  std::optional<std::tuple<std::size_t, std::size_t, Vec2>> best;
+  for (std::size_t i = 0; i + 1 < n && at[i] <= reach; ++i)
+    for (std::size_t j = n - 2; j > i + 1 && at[j + 1] >= L - reach; --j)
+      if (auto x = segment_crossing(p.pts[i], p.pts[i + 1], p.pts[j], p.pts[j + 1])) {
+        if (!best || (j - i) > (std::get<1>(*best) - std::get<0>(*best))) best = std::make_tuple(i, j, x->second);
+        break;  // the outermost crossing for this i
+      }
+  if (best) {
+    const auto [i, j, x] = *best;
+    std::vector<Vec2> loop{x};
+    for (std::size_t k = i + 1; k <= j; ++k) loop.push_back(p.pts[k]);
+    const double trimmed = at[i] + (L - at[j + 1]);
+    p.pts = std::move(loop);
+    p.closed = true;
+    if (trimmed > irc) p.notes.push_back(fmt::format("overshoot of {:.0f} px trimmed", trimmed));
+    return;
+  }
+  const double gap = distance(p.pts.front(), p.pts.back());
+  if (gap <= std::max(2 * irc, 0.2 * L)) {
+    p.closed = true;
+    if (gap > irc) p.notes.push_back(fmt::format("gap of {:.0f} px closed", gap));
+  }
+}
+
+// The nearest point on the region's outline to p.
+Vec2 nearest_on(const Region& r, Vec2 p, double* dist = nullptr) {
+  double best = std::numeric_limits<double>::max();
+  Vec2 out = p;
+  for (const Polygon& l : r.loops)
+    for (std::size_t k = 0, n = l.size(); k < n; ++k) {
+      const Vec2 a = l[k], d = l[(k + 1) % n] - a;
+      const double len2 = d.x * d.x + d.y * d.y;
+      const double t = len2 > 0 ? std::clamp(((p.x - a.x) * d.x + (p.y - a.y) * d.y) / len2, 0.0, 1.0) : 0.0;
+      const Vec2 q = a + t * d;
+      const double dd = distance(p, q);
+      if (dd < best) best = dd, out = q;
     }
-    // A figure eight's lobes have opposite orientations: measure each loop, not the sum.
-    if (total < 1.0) throw ModelError("silhouette encloses no area");
-    // Overshooting the start when closing the outline leaves a sliver loop: drop loops
-    // smaller than IRC² or 1 % of the largest part.
-    const double min_area = std::max(irc_px * irc_px, 0.01 * largest);
-    std::vector<Polygon> kept;
+  if (dist) *dist = best;
+  return out;
+}
+
+// A point `depth` inside the region from its outline point nearest to p (toward the
+// region's side), so a stroke ending on or near a part reaches into it.
+Vec2 into(const Region& r, Vec2 p, double depth) {
+  if (r.contains(p)) return p;
+  const Vec2 q = nearest_on(r, p);
+  Vec2 d = q - p;
+  double len = std::hypot(d.x, d.y);
+  if (len < 1e-9) {  // on the outline: step toward the region's centre of mass
+    Vec2 c{0, 0};
+    std::size_t m = 0;
+    for (const auto& l : r.loops)
+      for (const Vec2& v : l) c = c + v, ++m;
+    c = (1.0 / double(std::max<std::size_t>(m, 1))) * c;
+    d = c - q;
+    len = std::max(std::hypot(d.x, d.y), 1e-9);
+  }
+  return q + (depth / len) * d;
+}
+
+// A tube around a polyline: one capsule (a rectangle with round ends, 20 points) per
+// segment, their union the region.
+Region tube_region(const std::vector<Vec2>& line, double r) {
+  Region out;
+  auto capsule = [&](Vec2 a, Vec2 b) {
+    Polygon c;
+    Vec2 d = b - a;
+    const double len = std::hypot(d.x, d.y);
+    const double ang = len > 1e-9 ? std::atan2(d.y, d.x) : 0.0;
+    for (int k = 0; k <= 9; ++k) {  // the cap around b, then around a
+      const double t = ang - M_PI / 2 + M_PI * k / 9;
+      c.push_back({b.x + r * std::cos(t), b.y + r * std::sin(t)});
+    }
+    for (int k = 0; k <= 9; ++k) {
+      const double t = ang + M_PI / 2 + M_PI * k / 9;
+      c.push_back({a.x + r * std::cos(t), a.y + r * std::sin(t)});
+    }
+    out.loops.push_back(std::move(c));
+  };
+  if (line.size() == 1) capsule(line[0], line[0]);
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) capsule(line[k], line[k + 1]);
+  return out;
+}
+
+double region_area(const Region& r) {
+  double a = 0;
+  for (const auto& l : r.loops) a += std::abs(signed_area(l));
+  return a;
+}
+
+std::string id_list(const std::vector<int>& ids, const char* sep) {
+  std::string s;
+  for (int id : ids) s += (s.empty() ? "" : sep) + std::to_string(id);
+  return s;
+}
+
+}  // namespace
+
+Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const SilhouetteOptions& opt) {
+  const double irc = opt.irc_px;
+  if (!std::isfinite(irc) || irc <= 0) throw ModelError("IRC must be a positive number of pixels");
+  Silhouette out;
+  // The silhouette strokes, mesh frame.
+  struct Raw {
+    int id;
+    bool eraser;
+    std::vector<Vec2> pts;
+  };
+  std::vector<Raw> raws;
+  double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+  for (const Stroke& st : session.strokes) {
+    if (st.phase != Phase::silhouette || st.samples.empty()) continue;
+    const CanvasMapping map = canvas_mapping(session.device(st.device), canvas);
+    Raw r{st.id, st.tool == Tool::eraser, {}};
+    r.pts.reserve(st.samples.size());
+    for (const Sample& smp : st.samples) {
+      const Vec2 c = map(smp.x, smp.y);
+      if (!std::isfinite(c.x) || !std::isfinite(c.y)) throw ModelError("silhouette has a non-finite coordinate");
+      const Vec2 m = canvas_to_mesh(c, canvas);
+      r.pts.push_back(m);
+      lx = std::min(lx, m.x), ly = std::min(ly, m.y), hx = std::max(hx, m.x), hy = std::max(hy, m.y);
+    }
+    out.report.raw_points += r.pts.size();
+    raws.push_back(std::move(r));
+  }
+  out.report.strokes = raws.size();
+  if (raws.empty()) throw ModelError("session has no silhouette stroke");
+  const double D = std::max(1.0, std::hypot(hx - lx, hy - ly));  // the drawing's size
+
+  std::vector<StrokeMeaning> meaning(raws.size());
+  std::map<int, std::size_t> slot;  // stroke id → index in `meaning`
+  for (std::size_t k = 0; k < raws.size(); ++k) meaning[k].stroke = raws[k].id, slot[raws[k].id] = k;
+
+  // Dots and taps: smaller than IRC or 1.5 % of the drawing.
+  std::vector<Piece> pieces;
+  for (const Raw& r : raws) {
+    double bx = std::numeric_limits<double>::max(), by = bx, tx = -bx, ty = -bx;
+    for (const Vec2& p : r.pts) bx = std::min(bx, p.x), by = std::min(by, p.y), tx = std::max(tx, p.x), ty = std::max(ty, p.y);
+    const double size = std::hypot(tx - bx, ty - by);
+    if (size < std::max(irc, 0.015 * D)) {
+      auto& m = meaning[slot[r.id]];
+      m.role = StrokeRole::dot;
+      m.note = fmt::format("a dot of {:.0f} px: ignored", size);
+      continue;
+    }
+    Piece p;
+    p.ids = {r.id};
+    p.eraser = r.eraser;
+    p.pts = resample_open(r.pts, irc);
+    out.report.resampled_points += p.pts.size();
+    try_close(p, irc);
+    pieces.push_back(std::move(p));
+  }
+
+  // Open strokes whose ends meet are one outline drawn in several strokes: join the
+  // closest ends first, up to max(2·IRC, min(8 % of the drawing, 30 % of the shorter)).
+  while (true) {
+    double best = std::numeric_limits<double>::max();
+    std::size_t ba = 0, bb = 0;
+    bool a_end = true, b_start = true;
+    for (std::size_t a = 0; a < pieces.size(); ++a)
+      for (std::size_t b = a + 1; b < pieces.size(); ++b) {
+        const Piece &A = pieces[a], &B = pieces[b];
+        if (A.closed || B.closed || A.eraser != B.eraser) continue;
+        const double la = length_of(A.pts), lb = length_of(B.pts);
+        const double tol = std::max(2 * irc, std::min(0.08 * D, 0.3 * std::min(la, lb)));
+        for (bool ae : {true, false})
+          for (bool bs : {true, false}) {
+            const double d = distance(ae ? A.pts.back() : A.pts.front(), bs ? B.pts.front() : B.pts.back());
+            if (d <= tol && d < best) best = d, ba = a, bb = b, a_end = ae, b_start = bs;
+          }
+      }
+    if (best == std::numeric_limits<double>::max()) break;
+    Piece& A = pieces[ba];
+    Piece B = std::move(pieces[bb]);
+    pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(bb));
+    if (!a_end) std::reverse(A.pts.begin(), A.pts.end()), std::reverse(A.ids.begin(), A.ids.end());
+    if (!b_start) std::reverse(B.pts.begin(), B.pts.end()), std::reverse(B.ids.begin(), B.ids.end());
+    A.pts.insert(A.pts.end(), B.pts.begin(), B.pts.end());
+    A.ids.insert(A.ids.end(), B.ids.begin(), B.ids.end());
+    if (best > irc) A.notes.push_back(fmt::format("joined across {:.0f} px", best));
+    for (auto& n : B.notes) A.notes.push_back(std::move(n));
+    try_close(A, irc);
+  }
+
+  // Closed pieces → regions: split at self-crossings into simple loops, the union of
+  // which is the part (a curl or a loop at a crossing fills, never punches a hole);
+  // slivers below max(IRC², 1 % of the largest loop) dropped.
+  struct Closed {
+    std::size_t piece;
+    Region region;
+    double area;
+  };
+  std::vector<Closed> closed;
+  std::vector<std::size_t> open;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    Piece& p = pieces[k];
+    if (!p.closed) {
+      open.push_back(k);
+      continue;
+    }
+    Polygon poly = p.pts;
+    while (poly.size() > 3 && distance(poly.back(), poly.front()) < 0.5 * irc) poly.pop_back();
+    out.report.crossings += self_crossings(poly).size();
+    auto loops = split_at_crossings(poly);
+    double largest = 0;
+    for (const auto& l : loops) largest = std::max(largest, std::abs(signed_area(l)));
+    Region r;
     for (auto& l : loops) {
-      if (l.size() >= 3 && std::abs(signed_area(l)) >= min_area)
-        kept.push_back(std::move(l));
+      if (l.size() >= 3 && std::abs(signed_area(l)) >= std::max(irc * irc, 0.01 * largest))
+        r.loops.push_back(std::move(l));
       else
         ++out.report.dropped_loops;
     }
-    // A crossing may only separate side-by-side loops (a figure eight, thesis Fig. 4.6);
-    // a curl whose loops overlap has no meaning as a silhouette.
-    for (std::size_t i = 0; i < kept.size(); ++i)
-      for (std::size_t j = i + 1; j < kept.size(); ++j)
-        if (loops_overlap(kept[i], kept[j])) {
-          const Vec2 at = crossings.empty() ? kept[i].front()
-                                            : mesh_to_canvas(crossings.front().point, canvas);
-          throw ModelError(fmt::format(
-              "silhouette crosses itself at ({:.0f}, {:.0f}) px and the loops it makes "
-              "overlap; only a crossing between side-by-side loops (a figure eight) can be "
-              "modelled",
-              at.x, at.y));
-        }
-    for (auto& l : kept) out.loops.push_back(std::move(l));
+    if (r.loops.empty()) {  // a closed scribble with no area: a line after all
+      p.closed = false;
+      open.push_back(k);
+      continue;
+    }
+    const double area = region_area(r);
+    closed.push_back({k, std::move(r), area});
   }
-  if (out.loops.empty()) throw ModelError("silhouette encloses no area");
+
+  // Closed outlines by containment: the smallest larger outline holding 90 % of one's
+  // points is the part it is in (a raised part, or a hole when drawn with the eraser or
+  // with --inner holes — unless smaller than a brush: then raised).
+  std::vector<std::size_t> by_area(closed.size());
+  for (std::size_t k = 0; k < by_area.size(); ++k) by_area[k] = k;
+  std::stable_sort(by_area.begin(), by_area.end(), [&](std::size_t a, std::size_t b) { return closed[a].area > closed[b].area; });
+  std::vector<int> part_of_closed(closed.size(), -1);
+  const double brush = std::max(3 * irc, 0.03 * D);
+  for (std::size_t rank = 0; rank < by_area.size(); ++rank) {
+    const std::size_t c = by_area[rank];
+    const Closed& C = closed[c];
+    int container = -1;
+    for (std::size_t r2 = 0; r2 < rank; ++r2) {
+      const std::size_t o = by_area[r2];
+      if (part_of_closed[o] < 0) continue;
+      std::size_t total = 0, in = 0;
+      for (const auto& l : C.region.loops)
+        for (const Vec2& v : l) ++total, in += closed[o].region.contains(v);
+      if (in >= 0.9 * double(total) && (container < 0 || closed[o].area < closed[static_cast<std::size_t>(container)].area))
+        container = static_cast<int>(o);
+    }
+    const Piece& P = pieces[C.piece];
+    DrawingPart part;
+    part.region = C.region;
+    part.strokes = P.ids;
+    PartKind kind = PartKind::outline;
+    if (container >= 0) {
+      const DrawingPart& host = out.parts[static_cast<std::size_t>(part_of_closed[static_cast<std::size_t>(container)])];
+      if (host.kind == PartKind::hole) {
+        // An island in a hole stands on its own; an eraser outline in a hole cuts its part.
+        kind = P.eraser ? PartKind::hole : PartKind::outline;
+        part.parent = P.eraser ? host.parent : part_of_closed[static_cast<std::size_t>(container)];
+      } else {
+        const bool small = C.area < brush * brush;
+        kind = P.eraser || (opt.inner_holes && !small) ? PartKind::hole : PartKind::raised;
+        part.parent = part_of_closed[static_cast<std::size_t>(container)];
+      }
+    } else if (P.eraser) {
+      for (int id : P.ids) {
+        auto& m = meaning[slot[id]];
+        m.role = StrokeRole::dot;
+        m.note = "an eraser outline on no part: ignored";
+      }
+      continue;
+    }
+    part.kind = kind;
+    part_of_closed[c] = static_cast<int>(out.parts.size());
+    const int index = static_cast<int>(out.parts.size());
+    for (int id : P.ids) {
+      auto& m = meaning[slot[id]];
+      m.part = index;
+      m.role = kind == PartKind::hole     ? StrokeRole::hole
+               : kind == PartKind::raised ? StrokeRole::raised
+               : P.ids.size() > 1         ? StrokeRole::joined
+                                          : StrokeRole::outline;
+      std::vector<std::string> notes = P.notes;
+      if (P.ids.size() > 1) notes.insert(notes.begin(), "strokes " + id_list(P.ids, "+") + " joined");
+      if (kind == PartKind::raised || kind == PartKind::hole) notes.push_back(fmt::format("in part {}", part.parent));
+      for (const auto& n : notes) m.note += (m.note.empty() ? "" : "; ") + n;
+    }
+    out.parts.push_back(std::move(part));
+  }
+
+  // Open strokes: inside a part (80 % of the points) a groove; with both ends on a part,
+  // an attached part closed against it; with one end or none, a tube.
+  const std::size_t solid_parts = out.parts.size();
+  const double touch = std::max(2 * irc, 0.03 * D);
+  for (std::size_t k : open) {
+    Piece& P = pieces[k];
+    const double L = length_of(P.pts);
+    auto note_all = [&](StrokeRole role, int part, const std::string& note) {
+      for (int id : P.ids) {
+        auto& m = meaning[slot[id]];
+        m.role = role, m.part = part;
+        std::string all = P.ids.size() > 1 ? "strokes " + id_list(P.ids, "+") + " joined" : "";
+        for (const auto& n : P.notes) all += (all.empty() ? "" : "; ") + n;
+        if (!note.empty()) all += (all.empty() ? "" : "; ") + note;
+        m.note = all;
+      }
+    };
+    // The innermost part (smallest) holding most of the stroke.
+    int host = -1;
+    double host_area = std::numeric_limits<double>::max();
+    for (std::size_t q = 0; q < solid_parts; ++q) {
+      const DrawingPart& part = out.parts[q];
+      if (part.kind == PartKind::hole) continue;
+      std::size_t in = 0;
+      for (const Vec2& v : P.pts) in += part.region.contains(v);
+      const double a = region_area(part.region);
+      if (in >= 0.8 * double(P.pts.size()) && a < host_area) host = static_cast<int>(q), host_area = a;
+    }
+    if (host >= 0 && !P.eraser) {
+      GrooveLine g;
+      g.points = P.pts;
+      g.width_px = std::clamp(0.02 * D, 4.0, 16.0);
+      out.grooves.push_back(std::move(g));
+      note_all(StrokeRole::groove, host, fmt::format("a groove on part {}", host));
+      continue;
+    }
+    if (P.eraser) {
+      note_all(StrokeRole::dot, -1, "an open eraser stroke: ignored (an eraser outline makes a hole)");
+      continue;
+    }
+    // Which part each end is on or near.
+    auto end_on = [&](Vec2 e) {
+      int best = -1;
+      double best_d = touch;
+      for (std::size_t q = 0; q < solid_parts; ++q) {
+        const DrawingPart& part = out.parts[q];
+        if (part.kind == PartKind::hole) continue;
+        double d = 0;
+        if (part.region.contains(e)) d = 0;
+        else nearest_on(part.region, e, &d);
+        if (d <= best_d) best = static_cast<int>(q), best_d = d;
+      }
+      return best;
+    };
+    const int a = end_on(P.pts.front()), b = end_on(P.pts.back());
+    const double r = std::clamp(0.05 * L, 4.0, std::max(4.0, 0.025 * D));
+    if (a >= 0 && a == b) {
+      // Closed against the part (Monster Mash): the stroke and the straight edge between
+      // its ends, which lies on the part; the ends reach into the part.
+      const Region& host_region = out.parts[static_cast<std::size_t>(a)].region;
+      Polygon loop;
+      loop.push_back(into(host_region, P.pts.front(), r));
+      loop.insert(loop.end(), P.pts.begin(), P.pts.end());
+      loop.push_back(into(host_region, P.pts.back(), r));
+      Region region;
+      for (auto& l : split_at_crossings(loop))
+        if (l.size() >= 3 && std::abs(signed_area(l)) >= irc * irc) region.loops.push_back(std::move(l));
+      if (!region.loops.empty()) {
+        DrawingPart part;
+        part.kind = PartKind::attached;
+        part.region = std::move(region);
+        part.parent = a;
+        part.strokes = P.ids;
+        note_all(StrokeRole::attached, static_cast<int>(out.parts.size()), fmt::format("closed against part {}", a));
+        out.parts.push_back(std::move(part));
+        continue;
+      }
+    }
+    // A tube, reaching into the part its end is on.
+    std::vector<Vec2> line = P.pts;
+    if (a >= 0) line.insert(line.begin(), into(out.parts[static_cast<std::size_t>(a)].region, line.front(), r));
+    if (b >= 0) line.push_back(into(out.parts[static_cast<std::size_t>(b)].region, line.back(), r));
+    DrawingPart part;
+    part.kind = PartKind::tube;
+    part.region = tube_region(line, r);
+    part.parent = a >= 0 ? a : b;
+    part.strokes = P.ids;
+    note_all(StrokeRole::tube, static_cast<int>(out.parts.size()),
+             part.parent >= 0 ? fmt::format("{:.0f} px thick, from part {}", 2 * r, part.parent)
+                              : fmt::format("{:.0f} px thick", 2 * r));
+    out.parts.push_back(std::move(part));
+  }
+
+  out.strokes = std::move(meaning);
+  if (out.parts.empty()) {
+    std::size_t dots = 0;
+    for (const auto& m : out.strokes) dots += m.role == StrokeRole::dot;
+    throw ModelError(fmt::format("nothing to inflate: the silhouette's {} stroke{} {} dots or ignored eraser strokes",
+                                 dots, dots == 1 ? "" : "s", dots == 1 ? "is one of the" : "are all"));
+  }
+  for (const auto& part : out.parts)
+    for (const auto& l : part.region.loops) out.loops.push_back(l);
+  return out;
+}
+
+std::string describe(const Silhouette& s) {
+  std::string text = fmt::format("{} stroke{} → {} part{}", s.strokes.size(), s.strokes.size() == 1 ? "" : "s",
+                                 s.parts.size(), s.parts.size() == 1 ? "" : "s");
+  std::string list;
+  for (std::size_t k = 0; k < s.parts.size(); ++k)
+    list += fmt::format("{}{} ({})", list.empty() ? ": " : ", ", to_string(s.parts[k].kind),
+                        id_list(s.parts[k].strokes, "+"));
+  text += list;
+  std::vector<int> grooves, dots;
+  for (const auto& m : s.strokes) {
+    if (m.role == StrokeRole::groove) grooves.push_back(m.stroke);
+    if (m.role == StrokeRole::dot) dots.push_back(m.stroke);
+  }
+  if (!grooves.empty()) text += fmt::format("; {} groove{} ({})", grooves.size(), grooves.size() == 1 ? "" : "s", id_list(grooves, ", "));
+  if (!dots.empty()) text += fmt::format("; {} ignored ({})", dots.size(), id_list(dots, ", "));
+  return text;
+}
+
+std::vector<PartShape> part_shapes(const std::vector<DrawingPart>& parts) {
+  std::vector<PartShape> out;
+  for (const auto& p : parts) {
+    PartShape s;
+    s.region = p.region;
+    s.kind = p.kind == PartKind::raised ? PartShape::Kind::raised
+             : p.kind == PartKind::hole ? PartShape::Kind::hole
+                                        : PartShape::Kind::solid;
+    // A solid part keeps its parent only when it is an island in a hole.
+    const bool island = s.kind == PartShape::Kind::solid && p.parent >= 0 &&
+                        parts[static_cast<std::size_t>(p.parent)].kind == PartKind::hole;
+    s.parent = s.kind != PartShape::Kind::solid || island ? p.parent : -1;
+    out.push_back(std::move(s));
+  }
   return out;
 }
 

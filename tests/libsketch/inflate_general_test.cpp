@@ -12,9 +12,11 @@ using sketch::test::expect_closed_manifold;
 
 namespace {
 
-Model model_of(const std::vector<std::vector<Vec2>>& outlines, InflateMethod m, double ic = 0.5, double sls = 2) {
+Model model_of(const std::vector<std::vector<Vec2>>& outlines, InflateMethod m, double ic = 0.5, double sls = 2,
+               const std::vector<Tool>& tools = {}) {
   test::SessionBuilder b;
-  for (const auto& o : outlines) b.stroke(o);
+  for (std::size_t k = 0; k < outlines.size(); ++k)
+    b.stroke(outlines[k], Phase::silhouette, k < tools.size() ? tools[k] : Tool::pen);
   ModelParams p;
   p.method = m;
   p.inflate.ic = ic;
@@ -78,8 +80,9 @@ TEST(InflateGeneral, AnyOutlineIsAClosedManifold) {
 }
 
 TEST(InflateGeneral, HolesAndSeveralObjects) {
-  // A ring: the inner outline drawn in the silhouette phase is a hole → genus 1.
-  Model ring = model_of({test::circle({512, 384}, 250), test::circle({512, 384}, 110)}, InflateMethod::automatic);
+  // A ring: the inner outline drawn with the eraser end is a hole → genus 1.
+  Model ring = model_of({test::circle({512, 384}, 250), test::circle({512, 384}, 110)}, InflateMethod::automatic, 0.5,
+                        2, {Tool::pen, Tool::eraser});
   EXPECT_EQ(ring.method_used, InflateMethod::general);
   EXPECT_GT(expect_closed_manifold(ring.mesh, 1, 1).min_angle_deg, kMinAngleDeg);
   // Two blobs: two objects in one mesh.
@@ -87,7 +90,7 @@ TEST(InflateGeneral, HolesAndSeveralObjects) {
   EXPECT_GT(expect_closed_manifold(two.mesh, 2, 0).min_angle_deg, kMinAngleDeg);
   // A ring with an island in its hole: 2 objects, genus 1 in total.
   Model island = model_of({test::circle({512, 384}, 300), test::circle({512, 384}, 180), test::circle({512, 384}, 80)},
-                          InflateMethod::general);
+                          InflateMethod::general, 0.5, 2, {Tool::pen, Tool::eraser, Tool::pen});
   EXPECT_GT(expect_closed_manifold(island.mesh, 2, 1).min_angle_deg, kMinAngleDeg);
 }
 
@@ -151,10 +154,10 @@ TEST(InflateGeneral, MonotonePeanutVolumeMatchesTheSweep) {
   const double vs = analyze(sweep.mesh).volume, vg = analyze(general.mesh).volume;
   EXPECT_GE(vg / vs, 0.98) << "sweep " << vs << ", general " << vg;
   EXPECT_LE(vg / vs, std::sqrt(2.0) * 1.02) << "sweep " << vs << ", general " << vg;
-  // And auto keeps the thesis's sweep for it, bit for bit.
+  // And auto is the general method, bit for bit.
   Model a = model_of({shape}, InflateMethod::automatic, 0.6, 2);
-  EXPECT_EQ(a.method_used, InflateMethod::sweep);
-  EXPECT_EQ(a.mesh.triangles, sweep.mesh.triangles);
+  EXPECT_EQ(a.method_used, InflateMethod::general);
+  EXPECT_EQ(a.mesh.triangles, general.mesh.triangles);
 }
 
 TEST(InflateGeneral, ShadingWorksOnTheGeneralMesh) {

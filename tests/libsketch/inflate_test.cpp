@@ -166,8 +166,9 @@ TEST(InflateSweep, RefusesOverlappingSelfCrossings) {
 }
 
 TEST(InflateSweep, RefusesNestedOutlines) {
+  // An outline inside another is a raised part (or a hole): the sweep makes neither.
   EXPECT_THAT(model_error({test::circle({512, 384}, 200), test::circle({512, 384}, 80)}),
-              HasSubstr("cannot make holes"));
+              HasSubstr("raised part"));
 }
 
 TEST(InflateSweep, SeparateOutlinesBecomeSeparateParts) {
@@ -189,14 +190,21 @@ TEST(InflateSweep, JoinsAnOutlineDrawnInTwoStrokes) {
   std::vector<Vec2> second(pts.begin() + pts.size() / 2, pts.end());
   Model m = model_of({first, second}, 0.5, 2, 2);
   expect_closed_manifold(m.mesh);
-  EXPECT_EQ(m.silhouette.strokes, 1u);
+  EXPECT_EQ(m.silhouette.strokes, 2u);
+  ASSERT_EQ(m.parts.size(), 1u);
+  EXPECT_EQ(m.parts[0].strokes, (std::vector<int>{1, 2}));
+  ASSERT_EQ(m.strokes.size(), 2u);
+  EXPECT_EQ(m.strokes[0].role, StrokeRole::joined);
+  EXPECT_EQ(m.strokes[1].role, StrokeRole::joined);
 }
 
 TEST(InflateSweep, DegenerateInputGivesOneLineErrors) {
   EXPECT_THAT(model_error({}), HasSubstr("no silhouette stroke"));
-  EXPECT_THAT(model_error({{{100, 100}, {101, 101}}}), HasSubstr("needs at least 3"));
+  // A tap is a dot, ignored: nothing is left to inflate.
+  EXPECT_THAT(model_error({{{100, 100}, {101, 101}}}), HasSubstr("nothing to inflate"));
+  // An open line is a tube, which the sweep does not make (auto does: drawing_test).
   EXPECT_THAT(model_error({test::polyline({{100, 100}, {600, 100}}, false)}),
-              HasSubstr("no area"));
+              HasSubstr("the sweep method models separate closed outlines only"));
   const double nan = std::nan("");
   EXPECT_THAT(model_error({{{100, 100}, {nan, 300}, {500, 100}}}), HasSubstr("non-finite"));
   for (const auto& msg : {model_error({}), model_error({{{1, 1}}})})

@@ -25,6 +25,7 @@ struct InflateParams {
   double tec_px = 1.0;        // Triangulation Edge Constant (Fig. 3.9)
   double ic = 0.6;            // Inflation Constant (Eq. 3.3): 0 flat, 1 round sections (the thesis's objects, Ch. 4)
   double thickness_px = 2.0;  // slab thickness used when ic == 0
+  double raised = 0.5;        // a raised part's height over its parent, relative to its own inflation
 };
 
 // Polygons are in the mesh frame (x right, y up). Lines perpendicular to the axis of
@@ -46,6 +47,34 @@ struct GeneralReport {
 // outline (TEC is not used). docs/mesh.md explains the method and its choice.
 IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflateParams& params,
                             GeneralReport* report = nullptr);
+
+// One part of a drawing for the general inflation (silhouette.hpp makes them from the
+// strokes): a solid part (an outline, an attached part, a tube) is inflated by its own
+// outline and joined to the others by the union of their solids (each symmetric about the
+// drawing plane, so the union keeps the taller surface); a raised part sits on the part it
+// is in, its height `raised` × its own inflation added; a hole is cut from the part it is
+// in and from the drawing.
+struct PartShape {
+  enum class Kind { solid, raised, hole };
+  Region region;
+  Kind kind = Kind::solid;
+  int parent = -1;  // raised, hole: the index of the part it is in; solid: a hole it stands in (an island), or -1
+};
+
+// An open stroke inside a part: a groove along `points` (mesh frame) on the front, its
+// depth a fraction of the local height at the line, raised-cosine across `width_px`.
+struct GrooveLine {
+  std::vector<Vec2> points;
+  double width_px = 8;
+  double depth = 0.3;
+};
+
+// The parts as one closed, oriented 2-manifold (one connected piece per group of parts
+// that touch): one grid of spacing SLS over the domain (the union of the solid parts less
+// the holes), each part's −Δu = 4 on its own outline, heights combined as above. Throws
+// ModelError for bad parameters or parts.
+IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
+                          const InflateParams& params, GeneralReport* report = nullptr);
 
 // Why the sweep method cannot mesh these loops with these parameters (a loop not monotone
 // along `axis`, a pinch, nested or overlapping loops, a bad parameter), or nullopt when

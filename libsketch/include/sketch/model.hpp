@@ -2,6 +2,7 @@
 // inflated mesh (→ shading → height field → perturbed mesh).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,8 +23,9 @@ struct ShadingParams {
   ApplyParams apply;
 };
 
-// auto: the thesis's sweep for outlines it can mesh (monotone, no holes) — output
-// identical to the sweep method for them — and the general method for the rest.
+// auto: the general method for every drawing (smooth whatever the input device, the same
+// whichever way the drawing is turned, every kind of part); the thesis's sweep by name,
+// for the separate closed outlines it can mesh.
 enum class InflateMethod { automatic, sweep, general };
 InflateMethod parse_inflate_method(const std::string& name);  // auto | sweep | general
 
@@ -31,6 +33,7 @@ struct ModelParams {
   InflateMethod method = InflateMethod::automatic;
   CanvasSize canvas;
   double irc_px = 10.0;  // Input Point Resampling Constant (§3.2.1)
+  bool inner_holes = false;  // closed strokes inside a part are holes (default: raised parts)
   InflateParams inflate;
   ShadingParams shading;
 };
@@ -46,6 +49,10 @@ struct Model {
   InflateMethod method_used = InflateMethod::sweep;
   SilhouetteReport silhouette;
   std::vector<Polygon> loops;  // the silhouette loops, mesh frame
+  std::vector<DrawingPart> parts;      // what the strokes made (silhouette.hpp)
+  std::vector<GrooveLine> grooves;
+  std::vector<StrokeMeaning> strokes;  // what each silhouette stroke became
+  std::string interpretation;          // describe(): one line
   // Shading (empty images when the session has no shading strokes or shading is off).
   std::size_t shading_strokes = 0;
   Image canvas;        // brightness, 1 = white paper
@@ -56,5 +63,9 @@ struct Model {
 
 // Throws ModelError when the session cannot be modelled.
 Model build_model(const Session& session, const ModelParams& params);
+
+// Why the sweep method cannot model this silhouette (parts other than separate closed
+// outlines, loops that overlap, or what sweep_refusal says), or nullopt.
+std::optional<std::string> sweep_refusal(const Silhouette& silhouette, SweepAxis axis, const InflateParams& params);
 
 }  // namespace sketch

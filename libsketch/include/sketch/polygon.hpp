@@ -46,6 +46,25 @@ void line_crossings(const std::vector<Polygon>& loops, double at, bool vertical,
 // True when `p` is strictly inside `polygon` (even-odd rule).
 bool contains(const Polygon& polygon, Vec2 p);
 
+// A region of the plane: the union of its loops' insides — or, `even_odd`, the even-odd
+// fill of all its loops together (an outline inside another is a hole).
+struct Region {
+  std::vector<Polygon> loops;
+  bool even_odd = false;
+  // Where the line y = `at` (with `vertical`, x = `at`) enters and leaves the region: the
+  // sorted ends of its inside intervals (an even count; touching intervals merged).
+  void crossings(double at, bool vertical, std::vector<double>& out) const;
+  bool contains(Vec2 p) const;
+};
+
+// The union of `add` minus the union of `sub`, plus the union of `islands` (parts inside
+// holes): the domain a drawing's parts fill.
+struct Domain {
+  std::vector<const Region*> add, sub, islands;
+  void crossings(double at, bool vertical, std::vector<double>& out) const;  // as Region's
+  bool contains(Vec2 p) const;
+};
+
 // True when a vertex of `a` lies strictly inside `b` or the other way round; vertices the
 // two share (a crossing point that became a vertex of both) do not count.
 bool loops_overlap(const Polygon& a, const Polygon& b);

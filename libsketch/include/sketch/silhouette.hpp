@@ -1,10 +1,12 @@
-// Session → silhouette loops: canvas mapping, joining of interrupted outline strokes,
-// resampling (IRC), closing, and the split of self-crossing outlines into simple loops.
+// Session → silhouette: canvas mapping, resampling (IRC), and what each silhouette stroke
+// means — outlines closed and joined, parts by containment, attached parts, tubes,
+// grooves, holes and dots.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "sketch/inflate.hpp"
 #include "sketch/polygon.hpp"
 #include "sketch/session.hpp"
 
@@ -31,23 +33,76 @@ inline Vec2 canvas_to_mesh(Vec2 p, CanvasSize c) { return {p.x, c.height - p.y};
 inline Vec2 mesh_to_canvas(Vec2 p, CanvasSize c) { return {p.x, c.height - p.y}; }
 
 struct SilhouetteReport {
-  std::size_t strokes = 0;          // silhouette strokes used
+  std::size_t strokes = 0;          // silhouette strokes
   std::size_t raw_points = 0;
   std::size_t resampled_points = 0;
   std::size_t crossings = 0;        // self-crossings split
   std::size_t dropped_loops = 0;    // tiny loops (overshoot at the closing point) removed
 };
 
+// What one silhouette stroke became. Every stroke of the silhouette phase gets one.
+enum class StrokeRole {
+  outline,   // a closed (or nearly closed) stroke: a part
+  joined,    // one of several strokes joined into one closed outline
+  attached,  // an open stroke whose ends are on a part: closed against it (a leg, an ear)
+  tube,      // an open stroke with one end or none on a part (a stem, a whisker, a tail)
+  raised,    // a closed stroke inside a part: a raised part on it (an eye, a window)
+  hole,      // a closed stroke drawn with the eraser end, or inside a part with --inner holes
+  groove,    // an open stroke inside a part: a groove on its front (a mouth, an eyebrow)
+  dot,       // a dot or tap: ignored
+};
+const char* to_string(StrokeRole role);
+
+struct StrokeMeaning {
+  int stroke = 0;  // the session's stroke id
+  StrokeRole role = StrokeRole::outline;
+  int part = -1;     // the part it made or belongs to; -1 for dots (and grooves: see note)
+  std::string note;  // "joined with stroke 3 across 12 px", "overshoot trimmed", ...
+};
+
+enum class PartKind { outline, attached, tube, raised, hole };
+const char* to_string(PartKind kind);
+
+struct DrawingPart {
+  PartKind kind = PartKind::outline;
+  Region region;     // mesh frame; the union of its loops
+  int parent = -1;   // attached, tube: the part it sticks out of; raised, hole: the part it is in
+  std::vector<int> strokes;  // session stroke ids
+};
+
 struct Silhouette {
-  std::vector<Polygon> loops;  // simple loops in the mesh frame
+  std::vector<Polygon> loops;  // every part's loops, mesh frame (display, the sweep)
+  std::vector<DrawingPart> parts;
+  std::vector<GrooveLine> grooves;
+  std::vector<StrokeMeaning> strokes;  // in the session's stroke order
   SilhouetteReport report;
 };
 
-// Throws ModelError (inflate.hpp) for degenerate input: no silhouette stroke, fewer than
-// 3 resampled points, zero area, non-finite coordinates.
-Silhouette extract_silhouette(const Session& session, CanvasSize canvas, double irc_px);
+struct SilhouetteOptions {
+  double irc_px = 10.0;      // Input Point Resampling Constant (§3.2.1)
+  bool inner_holes = false;  // closed strokes inside a part are holes, not raised parts
+};
 
-// The silhouette strokes in canvas pixels, after joining: one point list per outline.
+// The silhouette strokes interpreted (docs/mesh.md, "Drawings"): dots dropped; strokes
+// that close, nearly close or overshoot their start closed (the overshoot trimmed);
+// open strokes whose ends meet joined; closed outlines by containment into parts, raised
+// parts and holes; open strokes into attached parts, tubes and grooves. Throws ModelError
+// when nothing can be inflated (no silhouette stroke, only dots, a non-finite coordinate).
+Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const SilhouetteOptions& options);
+inline Silhouette extract_silhouette(const Session& session, CanvasSize canvas, double irc_px) {
+  SilhouetteOptions o;
+  o.irc_px = irc_px;
+  return extract_silhouette(session, canvas, o);
+}
+
+// "5 strokes → 2 parts: outline (strokes 1+2 joined), tube (3); raised (4); 1 dot ignored (5)".
+std::string describe(const Silhouette& silhouette);
+
+// The parts as the general inflation takes them.
+std::vector<PartShape> part_shapes(const std::vector<DrawingPart>& parts);
+
+// The silhouette strokes in canvas pixels, after joining consecutive strokes that continue
+// one another: one point list per outline (the viewer's live outline).
 std::vector<std::vector<Vec2>> silhouette_outlines(const Session& session, CanvasSize canvas,
                                                    double join_px);
 

@@ -6,12 +6,15 @@
 
 namespace sketch {
 
-Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
+namespace {
+
+template <class Crossings>
+Image mask_of(CanvasSize canvas, Crossings crossings) {
   Image mask(canvas.width, canvas.height, 0.0f);
   std::vector<double> xs;
   for (int row = 0; row < canvas.height; ++row) {
     // Scanline at the pixel centre, in the mesh frame (y up).
-    line_crossings(loops, canvas.height - (row + 0.5), false, xs);
+    crossings(canvas.height - (row + 0.5), xs);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       const int x0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
       const int x1 = std::min(canvas.width - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
@@ -19,6 +22,18 @@ Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
     }
   }
   return mask;
+}
+
+}  // namespace
+
+Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
+  return mask_of(canvas, [&](double y, std::vector<double>& xs) { line_crossings(loops, y, false, xs); });
+}
+
+Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas) {
+  Domain d;
+  for (const auto& p : parts) (p.kind == PartKind::hole ? d.sub : d.add).push_back(&p.region);
+  return mask_of(canvas, [&](double y, std::vector<double>& xs) { d.crossings(y, false, xs); });
 }
 
 namespace {

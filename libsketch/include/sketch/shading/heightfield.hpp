@@ -15,6 +15,8 @@ namespace sketch {
 // Inside mask of the silhouette loops (mesh frame) on the canvas: 1 where a pixel centre is
 // inside, 0 outside (even-odd, so holes work).
 Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas);
+// The same for a drawing's parts: the union of the solid parts less the holes.
+Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas);
 
 // Euclidean distance (px) from each inside pixel centre to the nearest outside one; 0
 // outside (Felzenszwalb–Huttenlocher exact distance transform).
