@@ -9,6 +9,7 @@
 #include "core/document.hpp"
 #include "render/renderer.hpp"
 #include "sketch/model.hpp"
+#include "sketch/quickdraw.hpp"
 #include "window.hpp"
 
 namespace sketch::viewer {
@@ -72,6 +73,95 @@ int render_headless(const Options& o) {
   glfwDestroyWindow(win);
   fmt::print("{}: {}x{} {} view of {} ({} triangles)\n", o.screenshot, w, h, o.view, o.render, model.mesh.triangles.size());
   return 0;
+}
+
+namespace {
+
+// The colour each stroke is drawn in on a contact sheet, by what it became.
+Color role_colour(StrokeRole r) {
+  switch (r) {
+    case StrokeRole::outline:
+    case StrokeRole::joined: return {0.08f, 0.08f, 0.15f, 1};
+    case StrokeRole::attached: return {0.1f, 0.55f, 0.2f, 1};
+    case StrokeRole::tube: return {0.9f, 0.5f, 0.05f, 1};
+    case StrokeRole::raised: return {0.55f, 0.2f, 0.75f, 1};
+    case StrokeRole::hole: return {0.85f, 0.1f, 0.1f, 1};
+    case StrokeRole::groove: return {0.1f, 0.6f, 0.8f, 1};
+    case StrokeRole::dot: return {0.6f, 0.6f, 0.6f, 1};
+  }
+  return {0, 0, 0, 1};
+}
+
+struct SheetItem {
+  std::string label;
+  Session session;
+};
+
+}  // namespace
+
+// A contact sheet: every session of the files given (session files, or Quick, Draw!
+// .ndjson with many drawings each) as a tile — the strokes coloured by what they became,
+// and the model — in one PNG. For looking at hundreds of drawings at once.
+int render_sheet(const Options& o, const std::vector<std::string>& files) {
+  std::vector<SheetItem> items;
+  for (const auto& f : files) {
+    if (f.size() > 7 && f.compare(f.size() - 7, 7, ".ndjson") == 0) {
+      std::size_t k = 0;
+      for (auto& d : read_quickdraw_file(f)) items.push_back({fmt::format("{} {}", d.word, k++), std::move(d.session)});
+    } else {
+      items.push_back({f.substr(f.find_last_of('/') + 1), read_session_file(f)});
+    }
+  }
+  if (items.empty()) throw std::invalid_argument("--sheet needs session or .ndjson files");
+  const auto [tw, th] = parse_size(o.size);
+  const int cols = std::max(1, o.sheet_columns), rows = static_cast<int>((items.size() + cols - 1) / cols);
+  const int W = cols * tw, H = rows * th;
+  if (W > 16384 || H > 16384) throw std::invalid_argument("--sheet: the sheet would be larger than 16384 px: fewer columns or a smaller --size");
+  const ModelParams params = full_params(o);
+  GLFWwindow* win = make_window(64, 64, false, false, "sketch-viewer (sheet)");
+  std::size_t failed = 0;
+  {
+    Renderer r;
+    Offscreen target(W, H);
+    r.begin_frame(W, H, {1, 1, 1, 1});
+    const CanvasSize c = params.canvas;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      const int x = static_cast<int>(k % cols) * tw, y = static_cast<int>(k / cols) * th;
+      const Rect pad{x + 2, y + 14, tw / 3, (tw / 3) * c.height / c.width}, model_area{x + tw / 3, y, tw - tw / 3, th};
+      r.fill_rect({x, y, tw, 1}, {0.85f, 0.85f, 0.88f, 1});
+      r.fill_rect({x, y, 1, th}, {0.85f, 0.85f, 0.88f, 1});
+      try {
+        Model m = build_model(items[k].session, params);
+        Camera cam;
+        frame_camera(cam, View::front, m.mesh, c);
+        r.set_mesh(m.mesh, true);
+        r.draw_mesh(model_area, cam, parse_material(o.material), false);
+        // The strokes, each in its role's colour.
+        r.fill_rect(pad, {0.97f, 0.97f, 0.97f, 1});
+        for (const Stroke& st : items[k].session.strokes) {
+          if (st.phase != Phase::silhouette) continue;
+          StrokeRole role = StrokeRole::outline;
+          for (const auto& sm : m.strokes)
+            if (sm.stroke == st.id) role = sm.role;
+          const CanvasMapping map = canvas_mapping(items[k].session.device(st.device), c);
+          std::vector<float> v;
+          for (const Sample& smp : st.samples) {
+            const Vec2 q = map(smp.x, smp.y);
+            v.push_back(float(q.x)), v.push_back(float(q.y));
+          }
+          r.draw_lines(pad, c.width, c.height, {v}, 1.5f, role_colour(role));
+        }
+      } catch (const ModelError& e) {
+        ++failed;
+        r.text(x + 4, y + th / 2, e.what(), {0.8f, 0.1f, 0.1f, 1}, 1.0f);
+      }
+      r.text(x + 3, y + 3, items[k].label, {0.3f, 0.3f, 0.35f, 1}, 1.0f);
+    }
+    viewer::write_png(o.screenshot, W, H, r.read_pixels(W, H));
+  }
+  glfwDestroyWindow(win);
+  fmt::print("{}: {} drawings, {} without a model, {}x{} px\n", o.screenshot, items.size(), failed, W, H);
+  return failed ? 1 : 0;
 }
 
 // Thousands of drawings through the document, the model and the GPU: memory and handles

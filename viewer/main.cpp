@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--layout", o.layout, "Render: model, or both (sketch beside the model)")->capture_default_str();
   sketch::cli::add_model_options(app, o.model);
   app.add_option("--save-dir", o.save_dir, "Where SAVE and EXPORT write")->capture_default_str();
+  app.add_option("--sheet", o.sheet, "Render these sessions or Quick, Draw! .ndjson files as a contact sheet (--screenshot, --size per tile)");
+  app.add_option("--columns", o.sheet_columns, "Contact sheet: tiles per row")->capture_default_str();
   app.add_option("--soak", o.soak, "Test: run this many drawings headless and check memory and handles");
   try {
     app.parse(argc, argv);
@@ -47,7 +49,10 @@ int main(int argc, char** argv) {
     parse_material(o.material);
     parse_view(o.view);
     full_params(o);  // the model's options, checked before any window opens
-    if (!o.render.empty()) {
+    if (!o.sheet.empty()) {
+      if (o.screenshot.empty()) throw std::invalid_argument("--sheet needs --screenshot OUT.png");
+      rc = render_sheet(o, o.sheet);
+    } else if (!o.render.empty()) {
       if (o.screenshot.empty()) throw std::invalid_argument("--render needs --screenshot OUT.png");
       rc = render_headless(o);
     } else if (o.soak > 0) {

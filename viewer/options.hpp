@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "sketch/model_cli.hpp"
 
@@ -12,7 +13,8 @@ struct Options {
   std::string open, replay, attract, socket, render, screenshot, size = "1280x720", view = "iso", material = "clay";
   std::string save_dir = ".", layout = "model";
   double speed = 1, idle_reset = 90;
-  int soak = 0;
+  int soak = 0, sheet_columns = 10;
+  std::vector<std::string> sheet;  // --sheet: files to put on a contact sheet
   bool kiosk = false, wireframe = false, flat = false, no_pen = false;
   cli::ModelOptions model;
 };

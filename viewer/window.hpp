@@ -22,6 +22,7 @@ void frame_camera(Camera& cam, View view, const IndexedMesh& mesh, CanvasSize ca
 GLFWwindow* make_window(int w, int h, bool visible, bool fullscreen, const char* title);
 
 int render_headless(const Options& o);
+int render_sheet(const Options& o, const std::vector<std::string>& files);
 int soak(const Options& o);
 int run_app(const Options& o);
 

@@ -100,7 +100,51 @@ struct Grid {
       for (int i = 0; i + 1 < nx; ++i)
         if (inside[id(i, j)] != inside[id(i + 1, j)] && std::isnan(cross_h[id(i, j)]))
           cross_h[id(i, j)] = 0.5 * (x(i) + x(i + 1));
-    snap_to_outline(loops);
+    // Snapping keeps the domain's pieces and holes — except where a node is the only link
+    // to a diagonal neighbour through a saddle cell. Rare (thin diagonal necks); when it
+    // happens, snap again without taking such nodes out.
+    const std::vector<std::uint8_t> raw_inside = inside;
+    const std::vector<double> raw_h = cross_h, raw_v = cross_v;
+    const auto before = topology(loops);
+    snap_to_outline(loops, false);
+    if (topology(loops) != before) {
+      inside = raw_inside, cross_h = raw_h, cross_v = raw_v;
+      snap_to_outline(loops, true);
+    }
+  }
+
+  // Pieces of the inside nodes (4-connected, and diagonally through a saddle cell whose
+  // centre is inside, as the mesher joins them) and of the outside ones (the other way).
+  std::pair<std::size_t, std::size_t> topology(const Domain& loops) const {
+    std::vector<std::uint8_t> seen(inside.size(), 0);
+    std::size_t pieces = 0, gaps = 0;
+    std::vector<std::size_t> stack;
+    for (std::size_t start = 0; start < inside.size(); ++start) {
+      if (seen[start]) continue;
+      const bool value = inside[start];
+      stack.assign(1, start);
+      seen[start] = 1;
+      while (!stack.empty()) {
+        const std::size_t k = stack.back();
+        stack.pop_back();
+        const int i = static_cast<int>(k % std::size_t(nx)), j = static_cast<int>(k / std::size_t(nx));
+        for (int b = -1; b <= 1; ++b)
+          for (int a = -1; a <= 1; ++a) {
+            if (!a && !b) continue;
+            const int p = i + a, q = j + b;
+            if (p < 0 || q < 0 || p >= nx || q >= ny) continue;
+            const std::size_t m = id(p, q);
+            if (seen[m] || bool(inside[m]) != value) continue;
+            if (a && b) {
+              if (bool(inside[id(p, j)]) == value || bool(inside[id(i, q)]) == value) continue;
+              if (loops.contains({x(i) + 0.5 * h * a, y(j) + 0.5 * h * b}) != value) continue;
+            }
+            seen[m] = 1, stack.push_back(m);
+          }
+      }
+      ++(value ? pieces : gaps);
+    }
+    return {pieces, gaps};
   }
 
   // Where the outline passes within kSnap·h of a node, a cut cell would have two points
@@ -110,7 +154,7 @@ struct Grid {
   // vertex placed at its nearest crossing, which lies on the outline. Only where the rim
   // stays one arc through it: a node between two parts of the domain (a slit thinner than
   // the grid passing through it, a pinhole) keeps its crossings, or the parts would touch.
-  void snap_to_outline(const Domain& loops) {
+  void snap_to_outline(const Domain& loops, bool strict) {
     const double lim = kSnap * h;
     const std::size_t n = inside.size();
     std::vector<Vec2> nearest(n, Vec2{kNone, kNone});
@@ -130,12 +174,21 @@ struct Grid {
     // A snapped node's inside neighbours (E, N, W, S) must be none or one contiguous arc of
     // one to three, and a cell between two of them whose far corner is outside (a saddle
     // once the node is out) must have its centre inside, so the mesher makes it one polygon.
-    auto one_arc = [&](int i, int j) {
+    auto one_arc = [&, strict](int i, int j) {
       static constexpr int di[4] = {1, 0, -1, 0}, dj[4] = {0, 1, 0, -1};
       bool nb[4];
       int count = 0, starts = 0;
       for (int q = 0; q < 4; ++q) count += nb[q] = in(i + di[q], j + dj[q]);
       for (int q = 0; q < 4; ++q) starts += nb[q] && !nb[(q + 3) % 4];
+      // A diagonal neighbour inside, the two nodes beside us toward it outside, and the cell
+      // between us a saddle whose centre is inside: the mesher joins it to us through that
+      // cell, and taking this node out would cut that link.
+      for (int q = 0; q < 4; ++q) {
+        const int a = di[q] + di[(q + 1) % 4], b = dj[q] + dj[(q + 1) % 4];
+        if (strict && in(i + a, j + b) && !nb[q] && !nb[(q + 1) % 4] &&
+            loops.contains({x(i) + 0.5 * h * a, y(j) + 0.5 * h * b}))
+          return false;
+      }
       if (count == 0) return true;  // an inside node alone (a tip finer than the grid): it goes
       if (count == 4 || starts != 1) return false;
       for (int q = 0; q < 4; ++q)
@@ -157,6 +210,18 @@ struct Grid {
           for (int a = -1; a <= 1 && good; ++a)
             if ((a || b) && i + a >= 0 && j + b >= 0 && i + a < nx && j + b < ny && snapped(id(i + a, j + b)))
               good = one_arc(i + a, j + b);
+        // Two snapped neighbours make their edge a rim edge of both cells beside it: when
+        // both cells have an inside corner (the outline is a slit there, retraced by the
+        // pen), that edge would join four triangles. Keep the crossings then.
+        static constexpr int ei[4] = {1, 0, -1, 0}, ej[4] = {0, 1, 0, -1};
+        for (int q = 0; q < 4 && good; ++q) {
+          const int m_i = i + ei[q], m_j = j + ej[q];
+          if (m_i < 0 || m_j < 0 || m_i >= nx || m_j >= ny || !snapped(id(m_i, m_j))) continue;
+          const int si = ej[q] != 0 ? 1 : 0, sj = ei[q] != 0 ? 1 : 0;  // across the edge
+          const bool side_a = in(i + si, j + sj) || in(m_i + si, m_j + sj);
+          const bool side_b = in(i - si, j - sj) || in(m_i - si, m_j - sj);
+          good = !(side_a && side_b);
+        }
         if (!good) inside[k] = was, snap[k] = Vec2{kNone, kNone};
       }
     // Edges at a snapped node: a crossing at the node if the other end is inside, else none.

@@ -33,8 +33,9 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
   // A crossing may only separate side-by-side loops (a figure eight, thesis Fig. 4.6).
   for (const auto& part : sil.parts) {
     const auto& loops = part.region.loops;
-    for (std::size_t i = 0; i < loops.size(); ++i)
-      for (std::size_t j = i + 1; j < loops.size(); ++j)
+    const std::size_t n = std::min(part.outline_loops, loops.size());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
         if (loops_overlap(loops[i], loops[j])) {
           // The crossing point both loops share.
           Vec2 at = loops[i].front();
@@ -49,9 +50,9 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
   }
   for (std::size_t i = 0; i < sil.parts.size(); ++i)
     for (std::size_t j = i + 1; j < sil.parts.size(); ++j)
-      for (const auto& a : sil.parts[i].region.loops)
-        for (const auto& b : sil.parts[j].region.loops)
-          if (loops_overlap(a, b))
+      for (std::size_t ka = 0; ka < sil.parts[i].outline_loops; ++ka)
+        for (std::size_t kb = 0; kb < sil.parts[j].outline_loops; ++kb)
+          if (loops_overlap(sil.parts[i].region.loops[ka], sil.parts[j].region.loops[kb]))
             return fmt::format("outlines of strokes {} and {} overlap; the sweep cannot join parts: use --inflate auto",
                                sil.parts[i].strokes.front(), sil.parts[j].strokes.front());
   return sweep_refusal(sil.loops, axis, params);

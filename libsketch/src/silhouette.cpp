@@ -91,6 +91,7 @@ const char* to_string(PartKind k) {
     case PartKind::tube: return "tube";
     case PartKind::raised: return "raised";
     case PartKind::hole: return "hole";
+    case PartKind::filler: return "filler";
   }
   return "?";
 }
@@ -165,11 +166,43 @@ void try_close(Piece& p, double irc) {
     if (trimmed > irc) p.notes.push_back(fmt::format("overshoot of {:.0f} px trimmed", trimmed));
     return;
   }
+  // A gap: closed when small against the stroke (a U's mouth is a third of it; an arc,
+  // a C or a V stays open) and the closing edge does not cut through the stroke.
   const double gap = distance(p.pts.front(), p.pts.back());
-  if (gap <= std::max(2 * irc, 0.2 * L)) {
-    p.closed = true;
-    if (gap > irc) p.notes.push_back(fmt::format("gap of {:.0f} px closed", gap));
-  }
+  if (gap > std::max(2 * irc, 0.35 * L)) return;
+  if (gap > std::max(2 * irc, 0.2 * L))
+    for (std::size_t k = 1; k + 2 < n; ++k)
+      if (segment_crossing(p.pts.back(), p.pts.front(), p.pts[k], p.pts[k + 1])) return;
+  p.closed = true;
+  if (gap > irc) p.notes.push_back(fmt::format("gap of {:.0f} px closed", gap));
+}
+
+// Where the end portions of two strokes cross (a roof line drawn past a wall, a wing
+// over the body's line): the crossing's segment in each and the point. `a_end`: A's last
+// portion (else its first); `b_start`: B's first portion (else its last).
+struct EndCrossing {
+  std::size_t ia, ib;
+  Vec2 at;
+};
+std::optional<EndCrossing> end_crossing(const std::vector<Vec2>& A, bool a_end, const std::vector<Vec2>& B,
+                                        bool b_start, double reach) {
+  auto portion = [&](const std::vector<Vec2>& P, bool at_end) {
+    // Segment indices k (P[k]→P[k+1]) within `reach` of the end, nearest to the end first.
+    std::vector<std::size_t> ks;
+    double walked = 0;
+    const std::size_t n = P.size();
+    for (std::size_t q = 0; q + 1 < n && walked <= reach; ++q) {
+      const std::size_t k = at_end ? n - 2 - q : q;
+      ks.push_back(k);
+      walked += distance(P[k], P[k + 1]);
+    }
+    return ks;
+  };
+  const auto ka = portion(A, a_end), kb = portion(B, b_start);
+  for (std::size_t i : ka)
+    for (std::size_t j : kb)
+      if (auto x = segment_crossing(A[i], A[i + 1], B[j], B[j + 1])) return EndCrossing{i, j, x->second};
+  return std::nullopt;
 }
 
 // The nearest point on the region's outline to p.
@@ -244,6 +277,84 @@ std::string id_list(const std::vector<int>& ids, const char* sep) {
   return s;
 }
 
+// Parts that cross each other enclose gaps nobody drew: a wing over a body, two tubes
+// crossing. Holes of the domain (the union of the solid parts less the holes drawn on
+// purpose) smaller than max((3·IRC)², (5 % of the drawing)²) are filled by a part of
+// their own, grown into the parts around it so the surface passes over the gap.
+void fill_small_holes(Silhouette& s, double irc, double D) {
+  Domain d;
+  for (const auto& p : s.parts) {
+    if (p.kind == PartKind::hole) d.sub.push_back(&p.region);
+    else if (p.kind != PartKind::raised) d.add.push_back(&p.region);
+  }
+  double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
+  for (const Region* r : d.add)
+    for (const auto& l : r->loops)
+      for (const Vec2& v : l) lx = std::min(lx, v.x), ly = std::min(ly, v.y), hx = std::max(hx, v.x), hy = std::max(hy, v.y);
+  const double h = std::max(1.0, 0.25 * irc);  // raster spacing
+  const int nx = static_cast<int>((hx - lx) / h) + 3, ny = static_cast<int>((hy - ly) / h) + 3;
+  if (std::size_t(nx) * std::size_t(ny) > 64u << 20) return;  // absurd extents: leave it
+  const double x0 = lx - h, y0 = ly - h;
+  std::vector<std::uint8_t> in(std::size_t(nx) * ny, 0);
+  std::vector<double> xs;
+  for (int j = 0; j < ny; ++j) {
+    d.crossings(y0 + (j + 0.5) * h, false, xs);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      const int a = std::max(0, static_cast<int>(std::ceil((xs[k] - x0) / h - 0.5)));
+      const int b = std::min(nx - 1, static_cast<int>(std::floor((xs[k + 1] - x0) / h - 0.5)));
+      for (int i = a; i <= b; ++i) in[std::size_t(j) * nx + i] = 1;
+    }
+  }
+  // The background's pieces (4-connected, so a diagonal pinch of the parts keeps two
+  // gaps apart); a piece that does not reach the raster's border is a hole.
+  const double limit = std::max(9 * irc * irc, 0.0025 * D * D);
+  std::vector<std::uint8_t> seen(in.size(), 0);
+  std::vector<std::size_t> stack, cells;
+  for (std::size_t start = 0; start < in.size(); ++start) {
+    if (in[start] || seen[start]) continue;
+    bool border = false;
+    cells.clear();
+    stack.assign(1, start);
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      cells.push_back(k);
+      const int i = static_cast<int>(k % nx), j = static_cast<int>(k / nx);
+      if (i == 0 || j == 0 || i == nx - 1 || j == ny - 1) border = true;
+      const int ni[4] = {i + 1, i - 1, i, i}, nj[4] = {j, j, j + 1, j - 1};
+      for (int q = 0; q < 4; ++q) {
+        if (ni[q] < 0 || nj[q] < 0 || ni[q] >= nx || nj[q] >= ny) continue;
+        const std::size_t m = std::size_t(nj[q]) * nx + ni[q];
+        if (!in[m] && !seen[m]) seen[m] = 1, stack.push_back(m);
+      }
+    }
+    const double area = double(cells.size()) * h * h;
+    if (border || area >= limit) continue;
+    // A hole drawn on purpose is not a gap.
+    const std::size_t mid = cells[cells.size() / 2];
+    const Vec2 c{x0 + (double(mid % nx) + 0.5) * h, y0 + (double(mid / nx) + 0.5) * h};
+    bool drawn = false;
+    for (const Region* r : d.sub) drawn = drawn || r->contains(c);
+    if (drawn) continue;
+    // The gap's rows as rectangles, grown by m into the parts around.
+    const double m = std::clamp(0.5 * std::sqrt(area), 2 * h, std::max(2 * h, 0.03 * D));
+    std::sort(cells.begin(), cells.end());
+    DrawingPart filler;
+    filler.kind = PartKind::filler;
+    for (std::size_t k = 0; k < cells.size();) {
+      std::size_t e = k;
+      while (e + 1 < cells.size() && cells[e + 1] == cells[e] + 1 && cells[e + 1] / nx == cells[k] / nx) ++e;
+      const double ax = x0 + double(cells[k] % nx) * h - m, bx = x0 + double(cells[e] % nx + 1) * h + m;
+      const double ay = y0 + double(cells[k] / nx) * h - m, by = ay + h + 2 * m;
+      filler.region.loops.push_back({{ax, ay}, {bx, ay}, {bx, by}, {ax, by}});
+      k = e + 1;
+    }
+    s.parts.push_back(std::move(filler));
+    ++s.report.filled_gaps;
+  }
+}
+
 }  // namespace
 
 Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const SilhouetteOptions& opt) {
@@ -303,32 +414,51 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
   }
 
   // Open strokes whose ends meet are one outline drawn in several strokes: join the
-  // closest ends first, up to max(2·IRC, min(8 % of the drawing, 30 % of the shorter)).
+  // closest ends first, up to max(2·IRC, min(8 % of the drawing, 30 % of the shorter));
+  // ends that cross each other (overshoots) join at the crossing, their tails trimmed.
   while (true) {
     double best = std::numeric_limits<double>::max();
     std::size_t ba = 0, bb = 0;
     bool a_end = true, b_start = true;
+    std::optional<EndCrossing> bx;
     for (std::size_t a = 0; a < pieces.size(); ++a)
       for (std::size_t b = a + 1; b < pieces.size(); ++b) {
         const Piece &A = pieces[a], &B = pieces[b];
-        if (A.closed || B.closed || A.eraser != B.eraser) continue;
+        if (A.closed || B.closed || A.eraser != B.eraser || A.pts.size() < 2 || B.pts.size() < 2) continue;
         const double la = length_of(A.pts), lb = length_of(B.pts);
         const double tol = std::max(2 * irc, std::min(0.08 * D, 0.3 * std::min(la, lb)));
         for (bool ae : {true, false})
           for (bool bs : {true, false}) {
             const double d = distance(ae ? A.pts.back() : A.pts.front(), bs ? B.pts.front() : B.pts.back());
-            if (d <= tol && d < best) best = d, ba = a, bb = b, a_end = ae, b_start = bs;
+            if (d <= tol && d < best) best = d, ba = a, bb = b, a_end = ae, b_start = bs, bx.reset();
+            if (best > 0) {
+              const double reach = std::min({0.25 * la, 0.25 * lb, 0.1 * D});
+              if (auto x = end_crossing(A.pts, ae, B.pts, bs, reach)) best = 0, ba = a, bb = b, a_end = ae, b_start = bs, bx = x;
+            }
           }
       }
     if (best == std::numeric_limits<double>::max()) break;
     Piece& A = pieces[ba];
     Piece B = std::move(pieces[bb]);
     pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(bb));
-    if (!a_end) std::reverse(A.pts.begin(), A.pts.end()), std::reverse(A.ids.begin(), A.ids.end());
-    if (!b_start) std::reverse(B.pts.begin(), B.pts.end()), std::reverse(B.ids.begin(), B.ids.end());
-    A.pts.insert(A.pts.end(), B.pts.begin(), B.pts.end());
+    if (bx) {  // trim both at the crossing: A up to its segment, then the point, then B from its segment on
+      std::vector<Vec2> a_pts = a_end ? std::vector<Vec2>(A.pts.begin(), A.pts.begin() + static_cast<std::ptrdiff_t>(bx->ia + 1))
+                                      : std::vector<Vec2>(A.pts.rbegin(), A.pts.rend() - static_cast<std::ptrdiff_t>(bx->ia + 1));
+      std::vector<Vec2> b_pts = b_start ? std::vector<Vec2>(B.pts.begin() + static_cast<std::ptrdiff_t>(bx->ib + 1), B.pts.end())
+                                        : std::vector<Vec2>(B.pts.rbegin() + static_cast<std::ptrdiff_t>(B.pts.size() - 1 - bx->ib), B.pts.rend());
+      if (!a_end) std::reverse(A.ids.begin(), A.ids.end());
+      if (!b_start) std::reverse(B.ids.begin(), B.ids.end());
+      a_pts.push_back(bx->at);
+      a_pts.insert(a_pts.end(), b_pts.begin(), b_pts.end());
+      A.pts = std::move(a_pts);
+      A.notes.push_back("joined where they cross");
+    } else {
+      if (!a_end) std::reverse(A.pts.begin(), A.pts.end()), std::reverse(A.ids.begin(), A.ids.end());
+      if (!b_start) std::reverse(B.pts.begin(), B.pts.end()), std::reverse(B.ids.begin(), B.ids.end());
+      A.pts.insert(A.pts.end(), B.pts.begin(), B.pts.end());
+      if (best > irc) A.notes.push_back(fmt::format("joined across {:.0f} px", best));
+    }
     A.ids.insert(A.ids.end(), B.ids.begin(), B.ids.end());
-    if (best > irc) A.notes.push_back(fmt::format("joined across {:.0f} px", best));
     for (auto& n : B.notes) A.notes.push_back(std::move(n));
     try_close(A, irc);
   }
@@ -343,6 +473,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
   };
   std::vector<Closed> closed;
   std::vector<std::size_t> open;
+  std::map<std::size_t, std::size_t> outline_loops_of;  // piece → loops before the bridges
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     Piece& p = pieces[k];
     if (!p.closed) {
@@ -367,6 +498,25 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
       open.push_back(k);
       continue;
     }
+    // Loops of one stroke that meet only at a crossing (an octopus's tentacles drawn in one
+    // line, a figure eight) are one object: a small disk at the crossing joins them.
+    const double bridge = std::max(0.5 * irc, 0.01 * D);
+    const std::size_t simple = r.loops.size();
+    outline_loops_of[k] = simple;
+    for (std::size_t i = 0; i < simple; ++i)
+      for (std::size_t j = i + 1; j < simple; ++j) {
+        if (loops_overlap(r.loops[i], r.loops[j])) continue;
+        for (const Vec2& v : r.loops[i]) {
+          bool shared = false;
+          for (const Vec2& w : r.loops[j]) shared = shared || distance(v, w) < 1e-6;
+          if (!shared) continue;
+          Polygon disk;
+          for (int q = 0; q < 16; ++q)
+            disk.push_back({v.x + bridge * std::cos(2 * M_PI * q / 16), v.y + bridge * std::sin(2 * M_PI * q / 16)});
+          r.loops.push_back(std::move(disk));
+          break;
+        }
+      }
     const double area = region_area(r);
     closed.push_back({k, std::move(r), area});
   }
@@ -396,6 +546,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     DrawingPart part;
     part.region = C.region;
     part.strokes = P.ids;
+    part.outline_loops = outline_loops_of.count(C.piece) ? outline_loops_of[C.piece] : C.region.loops.size();
     PartKind kind = PartKind::outline;
     if (container >= 0) {
       const DrawingPart& host = out.parts[static_cast<std::size_t>(part_of_closed[static_cast<std::size_t>(container)])];
@@ -437,7 +588,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
   // Open strokes: inside a part (80 % of the points) a groove; with both ends on a part,
   // an attached part closed against it; with one end or none, a tube.
   const std::size_t solid_parts = out.parts.size();
-  const double touch = std::max(2 * irc, 0.03 * D);
+  const double touch = std::max(2 * irc, 0.04 * D);
   for (std::size_t k : open) {
     Piece& P = pieces[k];
     const double L = length_of(P.pts);
@@ -527,6 +678,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     out.parts.push_back(std::move(part));
   }
 
+  fill_small_holes(out, irc, D);
   out.strokes = std::move(meaning);
   if (out.parts.empty()) {
     std::size_t dots = 0;
@@ -534,19 +686,26 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     throw ModelError(fmt::format("nothing to inflate: the silhouette's {} stroke{} {} dots or ignored eraser strokes",
                                  dots, dots == 1 ? "" : "s", dots == 1 ? "is one of the" : "are all"));
   }
-  for (const auto& part : out.parts)
-    for (const auto& l : part.region.loops) out.loops.push_back(l);
+  for (auto& part : out.parts) {
+    if (part.outline_loops == 0) part.outline_loops = part.region.loops.size();
+    for (std::size_t k = 0; k < part.outline_loops && k < part.region.loops.size(); ++k)
+      out.loops.push_back(part.region.loops[k]);
+  }
   return out;
 }
 
 std::string describe(const Silhouette& s) {
-  std::string text = fmt::format("{} stroke{} → {} part{}", s.strokes.size(), s.strokes.size() == 1 ? "" : "s",
-                                 s.parts.size(), s.parts.size() == 1 ? "" : "s");
+  const std::size_t parts = s.parts.size() - s.report.filled_gaps;
+  std::string text = fmt::format("{} stroke{} → {} part{}", s.strokes.size(), s.strokes.size() == 1 ? "" : "s", parts,
+                                 parts == 1 ? "" : "s");
   std::string list;
   for (std::size_t k = 0; k < s.parts.size(); ++k)
-    list += fmt::format("{}{} ({})", list.empty() ? ": " : ", ", to_string(s.parts[k].kind),
-                        id_list(s.parts[k].strokes, "+"));
+    if (s.parts[k].kind != PartKind::filler)
+      list += fmt::format("{}{} ({})", list.empty() ? ": " : ", ", to_string(s.parts[k].kind),
+                          id_list(s.parts[k].strokes, "+"));
   text += list;
+  if (s.report.filled_gaps)
+    text += fmt::format("; {} gap{} between parts filled", s.report.filled_gaps, s.report.filled_gaps == 1 ? "" : "s");
   std::vector<int> grooves, dots;
   for (const auto& m : s.strokes) {
     if (m.role == StrokeRole::groove) grooves.push_back(m.stroke);

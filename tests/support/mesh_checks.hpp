@@ -29,4 +29,19 @@ inline MeshReport expect_closed_manifold(const IndexedMesh& mesh, std::size_t pa
   return r;
 }
 
+// The same without a topology to expect: closed, oriented, outward, no degenerate
+// triangle, taken whole by OpenMesh. Returns the report (components, Euler characteristic).
+inline MeshReport expect_closed_manifold_any(const IndexedMesh& mesh) {
+  const MeshReport r = analyze(mesh);
+  EXPECT_EQ(r.boundary_edges, 0u);
+  EXPECT_EQ(r.nonmanifold_edges, 0u);
+  EXPECT_EQ(r.misoriented_edges, 0u);
+  EXPECT_EQ(r.degenerate_triangles, 0u);
+  EXPECT_GT(r.volume, 0.0);
+  TriMesh tm = to_trimesh(mesh);
+  EXPECT_EQ(tm.n_faces(), mesh.triangles.size());
+  for (auto vh : tm.vertices()) EXPECT_FALSE(tm.is_boundary(vh));
+  return r;
+}
+
 }  // namespace sketch::test

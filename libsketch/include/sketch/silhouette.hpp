@@ -38,6 +38,7 @@ struct SilhouetteReport {
   std::size_t resampled_points = 0;
   std::size_t crossings = 0;        // self-crossings split
   std::size_t dropped_loops = 0;    // tiny loops (overshoot at the closing point) removed
+  std::size_t filled_gaps = 0;      // small gaps enclosed by crossing parts, filled
 };
 
 // What one silhouette stroke became. Every stroke of the silhouette phase gets one.
@@ -60,18 +61,19 @@ struct StrokeMeaning {
   std::string note;  // "joined with stroke 3 across 12 px", "overshoot trimmed", ...
 };
 
-enum class PartKind { outline, attached, tube, raised, hole };
+enum class PartKind { outline, attached, tube, raised, hole, filler };
 const char* to_string(PartKind kind);
 
 struct DrawingPart {
-  PartKind kind = PartKind::outline;
+  PartKind kind = PartKind::outline;  // filler: a small gap enclosed by crossing parts, filled (no stroke)
   Region region;     // mesh frame; the union of its loops
   int parent = -1;   // attached, tube: the part it sticks out of; raised, hole: the part it is in
   std::vector<int> strokes;  // session stroke ids
+  std::size_t outline_loops = 0;  // region.loops[0, this) follow the strokes; the rest join them (bridges)
 };
 
 struct Silhouette {
-  std::vector<Polygon> loops;  // every part's loops, mesh frame (display, the sweep)
+  std::vector<Polygon> loops;  // every part's outline loops, mesh frame (display, the sweep)
   std::vector<DrawingPart> parts;
   std::vector<GrooveLine> grooves;
   std::vector<StrokeMeaning> strokes;  // in the session's stroke order
