@@ -54,6 +54,11 @@ int run_mesh(const MeshOptions& o) {
              o.output, r.vertices, r.triangles, r.closed_manifold() ? "closed manifold" : "NOT closed", r.euler,
              r.components, r.components == 1 ? "" : "s", r.min_angle_deg,
              model.method_used == InflateMethod::sweep ? "sweep" : "general", shading, stages);
+  // What each silhouette stroke became (docs/mesh.md, "Drawings").
+  fmt::print("drawing: {}\n", model.interpretation);
+  for (const auto& st : model.strokes)
+    if (!st.note.empty() || st.role != StrokeRole::outline)
+      fmt::print("  stroke {}: {}{}{}\n", st.stroke, to_string(st.role), st.note.empty() ? "" : " — ", st.note);
   return r.closed_manifold() ? 0 : 3;
 }
 

@@ -135,13 +135,15 @@ struct Piece {
   std::vector<Vec2> pts;    // resampled, mesh frame
   bool eraser = false;
   bool closed = false;
+  bool gap_closed = false;  // closed by a straight edge between its ends
   std::vector<std::string> notes;
 };
 
 // Closes a piece whose ends meet, nearly meet or overshoot each other: an overshoot (the
 // stroke crosses its own beginning near both ends) is trimmed at the crossing; a gap of
-// up to max(2·IRC, 20 % of the stroke's length) is closed by a straight edge.
-void try_close(Piece& p, double irc) {
+// up to max(2·IRC, 20 % of the stroke's length) is closed by a straight edge — up to 35 %
+// (`generous`, once no other stroke continues it) if that edge cuts through nothing.
+void try_close(Piece& p, double irc, bool generous) {
   const std::size_t n = p.pts.size();
   if (n < 3) return;
   const double L = length_of(p.pts);
@@ -169,11 +171,12 @@ void try_close(Piece& p, double irc) {
   // A gap: closed when small against the stroke (a U's mouth is a third of it; an arc,
   // a C or a V stays open) and the closing edge does not cut through the stroke.
   const double gap = distance(p.pts.front(), p.pts.back());
-  if (gap > std::max(2 * irc, 0.35 * L)) return;
+  if (gap > std::max(2 * irc, (generous ? 0.35 : 0.2) * L)) return;
   if (gap > std::max(2 * irc, 0.2 * L))
     for (std::size_t k = 1; k + 2 < n; ++k)
       if (segment_crossing(p.pts.back(), p.pts.front(), p.pts[k], p.pts[k + 1])) return;
   p.closed = true;
+  p.gap_closed = gap > irc;
   if (gap > irc) p.notes.push_back(fmt::format("gap of {:.0f} px closed", gap));
 }
 
@@ -330,7 +333,29 @@ void fill_small_holes(Silhouette& s, double irc, double D) {
       }
     }
     const double area = double(cells.size()) * h * h;
-    if (border || area >= limit) continue;
+    if (border) continue;
+    if (area >= limit) {
+      // A larger area is filled only when open strokes alone enclose it (a house drawn as
+      // lines: its walls and roof); one an outline helps enclose (a mug's handle) is a hole.
+      bool only_tubes = true;
+      std::size_t probes = 0;
+      for (std::size_t q = 0; q < cells.size() && only_tubes; q += 1 + cells.size() / 256) {
+        const std::size_t k = cells[q];
+        const int i = static_cast<int>(k % nx), j = static_cast<int>(k / nx);
+        const int ni[4] = {i + 1, i - 1, i, i}, nj[4] = {j, j, j + 1, j - 1};
+        for (int e = 0; e < 4 && only_tubes; ++e) {
+          if (ni[e] < 0 || nj[e] < 0 || ni[e] >= nx || nj[e] >= ny || !in[std::size_t(nj[e]) * nx + ni[e]]) continue;
+          const Vec2 c{x0 + (ni[e] + 0.5) * h, y0 + (nj[e] + 0.5) * h};
+          for (const auto& part : s.parts)
+            if (part.kind != PartKind::tube && part.kind != PartKind::filler && part.kind != PartKind::hole &&
+                part.region.contains(c))
+              only_tubes = false;
+          ++probes;
+        }
+      }
+      if (!only_tubes || probes == 0) continue;
+      ++s.report.enclosed_areas;
+    }
     // A hole drawn on purpose is not a gap.
     const std::size_t mid = cells[cells.size() / 2];
     const Vec2 c{x0 + (double(mid % nx) + 0.5) * h, y0 + (double(mid / nx) + 0.5) * h};
@@ -409,7 +434,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     p.eraser = r.eraser;
     p.pts = resample_open(r.pts, irc);
     out.report.resampled_points += p.pts.size();
-    try_close(p, irc);
+    try_close(p, irc, false);
     pieces.push_back(std::move(p));
   }
 
@@ -431,7 +456,17 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
           for (bool bs : {true, false}) {
             const double d = distance(ae ? A.pts.back() : A.pts.front(), bs ? B.pts.front() : B.pts.back());
             if (d <= tol && d < best) best = d, ba = a, bb = b, a_end = ae, b_start = bs, bx.reset();
-            if (best > 0) {
+            // Ends that reach a closed outline are on it (a handle's end over a mug's side),
+            // not continuing one another.
+            auto near_closed = [&](Vec2 e) {
+              for (const Piece& q : pieces)
+                if (q.closed)
+                  for (const Vec2& v : q.pts)
+                    if (distance(v, e) <= std::max(2 * irc, 0.04 * D)) return true;
+              return false;
+            };
+            if (best > 0 && !near_closed(ae ? A.pts.back() : A.pts.front()) &&
+                !near_closed(bs ? B.pts.front() : B.pts.back())) {
               const double reach = std::min({0.25 * la, 0.25 * lb, 0.1 * D});
               if (auto x = end_crossing(A.pts, ae, B.pts, bs, reach)) best = 0, ba = a, bb = b, a_end = ae, b_start = bs, bx = x;
             }
@@ -460,8 +495,10 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     }
     A.ids.insert(A.ids.end(), B.ids.begin(), B.ids.end());
     for (auto& n : B.notes) A.notes.push_back(std::move(n));
-    try_close(A, irc);
+    try_close(A, irc, false);
   }
+  for (Piece& p : pieces)
+    if (!p.closed) try_close(p, irc, true);
 
   // Closed pieces → regions: split at self-crossings into simple loops, the union of
   // which is the part (a curl or a loop at a crossing fills, never punches a hole);
@@ -542,7 +579,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
       if (in >= 0.9 * double(total) && (container < 0 || closed[o].area < closed[static_cast<std::size_t>(container)].area))
         container = static_cast<int>(o);
     }
-    const Piece& P = pieces[C.piece];
+    Piece& P = pieces[C.piece];
     DrawingPart part;
     part.region = C.region;
     part.strokes = P.ids;
@@ -559,6 +596,19 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
         kind = P.eraser || (opt.inner_holes && !small) ? PartKind::hole : PartKind::raised;
         part.parent = part_of_closed[static_cast<std::size_t>(container)];
       }
+    } else if (P.gap_closed && !P.eraser) {
+      // Closed by a straight edge whose ends are both on a larger part: a leg, an ear
+      // closed against that part (the edge lies on it).
+      const double touch_px = std::max(2 * irc, 0.04 * D);
+      for (std::size_t r2 = 0; r2 < rank && kind == PartKind::outline; ++r2) {
+        const int q = part_of_closed[by_area[r2]];
+        if (q < 0 || out.parts[static_cast<std::size_t>(q)].kind != PartKind::outline) continue;
+        const Region& host = out.parts[static_cast<std::size_t>(q)].region;
+        double da = 0, db = 0;
+        if (!host.contains(P.pts.front())) nearest_on(host, P.pts.front(), &da);
+        if (!host.contains(P.pts.back())) nearest_on(host, P.pts.back(), &db);
+        if (da <= touch_px && db <= touch_px) kind = PartKind::attached, part.parent = q;
+      }
     } else if (P.eraser) {
       for (int id : P.ids) {
         auto& m = meaning[slot[id]];
@@ -569,14 +619,16 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     }
     part.kind = kind;
     part_of_closed[c] = static_cast<int>(out.parts.size());
+    if (kind == PartKind::attached) P.notes.push_back(fmt::format("closed against part {}", part.parent));
     const int index = static_cast<int>(out.parts.size());
     for (int id : P.ids) {
       auto& m = meaning[slot[id]];
       m.part = index;
-      m.role = kind == PartKind::hole     ? StrokeRole::hole
-               : kind == PartKind::raised ? StrokeRole::raised
-               : P.ids.size() > 1         ? StrokeRole::joined
-                                          : StrokeRole::outline;
+      m.role = kind == PartKind::hole       ? StrokeRole::hole
+               : kind == PartKind::raised   ? StrokeRole::raised
+               : kind == PartKind::attached ? StrokeRole::attached
+               : P.ids.size() > 1           ? StrokeRole::joined
+                                            : StrokeRole::outline;
       std::vector<std::string> notes = P.notes;
       if (P.ids.size() > 1) notes.insert(notes.begin(), "strokes " + id_list(P.ids, "+") + " joined");
       if (kind == PartKind::raised || kind == PartKind::hole) notes.push_back(fmt::format("in part {}", part.parent));
@@ -704,8 +756,10 @@ std::string describe(const Silhouette& s) {
       list += fmt::format("{}{} ({})", list.empty() ? ": " : ", ", to_string(s.parts[k].kind),
                           id_list(s.parts[k].strokes, "+"));
   text += list;
-  if (s.report.filled_gaps)
-    text += fmt::format("; {} gap{} between parts filled", s.report.filled_gaps, s.report.filled_gaps == 1 ? "" : "s");
+  const std::size_t gaps = s.report.filled_gaps - s.report.enclosed_areas;
+  if (s.report.enclosed_areas)
+    text += fmt::format("; {} area{} the lines enclose filled", s.report.enclosed_areas, s.report.enclosed_areas == 1 ? "" : "s");
+  if (gaps) text += fmt::format("; {} gap{} between parts filled", gaps, gaps == 1 ? "" : "s");
   std::vector<int> grooves, dots;
   for (const auto& m : s.strokes) {
     if (m.role == StrokeRole::groove) grooves.push_back(m.stroke);

@@ -139,3 +139,251 @@ TEST_P(HumanDrawings, EveryDrawingIsAClosedManifoldWithItsParts) {
 
 INSTANTIATE_TEST_SUITE_P(QuickDraw, HumanDrawings,
                          ::testing::Values("airplane", "bird", "butterfly", "flower", "house", "mug", "octopus", "tree"));
+
+// ---- each rule, on drawings of our own (canvas pixels, y down)
+
+namespace {
+
+struct Drawn {
+  std::vector<std::vector<Vec2>> strokes;
+  std::vector<Tool> tools;
+  Drawn& add(std::vector<Vec2> s, Tool t = Tool::pen) {
+    strokes.push_back(std::move(s)), tools.push_back(t);
+    return *this;
+  }
+};
+
+Model model_of(const Drawn& d, ModelParams p = params()) {
+  test::SessionBuilder b;
+  for (std::size_t k = 0; k < d.strokes.size(); ++k) b.stroke(d.strokes[k], Phase::silhouette, d.tools[k]);
+  return build_model(b.session, p);
+}
+
+std::vector<StrokeRole> roles(const Model& m) {
+  std::vector<StrokeRole> r;
+  for (const auto& s : m.strokes) r.push_back(s.role);
+  return r;
+}
+
+// A polyline through points, open (a pen stroke from the first to the last).
+std::vector<Vec2> line(const std::vector<Vec2>& pts) { return test::polyline(pts, false); }
+
+// An arc of the circle (centre c, radius r) from angle a0 to a1 (radians, y down).
+std::vector<Vec2> arc(Vec2 c, double r, double a0, double a1) {
+  std::vector<Vec2> out;
+  const int n = std::max(8, static_cast<int>(std::abs(a1 - a0) * r / 0.5));
+  for (int k = 0; k <= n; ++k) {
+    const double a = a0 + (a1 - a0) * k / n;
+    out.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+  }
+  return out;
+}
+
+// The front surface's height above (x, y) canvas px: the largest z of the triangles over it.
+double front_height(const Model& m, Vec2 canvas_pt, CanvasSize c = {}) {
+  const Vec2 p = canvas_to_mesh(canvas_pt, c);
+  double best = -1e300;
+  for (const auto& t : m.mesh.triangles) {
+    const auto a = m.mesh.vertices[t[0]], b = m.mesh.vertices[t[1]], d = m.mesh.vertices[t[2]];
+    const double den = (b[1] - d[1]) * (a[0] - d[0]) + (d[0] - b[0]) * (a[1] - d[1]);
+    if (std::abs(den) < 1e-12) continue;
+    const double l1 = ((b[1] - d[1]) * (p.x - d[0]) + (d[0] - b[0]) * (p.y - d[1])) / den;
+    const double l2 = ((d[1] - a[1]) * (p.x - d[0]) + (a[0] - d[0]) * (p.y - d[1])) / den;
+    const double l3 = 1 - l1 - l2;
+    if (l1 < -1e-9 || l2 < -1e-9 || l3 < -1e-9) continue;
+    best = std::max(best, l1 * a[2] + l2 * b[2] + l3 * d[2]);
+  }
+  return best;
+}
+
+}  // namespace
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+// An apple and its stem: the stem, an open stroke with one end on the apple, is a tube
+// attached to it; one piece, no hole.
+TEST(Drawings, AppleWithAStem) {
+  const Model m = model_of(Drawn{}.add(test::circle({512, 420}, 180)).add(line({{512, 250}, {520, 200}, {540, 160}})));
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline, StrokeRole::tube));
+  ASSERT_EQ(m.parts.size(), 2u);
+  EXPECT_EQ(m.parts[1].kind, PartKind::tube);
+  EXPECT_EQ(m.parts[1].parent, 0);
+  test::expect_closed_manifold(m.mesh, 1, 0);
+  // The stem stands above the apple's outline: there is surface at its tip.
+  EXPECT_GT(front_height(m, {535, 170}), 0.0);
+}
+
+// A cat's face: ears drawn over the head (overlapping outlines: one piece), eyes inside
+// (raised parts: the surface is higher there than beside them), a mouth inside (a groove:
+// lower there than beside it).
+TEST(Drawings, CatFaceWithEarsEyesAndMouth) {
+  const auto ear = [](double x) {
+    return test::polyline({{x - 70, 300}, {x, 150}, {x + 70, 300}});
+  };
+  const Drawn d = Drawn{}
+                      .add(test::circle({512, 420}, 200))
+                      .add(ear(400))
+                      .add(ear(624))
+                      .add(test::circle({440, 380}, 28))
+                      .add(test::circle({584, 380}, 28))
+                      .add(line({{450, 500}, {512, 530}, {574, 500}}));
+  const Model m = model_of(d);
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline, StrokeRole::outline, StrokeRole::outline, StrokeRole::raised,
+                                    StrokeRole::raised, StrokeRole::groove));
+  test::expect_closed_manifold(m.mesh, 1, 0);
+  EXPECT_GT(front_height(m, {440, 380}), front_height(m, {440, 440}));  // an eye stands out
+  EXPECT_LT(front_height(m, {512, 530}), front_height(m, {512, 560}));  // the mouth is cut in
+  EXPECT_GT(front_height(m, {400, 170}), 0.0);                          // an ear's tip is there
+}
+
+// A snowman: two overlapping balls are one piece whose volume is less than the two balls'
+// (they share the overlap) and more than either alone.
+TEST(Drawings, SnowmanOfTwoOverlappingBalls) {
+  const Model both = model_of(Drawn{}.add(test::circle({512, 520}, 160)).add(test::circle({512, 290}, 110)));
+  const Model low = model_of(Drawn{}.add(test::circle({512, 520}, 160)));
+  const Model high = model_of(Drawn{}.add(test::circle({512, 290}, 110)));
+  EXPECT_THAT(roles(both), ElementsAre(StrokeRole::outline, StrokeRole::outline));
+  const double v = test::expect_closed_manifold(both.mesh, 1, 0).volume;
+  const double v_low = analyze(low.mesh).volume, v_high = analyze(high.mesh).volume;
+  EXPECT_GT(v, v_low);
+  EXPECT_LT(v, v_low + v_high);
+}
+
+// A hand left open at the wrist: closed by a straight edge across the wrist (the gap is
+// small against the outline), one piece, no hole.
+TEST(Drawings, HandOpenAtTheWrist) {
+  const std::vector<Vec2> corners = {{640, 700}, {660, 420}, {760, 330}, {730, 300}, {640, 370}, {640, 150},
+                                     {600, 150}, {590, 350}, {570, 110}, {530, 110}, {520, 340}, {500, 120},
+                                     {460, 120}, {460, 350}, {430, 170}, {390, 170}, {400, 420}, {380, 700}};
+  const Model m = model_of(Drawn{}.add(line(corners)));
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline));
+  EXPECT_THAT(m.strokes[0].note, HasSubstr("gap of 260 px closed"));
+  test::expect_closed_manifold(m.mesh, 1, 0);
+}
+
+// A leaf with a stem sticking out of its tip and a vein inside.
+TEST(Drawings, LeafWithAStemAndAVein) {
+  const auto leaf = test::dense_curve(
+      [](double t) {
+        const double a = 2 * M_PI * t;
+        return Vec2{512 + 260 * std::cos(a), 384 + 110 * std::sin(a) * std::abs(std::sin(a))};
+      },
+      1400);
+  const Model m = model_of(Drawn{}.add(leaf).add(line({{760, 384}, {860, 360}})).add(line({{300, 384}, {700, 384}})));
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline, StrokeRole::tube, StrokeRole::groove));
+  test::expect_closed_manifold(m.mesh, 1, 0);
+}
+
+// An outline drawn in four strokes with gaps of up to 16 px between them: one part.
+TEST(Drawings, OutlineInFourStrokesWithGaps) {
+  const Vec2 c{512, 384};
+  Drawn d;
+  d.add(arc(c, 200, 0.05, 1.5)).add(arc(c, 200, 1.6, 3.1)).add(arc(c, 200, 3.18, 4.65)).add(arc(c, 200, 4.72, 6.2));
+  const Model m = model_of(d);
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::joined, StrokeRole::joined, StrokeRole::joined, StrokeRole::joined));
+  ASSERT_EQ(m.parts.size(), 1u);
+  EXPECT_EQ(m.parts[0].strokes.size(), 4u);
+  test::expect_closed_manifold(m.mesh, 1, 0);
+  // The disk, not a piece of it: its area within the polygon's inscribed sag and the gaps.
+  const double area = std::abs(signed_area(m.parts[0].region.loops[0]));
+  EXPECT_NEAR(area, M_PI * 200 * 200, 0.02 * M_PI * 200 * 200);
+}
+
+// An outline that overshoots its start by a quarter turn: trimmed at the crossing, one
+// part, no sliver, no hole.
+TEST(Drawings, OutlineOvershootingItsStart) {
+  const Model m = model_of(Drawn{}.add(arc({512, 384}, 200, 0, 2 * M_PI + 1.6)));
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline));
+  EXPECT_THAT(m.strokes[0].note, HasSubstr("overshoot"));
+  test::expect_closed_manifold(m.mesh, 1, 0);
+  EXPECT_NEAR(std::abs(signed_area(m.parts[0].region.loops[0])), M_PI * 200 * 200, 0.02 * M_PI * 200 * 200);
+}
+
+// A small loop where an egg's outline crosses itself: it fills (the union of the loops),
+// never a hole; a tap is ignored with a note.
+TEST(Drawings, TinyLoopAtACrossingAndADot) {
+  std::vector<Vec2> egg = arc({512, 384}, 200, 0, 2 * M_PI);
+  // A little curl of radius 12 px on the right side.
+  for (const Vec2& p : arc({700, 384}, 12, M_PI, 3 * M_PI)) egg.insert(egg.begin() + 1, p);
+  const Model m = model_of(Drawn{}.add(egg).add({{900, 100}, {901, 101}}));
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline, StrokeRole::dot));
+  EXPECT_THAT(m.strokes[1].note, HasSubstr("ignored"));
+  test::expect_closed_manifold(m.mesh, 1, 0);
+}
+
+// Holes on purpose: an outline drawn with the eraser end inside a part, or any outline
+// inside a part with --inner holes (unless it is smaller than a brush).
+TEST(Drawings, HolesOnlyOnPurpose) {
+  const Drawn ring = Drawn{}.add(test::circle({512, 384}, 250)).add(test::circle({512, 384}, 110));
+  EXPECT_THAT(roles(model_of(ring)), ElementsAre(StrokeRole::outline, StrokeRole::raised));
+  test::expect_closed_manifold(model_of(ring).mesh, 1, 0);
+  ModelParams holes = params();
+  holes.inner_holes = true;
+  const Model with = model_of(ring, holes);
+  EXPECT_THAT(roles(with), ElementsAre(StrokeRole::outline, StrokeRole::hole));
+  test::expect_closed_manifold(with.mesh, 1, 1);
+  const Drawn speck = Drawn{}.add(test::circle({512, 384}, 250)).add(test::circle({512, 384}, 12));
+  EXPECT_THAT(roles(model_of(speck, holes)), ElementsAre(StrokeRole::outline, StrokeRole::raised));
+  const Drawn erased = Drawn{}.add(test::circle({512, 384}, 250)).add(test::circle({512, 384}, 110), Tool::eraser);
+  EXPECT_THAT(roles(model_of(erased)), ElementsAre(StrokeRole::outline, StrokeRole::hole));
+}
+
+// An open stroke whose both ends are on a part is closed against it (a leg, an ear): one
+// piece with the part, no hole where it meets the part.
+TEST(Drawings, OpenStrokeWithBothEndsOnAPartIsClosedAgainstIt) {
+  const Model m = model_of(Drawn{}.add(test::circle({512, 384}, 180)).add(line({{640, 510}, {760, 640}, {560, 700}, {540, 560}})));
+  EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline, StrokeRole::attached));
+  test::expect_closed_manifold(m.mesh, 1, 0);
+}
+
+// The model does not depend on how the drawing is turned: an ellipse upright and turned
+// by 30° have the same volume within 1 % (the sweep's was 12 % apart).
+TEST(Drawings, TurningTheDrawingDoesNotChangeTheModel) {
+  const auto ellipse = [](double turn) {
+    return test::dense_curve(
+        [=](double t) {
+          const double a = 2 * M_PI * t, x = 260 * std::cos(a), y = 120 * std::sin(a);
+          return Vec2{512 + x * std::cos(turn) - y * std::sin(turn), 384 + x * std::sin(turn) + y * std::cos(turn)};
+        },
+        1300);
+  };
+  ModelParams p = params(1);
+  const double upright = analyze(model_of(Drawn{}.add(ellipse(0)), p).mesh).volume;
+  const double turned = analyze(model_of(Drawn{}.add(ellipse(M_PI / 6)), p).mesh).volume;
+  EXPECT_NEAR(turned / upright, 1.0, 0.01);
+}
+
+// A smooth outline gives a smooth surface: along the line across a circle's model (IC 1:
+// a sphere), the mesh's vertex normals stay within 2° of the exact sphere's inside 80 %
+// of the radius, whatever the grid (a cut-cell grid's error is O(h/r)); the sweep's ribs
+// put its normals several degrees off.
+TEST(Drawings, SmoothOutlineSmoothSurface) {
+  ModelParams p = params(1);
+  p.inflate.ic = 1.0;
+  const Drawn disk = Drawn{}.add(test::circle({512, 384}, 200));
+  auto spread = [&](InflateMethod method) {
+    p.method = method;
+    const Model m = model_of(disk, p);
+    std::vector<Vec3> n(m.mesh.vertices.size(), Vec3(0, 0, 0));
+    for (const auto& t : m.mesh.triangles) {
+      const Vec3 a = m.mesh.vertices[t[0]], b = m.mesh.vertices[t[1]], c = m.mesh.vertices[t[2]];
+      const Vec3 f = OpenMesh::cross(b - a, c - a);  // area-weighted
+      for (int q = 0; q < 3; ++q) n[t[q]] += f;
+    }
+    double worst = 0;
+    const Vec2 centre = canvas_to_mesh({512, 384}, {});
+    for (std::size_t k = 0; k < m.mesh.vertices.size(); ++k) {
+      const Vec3 v = m.mesh.vertices[k];
+      const double dx = v[0] - centre.x, dy = v[1] - centre.y;
+      if (v[2] <= 0 || std::abs(dy) > 3 || std::hypot(dx, dy) > 0.8 * 200) continue;
+      const Vec3 exact = (v - Vec3(centre.x, centre.y, 0)).normalized();
+      worst = std::max(worst, std::acos(std::clamp(double(OpenMesh::dot(n[k].normalized(), exact)), -1.0, 1.0)) * 180 / M_PI);
+    }
+    return worst;
+  };
+  const double general = spread(InflateMethod::automatic), sweep = spread(InflateMethod::sweep);
+  EXPECT_LT(general, 2.0);
+  EXPECT_GT(sweep, general);
+  std::printf("normals off the sphere's: auto (general) %.2f°, sweep %.2f°\n", general, sweep);
+}

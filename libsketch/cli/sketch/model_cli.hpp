@@ -27,6 +27,8 @@ struct ModelOptions {
   std::string brush = "medium";
   bool no_shading = false, emboss = false, both_sides = false;
   std::string displace = "z";
+  std::string inner = "raised";
+  double raised = defaults.inflate.raised;
 };
 
 // Adds the model options to a command.
@@ -37,7 +39,10 @@ inline void add_model_options(CLI::App& app, ModelOptions& o) {
   app.add_option("--tec", o.tec, "Triangulation Edge Constant, px (default: the SLS)");
   app.add_option("--ic", o.ic, "Inflation Constant (0 flat, 1 round)")->capture_default_str();
   app.add_option("--thickness", o.thickness, "Slab thickness when IC = 0, px")->capture_default_str();
-  app.add_option("--inflate", o.inflate, "auto (sweep where it can, else general), sweep or general")
+  app.add_option("--inflate", o.inflate, "auto (the general method), sweep (the thesis's, separate outlines only) or general")
+      ->capture_default_str();
+  app.add_option("--inner", o.inner, "Closed strokes inside a part: raised (parts on it) or holes")->capture_default_str();
+  app.add_option("--raised", o.raised, "Height of a raised part over its part, times its own inflation")
       ->capture_default_str();
   app.add_option("--depth", o.depth, "Height-field depth D, px (Eq. 3.4)")->capture_default_str();
   app.add_option("--light", o.light, "SFS light direction X,Y,Z")->capture_default_str();
@@ -61,7 +66,10 @@ inline ModelParams model_params(const ModelOptions& o) {
   ModelParams p;
   p.canvas = parse_canvas_size(o.canvas);
   p.irc_px = o.irc;
-  p.inflate = {o.sls, o.tec > 0 ? o.tec : o.sls, o.ic, o.thickness};
+  p.inflate = {o.sls, o.tec > 0 ? o.tec : o.sls, o.ic, o.thickness, o.raised};
+  if (o.inner != "raised" && o.inner != "holes") throw std::invalid_argument("--inner must be raised or holes");
+  p.inner_holes = o.inner == "holes";
+  if (!std::isfinite(o.raised) || o.raised < 0) throw std::invalid_argument("--raised must be >= 0");
   p.method = parse_inflate_method(o.inflate);
   p.shading.enabled = !o.no_shading;
   p.shading.brush = parse_brush(o.brush);

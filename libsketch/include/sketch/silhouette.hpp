@@ -38,7 +38,8 @@ struct SilhouetteReport {
   std::size_t resampled_points = 0;
   std::size_t crossings = 0;        // self-crossings split
   std::size_t dropped_loops = 0;    // tiny loops (overshoot at the closing point) removed
-  std::size_t filled_gaps = 0;      // small gaps enclosed by crossing parts, filled
+  std::size_t filled_gaps = 0;      // areas filled: small gaps between parts, and areas open strokes enclose
+  std::size_t enclosed_areas = 0;   // of those, areas that open strokes alone enclose (a house drawn as lines)
 };
 
 // What one silhouette stroke became. Every stroke of the silhouette phase gets one.
