@@ -93,8 +93,36 @@ void BM_InflateGeneral(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(tris);
 }
 
+// A drawing of several parts (issue 19): a cat's head, two ears over it, two eyes
+// (raised), a mouth (a groove) and four whiskers (tubes), at SLS 1 (default), 2 and 4:
+// interpretation and inflation of all parts. Target: within the single outline's times
+// above (the star).
+void BM_InflateDrawing(benchmark::State& state) {
+  test::SessionBuilder b;
+  b.stroke(test::circle({512, 430}, 230));
+  for (double x : {390.0, 634.0}) b.stroke(test::polyline({{x - 80, 300}, {x, 120}, {x + 80, 300}}));
+  b.stroke(test::circle({430, 390}, 30)).stroke(test::circle({594, 390}, 30));
+  b.stroke(test::polyline({{450, 520}, {512, 550}, {574, 520}}, false));
+  for (double y : {470.0, 500.0}) {
+    b.stroke(test::polyline({{300, y}, {160, y - 20}}, false));
+    b.stroke(test::polyline({{724, y}, {864, y - 20}}, false));
+  }
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = static_cast<double>(state.range(0));
+  p.shading.enabled = false;
+  std::size_t tris = 0, parts = 0;
+  for (auto _ : state) {
+    Model m = build_model(b.session, p);
+    tris = m.mesh.triangles.size(), parts = m.parts.size();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["triangles"] = static_cast<double>(tris);
+  state.counters["parts"] = static_cast<double>(parts);
+}
+
 }  // namespace
 
+BENCHMARK(BM_InflateDrawing)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InflateGeneral)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Silhouette)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_InflateIndexed)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);

@@ -6,6 +6,10 @@ pkg_check_modules(LIBWACOM REQUIRED IMPORTED_TARGET libwacom)
 # The device table is data: embed hid/data/devices.json (re-generated when it changes).
 file(READ ${SKETCH_DEVICE_TABLE} SKETCH_DEVICE_TABLE_JSON)
 configure_file(src/device_table_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp @ONLY)
+# One raw string literal of the whole table (~240 kB): beyond the 64 K that -Wpedantic
+# (clang) warns about, and every compiler we build with takes it.
+set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp PROPERTIES COMPILE_OPTIONS
+                            "-Wno-overlength-strings")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SKETCH_DEVICE_TABLE})
 
 add_library(sketch_hid

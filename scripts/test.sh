@@ -27,5 +27,5 @@ echo "package: $deb installed and ran"
 
 echo "=== fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-30} s each"
 cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-30}" >/dev/null
-cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace
+cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace fuzz_drawing
 ctest --preset fuzz -j "$jobs" --output-on-failure

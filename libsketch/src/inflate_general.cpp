@@ -55,12 +55,29 @@ struct Grid {
   }
   // A grid with a given origin and size (the coarser levels of the multigrid: every other
   // node of the finer one).
+  // A grid with a given origin and size: the coarser levels of the multigrid (every other
+  // node of the finer one) and a part's own grid (its bounding box on the drawing's grid).
+  // Only solved on, never meshed: its snapping need not keep the topology.
   Grid(const Domain& loops, double spacing, double ox, double oy, int cols, int rows)
       : x0(ox), y0(oy), h(spacing), nx(cols), ny(rows) {
-    scan(loops);
+    scan(loops, false);
   }
 
-  void scan(const Domain& loops) {
+  void scan(const Domain& loops, bool keep_topology = true) {
+    scan_raw(loops);
+    if (!keep_topology) return snap_to_outline(loops, false);
+    // Snapping keeps the domain's pieces and holes — except where a node is the only link
+    // to a diagonal neighbour through a saddle cell. Rare (thin diagonal necks); when it
+    // happens, snap again without taking such nodes out.
+    const auto before = topology(loops);
+    snap_to_outline(loops, false);
+    if (topology(loops) != before) {
+      scan_raw(loops);
+      snap_to_outline(loops, true);
+    }
+  }
+
+  void scan_raw(const Domain& loops) {
     inside.assign(std::size_t(nx) * ny, 0);
     cross_h.assign(std::size_t(nx) * ny, kNone);
     cross_v.assign(std::size_t(nx) * ny, kNone);
@@ -100,17 +117,6 @@ struct Grid {
       for (int i = 0; i + 1 < nx; ++i)
         if (inside[id(i, j)] != inside[id(i + 1, j)] && std::isnan(cross_h[id(i, j)]))
           cross_h[id(i, j)] = 0.5 * (x(i) + x(i + 1));
-    // Snapping keeps the domain's pieces and holes — except where a node is the only link
-    // to a diagonal neighbour through a saddle cell. Rare (thin diagonal necks); when it
-    // happens, snap again without taking such nodes out.
-    const std::vector<std::uint8_t> raw_inside = inside;
-    const std::vector<double> raw_h = cross_h, raw_v = cross_v;
-    const auto before = topology(loops);
-    snap_to_outline(loops, false);
-    if (topology(loops) != before) {
-      inside = raw_inside, cross_h = raw_h, cross_v = raw_v;
-      snap_to_outline(loops, true);
-    }
   }
 
   // Pieces of the inside nodes (4-connected, and diagonally through a saddle cell whose

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <map>
+#include <random>
 
 #include "sketch/model.hpp"
 #include "sketch/quickdraw.hpp"
@@ -386,4 +387,71 @@ TEST(Drawings, SmoothOutlineSmoothSurface) {
   EXPECT_LT(general, 2.0);
   EXPECT_GT(sweep, general);
   std::printf("normals off the sphere's: auto (general) %.2f°, sweep %.2f°\n", general, sweep);
+}
+
+// Random drawings — star-shaped polygons with spikes, circles drawn with a mouse's pixel
+// steps and jitter, figure eights, scribbles of one to four strokes, retraced lines — at
+// grid spacings 2 to 4: each gives a closed, oriented manifold or one clear sentence.
+// (tests/fuzz/fuzz_drawing.cpp does the same with libFuzzer's inputs.)
+TEST(Drawings, RandomDrawingsGiveAManifoldOrOneSentence) {
+  std::mt19937 rng(20261216);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::size_t models = 0, refused = 0;
+  for (int n = 0; n < 120; ++n) {
+    Drawn d;
+    const int kind = n % 5;
+    const Vec2 c{300 + 400 * u(rng), 250 + 250 * u(rng)};
+    const double R = 60 + 200 * u(rng);
+    if (kind == 0) {  // a star-shaped polygon with spikes
+      std::vector<Vec2> corners;
+      const int k = 5 + static_cast<int>(u(rng) * 35);
+      for (int q = 0; q < k; ++q) {
+        const double a = 2 * M_PI * q / k, r = R * (0.3 + 0.7 * u(rng));
+        corners.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+      }
+      d.add(test::polyline(corners));
+    } else if (kind == 1) {  // a circle by mouse: integer pixels, jitter
+      std::vector<Vec2> pts;
+      for (const Vec2& p : test::circle(c, R))
+        pts.push_back({std::round(p.x + 3 * (u(rng) - 0.5)), std::round(p.y + 3 * (u(rng) - 0.5))});
+      d.add(pts);
+    } else if (kind == 2) {  // a figure eight, possibly with its lobes overlapping
+      const double w = 0.5 + u(rng);
+      d.add(test::dense_curve([&](double t) {
+        const double a = 2 * M_PI * t;
+        return Vec2{c.x + R * std::sin(a), c.y + w * 0.5 * R * std::sin(2 * a)};
+      }, 4 * R));
+    } else if (kind == 3) {  // scribbles: random walks
+      const int strokes = 1 + static_cast<int>(u(rng) * 4);
+      for (int s = 0; s < strokes; ++s) {
+        std::vector<Vec2> walk{{c.x + R * (u(rng) - 0.5), c.y + R * (u(rng) - 0.5)}};
+        const int steps = 10 + static_cast<int>(u(rng) * 150);
+        double dir = 2 * M_PI * u(rng);
+        for (int q = 0; q < steps; ++q) {
+          dir += (u(rng) - 0.5) * 1.5;
+          walk.push_back({walk.back().x + 6 * std::cos(dir), walk.back().y + 6 * std::sin(dir)});
+        }
+        d.add(test::polyline(walk, false));
+      }
+    } else {  // an outline with a line retraced into it and back (a slit)
+      auto pts = test::circle(c, R);
+      const std::size_t at = pts.size() / 3;
+      std::vector<Vec2> slit;
+      for (int q = 0; q <= 40; ++q) slit.push_back(pts[at] + (q / 40.0 * 0.6) * (c - pts[at]));
+      for (int q = 40; q >= 0; --q) slit.push_back(pts[at] + (q / 40.0 * 0.6) * (c - pts[at]));
+      pts.insert(pts.begin() + static_cast<std::ptrdiff_t>(at), slit.begin(), slit.end());
+      d.add(pts);
+    }
+    const double sls = 2 + (n % 3);
+    SCOPED_TRACE("drawing " + std::to_string(n) + ", SLS " + std::to_string(sls));
+    try {
+      const Model m = model_of(d, params(sls));
+      test::expect_closed_manifold_any(m.mesh);
+      ++models;
+    } catch (const ModelError& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+      ++refused;
+    }
+  }
+  EXPECT_GT(models, 110u) << refused << " refused";
 }
