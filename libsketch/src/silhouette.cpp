@@ -290,10 +290,12 @@ void fill_small_holes(Silhouette& s, double irc, double D) {
     if (p.kind == PartKind::hole) d.sub.push_back(&p.region);
     else if (p.kind != PartKind::raised) d.add.push_back(&p.region);
   }
+  if (d.add.empty()) return;  // only raised parts and holes of parts that are not there
   double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
   for (const Region* r : d.add)
     for (const auto& l : r->loops)
       for (const Vec2& v : l) lx = std::min(lx, v.x), ly = std::min(ly, v.y), hx = std::max(hx, v.x), hy = std::max(hy, v.y);
+  if (!(hx >= lx && hy >= ly)) return;
   const double h = std::max(1.0, 0.25 * irc);  // raster spacing
   const int nx = static_cast<int>((hx - lx) / h) + 3, ny = static_cast<int>((hy - ly) / h) + 3;
   if (std::size_t(nx) * std::size_t(ny) > 64u << 20) return;  // absurd extents: leave it

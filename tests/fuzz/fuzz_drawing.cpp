@@ -17,7 +17,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::string json = "{\"word\":\"fuzz\",\"drawing\":[";
   std::size_t pos = 0, strokes = 0;
   while (pos < size && strokes < 24) {
-    const std::size_t n = std::min<std::size_t>(data[pos++] % 64 + 1, (size - pos) / 2);
+    const std::size_t count = data[pos] % 64 + 1;
+    ++pos;
+    const std::size_t n = std::min<std::size_t>(count, (size - pos) / 2);
     if (n == 0) break;
     std::string xs, ys;
     for (std::size_t k = 0; k < n; ++k, pos += 2) {
@@ -35,7 +37,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   ModelParams p;
-  p.inflate.sls_px = p.inflate.tec_px = 4;  // the live preview's spacing: fast, and the coarsest grid
+  p.canvas = {256, 192};  // small grids: many inputs a second; the drawing still spans ~160 px
+  p.irc_px = 3;
+  p.inflate.sls_px = p.inflate.tec_px = 1.5;
   p.shading.enabled = false;
   Model m;
   try {
