@@ -7,6 +7,9 @@ add_library(sketch_model
   src/inflate_general.cpp
   src/indexed_mesh.cpp
   src/trimesh.cpp
+  src/export.cpp
+  src/gltf.cpp
+  src/simplify.cpp
   src/image.cpp
   src/shading/canvas.cpp
   src/shading/sfs.cpp
@@ -21,8 +24,10 @@ target_include_directories(sketch_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(sketch_model PUBLIC _USE_MATH_DEFINES)
+find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)
 target_link_libraries(sketch_model PUBLIC sketch_proto OpenMeshCore
-                      PRIVATE PkgConfig::STB PkgConfig::PNG sketch_warnings)
+                      PRIVATE PkgConfig::STB PkgConfig::PNG TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer sketch_warnings)
 
 # The programs' global allocation functions: large blocks through the same huge-page
 # allocator as the mesh buffers (sketch/huge_pages.hpp). Linked into executables only,

@@ -23,6 +23,17 @@ else
   $sudo apt-get update -qq
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
+# npm: Debian's package, unless the machine's Node.js brings its own (NodeSource's does,
+# and conflicts with Debian's).
+if ! command -v npm >/dev/null; then
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get install -y -qq --no-install-recommends npm
+fi
+# The tests' npm packages (the glTF validator, <model-viewer>), as the lock file pins them.
+if [[ ! -f "$here/tests/npm/node_modules/.package-lock.json" ]] ||
+   [[ "$here/tests/npm/package-lock.json" -nt "$here/tests/npm/node_modules/.package-lock.json" ]]; then
+  npm ci --prefix "$here/tests/npm" --no-audit --no-fund --loglevel=error >/dev/null
+fi
 # The live tests' guest kernel: downloaded from Debian's archive once, never installed.
 if ! $sudo "$here/scripts/guest-kernel.sh" >/dev/null; then
   $sudo apt-get update -qq

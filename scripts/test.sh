@@ -7,6 +7,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs="$(nproc)"
 # The live tests (QEMU + uhid) fail instead of skipping when something they need is missing.
 export SKETCH_REQUIRE_LIVE=1
+# So do the glTF validator and browser tests (npm packages from tests/npm, Chromium).
+export SKETCH_REQUIRE_NPM=1
 for preset in release asan; do
   echo "=== $preset: configure and build"
   cmake --preset "$preset" -DSKETCH_BUILD_TESTS=ON >/dev/null

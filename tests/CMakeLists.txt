@@ -103,6 +103,11 @@ target_compile_definitions(live_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sket
                            USBIP_TABLET_BINARY="$<TARGET_FILE:usbip-tablet>")
 add_dependencies(live_tests sketchd sketch_cli uhid-replay usbip-tablet)
 
+# glTF/GLB against the Khronos validator (npm, tests/npm).
+add_test(NAME tools.gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gltf_validator_test.sh
+         $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gltf)
+set_tests_properties(tools.gltf_validator PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:")
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})
@@ -125,6 +130,10 @@ sketch_cli_test(mesh_example 0 ARGS mesh ${EX}/almond.jsonl -o ${CLI_OUT}/almond
                 OUT "closed manifold \\(euler 2, 1 part\\).*shading strokes moved")
 sketch_cli_test(mesh_every_format 0 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/disk.stl --sls 4 --tec 4 --ic 1
                 OUT "disk.stl: .*closed manifold")
+sketch_cli_test(mesh_glb_for_sharing 0 ARGS mesh ${EX}/fish.jsonl -o ${CLI_OUT}/fish.glb --sls 2 --quantize --texture
+                --max-bytes 2000000 OUT "fish.glb: .*closed manifold.*simplify")
+sketch_cli_test(mesh_cannot_fit 1 ARGS mesh ${EX}/disk.jsonl -o ${CLI_OUT}/x.glb --sls 4 --max-bytes 100
+                ERR "cannot fit the model into 100 bytes")
 sketch_cli_test(mesh_heightfield 0 ARGS mesh ${EX}/almond.jsonl -o ${CLI_OUT}/a.ply --sls 3 --tec 3
                 --heightfield ${CLI_OUT}/a.pfm --emboss --displace normal --both-sides --brush large
                 OUT "closed manifold")

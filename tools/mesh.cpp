@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "sketch/image.hpp"
 #include "sketch/model_cli.hpp"
+#include "sketch/export.hpp"
 #include "sketch/trimesh.hpp"
 
 namespace sketch::tools {
@@ -15,26 +16,37 @@ namespace {
 
 struct MeshOptions {
   std::string session, output, heightfield;
+  std::size_t max_triangles = 0, max_bytes = 0;
+  bool quantize = false, texture = false;
   cli::ModelOptions model;
 };
 
 int run_mesh(const MeshOptions& o) {
   auto t0 = Clock::now();
   const ModelParams params = cli::model_params(o.model);
-  if (!is_supported_mesh_extension(o.output))
-    throw MeshIOError(fmt::format("{}: output must end in .obj, .ply, .stl or .off", o.output));
+  const auto format = mesh_format_of(o.output);
+  if (!format) throw MeshIOError(fmt::format("{}: the output must end in one of {}", o.output, mesh_format_list()));
 
   Session session = read_session_file(o.session);
   const double read_ms = ms_since(t0);
   Model model = build_model(session, params);
 
+  // For sharing: fewer triangles (the rim kept), or a file size.
   t0 = Clock::now();
-  TriMesh mesh = to_trimesh(model.mesh);
-  const double openmesh_ms = ms_since(t0);
+  ExportOptions eo;
+  eo.quantize = o.quantize;
+  eo.canvas_width = params.canvas.width, eo.canvas_height = params.canvas.height;
+  if (o.texture && !model.canvas.pixels.empty()) eo.canvas_texture = &model.canvas;
+  eo.extras = {{"generator", "sketch mesh"}, {"session", o.session}, {"parameters", cli::describe(o.model)},
+               {"drawing", model.interpretation}};
+  const std::size_t built = model.mesh.triangles.size();
+  if (o.max_triangles) model.mesh = simplify(model.mesh, o.max_triangles);
+  if (o.max_bytes) model.mesh = fit_to_bytes(model.mesh, *format, o.max_bytes, eo);
+  const double simplify_ms = ms_since(t0);
 
   t0 = Clock::now();
   if (auto dir = std::filesystem::path(o.output).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
-  write_mesh(mesh, o.output);
+  export_mesh(model.mesh, o.output, eo);
   const double write_ms = ms_since(t0);
 
   if (!o.heightfield.empty()) {
@@ -44,7 +56,8 @@ int run_mesh(const MeshOptions& o) {
   const MeshReport r = analyze(model.mesh);
   std::string stages = fmt::format("read {:.1f}", read_ms);
   for (const auto& s : model.timings) stages += fmt::format(", {} {:.1f}", s.stage, s.ms);
-  stages += fmt::format(", openmesh {:.1f}, write {:.1f}", openmesh_ms, write_ms);
+  if (o.max_triangles || o.max_bytes) stages += fmt::format(", simplify {:.1f} (from {} faces)", simplify_ms, built);
+  stages += fmt::format(", write {:.1f}", write_ms);
   const std::string shading =
       model.shading_strokes == 0
           ? std::string()
@@ -68,8 +81,12 @@ Command add_mesh(CLI::App& app) {
   auto o = std::make_shared<MeshOptions>();
   auto* cmd = app.add_subcommand("mesh", "Inflate a session's silhouette into a closed mesh");
   cmd->add_option("session", o->session, "Session file (JSON Lines)")->required();
-  cmd->add_option("-o,--output", o->output, "Output mesh: .obj, .ply, .stl or .off")->required();
+  cmd->add_option("-o,--output", o->output, "Output mesh: .obj, .ply, .stl, .off, .glb or .gltf")->required();
   cli::add_model_options(*cmd, o->model);
+  cmd->add_option("--max-triangles", o->max_triangles, "Simplify to at most this many triangles (the rim kept)");
+  cmd->add_option("--max-bytes", o->max_bytes, "Simplify until the file is at most this many bytes");
+  cmd->add_flag("--quantize", o->quantize, "glTF/GLB: 16-bit positions, 8-bit normals (KHR_mesh_quantization)");
+  cmd->add_flag("--texture", o->texture, "glTF/GLB: the ink canvas as the base colour texture");
   cmd->add_option("--heightfield", o->heightfield, "Also write the height field as PFM");
   return {cmd, [o] { return run_mesh(*o); }};
 }

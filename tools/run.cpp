@@ -12,6 +12,7 @@
 #include "sketch/client.hpp"
 #include "sketch/model_cli.hpp"
 #include "sketch/session.hpp"
+#include "sketch/export.hpp"
 #include "sketch/trimesh.hpp"
 
 namespace sketch::tools {
@@ -69,19 +70,18 @@ int run_run(const RunOptions& o) {
     write_session(f, session);
   }
   t0 = Clock::now();
-  TriMesh mesh = to_trimesh(model.mesh);
-  const double om_ms = ms_since(t0);
-  t0 = Clock::now();
-  write_mesh(mesh, dir + "/model.obj");
-  write_mesh(mesh, dir + "/model.stl");
+  export_mesh(model.mesh, dir + "/model.obj");
+  export_mesh(model.mesh, dir + "/model.stl");
+  export_mesh(model.mesh, dir + "/model.glb");
   const double write_ms = ms_since(t0);
   const MeshReport r = analyze(model.mesh);
   std::string stages;
   for (const auto& st : model.timings) stages += fmt::format(" {} {:.1f} ms,", st.stage, st.ms);
-  fmt::print("model: {} triangles, {}, {} method; stages:{} openmesh {:.1f} ms, write {:.1f} ms\n", r.triangles,
+  fmt::print("model: {} triangles, {}, {} method; stages:{} write {:.1f} ms\n", r.triangles,
              r.closed_manifold() ? "closed manifold" : "NOT closed",
-             model.method_used == InflateMethod::sweep ? "sweep" : "general", stages, om_ms, write_ms);
-  fmt::print("wrote {0}/session.jsonl, {0}/model.obj, {0}/model.stl\n", dir);
+             model.method_used == InflateMethod::sweep ? "sweep" : "general", stages, write_ms);
+  fmt::print("drawing: {}\n", model.interpretation);
+  fmt::print("wrote {0}/session.jsonl, {0}/model.obj, {0}/model.stl, {0}/model.glb\n", dir);
   return r.closed_manifold() ? 0 : 3;
 }
 

@@ -16,6 +16,7 @@
 #include "render/renderer.hpp"
 #include "sketch/client.hpp"
 #include "sketch/model.hpp"
+#include "sketch/export.hpp"
 #include "sketch/trimesh.hpp"
 #include "window.hpp"
 
@@ -174,8 +175,8 @@ class App {
       }
       case Action::export_model: {
         if (model_.mesh.triangles.empty()) break;
-        const std::string path = fmt::format("{}/sketch-{}.obj", o_.save_dir, std::time(nullptr));
-        write_mesh(to_trimesh(model_.mesh), path);
+        const std::string path = fmt::format("{}/sketch-{}.glb", o_.save_dir, std::time(nullptr));
+        export_mesh(model_.mesh, path);
         status_ = "exported " + path;
         break;
       }

@@ -44,18 +44,7 @@ class OpenMeshMessages {
   std::streambuf* old_clog_;
 };
 
-std::string extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
-
 }  // namespace
-
-bool is_supported_mesh_extension(const std::string& path) {
-  const std::string ext = extension(path);
-  return ext == ".obj" || ext == ".ply" || ext == ".stl" || ext == ".off";
-}
 
 TriMesh to_trimesh(const IndexedMesh& in) {
   OpenMeshMessages messages;
@@ -96,21 +85,6 @@ IndexedMesh to_indexed(const TriMesh& mesh) {
     if (k == 3) out.triangles.push_back(t);
   }
   return out;
-}
-
-void write_mesh(const TriMesh& mesh, const std::string& path) {
-  const std::string ext = extension(path);
-  if (!is_supported_mesh_extension(path))
-    throw MeshIOError(fmt::format("{}: unsupported mesh format \"{}\" (use .obj, .ply, .stl or .off)",
-                                  path, ext));
-  OpenMesh::IO::Options opts;
-  if (ext == ".ply" || ext == ".stl") opts += OpenMesh::IO::Options::Binary;
-  if (ext == ".obj" || ext == ".ply") opts += OpenMesh::IO::Options::VertexNormal;
-  OpenMeshMessages messages;
-  if (!OpenMesh::IO::write_mesh(mesh, path, opts, /*precision=*/10)) {
-    std::string why = messages.text();
-    throw MeshIOError(fmt::format("{}: cannot write mesh{}{}", path, why.empty() ? "" : ": ", why));
-  }
 }
 
 TriMesh read_mesh(const std::string& path) {

@@ -85,4 +85,11 @@ inline ModelParams model_params(const ModelOptions& o) {
   return p;
 }
 
+// The options as one line ("IC 0.6, SLS 1, ..."), for files that carry them (glTF extras).
+inline std::string describe(const ModelOptions& o) {
+  return "canvas " + o.canvas + ", IRC " + std::to_string(o.irc) + ", SLS " + std::to_string(o.sls) + ", TEC " +
+         std::to_string(o.tec > 0 ? o.tec : o.sls) + ", IC " + std::to_string(o.ic) + ", inflate " + o.inflate +
+         ", inner " + o.inner + ", depth " + std::to_string(o.depth) + ", light " + o.light + ", brush " + o.brush;
+}
+
 }  // namespace sketch::cli

@@ -1,4 +1,4 @@
-// The OpenMesh structure the model lives in, and export/import through OpenMesh IO.
+// The OpenMesh structure for analysis, and reading mesh files through OpenMesh IO.
 #pragma once
 
 #include <OpenMesh/Core/IO/MeshIO.hh>  // must precede the mesh kernel headers
@@ -22,11 +22,8 @@ class MeshIOError : public std::runtime_error {
 TriMesh to_trimesh(const IndexedMesh& mesh);
 IndexedMesh to_indexed(const TriMesh& mesh);
 
-// Writes by extension: .obj, .ply (binary), .stl (binary), .off. Throws MeshIOError with
-// OpenMesh's own messages (omerr) when the write fails.
-void write_mesh(const TriMesh& mesh, const std::string& path);
+// Reads .obj, .ply, .stl, .off through OpenMesh IO (writing is sketch/export.hpp's, straight
+// from the indexed mesh). Throws MeshIOError with OpenMesh's own messages (omerr).
 TriMesh read_mesh(const std::string& path);
-
-bool is_supported_mesh_extension(const std::string& path);
 
 }  // namespace sketch
