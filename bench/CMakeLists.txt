@@ -20,3 +20,5 @@ target_link_libraries(bench_sketchd PRIVATE sketch_proto)
 target_compile_definitions(bench_sketchd PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
 add_dependencies(bench_sketchd sketchd)
+sketch_bench(bench_export bench_export.cpp)
+target_sources(bench_export PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)

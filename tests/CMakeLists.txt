@@ -108,6 +108,11 @@ add_test(NAME tools.gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tool
          $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gltf)
 set_tests_properties(tools.gltf_validator PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:")
 
+# sketch batch + sketch gallery, the page in headless Chromium.
+add_test(NAME tools.batch_and_gallery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gallery_test.sh
+         $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gallery)
+set_tests_properties(tools.batch_and_gallery PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:" RUN_SERIAL TRUE)
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})

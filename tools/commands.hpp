@@ -19,6 +19,8 @@ Command add_sfs(CLI::App& app);
 Command add_listen(CLI::App& app);
 Command add_run(CLI::App& app);
 Command add_devices(CLI::App& app);
+Command add_batch(CLI::App& app);
+Command add_gallery(CLI::App& app);
 
 using Clock = std::chrono::steady_clock;
 inline double ms_since(Clock::time_point t0) {

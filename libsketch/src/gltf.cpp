@@ -51,6 +51,26 @@ int add_accessor(tinygltf::Model& m, int view, int component, int type, std::siz
   return static_cast<int>(m.accessors.size() - 1);
 }
 
+// An output stream that appends straight to a string (no second copy through a
+// stringstream's own buffer).
+class StringSink : public std::streambuf {
+ public:
+  explicit StringSink(std::string& out) : out_(out) {}
+
+ protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    out_.append(s, static_cast<std::size_t>(n));
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (c != traits_type::eof()) out_.push_back(static_cast<char>(c));
+    return c;
+  }
+
+ private:
+  std::string& out_;
+};
+
 void png_to_vector(void* ctx, void* data, int size) {
   auto* out = static_cast<std::vector<unsigned char>*>(ctx);
   out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
@@ -64,6 +84,7 @@ std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOption
   m.asset.generator = "Sketchform";
   m.buffers.resize(1);
   const std::size_t nv = mesh.vertices.size();
+  m.buffers[0].data.reserve(nv * (o.quantize ? 12 : 24) + mesh.triangles.size() * 12 + (o.canvas_texture ? nv * 8 + (1 << 20) : 0) + 64);
   const auto normals = float_normals(mesh);
 
   double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
@@ -195,11 +216,14 @@ std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOption
     // A .gltf carries its buffer inline as a data URI (one file to share).
     m.buffers[0].uri.clear();
   }
-  std::ostringstream out;
+  std::string bytes;
+  bytes.reserve(m.buffers[0].data.size() * (binary ? 1 : 4) / (binary ? 1 : 3) + 65536);
+  StringSink sink(bytes);
+  std::ostream out(&sink);
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&m, out, /*prettyPrint=*/!binary, /*writeBinary=*/binary))
     throw MeshIOError("glTF: tinygltf could not write the model");
-  return out.str();
+  return bytes;
 }
 
 IndexedMesh import_gltf(const std::string& path);  // below

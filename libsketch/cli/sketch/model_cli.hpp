@@ -87,9 +87,18 @@ inline ModelParams model_params(const ModelOptions& o) {
 
 // The options as one line ("IC 0.6, SLS 1, ..."), for files that carry them (glTF extras).
 inline std::string describe(const ModelOptions& o) {
-  return "canvas " + o.canvas + ", IRC " + std::to_string(o.irc) + ", SLS " + std::to_string(o.sls) + ", TEC " +
-         std::to_string(o.tec > 0 ? o.tec : o.sls) + ", IC " + std::to_string(o.ic) + ", inflate " + o.inflate +
-         ", inner " + o.inner + ", depth " + std::to_string(o.depth) + ", light " + o.light + ", brush " + o.brush;
+  auto num = [](double v) {
+    std::string t = std::to_string(v);
+    while (t.find('.') != std::string::npos && (t.back() == '0' || t.back() == '.')) {
+      const bool dot = t.back() == '.';
+      t.pop_back();
+      if (dot) break;
+    }
+    return t;
+  };
+  return "canvas " + o.canvas + ", IRC " + num(o.irc) + ", SLS " + num(o.sls) + ", TEC " + num(o.tec > 0 ? o.tec : o.sls) +
+         ", IC " + num(o.ic) + ", inflate " + o.inflate + ", inner " + o.inner + ", depth " + num(o.depth) + ", light " +
+         o.light + ", brush " + o.brush;
 }
 
 }  // namespace sketch::cli
