@@ -14,7 +14,8 @@ add_library(sketch_model
   src/shading/canvas.cpp
   src/shading/sfs.cpp
   src/shading/heightfield.cpp
-  src/model.cpp)
+  src/model.cpp
+  src/live.cpp)
 # The SFS kernel: sqrt without errno so the row loop vectorizes (results are unchanged), and
 # no FMA contraction, so every clone (AVX-512, AVX2, SSE2) gives bit-identical depth.
 set_source_files_properties(src/shading/sfs.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")

@@ -26,6 +26,7 @@ sketch_test(libsketch_tests
   libsketch/inflate_test.cpp
   libsketch/inflate_general_test.cpp
   libsketch/drawings_test.cpp
+  libsketch/live_test.cpp
   libsketch/trimesh_test.cpp)
 
 sketch_test(shading_tests

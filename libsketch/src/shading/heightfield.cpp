@@ -148,79 +148,90 @@ bool turned_over(const Vec3& before, const Vec3& after) {
 
 }  // namespace
 
-ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
-                               const ApplyParams& p) {
-  ApplyReport rep;
-  if (p.depth_px == 0 || h.pixels.empty()) return rep;
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const Image& rim_distance, CanvasSize canvas,
+                   const ApplyParams& p, const std::vector<Vec3>* normals) {
+  const int side = mesh.side[i];
+  if (p.depth_px == 0 || h.pixels.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
+    return Vec3(0, 0, 0);
   const double sign = p.emboss ? 1.0 : -1.0;  // outward for emboss, inward for carving
-  std::vector<Vec3> normals;
-  if (p.displace == Displace::normal) normals = vertex_normals(mesh);
   auto hv = [&](int x, int y) -> double {
     return (x < 0 || y < 0 || x >= h.width || y >= h.height) ? 0.0 : h.at(x, y);
   };
-  std::vector<Vec3> offset(mesh.vertices.size(), Vec3(0, 0, 0));
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const int side = mesh.side[i];
-    if (mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides)) continue;
-    const Vec3& v = mesh.vertices[i];
-    const double cx = v[0], cy = canvas.height - v[1];
-    const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
-    double sum = 0;  // Eq. 3.4
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) sum += hv(fx + dx, fy + dy);
-    const double mean = sum / 9.0;
-    if (mean <= 0) continue;
-    double w = 1.0;
-    if (p.fade_px > 0) {
-      const double dist = (fx < 0 || fy < 0 || fx >= rim_distance.width || fy >= rim_distance.height)
-                              ? 0.0
-                              : rim_distance.at(fx, fy);
-      const double t = std::clamp(dist / p.fade_px, 0.0, 1.0);
-      w = t * t * (3 - 2 * t);
-    }
-    const double delta = p.depth_px * mean * w;
-    if (delta <= 0) continue;
-    if (p.displace == Displace::z) {
-      // Outward is +z on the front, −z on the back.
-      double dz = sign * delta * side;
-      if (!p.emboss) dz = side > 0 ? std::max(dz, -0.9 * v[2]) : std::min(dz, -0.9 * v[2]);
-      offset[i] = Vec3(0, 0, dz);
-    } else {
-      offset[i] = (sign * delta) * normals[i];
-    }
+  const Vec3& v = mesh.vertices[i];
+  const double cx = v[0], cy = canvas.height - v[1];
+  const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
+  double sum = 0;  // Eq. 3.4
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) sum += hv(fx + dx, fy + dy);
+  const double mean = sum / 9.0;
+  if (mean <= 0) return Vec3(0, 0, 0);
+  double w = 1.0;
+  if (p.fade_px > 0) {
+    const double dist = (fx < 0 || fy < 0 || fx >= rim_distance.width || fy >= rim_distance.height)
+                            ? 0.0
+                            : rim_distance.at(fx, fy);
+    const double t = std::clamp(dist / p.fade_px, 0.0, 1.0);
+    w = t * t * (3 - 2 * t);
   }
+  const double delta = p.depth_px * mean * w;
+  if (delta <= 0) return Vec3(0, 0, 0);
+  if (p.displace == Displace::z) {
+    // Outward is +z on the front, −z on the back.
+    double dz = sign * delta * side;
+    if (!p.emboss) dz = side > 0 ? std::max(dz, -0.9 * v[2]) : std::min(dz, -0.9 * v[2]);
+    return Vec3(0, 0, dz);
+  }
+  return (sign * delta) * (*normals)[i];
+}
 
+std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
+                          const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
+                          const std::vector<std::uint32_t>& moved) {
   // Never turn a triangle over: where one would, halve the offsets of its corners and try
   // again; after a few rounds put the remaining culprits back where they were (the
-  // undisplaced mesh has no turned triangle, so this ends). Only triangles with a moved
-  // corner can turn.
-  std::vector<std::uint8_t> moves(mesh.vertices.size(), 0);
-  for (std::size_t i = 0; i < offset.size(); ++i) moves[i] = offset[i] != Vec3(0, 0, 0);
-  std::vector<std::uint32_t> candidates;
+  // undisplaced mesh has no turned triangle, so this ends).
   std::vector<Vec3> before;
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    if (!(moves[t[0]] | moves[t[1]] | moves[t[2]])) continue;
-    candidates.push_back(static_cast<std::uint32_t>(f));
-    before.push_back(face_normal(mesh.vertices, t));
-  }
-  std::vector<std::uint32_t> moved_ids;
-  std::vector<Vec3> original;
-  for (std::size_t i = 0; i < moves.size(); ++i)
-    if (moves[i]) moved_ids.push_back(static_cast<std::uint32_t>(i)), original.push_back(mesh.vertices[i]);
+  before.reserve(candidates.size());
+  for (std::uint32_t f : candidates) before.push_back(face_normal(original, triangles[f]));
+  std::size_t limited = 0;
+  std::vector<std::uint32_t> culprits;
   for (int round = 0;; ++round) {
-    for (std::size_t k = 0; k < moved_ids.size(); ++k) mesh.vertices[moved_ids[k]] = original[k] + offset[moved_ids[k]];
-    std::vector<std::uint32_t> culprits;
+    for (std::uint32_t v : moved) vertices[v] = original[v] + offset[v];
+    culprits.clear();
     for (std::size_t c = 0; c < candidates.size(); ++c) {
-      const Triangle& t = mesh.triangles[candidates[c]];
-      if (turned_over(before[c], face_normal(mesh.vertices, t)))
+      const Triangle& t = triangles[candidates[c]];
+      if (turned_over(before[c], face_normal(vertices, t)))
         for (auto v : t) culprits.push_back(v);
     }
     if (culprits.empty()) break;
     const double scale = round < 6 ? 0.5 : 0.0;
     for (auto v : culprits) offset[v] *= scale;
-    rep.limited += culprits.size();
+    limited += culprits.size();
   }
+  return limited;
+}
+
+ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
+                               const ApplyParams& p) {
+  ApplyReport rep;
+  if (p.depth_px == 0 || h.pixels.empty()) return rep;
+  std::vector<Vec3> normals;
+  if (p.displace == Displace::normal) normals = vertex_normals(mesh);
+  std::vector<Vec3> offset(mesh.vertices.size(), Vec3(0, 0, 0));
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    offset[i] = height_offset(mesh, i, h, rim_distance, canvas, p, &normals);
+  // Only triangles with a moved corner can turn.
+  std::vector<std::uint8_t> moves(mesh.vertices.size(), 0);
+  for (std::size_t i = 0; i < offset.size(); ++i) moves[i] = offset[i] != Vec3(0, 0, 0);
+  std::vector<std::uint32_t> candidates, moved_ids;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    if (moves[t[0]] | moves[t[1]] | moves[t[2]]) candidates.push_back(static_cast<std::uint32_t>(f));
+  }
+  for (std::size_t i = 0; i < moves.size(); ++i)
+    if (moves[i]) moved_ids.push_back(static_cast<std::uint32_t>(i));
+  const MeshVector<Vec3> original = mesh.vertices;
+  rep.limited = limit_turning(mesh.vertices, original, offset, mesh.triangles, candidates, moved_ids);
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const double d = offset[i].norm();
     if (d == 0) continue;

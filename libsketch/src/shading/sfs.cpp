@@ -108,6 +108,83 @@ void sweeps(const Image& E, const Consts& c, int iterations, std::vector<T>& z0,
 
 }  // namespace
 
+namespace {
+
+Consts consts_of(const SfsParams& p) {
+  double sx = p.light.x, sy = p.light.y;
+  if (sx == 0 && sy == 0) sx = sy = 0.01;  // the reference's nudge for a frontal light
+  Consts c;
+  c.ps = sx / p.light.z;
+  c.qs = sy / p.light.z;
+  c.sqs = std::sqrt(1.0 + c.ps * c.ps + c.qs * c.qs);
+  c.wn = p.wn;
+  return c;
+}
+
+}  // namespace
+
+template <class T>
+void SfsSolver::window(const Image& E, int iterations, Rect t) {
+  const Consts c = consts_of(last_);
+  const int W = E.width, N = iterations;
+  // The region of Z⁰: the target grown N to the left and up (clipped).
+  const int rx0 = std::max(0, t.x0 - N), ry0 = std::max(0, t.y0 - N);
+  const int rw = t.x1 - rx0 + 1, rh = t.y1 - ry0 + 1;
+  const std::size_t n = std::size_t(rw) * rh;
+  std::vector<T> z0(n, T(0)), z1(n, T(0)), s0(n, T(1)), s1(n, T(1));
+  auto at = [&](int i, int j) { return std::size_t(i - ry0) * rw + (j - rx0); };
+  for (int k = 1; k <= N; ++k) {
+    // Sweep k is needed on the target grown N − k to the left and up.
+    const int cx0 = std::max(0, t.x0 - (N - k)), cy0 = std::max(0, t.y0 - (N - k));
+    for (int i = cy0; i <= t.y1; ++i) {
+      const std::size_t row = std::size_t(i) * W;
+      const T* zc = &z0[at(i, cx0)];
+      const int len = t.x1 - cx0 + 1;
+      if (i == 0) {  // row 0: p = q = 0
+        sfs_row(len, &E.pixels[row + cx0], zc, zc, zc, &s0[at(i, cx0)], &z1[at(i, cx0)], &s1[at(i, cx0)], c);
+        continue;
+      }
+      int j = cx0;
+      if (j == 0) {  // column 0: p = q = 0
+        sfs_row(1, &E.pixels[row], zc, zc, zc, &s0[at(i, 0)], &z1[at(i, 0)], &s1[at(i, 0)], c);
+        ++j;
+      }
+      if (j <= t.x1)
+        sfs_row(t.x1 - j + 1, &E.pixels[row + j], &z0[at(i, j)], &z0[at(i, j - 1)], &z0[at(i - 1, j)], &s0[at(i, j)],
+                &z1[at(i, j)], &s1[at(i, j)], c);
+    }
+    std::swap(z0, z1);
+    std::swap(s0, s1);
+  }
+  for (int i = t.y0; i <= t.y1; ++i)
+    for (int j = t.x0; j <= t.x1; ++j) out_.pixels[std::size_t(i) * W + j] = static_cast<float>(z0[at(i, j)]);
+}
+
+const Image& SfsSolver::solve_window(const Image& E, const SfsParams& p, Rect d, Rect* rewritten) {
+  const bool same = solved_ && out_.width == E.width && out_.height == E.height && p.iterations == last_.iterations &&
+                    p.precision == last_.precision && p.light.x == last_.light.x && p.light.y == last_.light.y &&
+                    p.light.z == last_.light.z && p.wn == last_.wn;
+  if (!same) {
+    if (rewritten) *rewritten = {0, 0, E.width - 1, E.height - 1};
+    return solve(E, p);
+  }
+  // What can change: the changed pixels, N − 1 right and down.
+  Rect t{std::max(0, d.x0), std::max(0, d.y0), std::min(E.width - 1, d.x1 + std::max(0, p.iterations - 1)),
+         std::min(E.height - 1, d.y1 + std::max(0, p.iterations - 1))};
+  if (rewritten) *rewritten = t;
+  if (t.x1 < t.x0 || t.y1 < t.y0 || p.iterations == 0) return out_;
+  for (int i = std::max(0, t.y0 - p.iterations); i <= t.y1; ++i)
+    for (int j = std::max(0, t.x0 - p.iterations); j <= t.x1; ++j) {
+      const float v = E.pixels[std::size_t(i) * E.width + j];
+      if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
+    }
+  if (p.precision == Precision::f32)
+    window<float>(E, p.iterations, t);
+  else
+    window<double>(E, p.iterations, t);
+  return out_;
+}
+
 const Image& SfsSolver::solve(const Image& E, const SfsParams& p) {
   if (E.width <= 0 || E.height <= 0 || E.pixels.size() != std::size_t(E.width) * E.height)
     throw SfsError("shape from shading needs a non-empty image");
@@ -116,13 +193,9 @@ const Image& SfsSolver::solve(const Image& E, const SfsParams& p) {
     throw SfsError("light must be finite with Z > 0");
   for (float v : E.pixels)
     if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
-  double sx = p.light.x, sy = p.light.y;
-  if (sx == 0 && sy == 0) sx = sy = 0.01;  // the reference's nudge for a frontal light
-  Consts c;
-  c.ps = sx / p.light.z;
-  c.qs = sy / p.light.z;
-  c.sqs = std::sqrt(1.0 + c.ps * c.ps + c.qs * c.qs);
-  c.wn = p.wn;
+  const Consts c = consts_of(p);
+  last_ = p;
+  solved_ = true;
   if (p.precision == Precision::f32)
     sweeps<float>(E, c, p.iterations, fz0_, fz1_, fs0_, fs1_, out_);
   else

@@ -54,6 +54,17 @@ struct ApplyReport {
 ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
                                const ApplyParams& params);
 
+// The pieces of apply_height_field, for the live model (sketch/live.hpp), which applies
+// them to the vertices a new stamp reaches: one vertex's offset (before limiting;
+// `normals` only for Displace::normal), and the limiting of the offsets of `moved` so
+// that none of the `candidates` triangles turns over (halving culprits' offsets, six
+// rounds, then zero). `original` are the undisplaced positions. Returns the offsets limited.
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const Image& h, const Image& rim_distance,
+                   CanvasSize canvas, const ApplyParams& params, const std::vector<Vec3>* normals);
+std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
+                          const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
+                          const std::vector<std::uint32_t>& moved);
+
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh);
 

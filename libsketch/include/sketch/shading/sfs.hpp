@@ -45,8 +45,23 @@ Image tsai_shah(const Image& brightness, const SfsParams& params);
 class SfsSolver {
  public:
   const Image& solve(const Image& brightness, const SfsParams& params);
+  // After `brightness` changed only inside columns [x0, x1] × rows [y0, y1] since the last
+  // solve (or solve_window) with the same size and parameters: the same depth a full solve
+  // would give, recomputed only where it can differ. Each Jacobi sweep reads a pixel's
+  // left and upper neighbours, so after N sweeps a change reaches N − 1 pixels right and
+  // down; the window is computed from Z⁰ on the region N pixels left and up of it, which
+  // the sweeps shrink to the window. Returns the updated depth; `rewritten` gets the
+  // rectangle of it that was recomputed (inclusive, clipped to the image).
+  struct Rect {
+    int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  };
+  const Image& solve_window(const Image& brightness, const SfsParams& params, Rect changed, Rect* rewritten = nullptr);
 
  private:
+  template <class T>
+  void window(const Image& E, int iterations, Rect target);
+  SfsParams last_{};
+  bool solved_ = false;
   std::vector<double> z0_, z1_, s0_, s1_;
   std::vector<float> fz0_, fz1_, fs0_, fs1_;
   Image out_;

@@ -1,0 +1,97 @@
+// The model that follows the pen (issue 15). A long-lived object the viewer keeps: the
+// inflated mesh of the outline, the ink canvas, its shape-from-shading depth and height
+// field, and the displaced mesh — each shading sample updates only what its brush stamp
+// reaches (the canvas rectangle of the new capsule; the depth in that rectangle plus the
+// sweeps' reach, recomputed exactly; the height field there, or everywhere when its
+// normalization moved; the vertices over it and their normals), with the result equal to
+// build_model of the same session (tested to 1e-6 px after every stroke and undo).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sketch/model.hpp"
+#include "sketch/shading/sfs.hpp"
+
+namespace sketch {
+
+class LiveModel {
+ public:
+  explicit LiveModel(ModelParams params);
+
+  // The whole drawing (load, undo, redo, a parameter or brush change, an outline
+  // finished): rebuilds what depends on what changed — the outline's mesh only when the
+  // silhouette strokes differ from the last ones, then all the ink. Throws ModelError
+  // (the last model stays).
+  void set_session(const Session& session);
+  void set_params(const ModelParams& params);  // followed by set_session
+  const ModelParams& params() const { return params_; }
+
+  // One shading stroke, sample by sample (canvas pixels, pressure in [0, 1]). Needs a
+  // model (set_session with an outline first); ink off the silhouette is dropped as
+  // build_model drops it.
+  void begin_ink(bool eraser, Vec2 at, double pressure);
+  void extend_ink(Vec2 at, double pressure);
+  void end_ink();
+
+  bool has_model() const { return has_model_; }
+  const Model& model() const { return model_; }            // mesh displaced; canvas, height field
+  const std::vector<Vec3>& normals() const { return normals_; }  // per vertex, of the displaced mesh
+
+  // What moved since the last call: every vertex (a rebuild), or these (sorted, unique).
+  struct Changes {
+    bool all = false;
+    std::vector<std::uint32_t> vertices;
+  };
+  Changes take_changes();
+
+  // How the last update went (for benchmarks and the viewer's figures).
+  struct Stats {
+    std::size_t pixels = 0, vertices = 0;  // recomputed by the last sample
+    bool renormalized = false;              // the height field's scale moved: every inked vertex redone
+  };
+  const Stats& last() const { return stats_; }
+
+ private:
+  using Rect = SfsSolver::Rect;
+  void rebuild_outline(const Session& session);
+  void reapply_all_ink(const std::vector<InkStroke>& strokes);
+  void ink_segment(Vec2 a, Vec2 b, double pa, double pb);
+  void update_window(Rect changed);  // canvas → depth → height field → vertices, in a window
+  void full_height_and_apply();
+  void renormalize();                // sign and peak of the height field from hraw_
+  void apply_vertices(const std::vector<std::uint32_t>& ids);
+  void update_normals(const std::vector<std::uint32_t>& moved);
+  std::vector<std::uint32_t> vertices_over(Rect r) const;
+
+  ModelParams params_;
+  bool has_model_ = false;
+  Model model_;
+  MeshVector<Vec3> base_;          // the undisplaced vertices
+  IndexedMesh base_mesh_;          // the undisplaced mesh (sides, rim)
+  std::vector<Vec3> offset_;       // base_ + offset_ = the displaced vertices
+  std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced
+  std::vector<Vec3> normals_;
+  std::vector<std::uint32_t> tri_start_, tri_ids_;  // vertex → incident triangles (CSR)
+  std::vector<int> vx_, vy_;       // each vertex's canvas pixel (⌊x⌋, ⌊y⌋)
+  std::vector<std::vector<std::uint32_t>> tiles_;  // vertices by 16-px tile of their pixel
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<Vec3> undisplaced_normals_;  // Displace::normal only
+  std::vector<std::vector<Vec2>> outline_key_;     // the silhouette strokes the mesh was built from
+  Image mask_, rim_distance_;
+  Image dark_, before_, stroke_ink_;  // darkness; before the current stroke; the stroke's own ink
+  Image canvas_;                      // brightness, 1 outside the silhouette: the SFS input
+  SfsSolver sfs_;
+  Image z_blank_;
+  std::vector<float> hraw_;           // sign · (Z − Z_blank) per pixel, as height_field makes it
+  std::vector<double> row_peak_;      // the largest finite hraw_ of each row
+  double signed_sum_ = 0, sign_ = 1, peak_ = 0;
+  bool inked_ = false;
+  std::optional<InkStroke> current_;
+  Changes changes_;
+  Stats stats_;
+};
+
+}  // namespace sketch

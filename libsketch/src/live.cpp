@@ -1,0 +1,464 @@
+#include "sketch/live.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sketch/shading/canvas.hpp"
+#include "sketch/shading/heightfield.hpp"
+
+namespace sketch {
+
+namespace {
+
+constexpr int kTile = 16;
+
+bool same_outline(const std::vector<std::vector<Vec2>>& a, const std::vector<std::vector<Vec2>>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].size() != b[k].size()) return false;
+    for (std::size_t i = 0; i < a[k].size(); ++i)
+      if (a[k][i].x != b[k][i].x || a[k][i].y != b[k][i].y) return false;
+  }
+  return true;
+}
+
+// What build_model's outline depends on: every silhouette stroke's points and tool.
+std::vector<std::vector<Vec2>> outline_key(const Session& s) {
+  std::vector<std::vector<Vec2>> key;
+  for (const Stroke& st : s.strokes) {
+    if (st.phase != Phase::silhouette) continue;
+    std::vector<Vec2> pts{{double(st.id), st.tool == Tool::eraser ? 1.0 : 0.0}};
+    for (const Sample& smp : st.samples) pts.push_back({smp.x, smp.y});
+    key.push_back(std::move(pts));
+  }
+  return key;
+}
+
+}  // namespace
+
+LiveModel::LiveModel(ModelParams params) : params_(std::move(params)) {}
+
+void LiveModel::set_params(const ModelParams& params) {
+  const bool outline = params.canvas.width != params_.canvas.width || params.canvas.height != params_.canvas.height ||
+                       params.irc_px != params_.irc_px || params.inner_holes != params_.inner_holes ||
+                       params.method != params_.method || params.inflate.sls_px != params_.inflate.sls_px ||
+                       params.inflate.tec_px != params_.inflate.tec_px || params.inflate.ic != params_.inflate.ic ||
+                       params.inflate.thickness_px != params_.inflate.thickness_px ||
+                       params.inflate.raised != params_.inflate.raised;
+  params_ = params;
+  if (outline) outline_key_.clear();  // the next set_session rebuilds it
+}
+
+void LiveModel::set_session(const Session& session) {
+  auto key = outline_key(session);
+  if (!has_model_ || !same_outline(key, outline_key_)) {
+    rebuild_outline(session);
+    outline_key_ = std::move(key);
+  }
+  current_.reset();
+  reapply_all_ink(params_.shading.enabled ? shading_strokes(session, params_.canvas) : std::vector<InkStroke>{});
+}
+
+void LiveModel::rebuild_outline(const Session& session) {
+  ModelParams p = params_;
+  p.shading.enabled = false;
+  Model m = build_model(session, p);  // throws ModelError: the last model stays
+  model_ = std::move(m);
+  has_model_ = true;
+  const IndexedMesh& mesh = model_.mesh;
+  base_ = mesh.vertices;
+  base_mesh_ = mesh;  // Eq. 3.4 reads the undisplaced vertex (its height bounds the carving)
+  const std::size_t nv = mesh.vertices.size();
+  offset_.assign(nv, Vec3(0, 0, 0));
+  // Vertex → triangles.
+  tri_start_.assign(nv + 1, 0);
+  for (const Triangle& t : mesh.triangles)
+    for (auto v : t) ++tri_start_[v + 1];
+  for (std::size_t i = 0; i < nv; ++i) tri_start_[i + 1] += tri_start_[i];
+  tri_ids_.resize(tri_start_[nv]);
+  std::vector<std::uint32_t> fill(tri_start_.begin(), tri_start_.end() - 1);
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+    for (auto v : mesh.triangles[f]) tri_ids_[fill[v]++] = static_cast<std::uint32_t>(f);
+  // Each vertex's canvas pixel, and the vertices by tile.
+  const CanvasSize c = params_.canvas;
+  vx_.resize(nv), vy_.resize(nv);
+  tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
+  tiles_.assign(std::size_t(tiles_x_) * tiles_y_, {});
+  for (std::size_t i = 0; i < nv; ++i) {
+    vx_[i] = static_cast<int>(std::floor(mesh.vertices[i][0]));
+    vy_[i] = static_cast<int>(std::floor(c.height - mesh.vertices[i][1]));
+    const int tx = std::clamp(vx_[i] / kTile + 1, 0, tiles_x_ - 1), ty = std::clamp(vy_[i] / kTile + 1, 0, tiles_y_ - 1);
+    tiles_[std::size_t(ty) * tiles_x_ + tx].push_back(static_cast<std::uint32_t>(i));
+  }
+  mask_ = silhouette_mask(model_.parts, c);
+  rim_distance_ = distance_to_outside(mask_);
+  if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = vertex_normals(mesh);
+  normals_ = vertex_normals(mesh);
+  z_blank_ = tsai_shah(Image(c.width, c.height, 1.0f), params_.shading.sfs);
+  changes_.all = true;
+}
+
+void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
+  if (!has_model_) return;
+  const CanvasSize c = params_.canvas;
+  IndexedMesh& mesh = model_.mesh;
+  mesh.vertices = base_;
+  offset_.assign(base_.size(), Vec3(0, 0, 0));
+  limited_.assign(base_.size(), 0);
+  dark_ = Image(c.width, c.height, 0.0f);
+  for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
+  inked_ = !strokes.empty();
+  model_.shading_strokes = strokes.size();
+  model_.shading = ApplyReport{};
+  if (!inked_) {
+    model_.canvas = Image{}, model_.height_field = Image{};
+    canvas_ = Image{};
+    normals_ = vertex_normals(mesh);
+    changes_.all = true;
+    return;
+  }
+  canvas_ = Image(c.width, c.height, 1.0f);
+  for (std::size_t i = 0; i < canvas_.pixels.size(); ++i)
+    canvas_.pixels[i] = mask_.pixels[i] < 0.5f ? 1.0f : 1.0f - dark_.pixels[i];
+  full_height_and_apply();
+  changes_.all = true;
+}
+
+// The height field and the displacement from scratch, exactly as build_model makes them.
+void LiveModel::full_height_and_apply() {
+  const CanvasSize c = params_.canvas;
+  IndexedMesh& mesh = model_.mesh;
+  bool any = false;
+  for (float v : canvas_.pixels) any = any || v < 1.0f;
+  const std::size_t n = canvas_.pixels.size();
+  hraw_.assign(n, 0.0f);
+  row_peak_.assign(std::size_t(c.height), 0.0);
+  model_.canvas = canvas_;
+  model_.height_field = Image(c.width, c.height, 0.0f);
+  if (any && params_.shading.sfs.iterations > 0) {
+    const Image& z = sfs_.solve(canvas_, params_.shading.sfs);
+    signed_sum_ = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (canvas_.pixels[i] < 1.0f) signed_sum_ += double(z.pixels[i]) - z_blank_.pixels[i];
+    renormalize();
+  } else {
+    sfs_ = SfsSolver{};
+    signed_sum_ = 0, sign_ = 1, peak_ = 0;
+  }
+  // Eq. 3.4 on every vertex, then the limiting (apply_height_field's own steps).
+  std::vector<Vec3> offset(mesh.vertices.size(), Vec3(0, 0, 0));
+  const std::vector<Vec3>* nn = params_.shading.apply.displace == Displace::normal ? &undisplaced_normals_ : nullptr;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    offset[i] = height_offset(base_mesh_, i, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
+  std::vector<std::uint32_t> candidates, moved;
+  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
+    const Triangle& t = mesh.triangles[f];
+    if (offset[t[0]] != Vec3(0, 0, 0) || offset[t[1]] != Vec3(0, 0, 0) || offset[t[2]] != Vec3(0, 0, 0))
+      candidates.push_back(static_cast<std::uint32_t>(f));
+  }
+  for (std::size_t i = 0; i < offset.size(); ++i)
+    if (offset[i] != Vec3(0, 0, 0)) moved.push_back(static_cast<std::uint32_t>(i));
+  const std::vector<Vec3> unlimited = offset;
+  model_.shading.limited = limit_turning(mesh.vertices, base_, offset, mesh.triangles, candidates, moved);
+  limited_.assign(offset.size(), 0);
+  for (std::size_t i = 0; i < offset.size(); ++i) limited_[i] = offset[i] != unlimited[i];
+  offset_ = std::move(offset);
+  normals_ = vertex_normals(mesh);
+}
+
+// sign, hraw_, the row peaks, the peak and the whole height field from the depth.
+void LiveModel::renormalize() {
+  const CanvasSize c = params_.canvas;
+  const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, Rect{0, 0, -1, -1});  // the cached depth
+  sign_ = signed_sum_ < 0 ? -1.0 : 1.0;
+  for (std::size_t i = 0; i < hraw_.size(); ++i)
+    hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_.pixels[i]));
+  peak_ = 0;
+  for (int y = 0; y < c.height; ++y) {
+    double m = 0;
+    for (int x = 0; x < c.width; ++x) {
+      const float v = hraw_[std::size_t(y) * c.width + x];
+      if (std::isfinite(v)) m = std::max(m, double(v));
+    }
+    row_peak_[std::size_t(y)] = m;
+    peak_ = std::max(peak_, m);
+  }
+  for (std::size_t i = 0; i < hraw_.size(); ++i) {
+    const float v = hraw_[i];
+    model_.height_field.pixels[i] =
+        peak_ > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak_, 0.0, 1.0)) : 0.0f;
+  }
+}
+
+void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
+  if (!has_model_ || !params_.shading.enabled) return;
+  const CanvasSize c = params_.canvas;
+  if (dark_.pixels.empty()) dark_ = Image(c.width, c.height, 0.0f);
+  if (canvas_.pixels.empty()) {  // the first ink: the canvas, the depth and the field start blank
+    canvas_ = Image(c.width, c.height, 1.0f);
+    model_.canvas = canvas_;
+    model_.height_field = Image(c.width, c.height, 0.0f);
+    hraw_.assign(canvas_.pixels.size(), 0.0f);
+    row_peak_.assign(std::size_t(c.height), 0.0);
+    signed_sum_ = 0, sign_ = 1, peak_ = 0;
+  }
+  before_ = dark_;
+  stroke_ink_ = Image(c.width, c.height, 0.0f);
+  current_ = InkStroke{{at}, {pressure}, eraser};
+  ++model_.shading_strokes;
+  ink_segment(at, at, pressure, pressure);
+}
+
+void LiveModel::extend_ink(Vec2 at, double pressure) {
+  if (!current_) return;
+  const Vec2 a = current_->points.back();
+  const double pa = current_->pressure.back();
+  current_->points.push_back(at);
+  current_->pressure.push_back(pressure);
+  // paint_stroke's first segment of a one-point stroke is the point itself; a second point
+  // replaces that stamp by the segment (the point's stamp lies within it).
+  ink_segment(a, at, pa, pressure);
+}
+
+void LiveModel::end_ink() { current_.reset(); }
+
+// One capsule of the current stroke, as paint_stroke lays it: the stroke's own ink is the
+// largest over its segments, then composited over the canvas as it was before the stroke.
+void LiveModel::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
+  const Brush& brush = params_.shading.brush;
+  const double r = current_->eraser ? 2 * brush.radius_px : brush.radius_px;
+  const double r2 = r * r;
+  const int W = dark_.width, H = dark_.height;
+  const int x0 = std::max(0, static_cast<int>(std::floor(std::min(a.x, b.x) - r)));
+  const int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max(a.x, b.x) + r)));
+  const int y0 = std::max(0, static_cast<int>(std::floor(std::min(a.y, b.y) - r)));
+  const int y1 = std::min(H - 1, static_cast<int>(std::ceil(std::max(a.y, b.y) + r)));
+  if (x1 < x0 || y1 < y0) return;
+  const Vec2 ab = b - a;
+  const double len2 = ab.x * ab.x + ab.y * ab.y;
+  Rect changed{W, H, -1, -1};
+  for (int y = y0; y <= y1; ++y)
+    for (int x = x0; x <= x1; ++x) {
+      const Vec2 cpt{x + 0.5, y + 0.5};
+      const double t = len2 > 0 ? std::clamp(((cpt.x - a.x) * ab.x + (cpt.y - a.y) * ab.y) / len2, 0.0, 1.0) : 0.0;
+      const Vec2 q = a + t * ab;
+      const double dx = cpt.x - q.x, dy = cpt.y - q.y;
+      if (dx * dx + dy * dy > r2) continue;
+      float& k = stroke_ink_.at(x, y);
+      const float nk = std::max(k, static_cast<float>(std::clamp(pa + t * (pb - pa), 0.0, 1.0)));
+      if (nk == k) continue;
+      k = nk;
+      const float d0 = before_.at(x, y);
+      const float d = current_->eraser ? d0 * (1.0f - k) : std::max(d0, k);
+      if (d == dark_.at(x, y)) continue;
+      dark_.at(x, y) = d;
+      const float e = mask_.at(x, y) < 0.5f ? 1.0f : 1.0f - d;
+      if (e == canvas_.at(x, y)) continue;
+      canvas_.at(x, y) = e;
+      changed.x0 = std::min(changed.x0, x), changed.x1 = std::max(changed.x1, x);
+      changed.y0 = std::min(changed.y0, y), changed.y1 = std::max(changed.y1, y);
+    }
+  stats_ = Stats{};
+  if (changed.x1 < changed.x0) return;
+  update_window(changed);
+}
+
+void LiveModel::update_window(Rect changed) {
+  const CanvasSize c = params_.canvas;
+  const int W = c.width;
+  for (int y = changed.y0; y <= changed.y1; ++y)
+    for (int x = changed.x0; x <= changed.x1; ++x) model_.canvas.at(x, y) = canvas_.at(x, y);
+  // The depth where it can change, exactly as a full solve would give it.
+  Rect t;
+  const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, changed, &t);
+  stats_.pixels = std::size_t(t.x1 - t.x0 + 1) * std::size_t(t.y1 - t.y0 + 1);
+  // The sum over all inked pixels, recomputed in index order where the window lies (the
+  // sign is all it decides, as in height_field).
+  double sum = 0;
+  for (std::size_t i = 0; i < canvas_.pixels.size(); ++i)
+    if (canvas_.pixels[i] < 1.0f) sum += double(z.pixels[i]) - z_blank_.pixels[i];
+  signed_sum_ = sum;
+  const double new_sign = signed_sum_ < 0 ? -1.0 : 1.0;
+  std::vector<std::uint32_t> ids;
+  if (new_sign != sign_ || !inked_) {
+    inked_ = true;
+    renormalize();
+    stats_.renormalized = true;
+  } else {
+    for (int y = t.y0; y <= t.y1; ++y)
+      for (int x = t.x0; x <= t.x1; ++x) {
+        const std::size_t i = std::size_t(y) * W + x;
+        hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_.pixels[i]));
+      }
+    double peak = 0;
+    for (int y = 0; y < c.height; ++y) {
+      if (y >= t.y0 && y <= t.y1) {
+        double m = 0;
+        for (int x = 0; x < W; ++x) {
+          const float v = hraw_[std::size_t(y) * W + x];
+          if (std::isfinite(v)) m = std::max(m, double(v));
+        }
+        row_peak_[std::size_t(y)] = m;
+      }
+      peak = std::max(peak, row_peak_[std::size_t(y)]);
+    }
+    if (peak != peak_) {
+      peak_ = peak;
+      for (std::size_t i = 0; i < hraw_.size(); ++i) {
+        const float v = hraw_[i];
+        model_.height_field.pixels[i] =
+            peak_ > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak_, 0.0, 1.0)) : 0.0f;
+      }
+      stats_.renormalized = true;
+    } else {
+      for (int y = t.y0; y <= t.y1; ++y)
+        for (int x = t.x0; x <= t.x1; ++x) {
+          const std::size_t i = std::size_t(y) * W + x;
+          const float v = hraw_[i];
+          model_.height_field.pixels[i] =
+              peak_ > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak_, 0.0, 1.0)) : 0.0f;
+        }
+    }
+  }
+  if (stats_.renormalized) {
+    // The field's scale moved: every vertex that is displaced, or may now be.
+    for (std::size_t i = 0; i < offset_.size(); ++i)
+      if (offset_[i] != Vec3(0, 0, 0)) ids.push_back(static_cast<std::uint32_t>(i));
+    auto more = vertices_over({t.x0 - 1, t.y0 - 1, t.x1 + 1, t.y1 + 1});
+    ids.insert(ids.end(), more.begin(), more.end());
+    // Any vertex over a positive height (a renormalization can only scale positive heights).
+    for (std::size_t i = 0; i < offset_.size(); ++i) {
+      const int x = vx_[i], y = vy_[i];
+      bool pos = false;
+      for (int dy = -1; dy <= 1 && !pos; ++dy)
+        for (int dx = -1; dx <= 1 && !pos; ++dx) {
+          const int px = x + dx, py = y + dy;
+          pos = px >= 0 && py >= 0 && px < W && py < c.height && model_.height_field.at(px, py) > 0;
+        }
+      if (pos) ids.push_back(static_cast<std::uint32_t>(i));
+    }
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  } else {
+    ids = vertices_over({t.x0 - 1, t.y0 - 1, t.x1 + 1, t.y1 + 1});
+  }
+  apply_vertices(ids);
+}
+
+std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
+  std::vector<std::uint32_t> out;
+  const int tx0 = std::clamp(r.x0 / kTile + 1 - 1, 0, tiles_x_ - 1), tx1 = std::clamp(r.x1 / kTile + 1 + 1, 0, tiles_x_ - 1);
+  const int ty0 = std::clamp(r.y0 / kTile + 1 - 1, 0, tiles_y_ - 1), ty1 = std::clamp(r.y1 / kTile + 1 + 1, 0, tiles_y_ - 1);
+  for (int ty = ty0; ty <= ty1; ++ty)
+    for (int tx = tx0; tx <= tx1; ++tx)
+      for (std::uint32_t v : tiles_[std::size_t(ty) * tiles_x_ + tx])
+        if (vx_[v] >= r.x0 && vx_[v] <= r.x1 && vy_[v] >= r.y0 && vy_[v] <= r.y1) out.push_back(v);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// New offsets for `ids` (Eq. 3.4), then apply_height_field's limiting over the triangles
+// around them: every vertex of those triangles takes part, the others with the offsets
+// they have.
+void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
+  IndexedMesh& mesh = model_.mesh;
+  const CanvasSize c = params_.canvas;
+  const std::vector<Vec3>* nn = params_.shading.apply.displace == Displace::normal ? &undisplaced_normals_ : nullptr;
+  const Vec3 zero(0, 0, 0);
+  if (limited_.size() != mesh.vertices.size()) limited_.assign(mesh.vertices.size(), 0);
+  // The vertices recomputed from scratch ("fresh"): `ids` and their one-ring, so each has
+  // all its triangles among the candidates; grown, and everything redone, while the
+  // limiting reaches a vertex outside them or one that an earlier update limited — so
+  // the result is the one a full apply gives, whatever the order of the updates.
+  std::vector<std::uint8_t> mark(mesh.vertices.size(), 0);
+  std::vector<std::uint32_t> fresh;
+  auto add_ring = [&](std::uint32_t v) {
+    if (!mark[v]) mark[v] = 1, fresh.push_back(v);
+    for (std::uint32_t q = tri_start_[v]; q < tri_start_[v + 1]; ++q)
+      for (std::uint32_t w : mesh.triangles[tri_ids_[q]])
+        if (!mark[w]) mark[w] = 1, fresh.push_back(w);
+  };
+  for (std::uint32_t v : ids) add_ring(v);
+  std::vector<std::uint32_t> candidates, moved;
+  std::vector<std::uint8_t> in_cand(mesh.triangles.size(), 0), in_moved(mesh.vertices.size(), 0);
+  std::vector<Vec3> saved;
+  for (int pass = 0; pass < 64; ++pass) {
+    for (std::uint32_t v : fresh) offset_[v] = height_offset(base_mesh_, v, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
+    for (std::uint32_t f : candidates) in_cand[f] = 0;
+    for (std::uint32_t v : moved) in_moved[v] = 0;
+    candidates.clear(), moved.clear();
+    for (std::uint32_t v : fresh)
+      for (std::uint32_t q = tri_start_[v]; q < tri_start_[v + 1]; ++q) {
+        const std::uint32_t f = tri_ids_[q];
+        if (in_cand[f]) continue;
+        const Triangle& t = mesh.triangles[f];
+        if (offset_[t[0]] != zero || offset_[t[1]] != zero || offset_[t[2]] != zero) in_cand[f] = 1, candidates.push_back(f);
+      }
+    for (std::uint32_t f : candidates)
+      for (std::uint32_t v : mesh.triangles[f])
+        if (!in_moved[v] && offset_[v] != zero) in_moved[v] = 1, moved.push_back(v);
+    // A corner limited by an earlier update must be redone too.
+    bool grew = false;
+    for (std::uint32_t v : moved)
+      if (!mark[v] && limited_[v]) add_ring(v), grew = true;
+    if (grew) continue;
+    saved.resize(moved.size());
+    for (std::size_t k = 0; k < moved.size(); ++k) saved[k] = offset_[moved[k]];
+    for (std::uint32_t v : fresh)
+      if (!in_moved[v]) mesh.vertices[v] = base_[v] + offset_[v];
+    limit_turning(mesh.vertices, base_, offset_, mesh.triangles, candidates, moved);
+    // Limited outside the fresh vertices: grow and redo (their offsets back as they were).
+    for (std::size_t k = 0; k < moved.size(); ++k) {
+      const std::uint32_t v = moved[k];
+      if (offset_[v] != saved[k] && !mark[v]) add_ring(v), grew = true;
+    }
+    if (!grew) {
+      for (std::size_t k = 0; k < moved.size(); ++k) limited_[moved[k]] = offset_[moved[k]] != saved[k];
+      for (std::uint32_t v : fresh)
+        if (!in_moved[v]) limited_[v] = 0;
+      break;
+    }
+    for (std::size_t k = 0; k < moved.size(); ++k) offset_[moved[k]] = saved[k];
+    for (std::uint32_t v : moved) mesh.vertices[v] = base_[v] + offset_[v];
+  }
+  stats_.vertices = fresh.size();
+  std::vector<std::uint32_t> changed = fresh;
+  for (std::uint32_t v : moved)
+    if (!mark[v]) changed.push_back(v);
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  update_normals(changed);
+}
+
+void LiveModel::update_normals(const std::vector<std::uint32_t>& moved) {
+  const IndexedMesh& mesh = model_.mesh;
+  std::vector<std::uint32_t> ring;
+  std::vector<std::uint8_t> mark(mesh.vertices.size(), 0);
+  for (std::uint32_t v : moved)
+    for (std::uint32_t q = tri_start_[v]; q < tri_start_[v + 1]; ++q)
+      for (std::uint32_t w : mesh.triangles[tri_ids_[q]])
+        if (!mark[w]) mark[w] = 1, ring.push_back(w);
+  for (std::uint32_t w : ring) {
+    Vec3 n(0, 0, 0);
+    for (std::uint32_t q = tri_start_[w]; q < tri_start_[w + 1]; ++q) {
+      const Triangle& t = mesh.triangles[tri_ids_[q]];
+      const Vec3& a = mesh.vertices[t[0]];
+      n += OpenMesh::cross(mesh.vertices[t[1]] - a, mesh.vertices[t[2]] - a);
+    }
+    const double len = n.norm();
+    normals_[w] = len > 0 ? n / len : n;
+  }
+  if (!changes_.all) changes_.vertices.insert(changes_.vertices.end(), ring.begin(), ring.end());
+}
+
+LiveModel::Changes LiveModel::take_changes() {
+  Changes c = std::move(changes_);
+  changes_ = Changes{};
+  if (!c.all) {
+    std::sort(c.vertices.begin(), c.vertices.end());
+    c.vertices.erase(std::unique(c.vertices.begin(), c.vertices.end()), c.vertices.end());
+  }
+  return c;
+}
+
+}  // namespace sketch

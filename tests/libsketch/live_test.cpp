@@ -1,0 +1,72 @@
+// The live model (sketch/live.hpp) equals a full rebuild: after every shading stroke of
+// gallery examples fed sample by sample, and after undo and redo, every vertex is where
+// build_model of the same session puts it (to 1e-6 px), and so are the canvas and the
+// height field.
+#include "sketch/live.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sketch/shading/canvas.hpp"
+#include "support/shapes.hpp"
+
+using namespace sketch;
+
+namespace {
+
+// The session with only its first `shading` shading strokes.
+Session prefix(const Session& s, std::size_t shading) {
+  Session out = s;
+  out.strokes.clear();
+  std::size_t n = 0;
+  for (const Stroke& st : s.strokes) {
+    if (st.phase == Phase::shading && n++ >= shading) continue;
+    out.strokes.push_back(st);
+  }
+  return out;
+}
+
+void expect_same(const Model& live, const Model& full, const std::string& where) {
+  ASSERT_EQ(live.mesh.vertices.size(), full.mesh.vertices.size()) << where;
+  double worst = 0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < full.mesh.vertices.size(); ++i) {
+    const double d = (live.mesh.vertices[i] - full.mesh.vertices[i]).norm();
+    if (d > worst) worst = d, at = i;
+  }
+  EXPECT_LE(worst, 1e-6) << where << ": vertex " << at << " off by " << worst << " (live " << live.mesh.vertices[at] << ", full " << full.mesh.vertices[at] << ")";
+  ASSERT_EQ(live.height_field.pixels.size(), full.height_field.pixels.size()) << where;
+  for (std::size_t i = 0; i < full.height_field.pixels.size(); ++i)
+    ASSERT_EQ(live.height_field.pixels[i], full.height_field.pixels[i]) << where << ": pixel " << i;
+  ASSERT_EQ(live.canvas.pixels, full.canvas.pixels) << where;
+}
+
+}  // namespace
+
+class LiveEqualsRebuild : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LiveEqualsRebuild, AfterEveryStrokeAndUndo) {
+  const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + GetParam() + ".jsonl");
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 2;
+  if (GetParam() == "leaf") p.inflate.ic = 0, p.inflate.thickness_px = 24;
+  LiveModel live(p);
+  live.set_session(prefix(s, 0));
+  const auto strokes = shading_strokes(s, p.canvas);
+  ASSERT_GT(strokes.size(), 3u);
+  std::size_t k = 0;
+  for (const InkStroke& ink : strokes) {
+    live.begin_ink(ink.eraser, ink.points[0], ink.pressure[0]);
+    for (std::size_t i = 1; i < ink.points.size(); ++i) live.extend_ink(ink.points[i], ink.pressure[i]);
+    live.end_ink();
+    ++k;
+    expect_same(live.model(), build_model(prefix(s, k), p), GetParam() + " after stroke " + std::to_string(k));
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  // Undo two strokes, then redo one: the whole drawing again, the outline's mesh kept.
+  live.set_session(prefix(s, k - 2));
+  expect_same(live.model(), build_model(prefix(s, k - 2), p), GetParam() + " after undo");
+  live.set_session(prefix(s, k - 1));
+  expect_same(live.model(), build_model(prefix(s, k - 1), p), GetParam() + " after redo");
+}
+
+INSTANTIATE_TEST_SUITE_P(Gallery, LiveEqualsRebuild, ::testing::Values("almond", "fish", "leaf", "dress"));
