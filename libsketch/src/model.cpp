@@ -64,6 +64,7 @@ Model build_model(const Session& session, const ModelParams& params) {
   SilhouetteOptions so;
   so.irc_px = params.irc_px;
   so.inner_holes = params.inner_holes;
+  so.close_last = params.close_last;
   Silhouette sil = extract_silhouette(session, params.canvas, so);
   model.silhouette = sil.report;
   model.interpretation = describe(sil);

@@ -437,6 +437,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     p.pts = resample_open(r.pts, irc);
     out.report.resampled_points += p.pts.size();
     try_close(p, irc, false);
+    if (opt.close_last && &r == &raws.back() && p.pts.size() >= 3) p.closed = true;
     pieces.push_back(std::move(p));
   }
 

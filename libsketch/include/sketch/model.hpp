@@ -34,6 +34,7 @@ struct ModelParams {
   CanvasSize canvas;
   double irc_px = 10.0;  // Input Point Resampling Constant (§3.2.1)
   bool inner_holes = false;  // closed strokes inside a part are holes (default: raised parts)
+  bool close_last = false;   // the live preview: the stroke being drawn counts as closed
   InflateParams inflate;
   ShadingParams shading;
 };

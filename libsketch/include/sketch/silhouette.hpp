@@ -84,6 +84,7 @@ struct Silhouette {
 struct SilhouetteOptions {
   double irc_px = 10.0;      // Input Point Resampling Constant (§3.2.1)
   bool inner_holes = false;  // closed strokes inside a part are holes, not raised parts
+  bool close_last = false;   // the live preview: the stroke being drawn is closed, whatever its gap
 };
 
 // The silhouette strokes interpreted (docs/mesh.md, "Drawings"): dots dropped; strokes

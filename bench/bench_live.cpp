@@ -1,0 +1,131 @@
+// The model following the pen (issue 15), headless: each gallery session replayed sample
+// by sample at its recorded timing through the viewer's model core (sketch/live.hpp), on
+// a virtual clock where a sample waits while the previous work runs. Latency is from a
+// sample's time to "mesh ready for upload":
+//   shade_*   — a shading sample: its stamp on the canvas, the depth, the height field and
+//               the vertices over it (LiveModel::extend_ink), every sample processed;
+//   outline_* — a silhouette sample: the coarse preview (SLS 4, the open stroke closed)
+//               rebuilt from everything drawn so far, samples that arrive meanwhile shown
+//               by the next build (as the viewer coalesces them per frame);
+//   lift_*    — an outline stroke's pen lift: the full-resolution model (SLS 1) with the
+//               ink already drawn (LiveModel::set_session).
+// Counters: p50, p99 and max per kind, over every sample of every gallery example.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sketch/live.hpp"
+#include "sketch/shading/canvas.hpp"
+
+using namespace sketch;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+struct Example {
+  std::string name;
+  double ic = 0.6, thickness = 0;
+};
+
+std::vector<Example> gallery() {
+  std::ifstream in(std::string(SKETCH_SOURCE_DIR) + "/examples/gallery.json");
+  const auto j = nlohmann::json::parse(in);
+  std::vector<Example> out;
+  for (const auto& e : j["examples"]) out.push_back({e["name"], e.value("ic", 0.6), e.value("thickness", 0.0)});
+  return out;
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
+}
+
+void BM_Live(benchmark::State& state) {
+  std::vector<double> shade, outline, lift;
+  for (auto _ : state) {
+    shade.clear(), outline.clear(), lift.clear();
+    for (const Example& ex : gallery()) {
+      const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + ex.name + ".jsonl");
+      ModelParams full;
+      full.inflate.ic = ex.ic;
+      if (ex.thickness > 0) full.inflate.thickness_px = ex.thickness;
+      ModelParams preview = full;
+      preview.inflate.sls_px = preview.inflate.tec_px = 4;
+      preview.close_last = true;
+      preview.shading.enabled = false;
+      LiveModel live(full);
+      Session so_far = s;
+      so_far.strokes.clear();
+      double busy_until = -1e300;  // virtual ms
+      for (const Stroke& st : s.strokes) {
+        so_far.strokes.push_back(st);
+        so_far.strokes.back().samples.clear();
+        Stroke& cur = so_far.strokes.back();
+        const bool ink = st.phase == Phase::shading;
+        const CanvasMapping map = canvas_mapping(s.device(st.device), full.canvas);
+        std::vector<double> waiting;  // outline samples not yet shown
+        for (std::size_t k = 0; k < st.samples.size(); ++k) {
+          const Sample& smp = st.samples[k];
+          const double t = smp.t_us / 1000.0;
+          cur.samples.push_back(smp);
+          if (ink) {
+            if (!live.has_model()) continue;
+            const double start = std::max(t, busy_until);
+            const auto a = Clock::now();
+            const Vec2 p = map(smp.x, smp.y);
+            if (k == 0) live.begin_ink(st.tool == Tool::eraser, p, smp.pressure);
+            else live.extend_ink(p, smp.pressure);
+            busy_until = start + ms(a, Clock::now());
+            shade.push_back(busy_until - t);
+          } else {
+            waiting.push_back(t);
+            if (t < busy_until) continue;  // shown by the next build
+            const auto a = Clock::now();
+            try {
+              benchmark::DoNotOptimize(build_model(so_far, preview));
+            } catch (const ModelError&) {
+            }
+            busy_until = t + ms(a, Clock::now());
+            for (double w : waiting) outline.push_back(busy_until - w);
+            waiting.clear();
+          }
+        }
+        if (ink) {
+          live.end_ink();
+        } else {
+          // Pen lift: the full model, with the ink drawn so far.
+          const double t = st.samples.empty() ? 0 : st.samples.back().t_us / 1000.0;
+          for (double w : waiting) outline.push_back(std::max(busy_until, t) - w);
+          const double start = std::max(t, busy_until);
+          const auto a = Clock::now();
+          live.set_session(so_far);
+          busy_until = start + ms(a, Clock::now());
+          lift.push_back(busy_until - t);
+        }
+      }
+    }
+  }
+  state.counters["shade_p50_ms"] = percentile(shade, 0.5);
+  state.counters["shade_p99_ms"] = percentile(shade, 0.99);
+  state.counters["shade_max_ms"] = percentile(shade, 1.0);
+  state.counters["outline_p50_ms"] = percentile(outline, 0.5);
+  state.counters["outline_p99_ms"] = percentile(outline, 0.99);
+  state.counters["outline_max_ms"] = percentile(outline, 1.0);
+  state.counters["lift_p50_ms"] = percentile(lift, 0.5);
+  state.counters["lift_p99_ms"] = percentile(lift, 0.99);
+  state.counters["lift_max_ms"] = percentile(lift, 1.0);
+  state.counters["shade_samples"] = static_cast<double>(shade.size());
+  state.counters["outline_samples"] = static_cast<double>(outline.size());
+  state.counters["lifts"] = static_cast<double>(lift.size());
+}
+
+}  // namespace
+
+BENCHMARK(BM_Live)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK_MAIN();
