@@ -1,24 +1,41 @@
-// The interactive window: the sketch pad and the 3D view side by side, the pen through
-// sketchd or the mouse, replay and the kiosk's idle reset and attract loop.
+// The interactive window, on Dear ImGui: a menu bar, a side panel with the phase, the
+// brush, the model's parameters, the last build's figures and the tablet's state, a status
+// line that says what to do next, and the sketch pad beside the 3D view. The model follows
+// the pen (sketch/live.hpp): shading updates the mesh in place sample by sample; an
+// outline shows a coarse preview while drawn and the full model after, built off the UI
+// thread. Kiosk mode: large buttons, no menus or dialogs, an idle reset and attract loop.
 #include <epoxy/gl.h>
 
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
 #include <chrono>
+#include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <future>
+#include <map>
 #include <memory>
 #include <optional>
 
 #include "core/camera.hpp"
 #include "core/document.hpp"
+#include "core/files.hpp"
+#include "core/gizmo.hpp"
+#include "core/guide.hpp"
+#include "core/layout.hpp"
 #include "core/pen_input.hpp"
 #include "core/replay.hpp"
-#include "core/ui.hpp"
 #include "render/renderer.hpp"
 #include "sketch/client.hpp"
-#include "sketch/model.hpp"
 #include "sketch/export.hpp"
-#include "sketch/trimesh.hpp"
+#include "sketch/live.hpp"
+#include "sketch/model.hpp"
+#include "sketch/shading/canvas.hpp"
 #include "window.hpp"
+
+namespace fs = std::filesystem;
 
 namespace sketch::viewer {
 
@@ -26,9 +43,18 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The full model of a drawing, built off the UI thread: a LiveModel of its own, handed
+// over when ready.
+struct FullBuild {
+  std::unique_ptr<LiveModel> live;
+  std::size_t strokes = 0;  // the drawing's strokes it was built from
+  std::string error;
+  double ms = 0;
+};
+
 class App {
  public:
-  explicit App(const Options& o) : o_(o) {
+  explicit App(const Options& o) : o_(o), params_(full_params(o)) {
     const auto [w, h] = parse_size(o.size);
     win_ = make_window(w, h, true, o.kiosk, "Sketchform");
     flat_ = o.flat;
@@ -38,15 +64,23 @@ class App {
     renderer_->set_canvas(Image(doc_.canvas().width, doc_.canvas().height, 1.0f));
     material_ = parse_material(o.material);
     wireframe_ = o.wireframe;
-    if (!o.open.empty()) doc_.load(read_session_file(o.open));
+    brush_ = params_.shading.brush.radius_px;
+    folder_ = fs::absolute(o.save_dir).string();
+    init_imgui();
+    install_callbacks();
+    if (!o.open.empty()) open_file(o.open);
     if (!o.replay.empty()) start_replay(o.replay);
     if (!o.attract.empty()) attract_ = read_session_file(o.attract);
     if (!o.no_pen) connect_pen();
-    install_callbacks();
     last_input_ = Clock::now();
   }
   ~App() {
+    if (full_.valid()) full_.wait();
+    if (preview_.valid()) preview_.wait();
     pen_.reset();
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
     renderer_.reset();
     glfwDestroyWindow(win_);
   }
@@ -64,26 +98,84 @@ class App {
   }
 
  private:
+  // ImGui ------------------------------------------------------------------------------
+  void init_imgui() {
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // no imgui.ini beside the user's files
+    float xs = 1, ys = 1;
+    glfwGetWindowContentScale(win_, &xs, &ys);
+    scale_ = std::max(1.0f, std::max(xs, ys)) * (o_.kiosk ? 1.8f : 1.0f);
+    ImFontConfig cfg;
+    cfg.SizePixels = 13.0f * scale_;
+    io.Fonts->AddFontDefault(&cfg);
+    ImGui::StyleColorsLight();
+    ImGuiStyle& st = ImGui::GetStyle();
+    st.WindowRounding = 0, st.FrameRounding = 3 * scale_, st.GrabRounding = 3 * scale_;
+    st.ScaleAllSizes(scale_);
+    ImGui_ImplGlfw_InitForOpenGL(win_, false);  // our callbacks forward to it
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+  }
+
+  void remember(const std::string& name) {
+    if (o_.ui_map.empty()) return;
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    ui_map_[name] = {int(a.x), int(a.y), int(b.x - a.x), int(b.y - a.y)};
+  }
+
+  void write_ui_map() {
+    if (o_.ui_map.empty()) return;
+    ui_map_["pad"] = areas_.pad, ui_map_["model"] = areas_.model;
+    std::string s = "{";
+    for (const auto& [k, r] : ui_map_)
+      s += fmt::format("{}\"{}\": [{}, {}, {}, {}]", s.size() > 1 ? ", " : "", k, r.x, r.y, r.w, r.h);
+    s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}}}\n",
+                     s.size() > 1 ? ", " : "", doc_.phase() == Phase::silhouette ? "outline" : "shade",
+                     doc_.strokes().size(), live_ && live_->has_model() ? live_->model().mesh.triangles.size() : 0,
+                     params_.inflate.ic, full_.valid() || rebuild_ ? "true" : "false");
+    if (s == last_ui_map_) return;
+    last_ui_map_ = s;
+    const std::string tmp = o_.ui_map + ".tmp";
+    std::ofstream(tmp) << s;
+    fs::rename(tmp, o_.ui_map);
+  }
+
   // Input ------------------------------------------------------------------------------
   static App& self(GLFWwindow* w) { return *static_cast<App*>(glfwGetWindowUserPointer(w)); }
 
   void install_callbacks() {
-    glfwSetMouseButtonCallback(win_, [](GLFWwindow* w, int b, int action, int mods) { self(w).on_button(b, action, mods); });
+    glfwSetMouseButtonCallback(win_, [](GLFWwindow* w, int b, int action, int mods) {
+      ImGui_ImplGlfw_MouseButtonCallback(w, b, action, mods);
+      self(w).on_button(b, action, mods);
+    });
     glfwSetCursorPosCallback(win_, [](GLFWwindow* w, double x, double y) { self(w).on_move(x, y); });
-    glfwSetScrollCallback(win_, [](GLFWwindow* w, double, double dy) { self(w).on_scroll(dy); });
-    glfwSetKeyCallback(win_, [](GLFWwindow* w, int key, int, int action, int mods) { self(w).on_key(key, action, mods); });
+    glfwSetScrollCallback(win_, [](GLFWwindow* w, double dx, double dy) {
+      ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
+      self(w).on_scroll(dy);
+    });
+    glfwSetKeyCallback(win_, [](GLFWwindow* w, int key, int sc, int action, int mods) {
+      ImGui_ImplGlfw_KeyCallback(w, key, sc, action, mods);
+      self(w).on_key(key, action, mods);
+    });
+    glfwSetCharCallback(win_, [](GLFWwindow* w, unsigned c) { ImGui_ImplGlfw_CharCallback(w, c); });
+    glfwSetDropCallback(win_, [](GLFWwindow* w, int n, const char** paths) {
+      if (n > 0) self(w).open_file(paths[0]);
+    });
   }
+
+  bool ui_wants_mouse() const { return ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse; }
 
   void touched() {
     last_input_ = Clock::now();
     if (attract_player_) {  // a visitor: the attract loop gives way
       attract_player_.reset();
-      doc_.clear();
+      new_drawing();
     }
   }
 
   Vec2 to_canvas(double x, double y) const {
-    const Rect& a = areas().pad;
+    const Rect& a = areas_.pad;
     const CanvasSize c = doc_.canvas();
     const double s = std::min(double(a.w) / c.width, double(a.h) / c.height);
     const double ox = a.x + 0.5 * (a.w - c.width * s), oy = a.y + 0.5 * (a.h - c.height * s);
@@ -94,12 +186,11 @@ class App {
     touched();
     double x, y;
     glfwGetCursorPos(win_, &x, &y);
-    if (action == GLFW_PRESS) {
-      if (const Button* b = hit(buttons(), x, y)) return do_action(b->action);
-      if (areas().pad.contains(x, y) && button == GLFW_MOUSE_BUTTON_LEFT) {
-        doc_.begin_stroke(Tool::pen, doc_.pad_sample(to_canvas(x, y), 1.0, now_us()));
+    if (action == GLFW_PRESS && !ui_wants_mouse()) {
+      if (areas_.pad.contains(x, y) && button == GLFW_MOUSE_BUTTON_LEFT) {
+        doc_.begin_stroke(mouse_eraser_ ? Tool::eraser : Tool::pen, doc_.pad_sample(to_canvas(x, y), 1.0, now_us()));
         mouse_drawing_ = true;
-      } else if (areas().model.contains(x, y)) {
+      } else if (areas_.model.contains(x, y)) {
         dragging_ = button == GLFW_MOUSE_BUTTON_LEFT ? 1 : 2;
         drag_x_ = x, drag_y_ = y;
       }
@@ -119,71 +210,108 @@ class App {
     } else if (dragging_) {
       touched();
       if (dragging_ == 1) camera_.orbit(-(x - drag_x_) * 0.01, (y - drag_y_) * 0.01);
-      else camera_.pan(x - drag_x_, y - drag_y_, areas().model.h);
+      else camera_.pan(x - drag_x_, y - drag_y_, areas_.model.h);
       drag_x_ = x, drag_y_ = y;
     }
   }
 
   void on_scroll(double dy) {
     touched();
-    camera_.zoom(dy > 0 ? 1.15 : 1 / 1.15);
+    double x, y;
+    glfwGetCursorPos(win_, &x, &y);
+    if (!ui_wants_mouse() && areas_.model.contains(x, y)) camera_.zoom(dy > 0 ? 1.15 : 1 / 1.15);
   }
 
   void on_key(int key, int action, int mods) {
     if (action != GLFW_PRESS) return;
     touched();
+    if (ImGui::GetIO().WantTextInput) return;  // typing a file name
     const bool ctrl = mods & GLFW_MOD_CONTROL;
     switch (key) {
-      case GLFW_KEY_TAB: case GLFW_KEY_P: do_action(Action::phase); break;
-      case GLFW_KEY_1: brush_ = kBrushSmall; break;
-      case GLFW_KEY_2: brush_ = kBrushMedium; break;
-      case GLFW_KEY_3: brush_ = kBrushLarge; break;
-      case GLFW_KEY_Z: do_action(ctrl && (mods & GLFW_MOD_SHIFT) ? Action::redo : Action::undo); break;
-      case GLFW_KEY_Y: do_action(Action::redo); break;
-      case GLFW_KEY_DELETE: case GLFW_KEY_C: do_action(Action::clear); break;
-      case GLFW_KEY_S: if (!o_.kiosk) do_action(Action::save); break;
-      case GLFW_KEY_E: if (!o_.kiosk) do_action(Action::export_model); break;
-      case GLFW_KEY_W: do_action(Action::wireframe); break;
-      case GLFW_KEY_F: flat_ = !flat_; mesh_dirty_ = true; break;
-      case GLFW_KEY_M: do_action(Action::material); break;
-      case GLFW_KEY_V: do_action(Action::layout); break;
-      case GLFW_KEY_R: do_action(Action::reset_view); break;
+      case GLFW_KEY_TAB: case GLFW_KEY_P: doc_.toggle_phase(); break;
+      case GLFW_KEY_1: set_brush(kBrushSmall); break;
+      case GLFW_KEY_2: set_brush(kBrushMedium); break;
+      case GLFW_KEY_3: set_brush(kBrushLarge); break;
+      case GLFW_KEY_Z: ctrl && (mods & GLFW_MOD_SHIFT) ? redo() : undo(); break;
+      case GLFW_KEY_Y: redo(); break;
+      case GLFW_KEY_DELETE: case GLFW_KEY_C: new_drawing(); break;
+      case GLFW_KEY_S: if (!o_.kiosk) save(fs::path(folder_) / fmt::format("sketch-{}.jsonl", std::time(nullptr))); break;
+      case GLFW_KEY_E: if (!o_.kiosk) export_model(fs::path(folder_) / fmt::format("sketch-{}.glb", std::time(nullptr))); break;
+      case GLFW_KEY_F12: screenshot(fs::path(folder_) / fmt::format("screenshot-{}.png", std::time(nullptr))); break;
+      case GLFW_KEY_W: wireframe_ = !wireframe_; break;
+      case GLFW_KEY_F: flat_ = !flat_; upload_all(); break;
+      case GLFW_KEY_M: material_ = static_cast<Material>((static_cast<int>(material_) + 1) % 4); break;
+      case GLFW_KEY_V: cycle_layout(); break;
+      case GLFW_KEY_R: camera_framed_ = false; break;
       case GLFW_KEY_ESCAPE: if (!o_.kiosk) glfwSetWindowShouldClose(win_, GLFW_TRUE); break;
       default: break;
     }
   }
 
-  void do_action(Action a) {
-    switch (a) {
-      case Action::phase: doc_.toggle_phase(); break;
-      case Action::brush: brush_ = next_brush(brush_); break;
-      case Action::undo: doc_.undo(); break;
-      case Action::redo: doc_.redo(); break;
-      case Action::clear: doc_.clear(); break;
-      case Action::layout:
-        layout_ = layout_ == Layout::side_by_side ? Layout::model_only
-                  : layout_ == Layout::model_only ? Layout::sketch_only : Layout::side_by_side;
-        break;
-      case Action::wireframe: wireframe_ = !wireframe_; break;
-      case Action::material: material_ = static_cast<Material>((static_cast<int>(material_) + 1) % 4); break;
-      case Action::reset_view: camera_framed_ = false; break;
-      case Action::save: {
-        const std::string path = fmt::format("{}/sketch-{}.jsonl", o_.save_dir, std::time(nullptr));
-        doc_.save(path);
-        status_ = "saved " + path;
-        break;
-      }
-      case Action::export_model: {
-        if (model_.mesh.triangles.empty()) break;
-        const std::string path = fmt::format("{}/sketch-{}.glb", o_.save_dir, std::time(nullptr));
-        export_mesh(model_.mesh, path);
-        status_ = "exported " + path;
-        break;
-      }
+  // Actions ------------------------------------------------------------------------------
+  void undo() { doc_.undo(), rebuild_ = true; }
+  void redo() { doc_.redo(), rebuild_ = true; }
+  void new_drawing() {
+    doc_.clear();
+    rebuild_ = true;
+    camera_framed_ = false;
+  }
+  void set_brush(double r) {
+    if (r == brush_) return;
+    brush_ = r;
+    params_.shading.brush.radius_px = r;
+    rebuild_ = true;  // one brush paints every stroke of the drawing (thesis Fig. 3.13)
+  }
+  void cycle_layout() {
+    layout_ = layout_ == Layout::side_by_side ? Layout::model_only
+              : layout_ == Layout::model_only ? Layout::sketch_only : Layout::side_by_side;
+  }
+  void save(const fs::path& path) {
+    try {
+      doc_.save(path.string());
+      status_ = "saved " + path.string();
+    } catch (const std::exception& e) {
+      status_ = e.what();
+    }
+  }
+  void export_model(const fs::path& path) {
+    if (!live_ || !live_->has_model()) return void(status_ = "nothing to export yet: draw an outline");
+    try {
+      ExportOptions eo;
+      eo.canvas_width = params_.canvas.width, eo.canvas_height = params_.canvas.height;
+      if (!live_->model().canvas.pixels.empty()) eo.canvas_texture = &live_->model().canvas;
+      eo.extras = {{"generator", "sketch-viewer"}, {"drawing", live_->model().interpretation}};
+      export_mesh(live_->model().mesh, path.string(), eo);
+      status_ = "exported " + path.string();
+    } catch (const std::exception& e) {
+      status_ = e.what();
+    }
+  }
+  void screenshot(const fs::path& path) {
+    int w, h;
+    glfwGetFramebufferSize(win_, &w, &h);
+    try {
+      write_png(path.string(), w, h, renderer_->read_pixels(w, h));
+      status_ = "screenshot " + path.string();
+    } catch (const std::exception& e) {
+      status_ = e.what();
+    }
+  }
+  void open_file(const std::string& path) {
+    try {
+      doc_.load(open_drawing(path));
+      rebuild_ = true;
+      camera_framed_ = false;
+      status_ = "opened " + path;
+    } catch (const std::exception& e) {
+      std::string m = e.what();
+      for (char& c : m)
+        if (c == '\n') c = ' ';
+      status_ = m;
     }
   }
 
-  // The pen through sketchd (core/pen_input.hpp applies its events to the drawing).
+  // The pen through sketchd --------------------------------------------------------------
   void connect_pen() {
     int err = 0;
     pen_ = Client::connect(o_.socket, &err);
@@ -204,7 +332,7 @@ class App {
 
   // Replay and kiosk ---------------------------------------------------------------------
   void start_replay(const std::string& path) {
-    doc_.clear();
+    new_drawing();
     player_ = std::make_unique<SessionPlayer>(read_session_file(path), o_.speed);
     replay_start_ = Clock::now();
   }
@@ -224,8 +352,7 @@ class App {
     const double idle = std::chrono::duration<double>(Clock::now() - last_input_).count();
     if (idle < o_.idle_reset || attract_player_) return;
     // Nobody drew for a while: start over, and show the attract session if there is one.
-    doc_.clear();
-    camera_framed_ = false;
+    new_drawing();
     if (attract_) {
       attract_player_ = std::make_unique<SessionPlayer>(*attract_, 1.0);
       attract_start_ = Clock::now();
@@ -233,85 +360,170 @@ class App {
     last_input_ = Clock::now();
   }
 
-  // The model follows the drawing: a coarse preview while the pen moves, the full model
-  // when it lifts, built off the UI thread.
+  // The model follows the drawing ---------------------------------------------------------
+  // Shading samples go into the live model as they come (its mesh changes in place); an
+  // outline stroke shows a coarse preview while drawn; any other change (an outline
+  // finished, undo, redo, a new drawing, a parameter) builds the full model off the UI
+  // thread, the last one staying on screen meanwhile.
   void update_model() {
-    const bool moving = doc_.drawing();
-    const std::uint64_t rev = doc_.revision();
-    const auto now = Clock::now();
-    if (!pending_.valid()) {
-      if (rev != built_rev_ && !moving) {
-        launch(doc_.to_session(), full_params(o_), rev);
-      } else if (moving && now - last_preview_ > std::chrono::milliseconds(120) && doc_.silhouette_strokes() > 0) {
-        launch(doc_.to_session(true), preview_params(o_), rev - 1);  // the full build follows at pen lift
-        last_preview_ = now;
+    const auto& strokes = doc_.strokes();
+    // A stroke that ended since last frame: the ink one is the live model's already.
+    if (strokes.size() > fed_strokes_) {
+      for (std::size_t k = fed_strokes_; k < strokes.size(); ++k) {
+        const Stroke& st = strokes[k];
+        if (st.phase == Phase::shading && live_ && live_->has_model() && !full_.valid() && feeding_ == k) {
+          feed_ink(st);
+          live_->end_ink();
+        } else {
+          rebuild_ = true;  // an outline, or ink the live model could not take
+        }
       }
-    } else if (pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      auto [model, rev_built, error] = pending_.get();
-      if (error.empty()) {
-        model_ = std::move(model);
-        mesh_dirty_ = true;
-        status_.clear();
-      } else {
-        model_ = Model{};
-        mesh_dirty_ = true;
-        status_ = error;
-      }
-      built_rev_ = rev_built;
+      fed_strokes_ = strokes.size();
+      feeding_ = SIZE_MAX, fed_samples_ = 0;
+    } else if (strokes.size() < fed_strokes_) {
+      fed_strokes_ = strokes.size(), rebuild_ = true;
     }
-    if (mesh_dirty_) {
-      renderer_->set_mesh(model_.mesh, !flat_);
-      const CanvasSize c = doc_.canvas();
-      Image canvas = shading_canvas(shading_strokes(doc_.to_session(), c), c, Brush{brush_});
-      renderer_->set_canvas(canvas);
-      if (!camera_framed_ && !model_.mesh.vertices.empty()) {
-        frame_camera(camera_, View::iso, model_.mesh, c);
-        camera_framed_ = true;
+    // The stroke in progress.
+    if (const auto& cur = doc_.current()) {
+      if (cur->phase == Phase::shading && live_ && live_->has_model() && !full_.valid()) {
+        if (feeding_ != strokes.size()) feeding_ = strokes.size(), fed_samples_ = 0;
+        feed_ink(*cur);
+      } else if (cur->phase == Phase::silhouette) {
+        launch_preview();
       }
-      mesh_dirty_ = false;
+    }
+    // The full model.
+    if (full_.valid() && full_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      FullBuild b = full_.get();
+      if (b.error.empty()) {
+        live_ = std::move(b.live);
+        preview_model_.reset();
+        error_.clear();
+        last_build_ms_ = b.ms;
+        upload_all();
+        if (b.strokes != doc_.strokes().size()) rebuild_ = true;  // the drawing moved on meanwhile
+      } else {
+        error_ = b.error;
+      }
+    }
+    if (rebuild_ && !full_.valid() && !doc_.drawing()) launch_full();
+    if (preview_.valid() && preview_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+      auto m = preview_.get();
+      if (m) {
+        preview_model_ = std::move(*m);
+        renderer_->set_mesh(preview_model_->mesh, !flat_);
+        frame_if_needed(preview_model_->mesh);
+      }
     }
   }
 
-  struct Built {
-    Model model;
-    std::uint64_t rev;
-    std::string error;
-  };
-  void launch(Session s, ModelParams p, std::uint64_t rev) {
-    p.shading.brush = Brush{brush_};
-    pending_ = std::async(std::launch::async, [s = std::move(s), p, rev]() -> Built {
+  void feed_ink(const Stroke& st) {
+    for (; fed_samples_ < st.samples.size(); ++fed_samples_) {
+      const Sample& s = st.samples[fed_samples_];
+      const Vec2 p = doc_.canvas_point(s);
+      if (fed_samples_ == 0) live_->begin_ink(st.tool == Tool::eraser, p, s.pressure);
+      else live_->extend_ink(p, s.pressure);
+    }
+    auto ch = live_->take_changes();
+    if (ch.all) upload_all();
+    else if (!ch.vertices.empty()) renderer_->update_vertices(live_->model().mesh, live_->normals(), ch.vertices);
+    ink_dirty_ = true;
+  }
+
+  void launch_preview() {
+    if (preview_.valid() || doc_.revision() == preview_rev_) return;
+    preview_rev_ = doc_.revision();
+    ModelParams p = params_;
+    p.inflate.sls_px = p.inflate.tec_px = 4;
+    p.close_last = true;
+    p.shading.enabled = false;
+    preview_ = std::async(std::launch::async, [s = doc_.to_session(true), p]() -> std::optional<Model> {
       try {
-        return {build_model(s, p), rev, {}};
-      } catch (const std::exception& e) {
-        return {Model{}, rev, e.what()};
+        return build_model(s, p);
+      } catch (const std::exception&) {
+        return std::nullopt;
       }
     });
   }
 
-  // Drawing ----------------------------------------------------------------------------
-  Areas areas() const {
-    int w, h;
-    glfwGetFramebufferSize(win_, &w, &h);
-    return layout_areas(w, h, layout_);
+  void launch_full() {
+    rebuild_ = false;
+    const Session s = doc_.to_session();
+    const std::size_t n = doc_.strokes().size();
+    fed_strokes_ = n, feeding_ = SIZE_MAX, fed_samples_ = 0;
+    if (doc_.silhouette_strokes() == 0) {
+      live_.reset(), preview_model_.reset(), error_.clear();
+      renderer_->set_mesh(IndexedMesh{}, !flat_);
+      ink_dirty_ = true;
+      return;
+    }
+    full_ = std::async(std::launch::async, [s, p = params_, n]() -> FullBuild {
+      FullBuild b;
+      b.strokes = n;
+      const auto t0 = Clock::now();
+      try {
+        b.live = std::make_unique<LiveModel>(p);
+        b.live->set_session(s);
+      } catch (const std::exception& e) {
+        b.error = e.what();
+      }
+      b.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      return b;
+    });
   }
-  std::vector<Button> buttons() const { return toolbar_buttons(areas().toolbar, o_.kiosk); }
 
+  void upload_all() {
+    if (!live_ || !live_->has_model()) return;
+    renderer_->set_mesh(live_->model().mesh, live_->normals(), !flat_);
+    live_->take_changes();
+    frame_if_needed(live_->model().mesh);
+    ink_dirty_ = true;
+  }
+
+  void frame_if_needed(const IndexedMesh& mesh) {
+    if (camera_framed_ || mesh.vertices.empty()) return;
+    frame_camera(camera_, view_, mesh, doc_.canvas());
+    camera_framed_ = true;
+  }
+
+  // The UI -------------------------------------------------------------------------------
   void draw() {
     int w, h;
     glfwGetFramebufferSize(win_, &w, &h);
-    const Areas a = areas();
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    const float menu_h = o_.kiosk ? 0.0f : draw_menu();
+    const float panel_w = (o_.kiosk ? 260.0f : 300.0f) * scale_;
+    const float status_h = ImGui::GetFrameHeightWithSpacing() + 6 * scale_;
+    const Rect work{0, int(menu_h), std::max(0, w - int(panel_w)), std::max(0, h - int(menu_h) - int(status_h))};
+    areas_ = split_areas(work, layout_);
+    draw_panel(float(w) - panel_w, menu_h, panel_w, float(h) - menu_h - status_h);
+    draw_status(0, float(h) - status_h, float(w), status_h);
+    draw_dialogs();
+    ImGui::Render();
+
+    // The pad and the model, then the UI over them.
+    if (ink_dirty_) {
+      const CanvasSize c = doc_.canvas();
+      renderer_->set_canvas(live_ && !live_->model().canvas.pixels.empty() ? live_->model().canvas
+                                                                          : Image(c.width, c.height, 1.0f));
+      ink_dirty_ = false;
+    }
     renderer_->begin_frame(w, h, {0.93f, 0.93f, 0.95f, 1});
+    const Areas& a = areas_;
     if (a.pad.w > 0) {
       const CanvasSize c = doc_.canvas();
+      renderer_->fill_rect(a.pad, {0.85f, 0.85f, 0.88f, 1});
       renderer_->draw_canvas(a.pad, c.width, c.height);
       std::vector<std::vector<float>> outlines, current;
       for (const auto& st : doc_.strokes())
         if (st.phase == Phase::silhouette) outlines.push_back(strip(st));
-      renderer_->draw_lines(a.pad, c.width, c.height, outlines, 2.5f, {0.05f, 0.05f, 0.1f, 1});
+      renderer_->draw_lines(a.pad, c.width, c.height, outlines, 2.5f * scale_, {0.05f, 0.05f, 0.1f, 1});
       if (doc_.current()) {
         current.push_back(strip(*doc_.current()));
         const bool sil = doc_.current()->phase == Phase::silhouette;
-        renderer_->draw_lines(a.pad, c.width, c.height, current, sil ? 2.5f : float(2 * brush_),
+        renderer_->draw_lines(a.pad, c.width, c.height, current, sil ? 2.5f * scale_ : float(2 * brush_),
                               sil ? Color{0.05f, 0.05f, 0.1f, 1} : Color{0.2f, 0.2f, 0.3f, 0.6f});
       }
     }
@@ -319,16 +531,273 @@ class App {
       renderer_->fill_rect(a.model, {0.98f, 0.98f, 1.0f, 1});
       renderer_->draw_mesh(a.model, camera_, material_, wireframe_);
     }
-    renderer_->fill_rect(a.toolbar, {0.2f, 0.22f, 0.3f, 1});
-    for (const Button& b : buttons()) {
-      const bool on = (b.action == Action::wireframe && wireframe_);
-      renderer_->fill_rect(b.rect, on ? Color{0.45f, 0.55f, 0.8f, 1} : Color{0.32f, 0.35f, 0.45f, 1});
-      std::string label = b.label;
-      if (b.action == Action::phase) label = doc_.phase() == Phase::silhouette ? "DRAW OUTLINE" : "SHADE";
-      if (b.action == Action::brush) label = brush_ <= kBrushSmall ? "BRUSH S" : brush_ <= kBrushMedium ? "BRUSH M" : "BRUSH L";
-      renderer_->text(b.rect.x + 8, b.rect.y + b.rect.h / 2 - 7, label, {1, 1, 1, 1}, 2.0f);
+    glViewport(0, 0, w, h);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    write_ui_map();
+  }
+
+  float draw_menu() {
+    if (!ImGui::BeginMainMenuBar()) return 0;
+    if (ImGui::BeginMenu("File")) {
+      if (ImGui::MenuItem("Open…", "drop a file")) open_dialog_ = true, refresh_folder();
+      if (ImGui::MenuItem("Save drawing…", "S")) save_dialog_ = true, file_name_ = "drawing.jsonl";
+      if (ImGui::BeginMenu("Export model")) {
+        for (const char* f : {"glb", "gltf", "obj", "stl", "ply", "off"})
+          if (ImGui::MenuItem(f)) export_dialog_ = true, file_name_ = std::string("model.") + f;
+        ImGui::EndMenu();
+      }
+      if (ImGui::MenuItem("Screenshot", "F12")) screenshot(fs::path(folder_) / fmt::format("screenshot-{}.png", std::time(nullptr)));
+      ImGui::Separator();
+      if (ImGui::MenuItem("Quit", "Esc")) glfwSetWindowShouldClose(win_, GLFW_TRUE);
+      ImGui::EndMenu();
     }
-    if (!status_.empty()) renderer_->text(10, h - 24, status_, {0.1f, 0.1f, 0.2f, 1}, 2.0f);
+    if (ImGui::BeginMenu("Edit")) {
+      if (ImGui::MenuItem("Undo", "Ctrl+Z", false, doc_.can_undo())) undo();
+      if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, doc_.can_redo())) redo();
+      if (ImGui::MenuItem("New drawing", "Del")) new_drawing();
+      ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+      for (auto [name, v] : {std::pair{"Front", View::front}, {"Side", View::side}, {"Iso", View::iso}})
+        if (ImGui::MenuItem(name, nullptr, view_ == v)) view_ = v, camera_framed_ = false;
+      ImGui::Separator();
+      ImGui::MenuItem("Wireframe", "W", &wireframe_);
+      if (ImGui::MenuItem("Flat shading", "F", flat_)) flat_ = !flat_, upload_all();
+      const char* mats[] = {"Clay", "Gray", "Wood", "Normals"};
+      for (int k = 0; k < 4; ++k)
+        if (ImGui::MenuItem(mats[k], nullptr, int(material_) == k)) material_ = static_cast<Material>(k);
+      ImGui::Separator();
+      if (ImGui::MenuItem("Sketch and model", "V", layout_ == Layout::side_by_side)) layout_ = Layout::side_by_side;
+      if (ImGui::MenuItem("Model only", nullptr, layout_ == Layout::model_only)) layout_ = Layout::model_only;
+      if (ImGui::MenuItem("Sketch only", nullptr, layout_ == Layout::sketch_only)) layout_ = Layout::sketch_only;
+      ImGui::EndMenu();
+    }
+    const float hgt = ImGui::GetWindowSize().y;
+    ImGui::EndMainMenuBar();
+    return hgt;
+  }
+
+  void draw_panel(float x, float y, float w, float h) {
+    ImGui::SetNextWindowPos({x, y});
+    ImGui::SetNextWindowSize({w, h});
+    ImGui::Begin("##panel", nullptr, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove |
+                                         ImGuiWindowFlags_NoCollapse);
+    const float bw = ImGui::GetContentRegionAvail().x;
+    const bool outline = doc_.phase() == Phase::silhouette;
+    // The phase: the thesis's two steps.
+    ImGui::TextUnformatted("Step");
+    if (phase_button(o_.kiosk ? "1  OUTLINE" : "1  Outline", outline, bw * 0.5f - 4 * scale_)) doc_.set_phase(Phase::silhouette);
+    remember("outline");
+    ImGui::SameLine();
+    if (phase_button(o_.kiosk ? "2  SHADE" : "2  Shade", !outline, bw * 0.5f - 4 * scale_)) doc_.set_phase(Phase::shading);
+    remember("shade");
+    ImGui::Spacing();
+    const float third = bw / 3.0f - 6 * scale_;
+    ImGui::BeginDisabled(!doc_.can_undo());
+    if (ImGui::Button(o_.kiosk ? "UNDO" : "Undo", {third, 0})) undo();
+    remember("undo");
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!doc_.can_redo());
+    if (ImGui::Button(o_.kiosk ? "REDO" : "Redo", {third, 0})) redo();
+    remember("redo");
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    if (ImGui::Button(o_.kiosk ? "NEW" : "New", {third, 0})) new_drawing();
+    remember("new");
+    // The brush.
+    ImGui::Spacing();
+    ImGui::TextUnformatted("Brush");
+    for (auto [name, r] : {std::pair{"S", kBrushSmall}, {"M", kBrushMedium}, {"L", kBrushLarge}}) {
+      if (ImGui::RadioButton(name, brush_ == r)) set_brush(r);
+      ImGui::SameLine();
+    }
+    if (!o_.kiosk) {
+      ImGui::Checkbox("Eraser (mouse)", &mouse_eraser_);
+      remember("eraser");
+    }
+    ImGui::NewLine();
+    if (o_.kiosk) {
+      if (ImGui::Button("RESET VIEW", {bw, 0})) camera_framed_ = false;
+      ImGui::End();
+      return;
+    }
+    // The model's parameters: each change builds the model again.
+    if (ImGui::CollapsingHeader("Model", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ModelParams p = params_;
+      bool changed = false;
+      float ic = float(p.inflate.ic), sls = float(p.inflate.sls_px), depth = float(p.shading.apply.depth_px);
+      int iters = p.shading.sfs.iterations;
+      if (ImGui::SliderFloat("IC (roundness)", &ic, 0.0f, 1.5f, "%.2f")) p.inflate.ic = ic, changed = true;
+      remember("ic");
+      if (ImGui::SliderFloat("SLS (grid, px)", &sls, 0.5f, 8.0f, "%.1f")) p.inflate.sls_px = p.inflate.tec_px = sls, changed = true;
+      remember("sls");
+      if (ImGui::SliderFloat("Depth (px)", &depth, 0.0f, 20.0f, "%.1f")) p.shading.apply.depth_px = depth, changed = true;
+      remember("depth");
+      if (ImGui::SliderInt("SFS sweeps", &iters, 0, 20)) p.shading.sfs.iterations = iters, changed = true;
+      const char* methods[] = {"auto", "sweep (thesis)", "general"};
+      int m = static_cast<int>(p.method);
+      if (ImGui::Combo("Inflate", &m, methods, 3)) p.method = static_cast<InflateMethod>(m), changed = true;
+      bool holes = p.inner_holes;
+      if (ImGui::Checkbox("Inner outlines are holes", &holes)) p.inner_holes = holes, changed = true;
+      bool emboss = p.shading.apply.emboss;
+      if (ImGui::Checkbox("Ink raises (emboss)", &emboss)) p.shading.apply.emboss = emboss, changed = true;
+      changed |= light_gizmo(p);
+      if (changed) {
+        params_ = p;
+        rebuild_ = true;
+      }
+    }
+    if (ImGui::CollapsingHeader("Last build", ImGuiTreeNodeFlags_DefaultOpen)) {
+      if (live_ && live_->has_model()) {
+        const Model& m = live_->model();
+        const MeshReport r = analyze_cached(m);
+        ImGui::Text("%zu triangles, %s", r.triangles, r.closed_manifold() ? "closed" : "NOT closed");
+        ImGui::Text("%s method, %.0f ms", m.method_used == InflateMethod::sweep ? "sweep" : "general", last_build_ms_);
+        for (const auto& t : m.timings) ImGui::BulletText("%s %.1f ms", t.stage.c_str(), t.ms);
+        ImGui::TextWrapped("%s", m.interpretation.c_str());
+        if (live_->last().vertices) ImGui::Text("last stamp: %zu px, %zu vertices%s", live_->last().pixels,
+                                                live_->last().vertices, live_->last().renormalized ? " (rescaled)" : "");
+      } else {
+        ImGui::TextDisabled(full_.valid() ? "building…" : "no model yet");
+      }
+    }
+    if (ImGui::CollapsingHeader("Tablet", ImGuiTreeNodeFlags_DefaultOpen)) {
+      if (!pen_) {
+        ImGui::TextWrapped("No sketchd: drawing with the mouse. Start sketchd and plug in a tablet.");
+        if (ImGui::Button("Connect")) connect_pen();
+      } else if (pen_input_.devices().empty()) {
+        ImGui::TextWrapped("sketchd is running; no tablet is connected.");
+      } else {
+        for (const auto& [id, d] : pen_input_.devices()) ImGui::BulletText("%s (%04x:%04x)", d.name.c_str(), d.vendor_id, d.product_id);
+        const auto& pen = pen_input_.pen();
+        ImGui::Text("%s%s", pen.in_proximity ? "pen near" : "pen away", pen.tip ? ", touching" : "");
+        ImGui::ProgressBar(float(pen.pressure), {-1, 0}, fmt::format("pressure {:.0f} %", pen.pressure * 100).c_str());
+        ImGui::Text("tilt %+.0f° %+.0f°   buttons %u   %s", pen.tilt_x, pen.tilt_y, pen.buttons,
+                    pen.tool == Tool::eraser ? "eraser" : "tip");
+        ImGui::TextDisabled("barrel button: outline ⇄ shade");
+      }
+    }
+    ImGui::End();
+  }
+
+  bool phase_button(const char* label, bool active, float width) {
+    if (active) ImGui::PushStyleColor(ImGuiCol_Button, ImVec4(0.30f, 0.50f, 0.85f, 1.0f));
+    const bool pressed = ImGui::Button(label, {width, ImGui::GetFrameHeight() * 1.6f});
+    if (active) ImGui::PopStyleColor();
+    return pressed;
+  }
+
+  // The light: a small sphere lit from where the light is; drag the dot to move it.
+  bool light_gizmo(ModelParams& p) {
+    ImGui::TextUnformatted("Light (drag)");
+    const float r = 40 * scale_;
+    const ImVec2 o = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("##light", {2 * r, 2 * r});
+    remember("light");
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const ImVec2 c{o.x + r, o.y + r};
+    dl->AddCircleFilled(c, r, IM_COL32(225, 205, 185, 255), 48);
+    const Vec2 d = light_to_disc(p.shading.sfs.light);
+    dl->AddCircleFilled({c.x + float(d.x) * r * 0.55f, c.y - float(d.y) * r * 0.55f}, r * 0.35f, IM_COL32(250, 240, 230, 255), 32);
+    dl->AddCircle(c, r, IM_COL32(120, 110, 100, 255), 48);
+    const ImVec2 dot{c.x + float(d.x) * r, c.y - float(d.y) * r};
+    dl->AddCircleFilled(dot, 4 * scale_, IM_COL32(230, 160, 20, 255));
+    if (ImGui::IsItemActive()) {
+      const ImVec2 m = ImGui::GetIO().MousePos;
+      p.shading.sfs.light = disc_to_light({(m.x - c.x) / r, -(m.y - c.y) / r});
+      return false;  // while dragging: built when released
+    }
+    if (ImGui::IsItemDeactivated()) return true;
+    ImGui::SameLine();
+    ImGui::Text("%.2f, %.2f, %.2f", p.shading.sfs.light.x, p.shading.sfs.light.y, p.shading.sfs.light.z);
+    return false;
+  }
+
+  void draw_status(float x, float y, float w, float h) {
+    ImGui::SetNextWindowPos({x, y});
+    ImGui::SetNextWindowSize({w, h});
+    ImGui::Begin("##status", nullptr, ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove);
+    GuideState g;
+    g.phase = doc_.phase();
+    g.outline_strokes = doc_.silhouette_strokes();
+    g.shading_strokes = doc_.strokes().size() - doc_.silhouette_strokes();
+    g.drawing = doc_.drawing();
+    g.building = full_.valid();
+    g.has_model = live_ && live_->has_model();
+    g.pen = pen_ && !pen_input_.devices().empty();
+    g.kiosk = o_.kiosk;
+    g.model_error = error_;
+    ImGui::TextUnformatted(guide(g).c_str());
+    remember("status");
+    if (!status_.empty() && !o_.kiosk) {
+      ImGui::SameLine(w * 0.62f);
+      ImGui::TextDisabled("%s", status_.c_str());
+    }
+    ImGui::End();
+  }
+
+  // Open, save and export dialogs (not at a kiosk).
+  void refresh_folder() {
+    try {
+      entries_ = list_folder(folder_);
+    } catch (const std::exception& e) {
+      entries_.clear();
+      status_ = e.what();
+    }
+  }
+
+  void draw_dialogs() {
+    if (o_.kiosk) return;
+    if (open_dialog_) ImGui::OpenPopup("Open a drawing"), open_dialog_ = false;
+    if (save_dialog_) ImGui::OpenPopup("Save the drawing"), save_dialog_ = false;
+    if (export_dialog_) ImGui::OpenPopup("Export the model"), export_dialog_ = false;
+    ImGui::SetNextWindowSize({520 * scale_, 420 * scale_}, ImGuiCond_Appearing);
+    if (ImGui::BeginPopupModal("Open a drawing")) {
+      ImGui::TextWrapped("%s", folder_.c_str());
+      ImGui::BeginChild("##files", {0, -ImGui::GetFrameHeightWithSpacing()}, true);
+      for (const auto& e : entries_) {
+        const std::string label = e.folder ? e.name + "/" : e.name;
+        if (ImGui::Selectable(label.c_str(), false, ImGuiSelectableFlags_DontClosePopups)) {
+          if (e.folder) {
+            folder_ = fs::weakly_canonical(fs::path(folder_) / e.name).string();
+            refresh_folder();
+            break;
+          }
+          open_file((fs::path(folder_) / e.name).string());
+          ImGui::CloseCurrentPopup();
+        }
+      }
+      ImGui::EndChild();
+      if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+      ImGui::SameLine();
+      ImGui::TextDisabled("sessions (.jsonl) and HID traces (.txt)");
+      ImGui::EndPopup();
+    }
+    auto name_dialog = [&](const char* title, const char* verb, auto&& act) {
+      if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+      ImGui::Text("In %s", folder_.c_str());
+      char buf[512];
+      std::snprintf(buf, sizeof buf, "%s", file_name_.c_str());
+      if (ImGui::InputText("File name", buf, sizeof buf)) file_name_ = buf;
+      if (ImGui::Button(verb)) {
+        act(fs::path(folder_) / file_name_);
+        ImGui::CloseCurrentPopup();
+      }
+      ImGui::SameLine();
+      if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+      ImGui::EndPopup();
+    };
+    name_dialog("Save the drawing", "Save", [&](const fs::path& p) { save(with_extension(p.string(), ".jsonl")); });
+    name_dialog("Export the model", "Export", [&](const fs::path& p) { export_model(p); });
+  }
+
+  const MeshReport& analyze_cached(const Model& m) {
+    if (&m.mesh != analyzed_ || m.mesh.triangles.size() != analyzed_n_) {
+      report_ = analyze(m.mesh);
+      analyzed_ = &m.mesh, analyzed_n_ = m.mesh.triangles.size();
+    }
+    return report_;
   }
 
   std::vector<float> strip(const Stroke& s) const {
@@ -345,24 +814,46 @@ class App {
   }
 
   const Options& o_;
+  ModelParams params_;
   GLFWwindow* win_ = nullptr;
+  float scale_ = 1;
   std::unique_ptr<Renderer> renderer_;
   Document doc_;
   Camera camera_;
-  Model model_;
-  std::future<Built> pending_;
-  std::uint64_t built_rev_ = 0;
-  bool mesh_dirty_ = false, camera_framed_ = false, wireframe_ = false, flat_ = false, mouse_drawing_ = false;
+  View view_ = View::iso;
+  Areas areas_;
+  // The model.
+  std::unique_ptr<LiveModel> live_;
+  std::optional<Model> preview_model_;
+  std::future<FullBuild> full_;
+  std::future<std::optional<Model>> preview_;
+  std::uint64_t preview_rev_ = 0;
+  bool rebuild_ = true, ink_dirty_ = true;
+  std::size_t fed_strokes_ = 0, feeding_ = SIZE_MAX, fed_samples_ = 0;
+  std::string error_;
+  double last_build_ms_ = 0;
+  MeshReport report_;
+  const IndexedMesh* analyzed_ = nullptr;
+  std::size_t analyzed_n_ = 0;
+  // View and tools.
+  bool camera_framed_ = false, wireframe_ = false, flat_ = false, mouse_drawing_ = false, mouse_eraser_ = false;
   int dragging_ = 0;
   double drag_x_ = 0, drag_y_ = 0, brush_ = kBrushMedium;
   Material material_ = Material::clay;
   Layout layout_ = Layout::side_by_side;
-  std::string status_;
+  // Files.
+  std::string folder_, file_name_, status_;
+  std::vector<FileEntry> entries_;
+  bool open_dialog_ = false, save_dialog_ = false, export_dialog_ = false;
+  // The pen, replay and kiosk.
   std::unique_ptr<Client> pen_;
   PenInput pen_input_;
   std::unique_ptr<SessionPlayer> player_, attract_player_;
   std::optional<Session> attract_;
-  Clock::time_point replay_start_, attract_start_, last_input_, last_preview_;
+  Clock::time_point replay_start_, attract_start_, last_input_;
+  // Tests.
+  std::map<std::string, Rect> ui_map_;
+  std::string last_ui_map_;
 };
 
 }  // namespace

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   app.add_option("--save-dir", o.save_dir, "Where SAVE and EXPORT write")->capture_default_str();
   app.add_option("--sheet", o.sheet, "Render these sessions or Quick, Draw! .ndjson files as a contact sheet (--screenshot, --size per tile)");
   app.add_option("--columns", o.sheet_columns, "Contact sheet: tiles per row")->capture_default_str();
+  app.add_option("--ui-map", o.ui_map, "Tests: keep this JSON file of the widgets' screen rectangles up to date");
   app.add_option("--soak", o.soak, "Test: run this many drawings headless and check memory and handles");
   try {
     app.parse(argc, argv);

@@ -15,6 +15,7 @@ struct Options {
   double speed = 1, idle_reset = 90;
   int soak = 0, sheet_columns = 10;
   std::vector<std::string> sheet;  // --sheet: files to put on a contact sheet
+  std::string ui_map;              // tests: write the widgets' screen rectangles here (JSON)
   bool kiosk = false, wireframe = false, flat = false, no_pen = false;
   cli::ModelOptions model;
 };

@@ -8,7 +8,10 @@
 #include "core/camera.hpp"
 #include "core/document.hpp"
 #include "core/replay.hpp"
-#include "core/ui.hpp"
+#include "core/files.hpp"
+#include "core/gizmo.hpp"
+#include "core/guide.hpp"
+#include "core/layout.hpp"
 #include "sketch/model.hpp"
 #include "support/shapes.hpp"
 
@@ -148,19 +151,71 @@ TEST(Camera, OrbitZoomPan) {
   EXPECT_DOUBLE_EQ(c.distance(), d0);
 }
 
-TEST(Ui, LayoutAndButtons) {
-  const Areas a = layout_areas(1280, 720, Layout::side_by_side);
-  EXPECT_EQ(a.pad.w + a.model.w, 1280);
-  EXPECT_EQ(a.pad.y, a.toolbar.h);
-  EXPECT_EQ(layout_areas(1280, 720, Layout::model_only).pad.w, 0);
-  const auto kiosk = toolbar_buttons(a.toolbar, true), full = toolbar_buttons(a.toolbar, false);
-  EXPECT_LT(kiosk.size(), full.size());  // no SAVE/EXPORT at a kiosk
-  for (const auto& b : kiosk) EXPECT_GE(b.rect.h, 30) << b.label;  // big enough for a finger or pen
-  const Button& first = kiosk.front();
-  const Button* h = hit(kiosk, first.rect.x + 2, first.rect.y + 2);
-  ASSERT_NE(h, nullptr);
-  EXPECT_EQ(h->action, Action::phase);
-  EXPECT_EQ(hit(kiosk, 5, 700), nullptr);
+TEST(Layout, PadAndModelShareTheWorkArea) {
+  const Rect work{0, 20, 980, 680};
+  const Areas a = split_areas(work, Layout::side_by_side);
+  EXPECT_EQ(a.pad.w + a.model.w, 980);
+  EXPECT_EQ(a.pad.y, 20);
+  EXPECT_EQ(a.model.x, a.pad.x + a.pad.w);
+  EXPECT_EQ(split_areas(work, Layout::model_only).pad.w, 0);
+  EXPECT_EQ(split_areas(work, Layout::model_only).model.w, 980);
+  EXPECT_EQ(split_areas(work, Layout::sketch_only).model.w, 0);
   EXPECT_DOUBLE_EQ(next_brush(kBrushSmall), kBrushMedium);
   EXPECT_DOUBLE_EQ(next_brush(kBrushLarge), kBrushSmall);
+}
+
+// The status line tells a newcomer what to do next, step by step.
+TEST(Guide, SaysWhatToDoNext) {
+  GuideState g;
+  EXPECT_EQ(guide(g), "Draw the outline of an object with the mouse");
+  g.pen = true;
+  EXPECT_EQ(guide(g), "Draw the outline of an object with the pen");
+  g.drawing = true;
+  EXPECT_NE(guide(g).find("Close the outline"), std::string::npos);
+  g.drawing = false, g.outline_strokes = 1, g.has_model = true;
+  EXPECT_NE(guide(g).find("press TAB"), std::string::npos);
+  g.phase = Phase::shading;
+  EXPECT_NE(guide(g).find("Shade inside the outline"), std::string::npos);
+  g.kiosk = true;
+  EXPECT_NE(guide(g).find("press SHADE"), std::string::npos);
+  g.shading_strokes = 3;
+  EXPECT_NE(guide(g).find("NEW"), std::string::npos);
+  g.model_error = "silhouette encloses no area";
+  EXPECT_NE(guide(g).find("cannot be modelled: silhouette encloses no area"), std::string::npos);
+  for (auto* state : {&g}) EXPECT_EQ(guide(*state).find('\n'), std::string::npos);
+}
+
+// The light gizmo: a disc point and back, always in front of the drawing plane.
+TEST(Gizmo, LightOnTheDiscAndBack) {
+  for (const Light l : {Light{0, 0, 1}, Light{0.3, -0.2, 0.9}, Light{-0.7, 0.1, 0.3}}) {
+    const Vec2 d = light_to_disc(l);
+    const Light back = disc_to_light(d);
+    const double n = std::sqrt(l.x * l.x + l.y * l.y + l.z * l.z);
+    EXPECT_NEAR(back.x, l.x / n, 1e-12);
+    EXPECT_NEAR(back.y, l.y / n, 1e-12);
+    EXPECT_NEAR(back.z, l.z / n, 1e-12);
+  }
+  const Light edge = disc_to_light({3, 4});  // far outside: onto the rim, still lit from the front
+  EXPECT_GE(edge.z, 0.05 - 1e-12);
+  EXPECT_NEAR(edge.x * edge.x + edge.y * edge.y + edge.z * edge.z, 1, 1e-12);
+  EXPECT_NEAR(edge.y / edge.x, 4.0 / 3.0, 1e-12);
+}
+
+// The open dialog lists folders first, then sessions and traces; opening a trace decodes it.
+TEST(Files, ListsDrawingsAndOpensTraces) {
+  const auto entries = list_folder(std::string(SKETCH_SOURCE_DIR) + "/examples");
+  ASSERT_FALSE(entries.empty());
+  EXPECT_EQ(entries.front().name, "..");
+  bool json = false, trace = false;
+  for (const auto& e : entries) {
+    EXPECT_TRUE(e.folder || e.name.find(".jsonl") != std::string::npos || e.name.find(".txt") != std::string::npos) << e.name;
+    json = json || e.name == "almond.jsonl", trace = trace || e.name == "almond.hid.txt";
+  }
+  EXPECT_TRUE(json && trace);
+  const Session from_trace = open_drawing(std::string(SKETCH_SOURCE_DIR) + "/examples/almond.hid.txt");
+  const Session from_session = open_drawing(std::string(SKETCH_SOURCE_DIR) + "/examples/almond.jsonl");
+  EXPECT_EQ(from_trace.strokes.size(), from_session.strokes.size());
+  EXPECT_THROW(open_drawing(std::string(SKETCH_SOURCE_DIR) + "/README.md.txt"), std::exception);
+  EXPECT_EQ(with_extension("a", ".jsonl"), "a.jsonl");
+  EXPECT_EQ(with_extension("a.JSONL", ".jsonl"), "a.JSONL");
 }

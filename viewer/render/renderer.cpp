@@ -170,9 +170,36 @@ Renderer::~Renderer() {
   glDeleteProgram(mesh_prog_);
 }
 
-void Renderer::set_mesh(const IndexedMesh& mesh, bool smooth) {
+void Renderer::set_mesh(const IndexedMesh& mesh, bool smooth) { set_mesh(mesh, vertex_normals(mesh), smooth); }
+
+std::size_t Renderer::update_vertices(const IndexedMesh& mesh, const std::vector<Vec3>& normals,
+                                      const std::vector<std::uint32_t>& ids) {
+  if (ids.empty() || !index_count_) return 0;
+  glBindBuffer(GL_ARRAY_BUFFER, vbo_);
+  std::vector<float> run;
+  std::size_t sent = 0;
+  for (std::size_t k = 0; k < ids.size();) {
+    // A run of ids with gaps of at most 8 vertices goes in one call (the gap re-sent).
+    std::size_t e = k;
+    while (e + 1 < ids.size() && ids[e + 1] - ids[e] <= 8) ++e;
+    const std::uint32_t first = ids[k], last = ids[e];
+    run.clear();
+    for (std::uint32_t i = first; i <= last; ++i) {
+      const Vec3& p = mesh.vertices[i];
+      const Vec3& n = normals[i];
+      run.insert(run.end(), {float(p[0]), float(p[1]), float(p[2]), float(n[0]), float(n[1]), float(n[2])});
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, GLintptr(std::size_t(first) * 6 * sizeof(float)), GLsizeiptr(run.size() * sizeof(float)),
+                    run.data());
+    sent += run.size() * sizeof(float);
+    k = e + 1;
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  return sent;
+}
+
+void Renderer::set_mesh(const IndexedMesh& mesh, const std::vector<Vec3>& normals, bool smooth) {
   smooth_ = smooth;  // flat shading uses screen-space derivatives (no per-face upload)
-  const std::vector<Vec3> normals = vertex_normals(mesh);
   std::vector<float> v;
   v.reserve(mesh.vertices.size() * 6);
   bounds_ = Bounds{};
@@ -188,7 +215,7 @@ void Renderer::set_mesh(const IndexedMesh& mesh, bool smooth) {
   }
   glBindVertexArray(vao_);
   glBindBuffer(GL_ARRAY_BUFFER, vbo_);
-  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_STATIC_DRAW);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(float)), v.data(), GL_DYNAMIC_DRAW);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo_);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh.triangles.size() * sizeof(Triangle)), mesh.triangles.data(),
                GL_STATIC_DRAW);

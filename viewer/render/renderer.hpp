@@ -26,6 +26,12 @@ class Renderer {
 
   // Uploads (replaces) the model; `smooth` shades with vertex normals, else flat per face.
   void set_mesh(const IndexedMesh& mesh, bool smooth);
+  // The same with the normals given (the live model keeps them).
+  void set_mesh(const IndexedMesh& mesh, const std::vector<Vec3>& normals, bool smooth);
+  // Re-uploads only these vertices (sorted), in runs (glBufferSubData): what one shading
+  // sample moved. Returns the bytes sent.
+  std::size_t update_vertices(const IndexedMesh& mesh, const std::vector<Vec3>& normals,
+                              const std::vector<std::uint32_t>& ids);
   bool has_mesh() const { return index_count_ > 0; }
   std::size_t gpu_bytes() const { return gpu_bytes_; }
 
