@@ -3,6 +3,9 @@
 # configurations with warnings as errors, and runs every test in both.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
+start=$SECONDS
+# Each phase's wall time, so a slow CI run says where the time went.
+phase() { echo "=== [$((SECONDS - start)) s] $*"; }
 ./scripts/install-deps.sh
 jobs="$(nproc)"
 # The live tests (QEMU + uhid) fail instead of skipping when something they need is missing.
@@ -10,13 +13,13 @@ export SKETCH_REQUIRE_LIVE=1
 # So do the glTF validator and browser tests (npm packages from tests/npm, Chromium).
 export SKETCH_REQUIRE_NPM=1
 for preset in release asan; do
-  echo "=== $preset: configure and build"
+  phase "$preset: configure and build"
   cmake --preset "$preset" -DSKETCH_BUILD_TESTS=ON >/dev/null
   cmake --build --preset "$preset" -j "$jobs"
-  echo "=== $preset: test"
+  phase "$preset: test"
   ctest --preset "$preset" -j "$jobs" --output-on-failure
 done
-echo "=== package: .deb from the release build, installed with dpkg -i, run from /usr/bin"
+phase "package: .deb from the release build, installed with dpkg -i, run from /usr/bin"
 (cd build/release && cpack -G DEB >/dev/null)
 deb="$(ls build/release/sketchform_*_amd64.deb | head -n 1)"
 dpkg -i "$deb" >/dev/null
@@ -27,7 +30,8 @@ tmp="$(mktemp -d)"
 rm -rf "$tmp"
 echo "package: $deb installed and ran"
 
-echo "=== fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-30} s each"
+phase "fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-30} s each"
 cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-30}" >/dev/null
 cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace fuzz_drawing
 ctest --preset fuzz -j "$jobs" --output-on-failure
+phase "done"

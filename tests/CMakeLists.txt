@@ -112,7 +112,10 @@ set_tests_properties(tools.gltf_validator PROPERTIES TIMEOUT 300 SKIP_REGULAR_EX
 # sketch batch + sketch gallery, the page in headless Chromium.
 add_test(NAME tools.batch_and_gallery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gallery_test.sh
          $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gallery)
-set_tests_properties(tools.batch_and_gallery PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:" RUN_SERIAL TRUE)
+# The viewer that renders the PNGs runs without LeakSanitizer, as in the render tests (Mesa
+# keeps allocations to exit).
+set_tests_properties(tools.batch_and_gallery PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:" RUN_SERIAL TRUE
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)

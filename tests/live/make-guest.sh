@@ -20,7 +20,9 @@ chmod 755 "$root"  # mktemp made it 0700: the guest's unprivileged user must get
 mkdir -p "$root"/{bin,usr/bin,proc,sys,dev,tmp,run,data,lib/modules}
 cp "$busybox" "$root/bin/busybox"
 for bin in "$sketchd" "$sketch" "$replay" "$usbip"; do
-  cp "$bin" "$root/usr/bin/"
+  # Without debug information: an ASan build's sketch is 130 MB with it, and the unpacked
+  # initramfs must fit in the guest's memory.
+  strip --strip-debug -o "$root/usr/bin/$(basename "$bin")" "$bin"
   # Every library the program loads, at the same path, and the dynamic loader.
   ldd "$bin" | awk '/=> \// {print $3} /^\t\/lib/ {print $1}' | while read -r lib; do
     [[ -e "$root$lib" ]] || { mkdir -p "$root$(dirname "$lib")"; cp -L "$lib" "$root$lib"; }
