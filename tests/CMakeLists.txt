@@ -78,6 +78,12 @@ if(SKETCH_BUILD_VIEWER)
   target_compile_definitions(viewer_render_tests PRIVATE SKETCH_VIEWER_BINARY="$<TARGET_FILE:sketch_viewer>"
                              SKETCH_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,5,1>)
   add_dependencies(viewer_render_tests sketch_viewer)
+  # The real window under Xvfb, driven with synthesized mouse and keys (xdotool).
+  add_test(NAME viewer.window_driven_by_mouse_and_keys
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/window_test.py $<TARGET_FILE:sketch_viewer>
+                   $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/window)
+  set_tests_properties(viewer.window_driven_by_mouse_and_keys PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^SKIP:"
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
 sketch_test(e2e_tests tools/e2e_test.cpp)

@@ -107,9 +107,15 @@ class App {
     float xs = 1, ys = 1;
     glfwGetWindowContentScale(win_, &xs, &ys);
     scale_ = std::max(1.0f, std::max(xs, ys)) * (o_.kiosk ? 1.8f : 1.0f);
-    ImFontConfig cfg;
-    cfg.SizePixels = 13.0f * scale_;
-    io.Fonts->AddFontDefault(&cfg);
+    // DejaVu Sans (Debian's fonts-dejavu-core) with the few symbols the labels use, sharp at
+    // any scale; ImGui's built-in bitmap font (ASCII only) where it is missing.
+    static const ImWchar ranges[] = {0x0020, 0x00FF, 0x2010, 0x2027, 0x2190, 0x21FF, 0x25B0, 0x25FF, 0};
+    const char* ttf = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+    if (!fs::exists(ttf) || !io.Fonts->AddFontFromFileTTF(ttf, 15.0f * scale_, nullptr, ranges)) {
+      ImFontConfig cfg;
+      cfg.SizePixels = 13.0f * scale_;
+      io.Fonts->AddFontDefault(&cfg);
+    }
     ImGui::StyleColorsLight();
     ImGuiStyle& st = ImGui::GetStyle();
     st.WindowRounding = 0, st.FrameRounding = 3 * scale_, st.GrabRounding = 3 * scale_;
@@ -118,15 +124,25 @@ class App {
     ImGui_ImplOpenGL3_Init("#version 330 core");
   }
 
-  void remember(const std::string& name) {
+  // The last widget's rectangle; a slider's is its frame only (without the label beside it).
+  void remember(const std::string& name, bool frame_only = false) {
     if (o_.ui_map.empty()) return;
     const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
-    ui_map_[name] = {int(a.x), int(a.y), int(b.x - a.x), int(b.y - a.y)};
+    const float w = frame_only ? std::min(b.x - a.x, ImGui::CalcItemWidth()) : b.x - a.x;
+    ui_map_[name] = {int(a.x), int(a.y), int(w), int(b.y - a.y)};
   }
 
   void write_ui_map() {
     if (o_.ui_map.empty()) return;
     ui_map_["pad"] = areas_.pad, ui_map_["model"] = areas_.model;
+    {  // where the canvas shows inside the pad (to_canvas's inverse), and its size
+      const Rect& a = areas_.pad;
+      const CanvasSize c = doc_.canvas();
+      const double k = std::min(double(a.w) / c.width, double(a.h) / c.height);
+      ui_map_["canvas"] = {int(std::lround(a.x + 0.5 * (a.w - c.width * k))), int(std::lround(a.y + 0.5 * (a.h - c.height * k))),
+                           int(std::lround(c.width * k)), int(std::lround(c.height * k))};
+      ui_map_["canvas_size"] = {0, 0, c.width, c.height};
+    }
     std::string s = "{";
     for (const auto& [k, r] : ui_map_)
       s += fmt::format("{}\"{}\": [{}, {}, {}, {}]", s.size() > 1 ? ", " : "", k, r.x, r.y, r.w, r.h);
@@ -211,6 +227,7 @@ class App {
       touched();
       if (dragging_ == 1) camera_.orbit(-(x - drag_x_) * 0.01, (y - drag_y_) * 0.01);
       else camera_.pan(x - drag_x_, y - drag_y_, areas_.model.h);
+      camera_moved_ = true;
       drag_x_ = x, drag_y_ = y;
     }
   }
@@ -219,7 +236,7 @@ class App {
     touched();
     double x, y;
     glfwGetCursorPos(win_, &x, &y);
-    if (!ui_wants_mouse() && areas_.model.contains(x, y)) camera_.zoom(dy > 0 ? 1.15 : 1 / 1.15);
+    if (!ui_wants_mouse() && areas_.model.contains(x, y)) camera_.zoom(dy > 0 ? 1.15 : 1 / 1.15), camera_moved_ = true;
   }
 
   void on_key(int key, int action, int mods) {
@@ -480,10 +497,21 @@ class App {
     ink_dirty_ = true;
   }
 
+  // Frames the model once, and again while it grows out of the frame (an outline being
+  // drawn, a replay) unless the user has moved the camera since.
   void frame_if_needed(const IndexedMesh& mesh) {
-    if (camera_framed_ || mesh.vertices.empty()) return;
+    if (mesh.vertices.empty()) return;
+    Vec3 lo = mesh.vertices.front(), hi = lo;
+    for (const Vec3& v : mesh.vertices) lo.minimize(v), hi.maximize(v);
+    const Vec3 c = 0.5 * (lo + hi);
+    const double r = 0.5 * (hi - lo).norm();
+    if (camera_framed_) {
+      if (camera_moved_) return;
+      if (r <= 1.1 * framed_radius_ && (c - framed_center_).norm() <= 0.1 * framed_radius_) return;
+    }
     frame_camera(camera_, view_, mesh, doc_.canvas());
-    camera_framed_ = true;
+    camera_framed_ = true, camera_moved_ = false;
+    framed_center_ = c, framed_radius_ = r;
   }
 
   // The UI -------------------------------------------------------------------------------
@@ -584,6 +612,8 @@ class App {
                                          ImGuiWindowFlags_NoCollapse);
     const float bw = ImGui::GetContentRegionAvail().x;
     const bool outline = doc_.phase() == Phase::silhouette;
+    // Kiosk: targets a fingertip or a pen held by a stranger hits (about 1 cm).
+    const float tall = o_.kiosk ? ImGui::GetFrameHeight() * 2.2f : 0.0f;
     // The phase: the thesis's two steps.
     ImGui::TextUnformatted("Step");
     if (phase_button(o_.kiosk ? "1  OUTLINE" : "1  Outline", outline, bw * 0.5f - 4 * scale_)) doc_.set_phase(Phase::silhouette);
@@ -594,22 +624,26 @@ class App {
     ImGui::Spacing();
     const float third = bw / 3.0f - 6 * scale_;
     ImGui::BeginDisabled(!doc_.can_undo());
-    if (ImGui::Button(o_.kiosk ? "UNDO" : "Undo", {third, 0})) undo();
+    if (ImGui::Button(o_.kiosk ? "UNDO" : "Undo", {third, tall})) undo();
     remember("undo");
     ImGui::EndDisabled();
     ImGui::SameLine();
     ImGui::BeginDisabled(!doc_.can_redo());
-    if (ImGui::Button(o_.kiosk ? "REDO" : "Redo", {third, 0})) redo();
+    if (ImGui::Button(o_.kiosk ? "REDO" : "Redo", {third, tall})) redo();
     remember("redo");
     ImGui::EndDisabled();
     ImGui::SameLine();
-    if (ImGui::Button(o_.kiosk ? "NEW" : "New", {third, 0})) new_drawing();
+    if (ImGui::Button(o_.kiosk ? "NEW" : "New", {third, tall})) new_drawing();
     remember("new");
     // The brush.
     ImGui::Spacing();
     ImGui::TextUnformatted("Brush");
     for (auto [name, r] : {std::pair{"S", kBrushSmall}, {"M", kBrushMedium}, {"L", kBrushLarge}}) {
-      if (ImGui::RadioButton(name, brush_ == r)) set_brush(r);
+      if (o_.kiosk) {
+        if (phase_button(name, brush_ == r, third)) set_brush(r);
+      } else if (ImGui::RadioButton(name, brush_ == r)) {
+        set_brush(r);
+      }
       ImGui::SameLine();
     }
     if (!o_.kiosk) {
@@ -618,7 +652,7 @@ class App {
     }
     ImGui::NewLine();
     if (o_.kiosk) {
-      if (ImGui::Button("RESET VIEW", {bw, 0})) camera_framed_ = false;
+      if (ImGui::Button("RESET VIEW", {bw, tall})) camera_framed_ = false;
       ImGui::End();
       return;
     }
@@ -628,16 +662,23 @@ class App {
       bool changed = false;
       float ic = float(p.inflate.ic), sls = float(p.inflate.sls_px), depth = float(p.shading.apply.depth_px);
       int iters = p.shading.sfs.iterations;
+      // The sliders leave room for the longest label beside them.
+      ImGui::PushItemWidth(ImGui::GetContentRegionAvail().x - ImGui::CalcTextSize("IC (roundness)").x -
+                           ImGui::GetStyle().ItemInnerSpacing.x);
       if (ImGui::SliderFloat("IC (roundness)", &ic, 0.0f, 1.5f, "%.2f")) p.inflate.ic = ic, changed = true;
-      remember("ic");
-      if (ImGui::SliderFloat("SLS (grid, px)", &sls, 0.5f, 8.0f, "%.1f")) p.inflate.sls_px = p.inflate.tec_px = sls, changed = true;
-      remember("sls");
+      remember("ic_slider", true);
+      if (ImGui::SliderFloat("SLS (grid, px)", &sls, 0.5f, 8.0f, "%.1f")) p.inflate.sls_px = sls, changed = true;
+      remember("sls_slider", true);
+      float tec = float(p.inflate.tec_px);
+      if (ImGui::SliderFloat("TEC (rim, px)", &tec, 0.5f, 8.0f, "%.1f")) p.inflate.tec_px = tec, changed = true;
+      remember("tec_slider", true);
       if (ImGui::SliderFloat("Depth (px)", &depth, 0.0f, 20.0f, "%.1f")) p.shading.apply.depth_px = depth, changed = true;
-      remember("depth");
+      remember("depth_slider", true);
       if (ImGui::SliderInt("SFS sweeps", &iters, 0, 20)) p.shading.sfs.iterations = iters, changed = true;
       const char* methods[] = {"auto", "sweep (thesis)", "general"};
       int m = static_cast<int>(p.method);
       if (ImGui::Combo("Inflate", &m, methods, 3)) p.method = static_cast<InflateMethod>(m), changed = true;
+      ImGui::PopItemWidth();
       bool holes = p.inner_holes;
       if (ImGui::Checkbox("Inner outlines are holes", &holes)) p.inner_holes = holes, changed = true;
       bool emboss = p.shading.apply.emboss;
@@ -836,6 +877,9 @@ class App {
   const IndexedMesh* analyzed_ = nullptr;
   std::size_t analyzed_n_ = 0;
   // View and tools.
+  bool camera_moved_ = false;  // by the user, since the last framing
+  Vec3 framed_center_{0, 0, 0};
+  double framed_radius_ = 0;
   bool camera_framed_ = false, wireframe_ = false, flat_ = false, mouse_drawing_ = false, mouse_eraser_ = false;
   int dragging_ = 0;
   double drag_x_ = 0, drag_y_ = 0, brush_ = kBrushMedium;

@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <string>
+
 #include "render/renderer.hpp"
 #include "window.hpp"
 
@@ -41,8 +43,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
+  static std::string glfw_error;
+  glfwSetErrorCallback([](int, const char* what) { glfw_error = what ? what : ""; });
   if (!glfwInit()) {
-    fmt::print(stderr, "sketch-viewer: cannot initialize GLFW (no display? run under xvfb-run)\n");
+    fmt::print(stderr, "sketch-viewer: cannot initialize GLFW: {} (no display? run under xvfb-run)\n", glfw_error);
     return 1;
   }
   int rc = 0;

@@ -113,7 +113,10 @@ Mat4 Camera::projection(int w, int h) const {
     if (view_ == View::front && hw < need_w) hw = need_w, hh = hw / aspect;
     return orthographic(-hw, hw, -hh, hh, 0.01, far_plane);
   }
-  return perspective(0.7, aspect, std::max(0.1, distance_ * 0.01), far_plane);
+  // 0.7 rad across the narrower side: a tall, narrow view (the kiosk's) widens its
+  // vertical angle so that the framed model still fits across.
+  const double fovy = aspect >= 1 ? 0.7 : 2 * std::atan(std::tan(0.35) / aspect);
+  return perspective(fovy, aspect, std::max(0.1, distance_ * 0.01), far_plane);
 }
 
 }  // namespace sketch::viewer

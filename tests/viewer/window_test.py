@@ -1,0 +1,256 @@
+#!/usr/bin/env python3
+"""The real viewer window under Xvfb, driven as a person would with synthesized mouse and
+keys (xdotool): draw an outline, TAB, shade, drag the IC slider, undo and redo with keys
+and with the buttons, save, export, screenshot, New, Escape. The viewer keeps a JSON map
+of its widgets and state up to date (--ui-map), which says where to click and what
+happened. The saved drawing, rebuilt by `sketch mesh` with the viewer's parameters, must
+give the model the window showed (the same number of triangles), the GLB must pass the
+Khronos validator (when tests/npm is installed), and the screenshot must show the ink in
+the pad and the model in the model view.
+
+    window_test.py VIEWER SKETCH SOURCE_DIR OUT_DIR
+"""
+import json
+import math
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+import zlib
+
+viewer, sketch, src, out = sys.argv[1:5]
+require = os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
+for tool in ("Xvfb", "xdotool"):
+    if not shutil.which(tool):
+        if require:
+            sys.exit(f"{tool} is missing (deps/debian-packages.txt)")
+        print(f"SKIP: {tool} not installed")
+        sys.exit(0)
+
+shutil.rmtree(out, ignore_errors=True)
+os.makedirs(out)
+failures = []
+
+
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what, flush=True)
+    if not ok:
+        failures.append(what)
+
+
+# A display of our own: Xvfb picks a free number and writes it to the pipe.
+r, w = os.pipe()
+xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1600x1000x24", "-nolisten", "tcp", "-noreset"],
+                        pass_fds=[w], stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "xvfb.log"), "w"))
+os.close(w)
+# Read to the newline, and keep the pipe open: Xvfb may write in pieces, and dies of a
+# write to a closed pipe ("Cannot write display number").
+number = b""
+while not number.endswith(b"\n"):
+    piece = os.read(r, 16)
+    if not piece:
+        sys.exit(f"Xvfb did not start: {open(os.path.join(out, 'xvfb.log')).read()}")
+    number += piece
+display = ":" + number.decode().strip()
+env = dict(os.environ, DISPLAY=display)
+# The number comes as the server starts listening; wait until a client gets in.
+for _ in range(100):
+    if subprocess.run(["xdotool", "getdisplaygeometry"], env=env, capture_output=True).returncode == 0:
+        break
+    time.sleep(0.1)
+else:
+    xvfb.kill()
+    sys.exit(f"Xvfb on {display} does not answer (exit {xvfb.poll()}): {open(os.path.join(out, 'xvfb.log')).read()}")
+ui_path = os.path.join(out, "ui.json")
+saves = os.path.join(out, "saves")
+os.makedirs(saves)
+app = subprocess.Popen([viewer, "--no-pen", "--size", "1500x900", "--sls", "4", "--tec", "4", "--save-dir", saves,
+                        "--ui-map", ui_path], env=env, stdout=open(os.path.join(out, "viewer.log"), "w"),
+                       stderr=subprocess.STDOUT)
+
+
+def ui():
+    try:
+        with open(ui_path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def wait_for(pred, what, timeout=120):
+    """Polls the UI map until pred(map) holds; a failure names what did not happen."""
+    end = time.time() + timeout
+    m = None
+    while time.time() < end:
+        if app.poll() is not None:
+            break
+        m = ui()
+        if m and pred(m):
+            return m
+        time.sleep(0.1)
+    check(False, f"{what} (last state: {m and {k: m[k] for k in ('phase', 'strokes', 'triangles', 'ic', 'building')}})")
+    return m
+
+
+def xdo(*args):
+    subprocess.run(["xdotool", *map(str, args)], env=env, check=True)
+
+
+def stroke(points, pause=0.008):
+    x, y = points[0]
+    xdo("mousemove", round(x), round(y))
+    xdo("mousedown", 1)
+    for x, y in points[1:]:
+        xdo("mousemove", round(x), round(y))
+        time.sleep(pause)
+    xdo("mouseup", 1)
+
+
+def click(rect, fx=0.5, fy=0.5):
+    x, y, w, h = rect
+    xdo("mousemove", round(x + fx * w), round(y + fy * h), "click", 1)
+
+
+def settled(m):
+    return not m["building"]
+
+
+def read_png(path):
+    """(width, height, rows of RGB(A) bytes) of an 8-bit non-interlaced PNG."""
+    data = open(path, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, w = 8, b"", 0
+    while pos < len(data):
+        n = int.from_bytes(data[pos:pos + 4], "big")
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
+        if kind == b"IHDR":
+            w, h, depth, ctype = int.from_bytes(body[0:4], "big"), int.from_bytes(body[4:8], "big"), body[8], body[9]
+            assert depth == 8 and ctype in (2, 6)
+            bpp = 3 if ctype == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    raw, rows, prev = zlib.decompress(idat), [], bytearray(w * bpp)
+    stride = w * bpp
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - bpp] if i >= bpp else 0
+            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
+            if f == 1: line[i] = (line[i] + a) & 255
+            elif f == 2: line[i] = (line[i] + b) & 255
+            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
+            elif f == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        prev = line
+    return w, h, bpp, rows
+
+
+try:
+    m = wait_for(lambda m: "canvas" in m, "the window opens and maps its widgets", 60)
+    if m is None:
+        raise RuntimeError("the viewer did not start")
+    check(m["phase"] == "outline" and m["strokes"] == 0 and m["triangles"] == 0, "it opens empty, in the outline step")
+    cx, cy, cw, ch = m["canvas"]
+    # The outline: an ellipse in the middle of the canvas, closed where it started.
+    ox, oy, rx, ry = cx + cw / 2, cy + ch / 2, 0.30 * cw, 0.34 * ch
+    stroke([(ox + rx * math.cos(2 * math.pi * i / 150), oy + ry * math.sin(2 * math.pi * i / 150)) for i in range(151)])
+    m = wait_for(lambda m: m["strokes"] == 1 and m["triangles"] > 0 and settled(m), "the outline becomes a model")
+    outline_triangles = m["triangles"]
+
+    xdo("key", "Tab")
+    m = wait_for(lambda m: m["phase"] == "shade", "TAB switches to shading")
+    # Three shading strokes across the middle: the model follows them.
+    for k in range(3):
+        yy = oy + (k - 1) * 0.25 * ry
+        stroke([(ox - 0.6 * rx + 1.2 * rx * i / 40, yy) for i in range(41)])
+    m = wait_for(lambda m: m["strokes"] == 4 and settled(m), "three shading strokes are taken")
+
+    # The IC slider: a click at a fifth of its width sets IC to about a fifth of its range
+    # (0 to 1.5). ImGui maps the mouse over the width less the grab and the frame padding
+    # (~20 px of ~300), so the value is within (20 / width) · 1.5 of the linear guess.
+    x, y, sw, sh = m["ic_slider"]
+    click(m["ic_slider"], 0.2)
+    m = wait_for(lambda m: abs(m["ic"] - 0.6) > 1e-6 and settled(m), "the IC slider moves")
+    check(abs(m["ic"] - 0.2 * 1.5) <= 20 / sw * 1.5 + 0.02, f"IC follows the click: {m['ic']:.3f} vs 0.30")
+    ic = m["ic"]
+
+    # Undo and redo: keys, then the panel's buttons.
+    xdo("key", "ctrl+z")
+    m = wait_for(lambda m: m["strokes"] == 3 and settled(m), "Ctrl+Z undoes the last stroke")
+    xdo("key", "ctrl+y")
+    m = wait_for(lambda m: m["strokes"] == 4 and settled(m), "Ctrl+Y redoes it")
+    click(m["undo"])
+    m = wait_for(lambda m: m["strokes"] == 3 and settled(m), "the Undo button undoes")
+    click(m["redo"])
+    m = wait_for(lambda m: m["strokes"] == 4 and settled(m), "the Redo button redoes")
+    triangles = m["triangles"]
+
+    # Save, export, screenshot (the model view must have the pointer off the widgets).
+    xdo("mousemove", round(ox), round(oy))
+    for key in ("s", "e", "F12"):
+        xdo("key", key)
+    deadline = time.time() + 60
+    want = {"jsonl": None, "glb": None, "png": None}
+    while time.time() < deadline and None in want.values():
+        for f in os.listdir(saves):
+            for ext in want:
+                if f.endswith("." + ext) and not f.endswith(".tmp"):
+                    want[ext] = os.path.join(saves, f)
+        time.sleep(0.2)
+    check(None not in want.values(), f"S, E and F12 write the drawing, the model and a screenshot: {want}")
+
+    if want["jsonl"]:
+        # The same drawing, rebuilt offline with the viewer's parameters: the same model.
+        r = subprocess.run([sketch, "mesh", want["jsonl"], "-o", os.path.join(out, "rebuilt.obj"), "--sls", "4",
+                            "--tec", "4", "--ic", repr(ic)], capture_output=True, text=True)
+        got = re.search(r"(\d+) faces", r.stdout)
+        check(r.returncode == 0 and got is not None, f"sketch mesh rebuilds the saved drawing: {r.stdout}{r.stderr}")
+        if got:
+            check(int(got.group(1)) == triangles,
+                  f"the window showed the model sketch mesh builds: {triangles} vs {got.group(1)} triangles")
+    validator = os.path.join(src, "tests/npm/validate-gltf.mjs")
+    if want["glb"] and os.path.isdir(os.path.join(src, "tests/npm/node_modules/gltf-validator")):
+        r = subprocess.run(["node", validator, want["glb"]], capture_output=True, text=True)
+        check(r.returncode == 0, f"the exported GLB passes the Khronos validator: {r.stdout}{r.stderr}")
+    if want["png"]:
+        w, h, bpp, rows = read_png(want["png"])
+        check((w, h) == (1500, 900), f"the screenshot is the window's size: {w}x{h}")
+
+        def count(rect, pred):
+            x0, y0, rw, rh = rect
+            return sum(pred(rows[y][x * bpp:x * bpp + 3]) for y in range(y0, y0 + rh, 2) for x in range(x0, x0 + rw, 2))
+        ink = count(m["canvas"], lambda p: max(p) < 90)
+        # The model: clay is neither the background's near-white nor grey; its silhouette
+        # covers much of the ellipse's area at the framing scale (loosely: a tenth of it).
+        model = count(m["model"], lambda p: p[0] - p[2] > 25)
+        ellipse = math.pi * rx * ry / 4  # sampled every other pixel
+        check(ink > 2 * math.pi * math.sqrt((rx * rx + ry * ry) / 2) / 4, f"the pad shows the ink ({ink} samples)")
+        check(model > 0.1 * ellipse, f"the model view shows the model ({model} samples vs ellipse {ellipse:.0f})")
+
+    click(m["new"])
+    m = wait_for(lambda m: m["strokes"] == 0 and m["triangles"] == 0 and m["phase"] == "outline",
+                 "New starts over")
+    xdo("key", "Escape")
+    try:
+        rc = app.wait(timeout=20)
+        check(rc == 0, f"Escape quits cleanly (exit {rc})")
+    except subprocess.TimeoutExpired:
+        check(False, "Escape quits within 20 s")
+except Exception as e:  # a check that could not go on: a failure, never a pass
+    check(False, f"the test stopped: {e!r}")
+finally:
+    if app.poll() is None:
+        app.kill()
+    xvfb.terminate()  # not SIGKILL: Xvfb removes its lock and socket for the next one
+    xvfb.wait()
+    print(open(os.path.join(out, "viewer.log")).read()[-2000:])
+
+if failures:
+    sys.exit(f"{len(failures)} checks failed")
+print("all checks passed")
