@@ -342,7 +342,9 @@ void Publisher::publish(const std::vector<TabletEvent>& events) {
         motion_only.sample(s);
         ++no_hover->samples;
       }
-    } else if (std::holds_alternative<StrokeBegin>(e) || std::holds_alternative<StrokeEnd>(e)) {
+    } else if (std::holds_alternative<StrokeBegin>(e) || std::holds_alternative<StrokeEnd>(e) ||
+               std::holds_alternative<PadEvent>(e)) {
+      // Never dropped: a lost key press or release would leave a client's state wrong.
       const Event event = to_event(e);
       all.event(event);
       if (no_hover) motion_only.event(event);

@@ -90,6 +90,7 @@ class App {
       glfwPollEvents();
       poll_pen();
       tick_replay();
+      run_pad_actions();
       tick_kiosk();
       update_model();
       draw();
@@ -333,6 +334,23 @@ class App {
     int err = 0;
     pen_ = Client::connect(o_.socket, &err);
     status_ = pen_ ? "pen: connected to sketchd" : "no sketchd: drawing with the mouse";
+  }
+
+  // The pad's buttons and dials (PenInput applied the phase already).
+  void run_pad_actions() {
+    for (const PadAction a : pen_input_.take_pad_actions()) {
+      touched();
+      switch (a) {
+        case PadAction::undo: undo(); break;
+        case PadAction::redo: redo(); break;
+        case PadAction::next_brush: set_brush(next_brush(brush_)); break;
+        case PadAction::new_drawing: new_drawing(); break;
+        case PadAction::brush_larger: set_brush(brush_ < kBrushMedium ? kBrushMedium : kBrushLarge); break;
+        case PadAction::brush_smaller: set_brush(brush_ > kBrushMedium ? kBrushMedium : kBrushSmall); break;
+        case PadAction::toggle_phase:
+        case PadAction::none: break;
+      }
+    }
   }
 
   void poll_pen() {
@@ -717,6 +735,14 @@ class App {
         ImGui::Text("tilt %+.0f° %+.0f°   buttons %u   %s", pen.tilt_x, pen.tilt_y, pen.buttons,
                     pen.tool == Tool::eraser ? "eraser" : "tip");
         ImGui::TextDisabled("barrel button: outline ⇄ shade");
+        if (pen_input_.pad_seen()) {
+          ImGui::TextUnformatted("Pad");
+          for (int k = 0; k < kBoundPadButtons; ++k) {
+            const PadAction a = pad_action(PadEvent{0, 0, PadControl::button, k, 1, 1});
+            ImGui::BulletText("button %d: %s", k + 1, describe(a));
+          }
+          ImGui::BulletText("dial: brush size");
+        }
       }
     }
     ImGui::End();

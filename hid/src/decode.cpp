@@ -138,6 +138,7 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
                           : "not in the device table";
   dec->parser_ = std::move(parser);
   dec->segmenter_ = std::make_unique<StrokeSegmenter>(device_id, ranges);
+  dec->pad_.set_device(device_id);
   return dec;
 }
 
@@ -165,6 +166,8 @@ Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
       ReportResult r = dec->feed(d.data(e), e.t_us, events);
       if (r.kind == ReportKind::pen) {
         ++sum.pen_reports;
+      } else if (r.kind == ReportKind::pad) {
+        ++sum.pad_reports;
       } else {
         (r.kind == ReportKind::other ? sum.other_reports : sum.malformed_reports)++;
         ++sum.not_parsed[r.reason];
@@ -177,6 +180,7 @@ Decoded decode_trace(const Trace& trace, const DecodeOptions& o) {
     sum.family = dec->family();
     sum.match = dec->match_why();
     sum.stats = dec->stats();
+    sum.pad_events = dec->pad_events();
     out.devices.push_back(sum);
     per_device.push_back(std::move(events));
   }
@@ -220,6 +224,8 @@ std::string summary_text(const Decoded& d) {
     s << fmt::format("device {} ({}, {:04x}:{:04x}, {} {}): {} reports, {} samples, {} strokes; ranges from {}",
                      dev.info.id, dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.family, dev.protocol,
                      dev.reports, dev.stats.samples, dev.stats.strokes, dev.ranges_source);
+    if (dev.pad_reports)
+      s << fmt::format("; {} pad reports, {} pad events", dev.pad_reports, dev.pad_events);
     if (dev.stats.clamped) s << fmt::format("; {} values clamped to range", dev.stats.clamped);
     if (dev.stats.timestamp_restarts)
       s << fmt::format("; timestamps restarted {} times (made monotonic)", dev.stats.timestamp_restarts);

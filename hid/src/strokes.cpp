@@ -105,3 +105,26 @@ void StrokeSegmenter::finish(std::int64_t t_raw, StrokeEndReason why, std::vecto
 }
 
 }  // namespace sketch::hid
+
+namespace sketch::hid {
+
+void PadTracker::feed(const PadFrame& f, std::int64_t t, std::vector<TabletEvent>& out) {
+  const std::size_t before = out.size();
+  if (f.has_buttons) {
+    const std::uint32_t changed = f.buttons ^ buttons_;
+    for (int k = 0; k < 32; ++k)
+      if (changed & (1u << k))
+        out.push_back(PadEvent{device_, t, PadControl::button, k, (f.buttons >> k) & 1 ? 1 : 0, 1});
+    buttons_ = f.buttons;
+  }
+  if (f.strip >= 0) {
+    if (strips_.size() <= std::size_t(f.strip)) strips_.resize(std::size_t(f.strip) + 1, -1);
+    std::int32_t& last = strips_[std::size_t(f.strip)];
+    if (f.strip_value != last) out.push_back(PadEvent{device_, t, f.strip_kind, f.strip, f.strip_value, f.strip_max});
+    last = f.strip_value;
+  }
+  if (f.dial >= 0 && f.dial_steps != 0) out.push_back(PadEvent{device_, t, PadControl::dial, f.dial, f.dial_steps, 0});
+  events_ += out.size() - before;
+}
+
+}  // namespace sketch::hid

@@ -491,7 +491,7 @@ TEST_P(ReplayOfEveryRecording, EqualsItsDecode) {
   }
 
   // Per device (replay interleaves devices by time, as decode does, but seq numbers are
-  // the stream's): the same sequence of samples and stroke boundaries.
+  // the stream's): the same sequence of samples, stroke boundaries and pad events.
   auto per_device = [](auto&& events, int device) {
     std::vector<std::string> out;
     for (const auto& e : events) {
@@ -507,6 +507,9 @@ TEST_P(ReplayOfEveryRecording, EqualsItsDecode) {
               if (x.device == device) out.push_back(fmt::format("b {}", x.stroke));
             } else if constexpr (std::is_same_v<T, StrokeEnd>) {
               if (x.device == device) out.push_back(fmt::format("e {} {}", x.stroke, static_cast<int>(x.reason)));
+            } else if constexpr (std::is_same_v<T, PadEvent>) {
+              if (x.device == device)
+                out.push_back(fmt::format("p {} {} {} {}", static_cast<int>(x.control), x.index, x.value, x.max));
             }
           },
           e);

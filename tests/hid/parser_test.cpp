@@ -125,7 +125,26 @@ TEST(HuionV2, HighResolutionBytesTiltAndPad) {
   EXPECT_DOUBLE_EQ(tilt.tilt_x_deg, 9);
   EXPECT_DOUBLE_EQ(tilt.tilt_y_deg, -60);
   PenFrame f;
-  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xe0, 0x01, 0x01, 0x20, 0, 0, 0, 0, 0, 0, 0}, f).kind,
+  // Frame sub-reports are the pad's: buttons (bitmap from byte 4), strip (byte 5, 0 = off),
+  // dial (byte 3 its number, byte 5 the direction).
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xe0, 0x01, 0x01, 0x20, 0x01, 0, 0, 0, 0, 0, 0}, f).kind,
+            ReportKind::pad);
+  EXPECT_TRUE(p->pad_frame().has_buttons);
+  EXPECT_EQ(p->pad_frame().buttons, 0x120u);
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xf0, 0x01, 0x01, 0x00, 0x05, 0, 0, 0, 0, 0, 0}, f).kind,
+            ReportKind::pad);
+  EXPECT_EQ(p->pad_frame().strip, 0);
+  EXPECT_EQ(p->pad_frame().strip_value, 5);
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xf0, 0x01, 0x01, 0x00, 0x00, 0, 0, 0, 0, 0, 0}, f).kind,
+            ReportKind::pad);
+  EXPECT_EQ(p->pad_frame().strip_value, -1);
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xf1, 0x01, 0x02, 0x00, 0x02, 0, 0, 0, 0, 0, 0}, f).kind,
+            ReportKind::pad);
+  EXPECT_EQ(p->pad_frame().dial, 1);
+  EXPECT_EQ(p->pad_frame().dial_steps, -1);
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xf1, 0x01, 0x00, 0x00, 0x01, 0, 0, 0, 0, 0, 0}, f).kind,
+            ReportKind::malformed);
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x08, 0xe3, 0x01, 0x01, 0x20, 0, 0, 0, 0, 0, 0, 0}, f).kind,
             ReportKind::other);
   EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x78, 0xcc, 0x00, 0x08}, f).kind, ReportKind::malformed);
   PenFrame b3 = parse_ok(*p, {0x08, 0x88, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0});

@@ -4,6 +4,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <fstream>
 #include <map>
 #include <regex>
@@ -373,6 +375,107 @@ TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
 // Where a recording carries hid-tools' "# ReportID:" decode before each E: line, our
 // descriptor-driven decode agrees with it field by field — except where the firmware is
 // known to lie (the Huion v1 In Range bit).
+// The Kamvas 13 Gen 3's pad in vendor mode, caption by caption: each button press and its
+// release is one event each however long the firmware auto-repeats while held (every
+// ~225 ms in the recording), the wheel buttons are buttons 5 and 6, and each detent of the
+// two wheels is one dial step (+1 clockwise). Reports of the pen between them stay pen.
+TEST(Recordings, Kamvas13Gen3PadEventsByCaption) {
+  SKETCH_REQUIRE_TRACE(path, "0010-Huion__Kamvas13Gen3__examples.txt");
+  std::ifstream in(path);
+  std::string line, caption;
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> reports;
+  while (std::getline(in, line)) {
+    if (line.rfind("# ", 0) == 0 && line.find(" :: ") != std::string::npos) caption = line.substr(2);
+    if (line.rfind("E: ", 0) != 0 || caption.rfind("VENDOR MODE", 0) != 0) continue;
+    std::istringstream ls(line.substr(3));
+    std::string ts;
+    int len = 0;
+    ls >> ts >> len;
+    std::vector<std::uint8_t> bytes;
+    unsigned v;
+    while (ls >> std::hex >> v) bytes.push_back(static_cast<std::uint8_t>(v));
+    reports.emplace_back(caption, bytes);
+  }
+  DeviceDescription dev;
+  dev.vendor_id = 0x256c, dev.product_id = 0x2008;
+  DecodeOptions o;
+  o.protocol = "huion-v2";
+  std::string why;
+  auto dec = DeviceDecoder::create(dev, 1, o, why);
+  ASSERT_TRUE(dec) << why;
+  std::map<std::string, std::vector<PadEvent>> got;
+  std::int64_t t = 0;
+  std::size_t pen = 0;
+  for (const auto& [cap, bytes] : reports) {
+    std::vector<TabletEvent> events;
+    const ReportResult r = dec->feed(bytes, t += 1000, events);
+    if (r.kind == ReportKind::pen) ++pen;
+    else EXPECT_EQ(r.kind, ReportKind::pad) << cap << ": " << r.reason;
+    for (const auto& e : events)
+      if (const auto* p = std::get_if<PadEvent>(&e)) got[cap].push_back(*p);
+  }
+  const std::string V = "VENDOR MODE / HIDRAW 0 :: ";
+  auto expect = [&](const std::string& cap, PadControl control, int index, std::vector<int> values) {
+    SCOPED_TRACE(cap);
+    const auto& ev = got[V + cap];
+    ASSERT_EQ(ev.size(), values.size());
+    for (std::size_t k = 0; k < ev.size(); ++k) {
+      EXPECT_EQ(ev[k].control, control);
+      EXPECT_EQ(ev[k].index, index);
+      EXPECT_EQ(ev[k].value, values[k]);
+      EXPECT_EQ(ev[k].device, 1);
+    }
+  };
+  for (int b = 1; b <= 5; ++b)
+    expect(fmt::format("Button {}, press, hold, then release", b), PadControl::button, b - 1, {1, 0});
+  expect("Top wheel button, press, hold, then release", PadControl::button, 5, {1, 0});
+  expect("Bottom wheel button, press, hold, then release", PadControl::button, 6, {1, 0});
+  expect("Top wheel rotation, one detent CW", PadControl::dial, 0, {1});
+  expect("Top wheel rotation, one detent CCW", PadControl::dial, 0, {-1});
+  expect("Bottom wheel rotation, one detent CW", PadControl::dial, 1, {1});
+  expect("Bottom wheel rotation, one detent CCW", PadControl::dial, 1, {-1});
+  std::size_t pen_captions = 0;
+  for (const auto& [cap, ev] : got) pen_captions += cap.find(":: Pen:") != std::string::npos;
+  EXPECT_EQ(pen_captions, 0u) << "a pen report became a pad event";
+  EXPECT_GT(pen, 0u);
+  EXPECT_EQ(dec->pad_events(), 18u);
+}
+
+// Pad frames that repeat say nothing; a strip let go is −1; a dial report without a turn
+// is no event.
+TEST(PadTracker, ChangesOnly) {
+  PadTracker pad(3);
+  std::vector<TabletEvent> out;
+  PadFrame f;
+  f.has_buttons = true, f.buttons = 0b101;
+  pad.feed(f, 10, out);
+  pad.feed(f, 20, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(std::get<PadEvent>(out[0]).index, 0);
+  EXPECT_EQ(std::get<PadEvent>(out[1]).index, 2);
+  f.buttons = 0b100;
+  pad.feed(f, 30, out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(std::get<PadEvent>(out[2]).index, 0);
+  EXPECT_EQ(std::get<PadEvent>(out[2]).value, 0);
+  PadFrame s;
+  s.strip = 1, s.strip_value = 4;
+  pad.feed(s, 40, out);
+  pad.feed(s, 50, out);
+  s.strip_value = -1;
+  pad.feed(s, 60, out);
+  ASSERT_EQ(out.size(), 5u);
+  EXPECT_EQ(std::get<PadEvent>(out[3]).control, PadControl::strip);
+  EXPECT_EQ(std::get<PadEvent>(out[3]).value, 4);
+  EXPECT_EQ(std::get<PadEvent>(out[4]).value, -1);
+  PadFrame d;
+  d.dial = 0, d.dial_steps = 0;
+  pad.feed(d, 70, out);
+  EXPECT_EQ(out.size(), 5u);
+  EXPECT_EQ(pad.events(), 5u);
+  EXPECT_EQ(std::get<PadEvent>(out[4]).device, 3);
+}
+
 TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
   const std::vector<std::filesystem::path> files = test::all_recordings();
   if (files.empty()) GTEST_SKIP() << "no recordings";

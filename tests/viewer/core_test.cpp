@@ -12,6 +12,7 @@
 #include "core/gizmo.hpp"
 #include "core/guide.hpp"
 #include "core/layout.hpp"
+#include "core/pen_input.hpp"
 #include "sketch/model.hpp"
 #include "support/shapes.hpp"
 
@@ -218,4 +219,34 @@ TEST(Files, ListsDrawingsAndOpensTraces) {
   EXPECT_THROW(open_drawing(std::string(SKETCH_SOURCE_DIR) + "/README.md.txt"), std::exception);
   EXPECT_EQ(with_extension("a", ".jsonl"), "a.jsonl");
   EXPECT_EQ(with_extension("a.JSONL", ".jsonl"), "a.JSONL");
+}
+
+// The pad works the viewer: button 1 toggles the phase on press (not on release, not on
+// the auto-repeat the decoder already removed), buttons 2-5 and the dials become the
+// app's actions in order; strips do nothing yet.
+TEST(PenInput, PadButtonsAndDialsBindToActions) {
+  Document doc;
+  PenInput in;
+  EXPECT_FALSE(in.pad_seen());
+  const Phase start = doc.phase();
+  auto button = [](int k, int v) { return Event{PadEvent{1, 0, PadControl::button, k, v, 1}}; };
+  EXPECT_TRUE(in.apply(button(0, 1), doc));
+  EXPECT_NE(doc.phase(), start);
+  EXPECT_FALSE(in.apply(button(0, 0), doc));
+  EXPECT_NE(doc.phase(), start);
+  in.apply(button(1, 1), doc);
+  in.apply(button(2, 1), doc);
+  in.apply(button(3, 1), doc);
+  in.apply(button(4, 1), doc);
+  in.apply(button(7, 1), doc);  // unbound
+  in.apply(Event{PadEvent{1, 0, PadControl::dial, 0, 1, 0}}, doc);
+  in.apply(Event{PadEvent{1, 0, PadControl::dial, 0, -1, 0}}, doc);
+  in.apply(Event{PadEvent{1, 0, PadControl::strip, 0, 3, 0}}, doc);
+  EXPECT_TRUE(in.pad_seen());
+  const std::vector<PadAction> want = {PadAction::toggle_phase, PadAction::undo,         PadAction::redo,
+                                       PadAction::next_brush,   PadAction::new_drawing,  PadAction::brush_larger,
+                                       PadAction::brush_smaller};
+  EXPECT_EQ(in.take_pad_actions(), want);
+  EXPECT_TRUE(in.take_pad_actions().empty());
+  EXPECT_STREQ(describe(PadAction::undo), "undo");
 }

@@ -2,7 +2,47 @@
 
 namespace sketch::viewer {
 
+PadAction pad_action(const PadEvent& e) {
+  switch (e.control) {
+    case PadControl::button:
+      if (e.value != 1) return PadAction::none;  // on press; the release does nothing
+      switch (e.index) {
+        case 0: return PadAction::toggle_phase;
+        case 1: return PadAction::undo;
+        case 2: return PadAction::redo;
+        case 3: return PadAction::next_brush;
+        case 4: return PadAction::new_drawing;
+        default: return PadAction::none;
+      }
+    case PadControl::dial: return e.value > 0 ? PadAction::brush_larger : e.value < 0 ? PadAction::brush_smaller : PadAction::none;
+    case PadControl::ring:
+    case PadControl::strip: return PadAction::none;
+  }
+  return PadAction::none;
+}
+
+const char* describe(PadAction a) {
+  switch (a) {
+    case PadAction::none: return "nothing";
+    case PadAction::toggle_phase: return "outline \u21c4 shade";
+    case PadAction::undo: return "undo";
+    case PadAction::redo: return "redo";
+    case PadAction::next_brush: return "next brush size";
+    case PadAction::new_drawing: return "new drawing";
+    case PadAction::brush_larger: return "larger brush";
+    case PadAction::brush_smaller: return "smaller brush";
+  }
+  return "nothing";
+}
+
 bool PenInput::apply(const Event& event, Document& doc) {
+  if (const auto* pad = std::get_if<PadEvent>(&event)) {
+    pad_seen_ = true;
+    const PadAction a = pad_action(*pad);
+    if (a == PadAction::toggle_phase) doc.toggle_phase();
+    if (a != PadAction::none) actions_.push_back(a);
+    return a != PadAction::none;
+  }
   if (const auto* d = std::get_if<DeviceInfo>(&event)) {
     maps_[d->id] = canvas_mapping(d, doc.canvas());
     devices_[d->id] = *d;

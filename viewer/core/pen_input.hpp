@@ -5,11 +5,22 @@
 #pragma once
 
 #include <map>
+#include <utility>
+#include <vector>
 
 #include "core/document.hpp"
 #include "sketch/events.hpp"
 
 namespace sketch::viewer {
+
+// What a pad control does in the viewer (the default bindings; kiosks work from the pad
+// alone): button 1 outline ⇄ shade, 2 undo, 3 redo, 4 the next brush size, 5 a new
+// drawing; a dial's turn makes the brush larger (clockwise) or smaller.
+enum class PadAction { none, toggle_phase, undo, redo, next_brush, new_drawing, brush_larger, brush_smaller };
+PadAction pad_action(const PadEvent& event);
+// "Button 1: outline ⇄ shade", ... for the side panel.
+const char* describe(PadAction action);
+inline constexpr int kBoundPadButtons = 5;
 
 class PenInput {
  public:
@@ -28,8 +39,15 @@ class PenInput {
   };
   const std::map<int, DeviceInfo>& devices() const { return devices_; }
   const PenState& pen() const { return pen_; }
+  // The pad's actions since the last call, in order (the document's own ones — the phase —
+  // are applied already; the others are the app's to run).
+  std::vector<PadAction> take_pad_actions() { return std::exchange(actions_, {}); }
+  // Whether a pad has been seen (the panel then shows the bindings).
+  bool pad_seen() const { return pad_seen_; }
 
  private:
+  std::vector<PadAction> actions_;
+  bool pad_seen_ = false;
   std::map<int, CanvasMapping> maps_;
   std::map<int, DeviceInfo> devices_;
   PenState pen_;

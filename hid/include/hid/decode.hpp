@@ -49,6 +49,7 @@ class DeviceDecoder {
     PenFrame frame;
     ReportResult r = parser_->parse(report, frame);
     if (r.kind == ReportKind::pen) segmenter_->feed(frame, t_us, out);
+    else if (r.kind == ReportKind::pad) pad_.feed(parser_->pad_frame(), segmenter_->monotonic(t_us), out);
     return r;
   }
   void finish(std::int64_t t_us, StrokeEndReason why, std::vector<TabletEvent>& out) {
@@ -62,10 +63,12 @@ class DeviceDecoder {
   // Which table entry the device matched and why (or that it is not in the table).
   const std::string& match_why() const { return match_why_; }
   const SegmenterStats& stats() const { return segmenter_->stats(); }
+  std::size_t pad_events() const { return pad_.events(); }
 
  private:
   std::unique_ptr<PenParser> parser_;
   std::unique_ptr<StrokeSegmenter> segmenter_;
+  PadTracker pad_{0};
   DeviceInfo info_;
   std::string match_why_;
 };
@@ -73,7 +76,7 @@ class DeviceDecoder {
 struct DeviceSummary {
   DeviceInfo info;
   std::string protocol, family, ranges_source, match;
-  std::size_t reports = 0, pen_reports = 0, other_reports = 0, malformed_reports = 0;
+  std::size_t reports = 0, pen_reports = 0, pad_reports = 0, pad_events = 0, other_reports = 0, malformed_reports = 0;
   std::map<std::string, std::size_t> not_parsed;  // reason → count (other and malformed)
   SegmenterStats stats;
   std::string error;  // set when the device could not be decoded at all

@@ -12,6 +12,7 @@
 
 #include "hid/descriptor.hpp"
 #include "hid/device_table.hpp"
+#include "sketch/events.hpp"
 
 namespace sketch::hid {
 
@@ -30,9 +31,23 @@ struct PenFrame {
   std::uint64_t serial = 0;
 };
 
+// What one pad report said: the state of the express keys, a touch strip's or ring's
+// position, a dial's turn. Device units; the decoder turns changes into PadEvents.
+struct PadFrame {
+  bool has_buttons = false;
+  std::uint32_t buttons = 0;  // bit k: button k (0-based) is down
+  int strip = -1;             // which strip or ring reported (-1: none in this report)
+  PadControl strip_kind = PadControl::strip;
+  std::int32_t strip_value = -1;  // its position, −1 when the finger left
+  std::int32_t strip_max = 0;     // 0: not known
+  int dial = -1;                  // which dial turned (-1: none)
+  std::int32_t dial_steps = 0;    // detents, + clockwise
+};
+
 enum class ReportKind {
   pen,       // a pen frame was produced
-  other,     // a report of this device that is not pen data (pad buttons, mouse mode, ...)
+  pad,       // a pad frame was produced (PenParser::pad_frame)
+  other,     // a report of this device that is neither (mouse mode, an unknown sub-report, ...)
   malformed  // a pen report that cannot be right (too short, garbage); see reason
 };
 
@@ -56,6 +71,11 @@ class PenParser {
   virtual const char* protocol() const = 0;
   // Ranges as far as the protocol/descriptor knows them (may be unknown).
   virtual PenRanges native_ranges() const = 0;
+  // The pad frame of the last report parse() returned ReportKind::pad for.
+  const PadFrame& pad_frame() const { return pad_; }
+
+ protected:
+  PadFrame pad_;
 };
 
 // One protocol of the registry: its name (as --protocol and the device table spell it),

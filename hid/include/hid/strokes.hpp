@@ -31,9 +31,10 @@ class StrokeSegmenter {
   const SegmenterStats& stats() const { return stats_; }
   const PenRanges& ranges() const { return ranges_; }
   bool stroke_open() const { return stroke_open_; }
+  // The device's clock made monotonic (as feed does): the pad's reports share it.
+  std::int64_t monotonic(std::int64_t t_us);
 
  private:
-  std::int64_t monotonic(std::int64_t t_us);
   void end_stroke(std::int64_t t, StrokeEndReason why, std::vector<TabletEvent>& out);
   void leave_proximity(std::int64_t t, StrokeEndReason why, std::vector<TabletEvent>& out);
   double norm(std::int64_t v, std::int64_t lo, std::int64_t hi);
@@ -48,6 +49,23 @@ class StrokeSegmenter {
   int stroke_ = 0;
   std::int64_t last_out_ = 0, offset_ = 0;
   SegmenterStats stats_;
+};
+
+// Pad frames → PadEvents for what changed: a button pressed or released (the firmware's
+// auto-repeat of a held button says nothing new), a strip or ring moved or let go, a
+// dial turned.
+class PadTracker {
+ public:
+  explicit PadTracker(int device_id) : device_(device_id) {}
+  void set_device(int device_id) { device_ = device_id; }
+  void feed(const PadFrame& frame, std::int64_t t_us, std::vector<TabletEvent>& out);
+  std::size_t events() const { return events_; }
+
+ private:
+  int device_;
+  std::uint32_t buttons_ = 0;
+  std::vector<std::int32_t> strips_;  // last position per strip (−1: untouched)
+  std::size_t events_ = 0;
 };
 
 }  // namespace sketch::hid

@@ -72,7 +72,7 @@ class HuionV2Parser final : public VendorParser {
     if (!d.empty() && !is_pen_id(d[0])) return malformed("report ID is not the vendor report 8");
     if (auto r = check(d); r.kind != ReportKind::pen) return r;
     const std::uint8_t s = d[1];
-    if (s & 0x70) return other("pad, dial or touch-strip report");
+    if (s & 0x70) return pad(d, s);
     PenFrame f;
     f.in_range = s & 0x80;
     f.tip = s & 0x01;
@@ -83,6 +83,32 @@ class HuionV2Parser final : public VendorParser {
     if (d.size() >= 10) f.x |= std::int64_t(d[8]) << 16, f.y |= std::int64_t(d[9]) << 16;
     if (d.size() >= 12) f.tilt_x_deg = s8(d[10]), f.tilt_y_deg = -static_cast<double>(s8(d[11]));
     return done(d, f, out);
+  }
+
+ private:
+  // The frame sub-reports (docs/hid-protocols.md 3.3.2; the Kamvas 13 Gen 3 captions):
+  // 0xe0 buttons, a bitmap from byte 4 (LSB = button 1; the Kamvas's wheel buttons are
+  // bits 5 and 6); 0xf0 touch strip or ring, its position in byte 5 (0 = finger off);
+  // 0xf1 dial, byte 3 its number (1, 2), byte 5 bit 0 clockwise, bit 1 counter-clockwise.
+  ReportResult pad(std::span<const std::uint8_t> d, std::uint8_t s) {
+    pad_ = {};
+    if (d.size() < 6) return malformed("pad report shorter than 6 bytes");
+    switch (s) {
+      case 0xe0:
+        pad_.has_buttons = true;
+        pad_.buttons = le16(d, 4);
+        return {ReportKind::pad, ""};
+      case 0xf0:
+        pad_.strip = 0, pad_.strip_kind = PadControl::strip;
+        pad_.strip_value = d[5] ? d[5] : -1;
+        return {ReportKind::pad, ""};
+      case 0xf1:
+        if (d[3] < 1) return malformed("dial report without a dial number");
+        pad_.dial = d[3] - 1;
+        pad_.dial_steps = (d[5] & 0x01) ? 1 : (d[5] & 0x02) ? -1 : 0;
+        return {ReportKind::pad, ""};
+      default: return other("pad sub-report of an unknown kind");
+    }
   }
 };
 
