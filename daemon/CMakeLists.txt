@@ -8,7 +8,8 @@ add_library(sketchd_core
   log.cpp
   publisher.cpp
   replay.cpp
-  live.cpp)
+  live.cpp
+  settings.cpp)
 target_include_directories(sketchd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sketchd_core
   PUBLIC sketch_hid sketch_proto

@@ -1,4 +1,5 @@
 #include "live.hpp"
+#include "settings.hpp"
 
 #include <fcntl.h>
 #include <hidapi/hidapi.h>
@@ -263,6 +264,7 @@ void LiveDevices::scan() {
     }
     dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (dev->fd < 0) continue;
+    if (opt_.settings) dev->decoder->set_settings(opt_.settings->for_device(c.vendor_id, c.product_id));
     ++next_id_;
     if (!opt_.record_dir.empty()) {
       fs::create_directories(opt_.record_dir);
@@ -328,6 +330,14 @@ void LiveDevices::close_device(const std::string& path, StrokeEndReason why) {
 
 void LiveDevices::stop(StrokeEndReason why) {
   while (!devices_.empty()) close_device(devices_.begin()->first, why);
+}
+
+void LiveDevices::apply_settings() {
+  if (!opt_.settings) return;
+  for (auto& [path, dev] : devices_)
+    if (dev->decoder)
+      dev->decoder->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dev->decoder->info().vendor_id),
+                                                           static_cast<std::uint16_t>(dev->decoder->info().product_id)));
 }
 
 }  // namespace sketch::daemon

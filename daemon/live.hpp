@@ -20,9 +20,12 @@ struct udev_monitor;
 
 namespace sketch::daemon {
 
+class SettingsStore;
+
 struct LiveOptions {
   std::string record_dir;  // empty: no recording
   bool verbose = false;
+  SettingsStore* settings = nullptr;  // the tablets' settings files (none: defaults)
 };
 
 // What enumeration found, for --list and for opening: one hidraw node of a tablet.
@@ -49,6 +52,8 @@ class LiveDevices {
   // Ends open strokes and reports every device removed (shutdown).
   void stop(StrokeEndReason why);
   std::size_t open_devices() const { return devices_.size(); }
+  // Every open device takes its settings again (the files changed).
+  void apply_settings();
 
  private:
   struct Open;

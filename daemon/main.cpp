@@ -16,6 +16,7 @@
 #include "live.hpp"
 #include "publisher.hpp"
 #include "replay.hpp"
+#include "settings.hpp"
 #include "proto/socket_path.hpp"
 #include "sketch/errors.hpp"
 
@@ -26,7 +27,7 @@ namespace {
 
 // One paragraph per hidraw node of a tablet: what it is, which table entry it matched and
 // why, whether it is the pen, and whether sketchd can open it.
-int list_tablets() {
+int list_tablets(SettingsStore& settings) {
   const auto found = enumerate_tablets();
   if (found.empty()) {
     fmt::print("no tablets found (hidraw devices of the device table, known to libwacom, or with a digitizer pen "
@@ -40,6 +41,7 @@ int list_tablets() {
     fmt::print("  {}: {}\n", c.pen.pen ? "pen" : "not the pen", c.pen.why);
     if (!c.pen.caveat.empty()) fmt::print("  caveat: {}\n", c.pen.caveat);
     fmt::print("  {}\n", c.openable ? "can be opened" : "cannot open: " + c.problem);
+    if (c.pen.pen) fmt::print("  settings: {}\n", settings.describe(c.vendor_id, c.product_id));
   }
   return 0;
 }
@@ -49,7 +51,7 @@ int list_tablets() {
 int main(int argc, char** argv) {
   CLI::App app{"sketchd: pen tablets → timestamped samples for any number of clients (Sketchform)"};
   PublisherOptions pub;
-  std::string group, replay_path, record_dir, protocol, device;
+  std::string group, replay_path, record_dir, protocol, device, settings_dir = hid::default_settings_dir();
   ReplayOptions replay;
   bool list = false, exit_when_done = false, verbose = false;
   std::size_t wait_clients = 0;
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-clients", wait_clients, "Replay: start when this many clients are connected");
   app.add_flag("--exit-when-done", exit_when_done, "Replay: exit 0 once the trace is published and delivered");
   app.add_option("--record", record_dir, "Record each live device to a hid-recorder trace in this folder");
+  app.add_option("--settings-dir", settings_dir, "The tablets' settings files (VVVV-PPPP.json, default.json)")
+      ->capture_default_str();
   app.add_flag("--list", list, "List the tablets found and whether they can be opened, then exit");
   app.add_flag("-v,--verbose", verbose, "Say more");
   app.set_version_flag("--version", std::string(SKETCH_VERSION));
@@ -75,7 +79,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if (list) return list_tablets();
+  if (list) {
+    SettingsStore settings(nullptr, settings_dir);
+    return list_tablets(settings);
+  }
 
   if (pub.socket_path.empty()) pub.socket_path = proto::default_socket_path();
   if (pub.json_socket_path.empty()) pub.json_socket_path = proto::json_socket_path_for(pub.socket_path);
@@ -93,6 +100,8 @@ int main(int argc, char** argv) {
     const int sig_fd = ::signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
 
     Publisher publisher(loop, pub);
+    SettingsStore settings(&loop, settings_dir);
+    replay.settings = &settings;
     int next_id = 1;
     std::unique_ptr<ReplaySource> source;
     std::unique_ptr<LiveDevices> live;
@@ -113,9 +122,15 @@ int main(int argc, char** argv) {
         if (publisher.ready_clients() >= wait_clients) source->start();
       };
     } else {
-      live = std::make_unique<LiveDevices>(loop, publisher, LiveOptions{record_dir, verbose}, next_id);
+      live = std::make_unique<LiveDevices>(loop, publisher, LiveOptions{record_dir, verbose, &settings}, next_id);
       live->scan();
     }
+
+    settings.on_change = [&] {
+      if (source) source->apply_settings();
+      if (live) live->apply_settings();
+      if (verbose) log("settings in {} changed: applied", settings.dir());
+    };
 
     // --exit-when-done: once the replay finished, wait for every queue to drain. This
     // timer runs only then; an idle daemon has no timer at all.

@@ -1,4 +1,5 @@
 #include "replay.hpp"
+#include "settings.hpp"
 
 #include <sys/timerfd.h>
 #include <unistd.h>
@@ -53,6 +54,9 @@ void ReplaySource::begin_pass() {
     auto dec = hid::DeviceDecoder::create(d, next_id_, opt_.decode, why);
     if (dec) {
       ++next_id_;
+      if (opt_.settings)
+        dec->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dec->info().vendor_id),
+                                                    static_cast<std::uint16_t>(dec->info().product_id)));
       pub_.add_device(dec->info());
     }
     decoders_.push_back(std::move(dec));
@@ -142,6 +146,14 @@ void ReplaySource::stop(StrokeEndReason why) {
   if (!running_) return;
   running_ = false;
   end_pass(why);
+}
+
+void ReplaySource::apply_settings() {
+  if (!opt_.settings) return;
+  for (auto& dec : decoders_)
+    if (dec)
+      dec->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dec->info().vendor_id),
+                                                  static_cast<std::uint16_t>(dec->info().product_id)));
 }
 
 }  // namespace sketch::daemon

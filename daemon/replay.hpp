@@ -14,11 +14,14 @@
 
 namespace sketch::daemon {
 
+class SettingsStore;
+
 struct ReplayOptions {
   double speed = 1.0;
   bool as_fast_as_possible = false;
   bool loop = false;
   hid::DecodeOptions decode;
+  SettingsStore* settings = nullptr;  // the tablets' settings files (none: defaults)
 };
 
 class ReplaySource {
@@ -28,6 +31,8 @@ class ReplaySource {
   ~ReplaySource();
 
   void start();
+  // Every device takes its settings again (the files changed).
+  void apply_settings();
   // Ends open strokes (end of input), removes the devices.
   void stop(StrokeEndReason why = StrokeEndReason::end_of_input);
   bool finished() const { return finished_; }

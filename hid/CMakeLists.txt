@@ -27,6 +27,7 @@ add_library(sketch_hid
   src/parsers/veikk.cpp
   src/parsers/others.cpp
   src/strokes.cpp
+  src/settings.cpp
   src/decode.cpp
   src/libwacom.cpp
   src/usb_id.cpp)

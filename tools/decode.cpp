@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "commands.hpp"
 #include "hid/decode.hpp"
@@ -16,7 +17,7 @@ namespace sketch::tools {
 namespace {
 
 struct DecodeOptions {
-  std::string trace, output, protocol, device;  // device: VID:PID
+  std::string trace, output, protocol, device, settings;  // device: VID:PID
   bool quiet = false;
 };
 
@@ -30,6 +31,17 @@ int run_decode(const DecodeOptions& o) {
     if (!id) throw std::invalid_argument(fmt::format("--device \"{}\" must be VID:PID in hex", o.device));
     dopts.vendor_id = id->vendor_id;
     dopts.product_id = id->product_id;
+  }
+  if (!o.settings.empty()) {
+    std::ifstream in(o.settings);
+    if (!in) throw std::runtime_error(fmt::format("{}: cannot read it", o.settings));
+    std::ostringstream text;
+    text << in.rdbuf();
+    try {
+      dopts.settings = hid::parse_settings(text.str());
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("{}: {}", o.settings, e.what()));
+    }
   }
   auto trace = hid::read_trace_file(o.trace, ropts);
   if (!trace) throw InputError(o.trace, trace.error().position, trace.error().reason);
@@ -64,6 +76,7 @@ Command add_decode(CLI::App& app) {
   cmd->add_option("--protocol", o->protocol,
                   "Force a protocol (for captures without a descriptor): " + hid::protocol_list());
   cmd->add_option("--device", o->device, "USB id VID:PID (hex) when the trace has no I: line");
+  cmd->add_option("--settings", o->settings, "Tablet settings file (docs/settings.md) for every device");
   cmd->add_flag("-q,--quiet", o->quiet, "Do not print the summary");
   return {cmd, [o] { return run_decode(*o); }};
 }

@@ -65,8 +65,15 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Ta
     flags |= kToolChange;
   }
 
-  const double pressure = norm(f.pressure, 0, ranges_.pressure_max);
-  const bool down = f.has_tip_bit ? f.tip : pressure >= tip_threshold_;
+  double pressure = norm(f.pressure, 0, ranges_.pressure_max);
+  // The worn tip (libinput's automatic offset): the lowest pressure read while the pen
+  // hovers is its zero, unless above 20 % (a pen already pressing).
+  const bool hovering = f.has_tip_bit ? !f.tip : !stroke_open_ && pressure < tip_threshold_ + offset_p_;
+  if (settings_.worn_tip_offset && hovering && pressure <= 0.2 && (!offset_known_ || pressure < offset_p_))
+    offset_p_ = pressure, offset_known_ = true;
+  if (settings_.worn_tip_offset && offset_p_ > 0) pressure = std::max(0.0, (pressure - offset_p_) / (1 - offset_p_));
+  const bool down = f.has_tip_bit ? f.tip && (!settings_.tip_threshold || pressure >= *settings_.tip_threshold)
+                                  : pressure >= settings_.tip_threshold.value_or(tip_threshold_);
   if (down && !stroke_open_) {
     ++stroke_;
     ++stats_.strokes;
@@ -88,11 +95,13 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Ta
   s.device = device_;
   if (stroke_open_) s.stroke = stroke_;
   s.t_us = t;
-  s.x = f.x_scale ? norm(f.x, 0, f.x_scale) : norm(f.x, ranges_.x_min, ranges_.x_max);
-  s.y = f.y_scale ? norm(f.y, 0, f.y_scale) : norm(f.y, ranges_.y_min, ranges_.y_max);
-  s.pressure = stroke_open_ ? pressure : 0.0;
-  s.tilt_x = std::clamp(f.tilt_x_deg, -90.0, 90.0);
-  s.tilt_y = std::clamp(f.tilt_y_deg, -90.0, 90.0);
+  const double x = f.x_scale ? norm(f.x, 0, f.x_scale) : norm(f.x, ranges_.x_min, ranges_.x_max);
+  const double y = f.y_scale ? norm(f.y, 0, f.y_scale) : norm(f.y, ranges_.y_min, ranges_.y_max);
+  const double tx = std::clamp(f.tilt_x_deg, -90.0, 90.0), ty = std::clamp(f.tilt_y_deg, -90.0, 90.0);
+  const Mapped m = map_point(settings_, x, y, tx, ty);
+  stats_.outside_area += m.outside;
+  s.x = m.x, s.y = m.y, s.tilt_x = m.tilt_x, s.tilt_y = m.tilt_y;
+  s.pressure = !stroke_open_ ? 0.0 : settings_.linear_curve() ? pressure : apply_pressure_curve(settings_.pressure_curve, pressure);
   s.buttons = buttons;
   s.tool = tool_;
   ++stats_.samples;

@@ -6,12 +6,16 @@
 #include <sys/un.h>
 
 #include <fmt/format.h>
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
 #include <thread>
 
 #include "hid/decode.hpp"
+#include "hid/settings.hpp"
 #include "sketch/client.h"
 #include "sketch/client.hpp"
 #include "sketch/model.hpp"
@@ -71,6 +75,9 @@ class Daemon {
   Daemon(const test::TempDir& dir, std::vector<std::string> extra)
       : socket_((dir / "run/samples.sock").string()), json_((dir / "run/samples.jsonl.sock").string()) {
     std::vector<std::string> argv = {SKETCHD_BINARY, "--socket", socket_};
+    // Hermetic: the user's own tablet settings never reach a test.
+    if (std::find(extra.begin(), extra.end(), "--settings-dir") == extra.end())
+      argv.insert(argv.end(), {"--settings-dir", (dir / "no-settings").string()});
     argv.insert(argv.end(), extra.begin(), extra.end());
     proc_ = std::make_unique<test::Process>(argv, (dir / "sketchd.log").string());
     log_ = (dir / "sketchd.log").string();
@@ -382,6 +389,89 @@ TEST(Sketchd, MalformedHelloGetsAClearErrorAndAClosedConnection) {
   ASSERT_NE(c, nullptr);
   EXPECT_FALSE(receive(c).samples.empty());
   sketch_client_close(c);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+// A settings file in force: left-handed (the tablet turned round) and a soft pressure
+// curve. What sketchd publishes is what `sketch decode --settings` gives, and against the
+// plain decode every point is mirrored (x → 1 − x, y → 1 − y) and every pressure is the
+// curve's value of the plain one.
+TEST(Sketchd, SettingsFileIsApplied) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "settings");
+  const std::string text = R"({"left_handed": true, "pressure_curve": [0, 40, 60, 100], "worn_tip_offset": false})";
+  std::ofstream(dir / "settings/default.json") << text;
+  Daemon d(dir, {"--replay", kAlmondTrace, "--as-fast-as-possible", "--wait-clients", "1", "--exit-when-done",
+                 "--settings-dir", (dir / "settings").string()});
+  ASSERT_TRUE(d.ready()) << d.log();
+  int err = 0;
+  auto c = Client::connect(d.socket(), &err);
+  ASSERT_NE(c, nullptr) << sketch_client_strerror(err);
+  std::vector<Sample> got;
+  Event ev;
+  while (c->next(ev, 20000) == 1)
+    if (const auto* s = std::get_if<Sample>(&ev)) got.push_back(*s);
+  c.reset();
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+
+  auto t = hid::read_trace_file(kAlmondTrace);
+  ASSERT_TRUE(t);
+  hid::DecodeOptions o;
+  o.settings = hid::parse_settings(text);
+  const hid::Decoded with = hid::decode_trace(*t, o);
+  o.settings = hid::PenSettings{};
+  o.settings->worn_tip_offset = false;
+  const hid::Decoded plain = hid::decode_trace(*t, o);
+  const auto a = decoded_samples(with), b = decoded_samples(plain);
+  ASSERT_EQ(got.size(), a.size());
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t pressed = 0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    EXPECT_EQ(got[k].x, a[k]->x);
+    EXPECT_EQ(got[k].pressure, a[k]->pressure);
+    EXPECT_NEAR(a[k]->x, 1 - b[k]->x, 1e-15);
+    EXPECT_NEAR(a[k]->y, 1 - b[k]->y, 1e-15);
+    EXPECT_NEAR(a[k]->pressure, hid::apply_pressure_curve({0, 40, 60, 100}, b[k]->pressure), 1e-15);
+    pressed += b[k]->pressure > 0.05 && a[k]->pressure > b[k]->pressure;  // soft: reads heavier
+  }
+  EXPECT_GT(pressed, a.size() / 4);
+}
+
+// A settings file that goes bad while sketchd runs: one line naming the file, the line
+// and the key, and the last good settings stay; a good one again is taken without a
+// restart.
+TEST(Sketchd, SettingsReloadAndBadFile) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "settings");
+  const auto file = dir / "settings/default.json";
+  std::ofstream(file) << R"({"rotation": 180})";
+  Daemon d(dir, {"--replay", kAlmondTrace, "--loop", "-v", "--settings-dir", (dir / "settings").string()});
+  ASSERT_TRUE(d.ready()) << d.log();
+  auto wait_log = [&](const std::string& what) {
+    for (int k = 0; k < 200; ++k) {
+      if (d.log().find(what) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    return false;
+  };
+  {  // the first sample: the device is open and has read its settings
+    int err = 0;
+    auto c = Client::connect(d.socket(), &err);
+    ASSERT_NE(c, nullptr) << sketch_client_strerror(err);
+    Event ev;
+    while (c->next(ev, 20000) == 1 && !std::holds_alternative<Sample>(ev)) {
+    }
+  }
+  {
+    std::ofstream(file.string() + ".new") << "{\n  \"rotation\": 45\n}\n";
+    std::filesystem::rename(file.string() + ".new", file);  // as editors save
+  }
+  EXPECT_TRUE(wait_log("settings " + file.string() + ": line 2: rotation: must be 0, 90, 180 or 270 (degrees "
+                       "clockwise); keeping the last good settings"))
+      << d.log();
+  std::ofstream(file) << R"({"rotation": 90})";
+  EXPECT_TRUE(wait_log("changed: applied")) << d.log();
+  ::kill(d.process().pid(), SIGTERM);
   EXPECT_EQ(d.process().wait(), 0) << d.log();
 }
 

@@ -11,6 +11,7 @@
 
 #include "hid/device.hpp"
 #include "hid/parser.hpp"
+#include "hid/settings.hpp"
 #include "hid/strokes.hpp"
 #include "hid/trace.hpp"
 #include "sketch/events.hpp"
@@ -22,6 +23,7 @@ struct DecodeOptions {
   std::optional<std::uint16_t> vendor_id;  // override or supply the ids
   std::optional<std::uint16_t> product_id;
   bool use_libwacom = true;
+  std::optional<PenSettings> settings;  // the user's settings for every device (default: PenSettings{})
 };
 
 // Whether one interface (one hidraw node) of a device carries the pen, decided before any
@@ -63,6 +65,9 @@ class DeviceDecoder {
   // Which table entry the device matched and why (or that it is not in the table).
   const std::string& match_why() const { return match_why_; }
   const SegmenterStats& stats() const { return segmenter_->stats(); }
+  // The user's settings for this tablet (hid/settings.hpp), from the next report on.
+  void set_settings(const PenSettings& s) { segmenter_->set_settings(s); }
+  const PenSettings& settings() const { return segmenter_->settings(); }
   std::size_t pad_events() const { return pad_.events(); }
 
  private:

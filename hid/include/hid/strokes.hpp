@@ -7,12 +7,14 @@
 #include <vector>
 
 #include "hid/parser.hpp"
+#include "hid/settings.hpp"
 #include "sketch/events.hpp"
 
 namespace sketch::hid {
 
 struct SegmenterStats {
   std::size_t samples = 0, strokes = 0, clamped = 0, timestamp_restarts = 0;
+  std::size_t outside_area = 0;  // samples outside the settings' area (clamped to its edge)
 };
 
 class StrokeSegmenter {
@@ -28,6 +30,12 @@ class StrokeSegmenter {
   // Ends an open stroke and leaves proximity (device loss, end of a trace, shutdown).
   void finish(std::int64_t t_us, StrokeEndReason why, std::vector<TabletEvent>& out);
 
+  // The user's settings (hid/settings.hpp); they take effect from the next frame.
+  void set_settings(const PenSettings& settings) { settings_ = settings; }
+  const PenSettings& settings() const { return settings_; }
+  // The worn-tip offset found so far (fraction of full pressure; 0: none).
+  double pressure_offset() const { return offset_p_; }
+
   const SegmenterStats& stats() const { return stats_; }
   const PenRanges& ranges() const { return ranges_; }
   bool stroke_open() const { return stroke_open_; }
@@ -41,6 +49,9 @@ class StrokeSegmenter {
 
   int device_;
   PenRanges ranges_;
+  PenSettings settings_;
+  double offset_p_ = 0;
+  bool offset_known_ = false;
   double tip_threshold_;
   bool estimate_;
   bool in_range_ = false, stroke_open_ = false, have_time_ = false;

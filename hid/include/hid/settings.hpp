@@ -1,0 +1,55 @@
+// A tablet's settings, as its user chose them: the pressure curve, the tip threshold,
+// the worn-tip offset, the active area, rotation and left-handed use (docs/settings.md).
+// One JSON file per model in $XDG_CONFIG_HOME/sketchd/ (VVVV-PPPP.json, or default.json);
+// read here, applied by the stroke segmenter to every frame.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace sketch::hid {
+
+struct PenSettings {
+  // xf86-input-wacom's PressCurve: the cubic Bézier from (0,0) to (100,100) through the
+  // control points (x1,y1) and (x2,y2), in percent. {0, 0, 100, 100} is linear.
+  std::array<double, 4> pressure_curve{0, 0, 100, 100};
+  // Pressure (fraction of full, after the worn-tip offset) at which the tip counts as
+  // down; on tablets with a tip bit both must agree. Absent: the tip bit, or 2 % without one.
+  std::optional<double> tip_threshold;
+  // libinput's automatic worn-tip offset: the pressure a worn tip reads while hovering is
+  // taken as zero (up to 20 %, beyond which it is a pen already pressing).
+  bool worn_tip_offset = true;
+  // The part of the tablet used, as fractions of its active area: x0, y0, x1, y1.
+  std::array<double, 4> area{0, 0, 1, 1};
+  int rotation = 0;  // degrees clockwise: 0, 90, 180 or 270
+  bool left_handed = false;  // the tablet turned round: adds 180 to the rotation
+
+  bool linear_curve() const { return pressure_curve == std::array<double, 4>{0, 0, 100, 100}; }
+  bool operator==(const PenSettings&) const = default;
+};
+
+// Parses a settings file's text. Throws std::invalid_argument with "line N: key: what is
+// wrong" (or "line N: not JSON: ...") for anything it cannot take; unknown keys are errors
+// too (a typo must not be silently ignored).
+PenSettings parse_settings(const std::string& text);
+// The JSON of settings (what --list prints and docs/settings.md shows).
+std::string settings_json(const PenSettings& s);
+// The file for a device in `dir`: DIR/VVVV-PPPP.json, else DIR/default.json, else none.
+std::optional<std::string> settings_file(const std::string& dir, std::uint16_t vendor_id, std::uint16_t product_id);
+// $XDG_CONFIG_HOME/sketchd, or ~/.config/sketchd.
+std::string default_settings_dir();
+
+// The curve at pressure p in [0,1]: solves x(t) = p on the Bézier and returns y(t).
+double apply_pressure_curve(const std::array<double, 4>& curve, double p);
+
+// Where a normalized point of the whole tablet lands after area and rotation (x, y in
+// [0,1], y down). Points outside the area are clamped to its edge (`outside` set).
+struct Mapped {
+  double x = 0, y = 0, tilt_x = 0, tilt_y = 0;
+  bool outside = false;
+};
+Mapped map_point(const PenSettings& s, double x, double y, double tilt_x, double tilt_y);
+
+}  // namespace sketch::hid

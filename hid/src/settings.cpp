@@ -1,0 +1,146 @@
+#include "hid/settings.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace sketch::hid {
+
+namespace {
+
+using nlohmann::json;
+
+// The line of `text` where "key" first appears (1 when it does not).
+int line_of_key(const std::string& text, const std::string& key) {
+  const auto at = text.find("\"" + key + "\"");
+  if (at == std::string::npos) return 1;
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+}
+
+int line_of_byte(const std::string& text, std::size_t byte) {
+  byte = std::min(byte, text.size());
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(byte), '\n'));
+}
+
+[[noreturn]] void bad(const std::string& text, const std::string& key, const std::string& what) {
+  throw std::invalid_argument(fmt::format("line {}: {}: {}", line_of_key(text, key), key, what));
+}
+
+template <std::size_t N>
+std::array<double, N> numbers(const std::string& text, const std::string& key, const json& v, double lo, double hi) {
+  if (!v.is_array() || v.size() != N) bad(text, key, fmt::format("must be {} numbers", N));
+  std::array<double, N> out{};
+  for (std::size_t k = 0; k < N; ++k) {
+    if (!v[k].is_number()) bad(text, key, fmt::format("must be {} numbers", N));
+    out[k] = v[k].get<double>();
+    if (!(out[k] >= lo && out[k] <= hi)) bad(text, key, fmt::format("{} is outside {}..{}", out[k], lo, hi));
+  }
+  return out;
+}
+
+}  // namespace
+
+PenSettings parse_settings(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(fmt::format("line {}: not JSON: {}", line_of_byte(text, e.byte ? e.byte - 1 : 0),
+                                            std::string(e.what()).substr(std::string(e.what()).find(':') + 2)));
+  }
+  if (!j.is_object()) throw std::invalid_argument("line 1: the settings must be a JSON object");
+  PenSettings s;
+  for (const auto& [key, v] : j.items()) {
+    if (key == "pressure_curve") {
+      s.pressure_curve = numbers<4>(text, key, v, 0, 100);
+    } else if (key == "tip_threshold") {
+      if (!v.is_number() || !(v.get<double>() >= 0 && v.get<double>() < 1)) bad(text, key, "must be a number in 0..1 (a fraction of full pressure)");
+      s.tip_threshold = v.get<double>();
+    } else if (key == "worn_tip_offset") {
+      if (!v.is_boolean()) bad(text, key, "must be true or false");
+      s.worn_tip_offset = v.get<bool>();
+    } else if (key == "area") {
+      s.area = numbers<4>(text, key, v, 0, 1);
+      if (!(s.area[2] > s.area[0] && s.area[3] > s.area[1])) bad(text, key, "must be x0, y0, x1, y1 with x1 > x0 and y1 > y0");
+    } else if (key == "rotation") {
+      if (!v.is_number_integer() || v.get<int>() % 90 != 0 || v.get<int>() < 0 || v.get<int>() > 270)
+        bad(text, key, "must be 0, 90, 180 or 270 (degrees clockwise)");
+      s.rotation = v.get<int>();
+    } else if (key == "left_handed") {
+      if (!v.is_boolean()) bad(text, key, "must be true or false");
+      s.left_handed = v.get<bool>();
+    } else if (key == "comment" || key.rfind("_", 0) == 0) {
+      // free text for the user
+    } else {
+      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed)");
+    }
+  }
+  return s;
+}
+
+std::string settings_json(const PenSettings& s) {
+  json j;
+  j["pressure_curve"] = s.pressure_curve;
+  if (s.tip_threshold) j["tip_threshold"] = *s.tip_threshold;
+  j["worn_tip_offset"] = s.worn_tip_offset;
+  j["area"] = s.area;
+  j["rotation"] = s.rotation;
+  j["left_handed"] = s.left_handed;
+  return j.dump();
+}
+
+std::optional<std::string> settings_file(const std::string& dir, std::uint16_t vid, std::uint16_t pid) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const std::string& name : {fmt::format("{:04x}-{:04x}.json", vid, pid), std::string("default.json")}) {
+    const fs::path p = fs::path(dir) / name;
+    if (fs::is_regular_file(p, ec)) return p.string();
+  }
+  return std::nullopt;
+}
+
+std::string default_settings_dir() {
+  if (const char* x = std::getenv("XDG_CONFIG_HOME"); x && *x) return std::string(x) + "/sketchd";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.config/sketchd";
+  return ".config/sketchd";
+}
+
+double apply_pressure_curve(const std::array<double, 4>& c, double p) {
+  if (!(p > 0)) return 0;  // the ends are fixed points (and NaN reads as no pressure)
+  if (p >= 1) return 1;
+  const double x1 = c[0] / 100, y1 = c[1] / 100, x2 = c[2] / 100, y2 = c[3] / 100;
+  auto bez = [](double a, double b, double t) {  // P0 = 0, P3 = 1
+    const double u = 1 - t;
+    return 3 * u * u * t * a + 3 * u * t * t * b + t * t * t;
+  };
+  // x(t) is non-decreasing for control x in [0,1]: bisection to below 1e-12.
+  double lo = 0, hi = 1;
+  for (int k = 0; k < 48; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (bez(x1, x2, mid) < p ? lo : hi) = mid;
+  }
+  return std::clamp(bez(y1, y2, 0.5 * (lo + hi)), 0.0, 1.0);
+}
+
+Mapped map_point(const PenSettings& s, double x, double y, double tx, double ty) {
+  Mapped m;
+  const auto& a = s.area;
+  double u = (x - a[0]) / (a[2] - a[0]), v = (y - a[1]) / (a[3] - a[1]);
+  if (u < 0 || u > 1 || v < 0 || v > 1) m.outside = true, u = std::clamp(u, 0.0, 1.0), v = std::clamp(v, 0.0, 1.0);
+  // The tablet turned clockwise by `rotation`: what the user sees as right is the
+  // tablet's down (90), its left (180), its up (270).
+  switch ((s.rotation + (s.left_handed ? 180 : 0)) % 360) {
+    case 90: m.x = 1 - v, m.y = u, m.tilt_x = -ty, m.tilt_y = tx; break;
+    case 180: m.x = 1 - u, m.y = 1 - v, m.tilt_x = -tx, m.tilt_y = -ty; break;
+    case 270: m.x = v, m.y = 1 - u, m.tilt_x = ty, m.tilt_y = -tx; break;
+    default: m.x = u, m.y = v, m.tilt_x = tx, m.tilt_y = ty; break;
+  }
+  return m;
+}
+
+}  // namespace sketch::hid
