@@ -124,6 +124,16 @@ add_test(NAME tools.batch_and_gallery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/t
 set_tests_properties(tools.batch_and_gallery PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:" RUN_SERIAL TRUE
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
+# The bridges against real receivers: oscdump (liblo-tools) for OSC and TUIO 2.0, a page in
+# headless Chromium and a Python websockets client for the WebSocket stream.
+add_test(NAME bridges.osc_and_tuio
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bridges/osc_test.py $<TARGET_FILE:sketchd> $<TARGET_FILE:sketch_cli>
+                 $<TARGET_FILE:sketch_osc> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bridges-osc)
+add_test(NAME bridges.websocket
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/bridges/websocket_test.py $<TARGET_FILE:sketchd>
+                 $<TARGET_FILE:sketch_cli> $<TARGET_FILE:sketch_ws> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bridges-ws)
+set_tests_properties(bridges.osc_and_tuio bridges.websocket PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:")
+
 # The command-line tool: exit codes, one-line errors, summaries.
 set(CLI_OUT ${CMAKE_CURRENT_BINARY_DIR}/cli)
 file(MAKE_DIRECTORY ${CLI_OUT})
