@@ -39,6 +39,12 @@ if(SKETCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(SKETCH_BUILD_FUZZERS)
+  # Every library a fuzz target links is instrumented for coverage, so that libFuzzer sees
+  # the parsers' branches (the targets themselves add -fsanitize=fuzzer).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(OpenMesh REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   app.add_option("--group", group, "Kiosk: make the sockets group-accessible (0660) for this group");
   app.add_option("--queue", pub.queue_packets, "Packets queued per client before motion samples are dropped")
       ->capture_default_str();
+  app.add_option("--max-clients", pub.max_clients, "Connections at once; beyond, new ones are refused with a reason")
+      ->capture_default_str();
   app.add_option("--replay", replay_path, "Publish a hid-recorder trace instead of live tablets");
   app.add_option("--speed", replay.speed, "Replay speed factor")->capture_default_str();
   app.add_flag("--as-fast-as-possible", replay.as_fast_as_possible, "Replay without timing");

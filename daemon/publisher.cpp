@@ -72,10 +72,27 @@ int Publisher::listen_on(const std::string& path, int type) {
     if (!g) throw std::runtime_error(fmt::format("--group {}: no such group", *opt_.group));
     gid = g->gr_gid;
   }
-  if (!dir.empty() && !fs::exists(dir)) {
+  if (!dir.empty() && !fs::exists(fs::symlink_status(dir))) {
     fs::create_directories(dir);
     ::chmod(dir.c_str(), opt_.group ? 0750 : 0700);
     if (opt_.group && ::chown(dir.c_str(), static_cast<uid_t>(-1), gid) != 0) throw sys_error("chown " + dir.string());
+  }
+  if (!dir.empty()) {
+    // The socket's directory must be ours, a real directory (never followed through a
+    // symlink), and writable by nobody else: another user who could replace the socket
+    // could pose as sketchd.
+    struct stat st{};
+    if (::lstat(dir.c_str(), &st) != 0) throw sys_error("lstat " + dir.string());
+    if (S_ISLNK(st.st_mode)) throw std::runtime_error(fmt::format("{} is a symbolic link: refusing it", dir.string()));
+    if (!S_ISDIR(st.st_mode)) throw std::runtime_error(fmt::format("{} is not a directory", dir.string()));
+    // A sticky directory (/tmp) lets nobody else remove or replace what we create in it.
+    const bool sticky = st.st_mode & S_ISVTX;
+    if (st.st_uid != ::geteuid() && st.st_uid != 0)
+      throw std::runtime_error(fmt::format("{} belongs to uid {}, not to this user (uid {})", dir.string(), st.st_uid,
+                                           ::geteuid()));
+    if (!sticky && (st.st_mode & S_IWOTH || (!opt_.group && (st.st_mode & S_IWGRP))))
+      throw std::runtime_error(fmt::format("{} is writable by others (mode {:o}): chmod go-w it", dir.string(),
+                                           st.st_mode & 07777));
   }
   sockaddr_un addr = unix_addr(path);
   if (fs::exists(fs::symlink_status(path))) {
@@ -104,10 +121,41 @@ int Publisher::listen_on(const std::string& path, int type) {
   return fd;
 }
 
+std::string Publisher::refusal(int fd) {
+  ucred cred{};
+  socklen_t len = sizeof cred;
+  if (::getsockopt(fd, SOL_SOCKET, SO_PEERCRED, &cred, &len) != 0)
+    return fmt::format("cannot tell who connected ({})", std::strerror(errno));
+  // The file modes already keep others out; this holds even where they were loosened.
+  if (!opt_.group && cred.uid != ::geteuid() && cred.uid != 0)
+    return fmt::format("refused: uid {} is not the user this sketchd serves (uid {}); a kiosk shares it with "
+                       "sketchd --group GROUP",
+                       cred.uid, ::geteuid());
+  if (clients_.size() >= opt_.max_clients)
+    return fmt::format("refused: {} clients are connected, the most this sketchd takes (--max-clients)",
+                       opt_.max_clients);
+  return "";
+}
+
 void Publisher::accept_clients(int lfd, bool json) {
   while (true) {
     const int fd = ::accept4(lfd, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) return;  // EAGAIN (or a transient error: try again on the next event)
+    if (std::string why = refusal(fd); !why.empty()) {
+      refusals_log_.bug(Culprit::client, json ? "JSON socket" : "binary socket", why, monotonic_us());
+      if (json) {
+        // No handshake on this socket: one error record, then the end.
+        const std::string line = fmt::format("{{\"type\":\"error\",\"message\":\"{}\"}}\n", why);
+        ::send(fd, line.data(), line.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        ::close(fd);
+        continue;
+      }
+      // The binary client hears it as the answer to its HELLO.
+      Client& c = clients_[fd];
+      c.fd = fd, c.refused = why;
+      loop_.add(fd, EPOLLIN | EPOLLRDHUP, [this, fd](std::uint32_t ev) { on_client(fd, ev); });
+      continue;
+    }
     Client& c = clients_[fd];
     c.fd = fd;
     c.json = json;
@@ -152,6 +200,7 @@ void Publisher::handshake(Client& c) {
     ::send(c.fd, w.bytes().data(), w.bytes().size(), MSG_NOSIGNAL | MSG_DONTWAIT);
     close_client(c.fd);
   };
+  if (!c.refused.empty()) return refuse(wire::ErrorCode::refused, c.refused);
   if (!hello) return refuse(wire::ErrorCode::bad_hello, "client bug: the first message must be a HELLO record");
   if (hello->major != wire::kMajor)
     return refuse(wire::ErrorCode::version,

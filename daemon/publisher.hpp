@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "log.hpp"
 #include "loop.hpp"
 #include "sketch/events.hpp"
 
@@ -24,6 +25,8 @@ struct PublisherOptions {
   std::size_t queue_packets = 1024;  // per binary client, before motion samples are dropped
   std::size_t json_queue_bytes = 1 << 20;
   bool socket_activation = true;     // honour LISTEN_FDS
+  // Connections at once (binary and JSON); beyond, a new one is refused with a reason.
+  std::size_t max_clients = 256;
 };
 
 class Publisher {
@@ -69,9 +72,13 @@ class Publisher {
     std::size_t out_pos = 0;
     std::uint64_t dropped = 0;  // not yet reported
     bool want_write = false;
+    std::string refused;  // why this connection is refused (told at the handshake, then closed)
   };
 
   int listen_on(const std::string& path, int type);
+  // Why a peer may not connect ("" when it may): another user (SO_PEERCRED), unless the
+  // kiosk group mode is on, or too many connections.
+  std::string refusal(int fd);
   void accept_clients(int listen_fd, bool json);
   void on_client(int fd, std::uint32_t events);
   void handshake(Client& c);
@@ -88,6 +95,7 @@ class Publisher {
   int seq_fd_ = -1, json_fd_ = -1;
   bool owns_paths_ = false;
   std::map<int, Client> clients_;
+  RateLimitedLog refusals_log_;  // refused connections, one line a minute per socket
   std::vector<int> dirty_;  // clients with packets queued since the last flush_all
   std::map<int, DeviceInfo> devices_;
   std::uint64_t seq_ = 0;

@@ -4,6 +4,8 @@
 #include <fcntl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include <fmt/format.h>
 #include <algorithm>
@@ -473,6 +475,91 @@ TEST(Sketchd, SettingsReloadAndBadFile) {
   EXPECT_TRUE(wait_log("changed: applied")) << d.log();
   ::kill(d.process().pid(), SIGTERM);
   EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+// Another user, even where the file modes were loosened to let them reach the sockets, is
+// refused by SO_PEERCRED: the binary client hears why as the answer to its HELLO, the
+// JSON client as an error record. (Needs root, to become another user.)
+TEST(Sketchd, RefusesAnotherUser) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to connect as another user";
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kAlmondTrace, "--loop"});
+  ASSERT_TRUE(d.ready()) << d.log();
+  for (const auto& p : {dir.path(), dir / "run"}) ::chmod(p.c_str(), 0755);
+  ::chmod(d.socket().c_str(), 0666);
+  ::chmod(d.json_socket().c_str(), 0666);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    if (::setgid(65534) != 0 || ::setuid(65534) != 0) ::_exit(10);
+    int err = 0;
+    auto c = Client::connect(d.socket(), &err);
+    if (c || err != SKETCH_CLIENT_EREFUSED) ::_exit(11);
+    const int fd = raw_connect(d.json_socket(), SOCK_STREAM);
+    if (fd < 0) ::_exit(12);
+    char buf[512] = {};
+    const ssize_t n = ::recv(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    if (n <= 0 || std::string(buf).find("\"type\":\"error\"") == std::string::npos ||
+        std::string(buf).find("uid 65534 is not the user") == std::string::npos)
+      ::_exit(13);
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "10 setuid, 11 binary not refused, 12 JSON unreachable, 13 no JSON error\n"
+                                    << d.log();
+  // The owner still gets in, and the refusal is in the log.
+  int err = 0;
+  auto c = Client::connect(d.socket(), &err);
+  EXPECT_NE(c, nullptr) << sketch_client_strerror(err);
+  EXPECT_NE(d.log().find("client bug: binary socket: refused: uid 65534"), std::string::npos) << d.log();
+  ::kill(d.process().pid(), SIGTERM);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+// --max-clients: the one past the limit is refused with the reason; when one leaves,
+// the next gets in.
+TEST(Sketchd, RefusesBeyondTheClientLimit) {
+  test::TempDir dir;
+  Daemon d(dir, {"--replay", kAlmondTrace, "--loop", "--max-clients", "3"});
+  ASSERT_TRUE(d.ready()) << d.log();
+  std::vector<std::unique_ptr<Client>> in;
+  int err = 0;
+  for (int k = 0; k < 3; ++k) {
+    in.push_back(Client::connect(d.socket(), &err));
+    ASSERT_NE(in.back(), nullptr) << k << ": " << sketch_client_strerror(err);
+  }
+  EXPECT_EQ(Client::connect(d.socket(), &err), nullptr);
+  EXPECT_EQ(err, SKETCH_CLIENT_EREFUSED);
+  in.pop_back();
+  std::unique_ptr<Client> next;
+  for (int k = 0; k < 100 && !next; ++k) {  // the daemon notices the close
+    next = Client::connect(d.socket(), &err);
+    if (!next) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_NE(next, nullptr) << sketch_client_strerror(err);
+  EXPECT_NE(d.log().find("the most this sketchd takes"), std::string::npos) << d.log();
+  ::kill(d.process().pid(), SIGTERM);
+  EXPECT_EQ(d.process().wait(), 0) << d.log();
+}
+
+// The socket's directory is checked before use: a symlink or a directory others may
+// write to (not sticky) is refused with the reason.
+TEST(Sketchd, RefusesAnUnsafeSocketDirectory) {
+  test::TempDir dir;
+  std::filesystem::create_directories(dir / "open");
+  ::chmod((dir / "open").c_str(), 0777);
+  std::filesystem::create_directory_symlink(dir / "open", dir / "link");
+  for (const std::string sub : {"open", "link"}) {
+    test::Process p({SKETCHD_BINARY, "--socket", (dir / sub / "s.sock").string(), "--replay", kAlmondTrace,
+                     "--settings-dir", (dir / "none").string()},
+                    (dir / (sub + ".log")).string());
+    EXPECT_EQ(p.wait(), 1) << sub;
+    std::ifstream in(dir / (sub + ".log"));
+    const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(log.find(sub == "open" ? "is writable by others" : "is a symbolic link"), std::string::npos) << log;
+  }
 }
 
 // The JSON Lines socket: no handshake, exactly the session format, and a capture of it is

@@ -37,7 +37,7 @@ enum class Type : std::uint16_t {
 // HELLO feature bits (wanted) / WELCOME (granted).
 enum Feature : std::uint32_t { kHoverSamples = 1u << 0 };
 
-enum class ErrorCode : std::uint16_t { bad_hello = 1, version = 2, too_slow = 3, shutdown = 4 };
+enum class ErrorCode : std::uint16_t { bad_hello = 1, version = 2, too_slow = 3, shutdown = 4, refused = 5 };
 
 struct Hello {
   std::uint16_t major = kMajor, minor = kMinor;
