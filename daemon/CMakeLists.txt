@@ -9,7 +9,8 @@ add_library(sketchd_core
   publisher.cpp
   replay.cpp
   live.cpp
-  settings.cpp)
+  settings.cpp
+  recorder.cpp)
 target_include_directories(sketchd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sketchd_core
   PUBLIC sketch_hid sketch_proto

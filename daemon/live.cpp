@@ -1,4 +1,5 @@
 #include "live.hpp"
+#include "recorder.hpp"
 #include "settings.hpp"
 
 #include <fcntl.h>
@@ -109,7 +110,7 @@ struct LiveDevices::Open {
   std::string path;
   hid::DeviceDescription description;  // descriptor, ids, strings: what the decoder needs
   std::unique_ptr<hid::DeviceDecoder> decoder;
-  std::ofstream record;
+  std::unique_ptr<Recorder> record;
   std::int64_t first_us = -1;
 };
 
@@ -267,13 +268,11 @@ void LiveDevices::scan() {
     if (opt_.settings) dev->decoder->set_settings(opt_.settings->for_device(c.vendor_id, c.product_id));
     ++next_id_;
     if (!opt_.record_dir.empty()) {
-      fs::create_directories(opt_.record_dir);
-      const fs::path file = fs::path(opt_.record_dir) /
-                            fmt::format("{:04x}-{:04x}-{}-{}.hid.txt", c.vendor_id, c.product_id, node_name(c.path),
-                                        monotonic_us() / 1'000'000);
-      dev->record.open(file);
-      hid::write_trace_header(dev->record, dev->description);
-      dev->record.flush();
+      std::error_code ec;
+      fs::create_directories(opt_.record_dir, ec);  // a failure is told by the recorder's first write
+      const fs::path base = fs::path(opt_.record_dir) / fmt::format("{:04x}-{:04x}-{}-{}", c.vendor_id, c.product_id,
+                                                                     node_name(c.path), monotonic_us() / 1'000'000);
+      dev->record = std::make_unique<Recorder>(base.string(), dev->description);
     }
     pub_.add_device(dev->decoder->info());
     log("{}: {}, {} {} (matched {}; {})", c.path, dev->decoder->info().name, dev->decoder->family(),
@@ -302,10 +301,7 @@ void LiveDevices::on_readable(const std::string& path) {
     if (n <= 0) return close_device(path, StrokeEndReason::device_lost);  // unplugged (ENODEV)
     const std::int64_t now = monotonic_us();  // the timestamp of the read
     if (d.first_us < 0) d.first_us = now;
-    if (d.record.is_open()) {
-      hid::write_trace_event(d.record, now - d.first_us, {buf, static_cast<std::size_t>(n)});
-      d.record.flush();
-    }
+    if (d.record) d.record->report(now, {buf, static_cast<std::size_t>(n)});
     events.clear();
     const hid::ReportResult r = d.decoder->feed({buf, static_cast<std::size_t>(n)}, now, events);
     if (r.kind == hid::ReportKind::malformed) bugs_.bug(Culprit::device, path, r.reason, now);
@@ -323,6 +319,7 @@ void LiveDevices::close_device(const std::string& path, StrokeEndReason why) {
   pub_.remove_device(d.decoder->info().id);
   loop_.remove(d.fd);
   ::close(d.fd);
+  if (d.record) d.record->close();  // the .part file gets its final name
   log("{} removed", path);
   bugs_.forget(path);
   devices_.erase(it);

@@ -49,8 +49,8 @@ sketch_test(hid_tests
   hid/recordings_test.cpp)
 target_link_libraries(hid_tests PRIVATE sketch_hid)
 
-sketch_test(sketchd_tests daemon/sketchd_test.cpp)
-target_link_libraries(sketchd_tests PRIVATE sketch_hid)
+sketch_test(sketchd_tests daemon/sketchd_test.cpp daemon/recorder_test.cpp)
+target_link_libraries(sketchd_tests PRIVATE sketch_hid sketchd_core)
 target_compile_definitions(sketchd_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
 add_dependencies(sketchd_tests sketchd)
 
