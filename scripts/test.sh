@@ -30,8 +30,8 @@ tmp="$(mktemp -d)"
 rm -rf "$tmp"
 echo "package: $deb installed and ran"
 
-phase "fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-30} s each"
-cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-30}" >/dev/null
-cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace fuzz_drawing
+phase "fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-20} s each"
+cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-20}" >/dev/null
+cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace fuzz_drawing fuzz_wire fuzz_session fuzz_settings
 ctest --preset fuzz -j "$jobs" --output-on-failure
 phase "done"

@@ -52,6 +52,9 @@ PenSettings parse_settings(const std::string& text) {
   } catch (const json::parse_error& e) {
     throw std::invalid_argument(fmt::format("line {}: not JSON: {}", line_of_byte(text, e.byte ? e.byte - 1 : 0),
                                             std::string(e.what()).substr(std::string(e.what()).find(':') + 2)));
+  } catch (const json::exception& e) {  // a number too large for any type (found by fuzz_settings)
+    throw std::invalid_argument(fmt::format("line 1: not JSON we can read: {}",
+                                            std::string(e.what()).substr(std::string(e.what()).find(']') + 2)));
   }
   if (!j.is_object()) throw std::invalid_argument("line 1: the settings must be a JSON object");
   PenSettings s;
@@ -68,9 +71,10 @@ PenSettings parse_settings(const std::string& text) {
       s.area = numbers<4>(text, key, v, 0, 1);
       if (!(s.area[2] > s.area[0] && s.area[3] > s.area[1])) bad(text, key, "must be x0, y0, x1, y1 with x1 > x0 and y1 > y0");
     } else if (key == "rotation") {
-      if (!v.is_number_integer() || v.get<int>() % 90 != 0 || v.get<int>() < 0 || v.get<int>() > 270)
+      if (!v.is_number_integer() || v.get<std::int64_t>() % 90 != 0 || v.get<std::int64_t>() < 0 ||
+          v.get<std::int64_t>() > 270)
         bad(text, key, "must be 0, 90, 180 or 270 (degrees clockwise)");
-      s.rotation = v.get<int>();
+      s.rotation = static_cast<int>(v.get<std::int64_t>());
     } else if (key == "left_handed") {
       if (!v.is_boolean()) bad(text, key, "must be true or false");
       s.left_handed = v.get<bool>();

@@ -8,8 +8,9 @@ name="$1" fuzzer="$2" floors="$3"
 shift 3
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
-"$fuzzer" "$@" 2>&1 | tee "$log" | grep -E "^(==|SUMMARY|#[0-9]+ +(INITED|DONE))|ERROR|crash-|deadly" || true
-rc=${PIPESTATUS[0]}
+"$fuzzer" "$@" >"$log" 2>&1
+rc=$?
+grep -E "^(==|SUMMARY|#[0-9]+ +(INITED|DONE))|ERROR|crash-|deadly" "$log" || true
 if [[ $rc != 0 ]]; then
   echo "fuzz.$name: the fuzzer failed (exit $rc)"; tail -50 "$log"; exit 1
 fi

@@ -50,6 +50,11 @@ TEST(Settings, ErrorsNameTheLineAndTheKey) {
   EXPECT_EQ(error("{\n\"tip_treshold\": 0.1\n}").rfind("line 2: tip_treshold: not a setting", 0), 0u);
   EXPECT_EQ(error("{\n \"left_handed\": true,\n \"rotation\": 90,\n}").rfind("line 4: not JSON", 0), 0u) << error("{\n \"left_handed\": true,\n \"rotation\": 90,\n}");
   EXPECT_EQ(error("[1, 2]"), "line 1: the settings must be a JSON object");
+  // A number too large for any type (fuzz_settings found that it escaped as an exception
+  // of another kind; tests/fuzz/corpus/settings/number-overflow).
+  EXPECT_EQ(error("{\"rotation\": 8e888888}").rfind("line 1: not JSON we can read: number overflow", 0), 0u)
+      << error("{\"rotation\": 8e888888}");
+  EXPECT_EQ(error("{\"rotation\": 4294967386}"), "line 1: rotation: must be 0, 90, 180 or 270 (degrees clockwise)");
 }
 
 // The linear curve is the identity (x(t) = y(t)); another curve agrees with the Bézier's
