@@ -52,6 +52,14 @@ target_link_libraries(hid_tests PRIVATE sketch_hid)
 sketch_test(sketchd_tests daemon/sketchd_test.cpp daemon/recorder_test.cpp)
 target_link_libraries(sketchd_tests PRIVATE sketch_hid sketchd_core)
 target_compile_definitions(sketchd_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
+# The daemon's soak: clients churn around a healthy one (SKETCH_SOAK_SECONDS, default 20).
+# Under the sanitizers without ASan's quarantine of freed memory, which would read as growth.
+add_executable(daemon_soak_tests daemon/soak_test.cpp)
+target_link_libraries(daemon_soak_tests PRIVATE sketch_test_support sketch_proto GTest::gtest_main sketch_warnings)
+target_compile_definitions(daemon_soak_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
+add_dependencies(daemon_soak_tests sketchd)
+gtest_discover_tests(daemon_soak_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:quarantine_size_mb=0")
 add_dependencies(sketchd_tests sketchd)
 
 sketch_test(install_tests install/udev_rules_test.cpp)
