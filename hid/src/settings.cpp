@@ -78,10 +78,33 @@ PenSettings parse_settings(const std::string& text) {
     } else if (key == "left_handed") {
       if (!v.is_boolean()) bad(text, key, "must be true or false");
       s.left_handed = v.get<bool>();
+    } else if (key == "smoothing") {
+      if (v.is_null() || (v.is_boolean() && !v.get<bool>())) {
+        s.smoothing.reset();
+        continue;
+      }
+      if (v.is_boolean()) {
+        s.smoothing = PenSettings::OneEuro{};
+        continue;
+      }
+      if (!v.is_object()) bad(text, key, "must be false, true or {\"filter\": \"one-euro\", \"min_cutoff\": Hz, \"beta\": …, \"d_cutoff\": Hz}");
+      PenSettings::OneEuro e;
+      for (const auto& [k, x] : v.items()) {
+        if (k == "filter") {
+          if (x != "one-euro") bad(text, key, "the only filter is \"one-euro\"");
+        } else if (k == "min_cutoff" || k == "beta" || k == "d_cutoff") {
+          if (!x.is_number() || !(x.get<double>() >= 0 && x.get<double>() <= 1000) || (k != "beta" && x.get<double>() == 0))
+            bad(text, key, k + " must be a number in 0..1000 (cutoffs above 0)");
+          (k == "min_cutoff" ? e.min_cutoff : k == "beta" ? e.beta : e.d_cutoff) = x.get<double>();
+        } else {
+          bad(text, key, "\"" + k + "\" is not one of filter, min_cutoff, beta, d_cutoff");
+        }
+      }
+      s.smoothing = e;
     } else if (key == "comment" || key.rfind("_", 0) == 0) {
       // free text for the user
     } else {
-      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed)");
+      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed, smoothing)");
     }
   }
   return s;
@@ -95,6 +118,9 @@ std::string settings_json(const PenSettings& s) {
   j["area"] = s.area;
   j["rotation"] = s.rotation;
   j["left_handed"] = s.left_handed;
+  if (s.smoothing)
+    j["smoothing"] = {{"filter", "one-euro"}, {"min_cutoff", s.smoothing->min_cutoff}, {"beta", s.smoothing->beta},
+                      {"d_cutoff", s.smoothing->d_cutoff}};
   return j.dump();
 }
 
@@ -145,6 +171,26 @@ Mapped map_point(const PenSettings& s, double x, double y, double tx, double ty)
     default: m.x = u, m.y = v, m.tilt_x = tx, m.tilt_y = ty; break;
   }
   return m;
+}
+
+double OneEuroFilter::alpha(double cutoff, double dt) {
+  const double tau = 1.0 / (2 * M_PI * cutoff);
+  return 1.0 / (1.0 + tau / dt);
+}
+
+double OneEuroFilter::operator()(double x, std::int64_t t) {
+  if (!have_ || t <= t_) {  // the first sample (or no time passed): nothing to filter against
+    if (!have_) dx_ = 0;
+    have_ = true, x_ = x, t_ = t;
+    return x;
+  }
+  const double dt = static_cast<double>(t - t_) * 1e-6;
+  const double a_d = alpha(p_.d_cutoff, dt);
+  dx_ = a_d * ((x - x_) / dt) + (1 - a_d) * dx_;
+  const double a = alpha(p_.min_cutoff + p_.beta * std::abs(dx_), dt);
+  x_ = a * x + (1 - a) * x_;
+  t_ = t;
+  return x_;
 }
 
 }  // namespace sketch::hid

@@ -101,6 +101,12 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Ta
   const Mapped m = map_point(settings_, x, y, tx, ty);
   stats_.outside_area += m.outside;
   s.x = m.x, s.y = m.y, s.tilt_x = m.tilt_x, s.tilt_y = m.tilt_y;
+  if (settings_.smoothing) {
+    if (flags & kProximityIn) smooth_x_.reset(), smooth_y_.reset();  // a new approach: no history
+    s.raw_x = m.x, s.raw_y = m.y;
+    s.x = std::clamp(smooth_x_(m.x, t), 0.0, 1.0), s.y = std::clamp(smooth_y_(m.y, t), 0.0, 1.0);
+    s.flags |= kSmoothed;
+  }
   s.pressure = !stroke_open_ ? 0.0 : settings_.linear_curve() ? pressure : apply_pressure_curve(settings_.pressure_curve, pressure);
   s.buttons = buttons;
   s.tool = tool_;

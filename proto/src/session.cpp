@@ -200,6 +200,10 @@ Sample read_sample(const LineReader& r, const json& obj) {
   }
   s.pressure_raw = r.u32(obj, "pressure_raw", "a 32-bit count");
   s.flags = r.u32(obj, "flags", "a 32-bit mask");
+  if (s.flags & kSmoothed) {
+    s.raw_x = r.in_range(r.number(obj, "raw_x", true), "raw_x", 0.0, 1.0);
+    s.raw_y = r.in_range(r.number(obj, "raw_y", true), "raw_y", 0.0, 1.0);
+  }
   return s;
 }
 
@@ -318,6 +322,7 @@ std::string sample_json(const Sample& s) {
   // The raw pressure and the state flags, where they say something.
   if (s.pressure_raw) out += fmt::format(R"(,"pressure_raw":{})", s.pressure_raw);
   if (s.flags) out += fmt::format(R"(,"flags":{})", s.flags);
+  if (s.flags & kSmoothed) out += fmt::format(R"(,"raw_x":{},"raw_y":{})", s.raw_x, s.raw_y);
   out += '}';
   return out;
 }

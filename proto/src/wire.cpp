@@ -83,6 +83,7 @@ void Writer::sample(const Sample& m) {
   put(static_cast<float>(m.tilt_x)), put(static_cast<float>(m.tilt_y)), put(m.buttons);
   put(static_cast<std::uint8_t>(m.tool));
   put(std::uint8_t(0)), put(std::uint16_t(0)), put(m.flags);
+  if (m.flags & kSmoothed) put(m.raw_x), put(m.raw_y);  // appended fields (minor 1.1)
   end(at);
 }
 void Writer::stroke_begin(const StrokeBegin& m) {
@@ -223,6 +224,7 @@ std::optional<Event> read_event(const Record& r, bool& known) {
       if (stroke) m.stroke = static_cast<int>(stroke);
       m.tilt_x = tx, m.tilt_y = ty;
       m.tool = tool == static_cast<std::uint8_t>(Tool::eraser) ? Tool::eraser : Tool::pen;
+      if ((m.flags & kSmoothed) && !(in.get(m.raw_x) && in.get(m.raw_y))) m.flags &= ~std::uint32_t(kSmoothed);
       return m;
     }
     case Type::stroke_begin: {

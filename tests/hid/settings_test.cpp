@@ -160,3 +160,60 @@ TEST(Settings, FileForADevice) {
   std::ofstream(dir / "28bd-0042.json") << "{}";
   EXPECT_EQ(*settings_file(dir.path().string(), 0x28bd, 0x0042), (dir / "28bd-0042.json").string());
 }
+
+// The 1€ filter, step by step against its definition: α(fc, dt) = 1 / (1 + 1 / (2π fc dt)),
+// the derivative low-passed at d_cutoff, the value at min_cutoff + β |dx|.
+TEST(Settings, OneEuroFilterIsItsFormula) {
+  const PenSettings::OneEuro p{1.0, 0.5, 1.0};
+  OneEuroFilter f(p);
+  auto alpha = [](double fc, double dt) { return 1.0 / (1.0 + 1.0 / (2 * M_PI * fc * dt)); };
+  const std::vector<double> xs = {0.50, 0.52, 0.55, 0.55, 0.40};
+  double x_hat = xs[0], dx_hat = 0;
+  EXPECT_EQ(f(xs[0], 0), xs[0]);  // the first sample passes
+  for (std::size_t k = 1; k < xs.size(); ++k) {
+    const double dt = 0.005;  // 200 Hz
+    const double ad = alpha(p.d_cutoff, dt);
+    dx_hat = ad * (xs[k] - x_hat) / dt + (1 - ad) * dx_hat;
+    const double a = alpha(p.min_cutoff + p.beta * std::abs(dx_hat), dt);
+    x_hat = a * xs[k] + (1 - a) * x_hat;
+    EXPECT_NEAR(f(xs[k], static_cast<std::int64_t>(k) * 5000), x_hat, 1e-12) << k;
+  }
+  OneEuroFilter still(p);  // at rest it stays at rest
+  for (int k = 0; k < 10; ++k) EXPECT_DOUBLE_EQ(still(0.3, k * 5000), 0.3);
+}
+
+TEST(Settings, SmoothingKeyAndSamples) {
+  EXPECT_FALSE(parse_settings("{}").smoothing);
+  EXPECT_FALSE(parse_settings(R"({"smoothing": false})").smoothing);
+  EXPECT_EQ(*parse_settings(R"({"smoothing": true})").smoothing, PenSettings::OneEuro{});
+  const PenSettings s = parse_settings(R"({"smoothing": {"filter": "one-euro", "min_cutoff": 2, "beta": 0.1}})");
+  EXPECT_EQ(*s.smoothing, (PenSettings::OneEuro{2, 0.1, 1.0}));
+  EXPECT_EQ(parse_settings(settings_json(s)), s);
+  EXPECT_THROW(parse_settings(R"({"smoothing": {"filter": "kalman"}})"), std::invalid_argument);
+  EXPECT_THROW(parse_settings(R"({"smoothing": {"min_cutoff": 0}})"), std::invalid_argument);
+
+  // Through the segmenter: x, y are the filter's, raw_x, raw_y what they would have been
+  // without it, and the sample says so.
+  PenRanges r;
+  r.x_max = 1000, r.y_max = 1000, r.pressure_max = 1000;
+  StrokeSegmenter seg(1, r);
+  seg.set_settings(s);
+  OneEuroFilter fx(*s.smoothing), fy(*s.smoothing);
+  std::vector<TabletEvent> out;
+  for (int k = 0; k < 20; ++k) {
+    PenFrame f;
+    f.in_range = true, f.tip = true, f.pressure = 500;
+    f.x = 100 + 10 * k + (k % 2) * 7, f.y = 500 - 5 * k;  // a line with jitter
+    seg.feed(f, 1000 + k * 5000, out);
+  }
+  int n = 0;
+  for (const auto& e : out)
+    if (const auto* smp = std::get_if<Sample>(&e)) {
+      EXPECT_TRUE(smp->flags & kSmoothed);
+      EXPECT_DOUBLE_EQ(smp->raw_x, (100 + 10 * n + (n % 2) * 7) / 1000.0);
+      EXPECT_DOUBLE_EQ(smp->x, fx(smp->raw_x, smp->t_us));
+      EXPECT_DOUBLE_EQ(smp->y, fy(smp->raw_y, smp->t_us));
+      ++n;
+    }
+  EXPECT_EQ(n, 20);
+}

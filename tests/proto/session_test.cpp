@@ -222,3 +222,23 @@ TEST(SessionRecorder, BuildsTheSessionFromEvents) {
   EXPECT_EQ(done.hover_samples, 1u);
   EXPECT_TRUE(r.session().strokes.empty());  // finished: the recorder starts over
 }
+
+// A smoothed sample keeps the raw position beside the filtered one, in the file too.
+TEST(Session, SmoothedSampleKeepsItsRawPosition) {
+  Sample s;
+  s.device = 1, s.stroke = 1, s.seq = 3, s.t_us = 10, s.x = 0.25, s.y = 0.5, s.pressure = 0.5;
+  s.flags = kSmoothed, s.raw_x = 0.2578125, s.raw_y = 0.4921875;
+  const std::string line = record_json(Event{s});
+  EXPECT_NE(line.find(R"("raw_x":0.2578125,"raw_y":0.4921875)"), std::string::npos) << line;
+  std::istringstream in("{\"type\":\"session\",\"version\":1}\n"
+                        "{\"type\":\"stroke_begin\",\"device\":1,\"stroke\":1,\"t_us\":10}\n" +
+                        line + "\n{\"type\":\"stroke_end\",\"device\":1,\"stroke\":1,\"t_us\":10,\"reason\":\"tip_up\"}\n");
+  const Session back = read_session(in);
+  ASSERT_EQ(back.strokes.size(), 1u);
+  ASSERT_EQ(back.strokes[0].samples.size(), 1u);
+  EXPECT_EQ(back.strokes[0].samples[0].raw_x, 0.2578125);
+  EXPECT_EQ(back.strokes[0].samples[0].raw_y, 0.4921875);
+  Sample plain = s;
+  plain.flags = 0;
+  EXPECT_EQ(record_json(Event{plain}).find("raw_x"), std::string::npos);  // only when smoothed
+}

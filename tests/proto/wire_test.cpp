@@ -55,6 +55,13 @@ TEST(Wire, EveryEventRoundTrips) {
   EXPECT_EQ(ss.tool, Tool::eraser);
   EXPECT_EQ(ss.pressure_raw, 70000u);
   EXPECT_EQ(ss.flags, s.flags);
+  // Smoothed: the raw position travels appended to the record (minor 1.1).
+  Sample sm = s;
+  sm.flags |= kSmoothed, sm.raw_x = 0.125, sm.raw_y = 0.875;
+  const auto sms = std::get<Sample>(round_trip(sm));
+  EXPECT_EQ(sms.flags, sm.flags);
+  EXPECT_EQ(sms.raw_x, 0.125);
+  EXPECT_EQ(sms.raw_y, 0.875);
   s.stroke.reset();
   EXPECT_FALSE(std::get<Sample>(round_trip(s)).stroke);  // hover: stroke 0 on the wire
 

@@ -25,6 +25,14 @@ struct PenSettings {
   std::array<double, 4> area{0, 0, 1, 1};
   int rotation = 0;  // degrees clockwise: 0, 90, 180 or 270
   bool left_handed = false;  // the tablet turned round: adds 180 to the rotation
+  // Smoothing of the position: the 1€ filter (Casiez, Roussel, Vogel, CHI 2012), off
+  // unless set. min_cutoff (Hz) sets the jitter removed at rest, beta how fast the cutoff
+  // rises with speed (less lag), d_cutoff (Hz) the derivative's filter.
+  struct OneEuro {
+    double min_cutoff = 1.0, beta = 0.007, d_cutoff = 1.0;
+    bool operator==(const OneEuro&) const = default;
+  };
+  std::optional<OneEuro> smoothing;
 
   bool linear_curve() const { return pressure_curve == std::array<double, 4>{0, 0, 100, 100}; }
   bool operator==(const PenSettings&) const = default;
@@ -43,6 +51,22 @@ std::string default_settings_dir();
 
 // The curve at pressure p in [0,1]: solves x(t) = p on the Bézier and returns y(t).
 double apply_pressure_curve(const std::array<double, 4>& curve, double p);
+
+// The 1€ filter of one coordinate.
+class OneEuroFilter {
+ public:
+  explicit OneEuroFilter(PenSettings::OneEuro p = {}) : p_(p) {}
+  // The filtered value of `x` read at `t_us`; the first call (and after reset) passes x.
+  double operator()(double x, std::int64_t t_us);
+  void reset() { have_ = false; }
+
+ private:
+  static double alpha(double cutoff_hz, double dt_s);
+  PenSettings::OneEuro p_;
+  bool have_ = false;
+  double x_ = 0, dx_ = 0;
+  std::int64_t t_ = 0;
+};
 
 // Where a normalized point of the whole tablet lands after area and rotation (x, y in
 // [0,1], y down). Points outside the area are clamped to its edge (`outside` set).

@@ -31,7 +31,11 @@ class StrokeSegmenter {
   void finish(std::int64_t t_us, StrokeEndReason why, std::vector<TabletEvent>& out);
 
   // The user's settings (hid/settings.hpp); they take effect from the next frame.
-  void set_settings(const PenSettings& settings) { settings_ = settings; }
+  void set_settings(const PenSettings& settings) {
+    settings_ = settings;
+    smooth_x_ = OneEuroFilter(settings.smoothing.value_or(PenSettings::OneEuro{}));
+    smooth_y_ = smooth_x_;
+  }
   const PenSettings& settings() const { return settings_; }
   // The worn-tip offset found so far (fraction of full pressure; 0: none).
   double pressure_offset() const { return offset_p_; }
@@ -50,6 +54,7 @@ class StrokeSegmenter {
   int device_;
   PenRanges ranges_;
   PenSettings settings_;
+  OneEuroFilter smooth_x_, smooth_y_;
   double offset_p_ = 0;
   bool offset_known_ = false;
   double tip_threshold_;

@@ -59,7 +59,8 @@ enum sketch_sample_flags {
   SKETCH_FLAG_TIP_DOWN = 4,
   SKETCH_FLAG_TIP_UP = 8,
   SKETCH_FLAG_TOOL_CHANGE = 16,
-  SKETCH_FLAG_BUTTONS_CHANGE = 32
+  SKETCH_FLAG_BUTTONS_CHANGE = 32,
+  SKETCH_FLAG_SMOOTHED = 64 /* x, y are smoothed (the tablet's settings); C++: Sample::raw_x, raw_y */
 };
 
 typedef struct sketch_event {

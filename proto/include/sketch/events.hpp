@@ -39,6 +39,7 @@ enum SampleFlag : std::uint32_t {
   kTipUp = SKETCH_FLAG_TIP_UP,
   kToolChange = SKETCH_FLAG_TOOL_CHANGE,
   kButtonsChange = SKETCH_FLAG_BUTTONS_CHANGE,
+  kSmoothed = SKETCH_FLAG_SMOOTHED,
 };
 
 // The controls on a tablet's pad (not the pen): express keys, touch rings, touch strips
@@ -91,6 +92,8 @@ struct Sample {
   Tool tool = Tool::pen;
   std::uint32_t pressure_raw = 0;  // the device's own pressure value
   std::uint32_t flags = 0;         // SampleFlag bits
+  // With kSmoothed: where the pen was before smoothing (x, y are the filter's).
+  double raw_x = 0, raw_y = 0;
 };
 
 struct StrokeBegin {
