@@ -171,8 +171,12 @@ TEST(Soak, DaemonUnderClientChurn) {
   EXPECT_GT(healthy_samples.load(), 100u);
   EXPECT_GT(connections.load(), 1000u);
   // Growth: under 256 kB a minute (15 MB an hour) once warm — a leak of one allocation
-  // per connection or per sample would be far above.
+  // per connection or per sample would be far above. Judged in the plain build: under
+  // ASan the allocator's own caches grow with the churn (about 3 MB/min over 20 s), and
+  // there LeakSanitizer judges leaks instead (sketchd must exit cleanly, below).
+#ifndef SKETCH_SANITIZED
   EXPECT_LT(kb_per_s * 60, 256.0) << "RSS grows";
+#endif
   EXPECT_LE(fds_after, fds_before + 2) << "descriptors leak";
   d.signal(SIGTERM);
   EXPECT_EQ(d.wait(), 0);
