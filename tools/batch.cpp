@@ -51,22 +51,6 @@ struct Result {
   std::vector<std::string> files;
 };
 
-// A session file, or a trace decoded into one (the first decodable devices).
-Session load_input(const std::string& path) {
-  if (path.size() > 6 && path.compare(path.size() - 6, 6, ".jsonl") == 0) return read_session_file(path);
-  hid::TraceReadOptions ro;
-  ro.allow_missing_descriptor = true;
-  auto trace = hid::read_trace_file(path, ro);
-  if (!trace) throw InputError(path, trace.error().position, trace.error().reason);
-  const hid::Decoded d = hid::decode_trace(*trace);
-  bool any = false;
-  for (const auto& dev : d.devices) any = any || dev.error.empty();
-  if (!any) throw std::runtime_error(fmt::format("{}: nothing decoded: {}", path, d.devices.empty() ? "no device" : d.devices[0].error));
-  std::stringstream s;
-  hid::write_session_jsonl(s, d);
-  return read_session(s, path);
-}
-
 // The viewer beside this program (installed: same directory; build tree: ../viewer).
 std::string viewer_binary() {
   std::error_code ec;
@@ -97,7 +81,7 @@ nlohmann::json run_one(const BatchOptions& o, const ModelParams& params, const s
   nlohmann::json r = {{"input", input}};
   // Tests: make this input's process crash, to show the others go on.
   if (const char* c = std::getenv("SKETCH_BATCH_TEST_CRASH"); c && *c && input.find(c) != std::string::npos) std::abort();
-  const Session session = load_input(input);
+  const Session session = hid::read_drawing_file(input);
   const Model model = build_model(session, params);
   ExportOptions eo;
   eo.quantize = o.quantize;

@@ -1,6 +1,7 @@
 #include "hid/decode.hpp"
 
 #include "hid/libwacom.hpp"
+#include "sketch/errors.hpp"
 #include "sketch/session.hpp"
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include <cctype>
 #include <ostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace sketch::hid {
 
@@ -241,6 +243,22 @@ std::string summary_text(const Decoded& d) {
     s << '\n';
   }
   return s.str();
+}
+
+Session read_drawing_file(const std::string& path) {
+  if (path.size() > 6 && path.compare(path.size() - 6, 6, ".jsonl") == 0) return read_session_file(path);
+  TraceReadOptions ro;
+  ro.allow_missing_descriptor = true;
+  auto trace = read_trace_file(path, ro);
+  if (!trace) throw InputError(path, trace.error().position, trace.error().reason);
+  const Decoded d = decode_trace(*trace);
+  bool any = false;
+  for (const auto& dev : d.devices) any = any || dev.error.empty();
+  if (!any)
+    throw std::runtime_error(fmt::format("{}: nothing decoded: {}", path, d.devices.empty() ? "no device" : d.devices[0].error));
+  std::stringstream s;
+  write_session_jsonl(s, d);
+  return read_session(s, path);
 }
 
 }  // namespace sketch::hid

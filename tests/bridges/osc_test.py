@@ -14,6 +14,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, finish, free_port  # noqa: E402
+
 sketchd, sketch, bridge, src, out = sys.argv[1:6]
 if not shutil.which("oscdump"):
     if os.environ.get("SKETCH_REQUIRE_LIVE") == "1":
@@ -23,21 +26,6 @@ if not shutil.which("oscdump"):
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 trace = os.path.join(src, "examples/almond.hid.txt")
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
-
-
-def free_udp_port():
-    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 def wait_for(path, timeout=10):
@@ -48,7 +36,7 @@ def wait_for(path, timeout=10):
 
 
 def run_bridge(name, extra):
-    port = free_udp_port()
+    port = free_port(socket.SOCK_DGRAM)
     dump_path = os.path.join(out, name + ".osc.txt")
     dump = subprocess.Popen(["oscdump", "-L", str(port)], stdout=open(dump_path, "w"), stderr=subprocess.STDOUT)
     sock = os.path.join(out, name + ".sock")
@@ -118,6 +106,4 @@ check(r.returncode == 1 and r.stderr.startswith("sketch-osc: cannot connect to s
 r = subprocess.run([bridge, "--to", "nowhere"], capture_output=True, text=True)
 check(r.returncode == 1 and "must be HOST:PORT" in r.stderr, f"a bad --to is refused: {r.stderr!r}")
 
-if failures:
-    sys.exit(f"{len(failures)} checks failed")
-print("all checks passed")
+finish()

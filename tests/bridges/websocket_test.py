@@ -17,6 +17,9 @@ import sys
 import threading
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, finish, free_port  # noqa: E402
+
 sketchd, sketch, bridge, src, out = sys.argv[1:6]
 require = os.environ.get("SKETCH_REQUIRE_NPM") == "1" or os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
 debian_python = "/usr/bin/python3"
@@ -29,21 +32,6 @@ if not shutil.which("chromium") or not have_ws:
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 trace = os.path.join(src, "examples/almond.hid.txt")
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
-
-
-def free_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
 
 
 CLIENT = r'''
@@ -168,6 +156,4 @@ check(result.get("page", {}).get("code") == 1000, f"chromium: closed normally (c
 r = subprocess.run([bridge, "--listen", "nowhere"], capture_output=True, text=True)
 check(r.returncode == 1 and "must be ADDRESS:PORT" in r.stderr, f"a bad --listen is refused: {r.stderr!r}")
 
-if failures:
-    sys.exit(f"{len(failures)} checks failed")
-print("all checks passed")
+finish()

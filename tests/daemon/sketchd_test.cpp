@@ -24,6 +24,7 @@
 #include "sketch/session.hpp"
 #include "proto/wire.hpp"
 #include "support/process.hpp"
+#include "support/sockets.hpp"
 #include "support/traces.hpp"
 
 using namespace sketch;
@@ -107,17 +108,7 @@ sketch_client* connect(const std::string& path) {
   return c;
 }
 
-int raw_connect(const std::string& path, int type) {
-  int fd = ::socket(AF_UNIX, type | SOCK_CLOEXEC, 0);
-  sockaddr_un a{};
-  a.sun_family = AF_UNIX;
-  std::strcpy(a.sun_path, path.c_str());
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
+using test::raw_connect;
 
 // The next packet on `fd` read as an ERROR record: nullopt when none arrives, the packet
 // is malformed, or its first record is something else.

@@ -21,6 +21,7 @@
 
 #include "sketch/client.hpp"
 #include "support/process.hpp"
+#include "support/sockets.hpp"
 
 using namespace sketch;
 using namespace std::chrono_literals;
@@ -49,17 +50,7 @@ long fds(pid_t pid) {
   return n;
 }
 
-int raw_connect(const std::string& path, int type) {
-  const int fd = ::socket(AF_UNIX, type | SOCK_CLOEXEC, 0);
-  sockaddr_un a{};
-  a.sun_family = AF_UNIX;
-  std::strcpy(a.sun_path, path.c_str());
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
+using test::raw_connect;
 
 // Least-squares slope of y over x.
 double slope(const std::vector<double>& x, const std::vector<double>& y) {

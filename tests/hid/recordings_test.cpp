@@ -299,15 +299,12 @@ TEST(Recordings, WacomBptHandwritingWithoutDescriptor) {
   EXPECT_FALSE(strict);
 }
 
-// The captioned Kamvas 13 Gen 3 examples decode to their captions, in vendor mode (report 8,
-// huion-v2) and firmware mode (report 0x0a, laid out like the Kamvas Pro 19 descriptor).
-TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
-  SKETCH_REQUIRE_TRACE(path, "0010-Huion__Kamvas13Gen3__examples.txt");
-  SKETCH_REQUIRE_TRACE(pro19, "Huion_Kamvas_Pro_19_256c_006b.hid.txt");
-  const auto firmware_desc = test::load_trace(pro19).devices.at(0).descriptor;
+// The captioned examples' reports, each with the caption above it ("VENDOR MODE / HIDRAW
+// 0 :: Button 1, press, hold, then release"), in file order.
+static std::vector<std::pair<std::string, std::vector<std::uint8_t>>> captioned_reports(const std::string& path) {
   std::ifstream in(path);
   std::string line, caption;
-  std::map<std::string, std::vector<std::vector<std::uint8_t>>> by_caption;
+  std::vector<std::pair<std::string, std::vector<std::uint8_t>>> out;
   while (std::getline(in, line)) {
     if (line.rfind("# ", 0) == 0 && line.find(" :: ") != std::string::npos) caption = line.substr(2);
     if (line.rfind("E: ", 0) != 0) continue;
@@ -318,8 +315,19 @@ TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
     std::vector<std::uint8_t> bytes;
     unsigned v;
     while (ls >> std::hex >> v) bytes.push_back(static_cast<std::uint8_t>(v));
-    by_caption[caption].push_back(bytes);
+    out.emplace_back(caption, std::move(bytes));
   }
+  return out;
+}
+
+// The captioned Kamvas 13 Gen 3 examples decode to their captions, in vendor mode (report 8,
+// huion-v2) and firmware mode (report 0x0a, laid out like the Kamvas Pro 19 descriptor).
+TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
+  SKETCH_REQUIRE_TRACE(path, "0010-Huion__Kamvas13Gen3__examples.txt");
+  SKETCH_REQUIRE_TRACE(pro19, "Huion_Kamvas_Pro_19_256c_006b.hid.txt");
+  const auto firmware_desc = test::load_trace(pro19).devices.at(0).descriptor;
+  std::map<std::string, std::vector<std::vector<std::uint8_t>>> by_caption;
+  for (auto& [caption, bytes] : captioned_reports(path)) by_caption[caption].push_back(std::move(bytes));
   std::string why;
   const DeviceEntry* entry = find_device(0x256c, 0x2008);  // ours (the overlay comes first)
   ASSERT_NE(entry, nullptr);
@@ -381,21 +389,9 @@ TEST(Recordings, Kamvas13Gen3CaptionsDecode) {
 // two wheels is one dial step (+1 clockwise). Reports of the pen between them stay pen.
 TEST(Recordings, Kamvas13Gen3PadEventsByCaption) {
   SKETCH_REQUIRE_TRACE(path, "0010-Huion__Kamvas13Gen3__examples.txt");
-  std::ifstream in(path);
-  std::string line, caption;
   std::vector<std::pair<std::string, std::vector<std::uint8_t>>> reports;
-  while (std::getline(in, line)) {
-    if (line.rfind("# ", 0) == 0 && line.find(" :: ") != std::string::npos) caption = line.substr(2);
-    if (line.rfind("E: ", 0) != 0 || caption.rfind("VENDOR MODE", 0) != 0) continue;
-    std::istringstream ls(line.substr(3));
-    std::string ts;
-    int len = 0;
-    ls >> ts >> len;
-    std::vector<std::uint8_t> bytes;
-    unsigned v;
-    while (ls >> std::hex >> v) bytes.push_back(static_cast<std::uint8_t>(v));
-    reports.emplace_back(caption, bytes);
-  }
+  for (auto& r : captioned_reports(path))
+    if (r.first.rfind("VENDOR MODE", 0) == 0) reports.push_back(std::move(r));
   DeviceDescription dev;
   dev.vendor_id = 0x256c, dev.product_id = 0x2008;
   DecodeOptions o;

@@ -20,6 +20,9 @@ import sys
 import time
 import zlib
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, finish  # noqa: E402
+
 viewer, sketch, src, out = sys.argv[1:5]
 require = os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
 for tool in ("Xvfb", "xdotool"):
@@ -31,13 +34,6 @@ for tool in ("Xvfb", "xdotool"):
 
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what, flush=True)
-    if not ok:
-        failures.append(what)
 
 
 # A display of our own: Xvfb picks a free number and writes it to the pipe.
@@ -251,6 +247,4 @@ finally:
     xvfb.wait()
     print(open(os.path.join(out, "viewer.log")).read()[-2000:])
 
-if failures:
-    sys.exit(f"{len(failures)} checks failed")
-print("all checks passed")
+finish()

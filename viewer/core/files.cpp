@@ -44,21 +44,7 @@ std::vector<FileEntry> list_folder(const std::string& folder) {
   return out;
 }
 
-Session open_drawing(const std::string& path) {
-  if (ends_with(path, ".jsonl")) return read_session_file(path);
-  hid::TraceReadOptions ro;
-  ro.allow_missing_descriptor = true;
-  auto trace = hid::read_trace_file(path, ro);
-  if (!trace) throw InputError(path, trace.error().position, trace.error().reason);
-  const hid::Decoded d = hid::decode_trace(*trace);
-  bool any = false;
-  for (const auto& dev : d.devices) any = any || dev.error.empty();
-  if (!any)
-    throw std::runtime_error(fmt::format("{}: nothing decoded: {}", path, d.devices.empty() ? "no device" : d.devices[0].error));
-  std::stringstream s;
-  hid::write_session_jsonl(s, d);
-  return read_session(s, path);
-}
+Session open_drawing(const std::string& path) { return hid::read_drawing_file(path); }
 
 std::string with_extension(const std::string& name, const std::string& ext) {
   return ends_with(name, ext) ? name : name + ext;

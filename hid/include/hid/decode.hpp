@@ -15,6 +15,7 @@
 #include "hid/strokes.hpp"
 #include "hid/trace.hpp"
 #include "sketch/events.hpp"
+#include "sketch/session.hpp"
 
 namespace sketch::hid {
 
@@ -101,5 +102,10 @@ void write_session_jsonl(std::ostream& out, const Decoded& decoded);
 
 // One line per device: reports, samples, strokes, and what could not be parsed and why.
 std::string summary_text(const Decoded& decoded);
+
+// A drawing from a file: a session (.jsonl) as it is, or a hid-recorder trace decoded into
+// one (every decodable device). Throws InputError for a file that does not read, and
+// std::runtime_error "PATH: nothing decoded: WHY" for a trace without a decodable device.
+Session read_drawing_file(const std::string& path);
 
 }  // namespace sketch::hid
