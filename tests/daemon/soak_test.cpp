@@ -1,7 +1,7 @@
 // sketchd for a long while under clients that connect, read, stall, send garbage and
 // vanish at random, next to one healthy client that must get every sample in order (or be
 // told exactly how many it lost). sketchd's RSS and open descriptors are sampled as it
-// goes; a fitted slope of RSS over the second half, and descriptors back to where they
+// goes; RSS grown over the second half per connection and sample, and descriptors back to where they
 // were once the churn stops, decide. SKETCH_SOAK_SECONDS sets the length (default 20; a
 // week-long run is the same test with a larger number). Figures: docs/reliability.md.
 #include <gtest/gtest.h>
@@ -136,13 +136,15 @@ TEST(Soak, DaemonUnderClientChurn) {
   };
   std::thread c1(churn, 1u), c2(churn, 2u);
 
-  std::vector<double> t, rss;
+  std::vector<double> t, rss, conns, samples;
   const long fds_before = fds(pid);
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < std::chrono::duration<double>(seconds)) {
     std::this_thread::sleep_for(250ms);
     t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     rss.push_back(static_cast<double>(rss_kb(pid)));
+    conns.push_back(static_cast<double>(connections.load()));
+    samples.push_back(static_cast<double>(healthy_samples.load()));
   }
   stop = true;
   c1.join(), c2.join(), healthy.join();
@@ -152,21 +154,31 @@ TEST(Soak, DaemonUnderClientChurn) {
   const std::size_t half = t.size() / 2;
   const double kb_per_s = slope({t.begin() + static_cast<long>(half), t.end()},
                                 {rss.begin() + static_cast<long>(half), rss.end()});
+  // The fitted growth over the second half, per thing that happened in it.
+  const double grown_kb = kb_per_s * (t.back() - t[half]);
+  const double events = (conns.back() - conns[half]) + (samples.back() - samples[half]);
+  const double bytes_per_event = events > 0 ? grown_kb * 1024.0 / events : 0;
   std::printf("soak: %.0f s, %llu connections, healthy client %llu samples (%llu dropped), RSS %.0f → %.0f kB, "
-              "slope over the second half %.2f kB/min, fds %ld → %ld\n",
+              "second half: slope %.2f kB/min, %.0f kB over %.0f connections and samples (%.2f B each), "
+              "fds %ld → %ld\n",
               seconds, static_cast<unsigned long long>(connections.load()),
               static_cast<unsigned long long>(healthy_samples.load()),
               static_cast<unsigned long long>(healthy_dropped.load()), rss.front(), rss.back(), kb_per_s * 60,
-              fds_before, fds_after);
+              grown_kb, events, bytes_per_event, fds_before, fds_after);
   EXPECT_EQ(violations.load(), 0u) << "the healthy client lost or reordered samples without being told";
   EXPECT_GT(healthy_samples.load(), 100u);
   EXPECT_GT(connections.load(), 1000u);
-  // Growth: under 256 kB a minute (15 MB an hour) once warm — a leak of one allocation
-  // per connection or per sample would be far above. Judged in the plain build: under
-  // ASan the allocator's own caches grow with the churn (about 3 MB/min over 20 s), and
-  // there LeakSanitizer judges leaks instead (sketchd must exit cleanly, below).
+  // Growth, once warm: a leak of one allocation per connection or per sample costs at
+  // least glibc's smallest chunk, 32 bytes, each time; the bound is half that, per
+  // connection and sample of the second half. RSS also steps with the peak number of
+  // clients alive at once and malloc's 128 kB top pad (CI's run: 1.9 MB/min fitted over
+  // 10 s from one such step, 5 B per event), so a per-minute bound on a short run judges
+  // scheduling, not leaks; a long run (SKETCH_SOAK_SECONDS) divides the same steps by far
+  // more events. Judged in the plain build: under ASan the allocator's own caches grow
+  // with the churn, and there LeakSanitizer judges leaks instead (sketchd must exit
+  // cleanly, below).
 #ifndef SKETCH_SANITIZED
-  EXPECT_LT(kb_per_s * 60, 256.0) << "RSS grows";
+  EXPECT_LT(bytes_per_event, 16.0) << "RSS grows with the churn";
 #endif
   EXPECT_LE(fds_after, fds_before + 2) << "descriptors leak";
   d.signal(SIGTERM);
