@@ -5,7 +5,8 @@ add_library(sketch_test_support INTERFACE)
 target_include_directories(sketch_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sketch_test_support INTERFACE
   SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")
+  SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}"
+  $<$<BOOL:${SKETCH_SANITIZE}>:SKETCH_SANITIZED>)
 
 # One executable per layer; the folders mirror the code they test (proto, hid, daemon,
 # libsketch, tools, viewer, live, fuzz).
@@ -56,8 +57,7 @@ target_compile_definitions(sketchd_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:s
 # Under the sanitizers without ASan's quarantine of freed memory, which would read as growth.
 add_executable(daemon_soak_tests daemon/soak_test.cpp)
 target_link_libraries(daemon_soak_tests PRIVATE sketch_test_support sketch_proto GTest::gtest_main sketch_warnings)
-target_compile_definitions(daemon_soak_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>"
-                           $<$<BOOL:${SKETCH_SANITIZE}>:SKETCH_SANITIZED>)
+target_compile_definitions(daemon_soak_tests PRIVATE SKETCHD_BINARY="$<TARGET_FILE:sketchd>")
 add_dependencies(daemon_soak_tests sketchd)
 gtest_discover_tests(daemon_soak_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:quarantine_size_mb=0")

@@ -111,7 +111,15 @@ TEST_P(HumanDrawings, EveryDrawingIsAClosedManifoldWithItsParts) {
   ASSERT_EQ(drawings.size(), 25u);
   std::map<StrokeRole, std::size_t> roles;
   std::size_t pieces = 0, holes = 0, with_holes = 0;
-  for (std::size_t k = 0; k < drawings.size(); ++k) {
+  // Under ASan + UBSan every third drawing (a different third per category): the release
+  // build judges every drawing's model; the sanitizers judge the code paths, which a third
+  // of 200 drawings covers at a third of CI's time (the 200 took 8 CPU-minutes there).
+#ifdef SKETCH_SANITIZED
+  const std::size_t stride = 3, first = std::hash<std::string>{}(GetParam()) % 3;
+#else
+  const std::size_t stride = 1, first = 0;
+#endif
+  for (std::size_t k = first; k < drawings.size(); k += stride) {
     const auto& d = drawings[k];
     SCOPED_TRACE(GetParam() + " #" + std::to_string(k) + " (" + d.key_id + ")");
     Model m;
