@@ -259,22 +259,27 @@ struct Grid {
 // The discrete operator on a grid's inside nodes: −Δ (scaled by h²) with u = 0 on the
 // outline, the symmetric second-order cut-cell discretization of Gibou et al. (2002) — an
 // outside neighbour at fraction θ of the spacing contributes 1/θ to the diagonal, every
-// inside neighbour −1.
+// inside neighbour −1. The unknowns are numbered red ((i + j) even) first, then black, so
+// each half-sweep of red-black Gauss–Seidel is one contiguous loop.
 struct Operator {
   const Grid* g = nullptr;
   std::vector<std::int32_t> index;  // node → unknown (−1 outside)
   std::vector<int> gi, gj;
   std::vector<double> diag;
   std::vector<std::array<std::int32_t, 4>> nb;  // right, left, up, down (−1: outside)
+  std::size_t red = 0;                          // unknowns [0, red) are red, [red, n) black
 
   explicit Operator(const Grid& grid) : g(&grid) {
     index.assign(grid.inside.size(), -1);
-    for (int j = 0; j < grid.ny; ++j)
-      for (int i = 0; i < grid.nx; ++i)
-        if (grid.inside[grid.id(i, j)]) {
-          index[grid.id(i, j)] = static_cast<std::int32_t>(gi.size());
-          gi.push_back(i), gj.push_back(j);
-        }
+    for (int colour = 0; colour < 2; ++colour) {
+      for (int j = 0; j < grid.ny; ++j)
+        for (int i = (j + colour) & 1; i < grid.nx; i += 2)
+          if (grid.inside[grid.id(i, j)]) {
+            index[grid.id(i, j)] = static_cast<std::int32_t>(gi.size());
+            gi.push_back(i), gj.push_back(j);
+          }
+      if (colour == 0) red = gi.size();
+    }
     const std::size_t n = gi.size();
     diag.resize(n);
     nb.resize(n);
@@ -295,78 +300,92 @@ struct Operator {
     }
   }
   std::size_t size() const { return gi.size(); }
-  void apply(const std::vector<double>& x, std::vector<double>& y) const {
-    for (std::size_t k = 0; k < size(); ++k) {
-      double s = diag[k] * x[k];
-      for (int q = 0; q < 4; ++q)
-        if (nb[k][q] >= 0) s -= x[static_cast<std::size_t>(nb[k][q])];
-      y[k] = s;
-    }
+  double neighbours(const double* x, std::size_t k) const {
+    double s = 0;
+    for (int q = 0; q < 4; ++q)
+      if (nb[k][q] >= 0) s += x[static_cast<std::size_t>(nb[k][q])];
+    return s;
+  }
+  void apply(const double* x, double* y) const {
+    for (std::size_t k = 0; k < size(); ++k) y[k] = diag[k] * x[k] - neighbours(x, k);
   }
   // Gauss–Seidel sweeps in red-black order (`reverse`: black first, for a symmetric cycle).
-  void smooth(std::vector<double>& x, const std::vector<double>& b, int sweeps, bool reverse) const {
+  void smooth(double* x, const double* b, int sweeps, bool reverse) const {
     for (int s = 0; s < sweeps; ++s)
       for (int c = 0; c < 2; ++c) {
-        const int colour = reverse ? 1 - c : c;
-        for (std::size_t k = 0; k < size(); ++k) {
-          if (((gi[k] + gj[k]) & 1) != colour) continue;
-          double sum = b[k];
-          for (int q = 0; q < 4; ++q)
-            if (nb[k][q] >= 0) sum += x[static_cast<std::size_t>(nb[k][q])];
-          x[k] = sum / diag[k];
-        }
+        const bool black = reverse ? c == 0 : c == 1;
+        const std::size_t k0 = black ? red : 0, k1 = black ? size() : red;
+        for (std::size_t k = k0; k < k1; ++k) x[k] = (b[k] + neighbours(x, k)) / diag[k];
       }
+  }
+  // The first sweep from x = 0: red from b alone, then black as usual.
+  void smooth_from_zero(double* x, const double* b, bool reverse) const {
+    const std::size_t first0 = reverse ? red : 0, first1 = reverse ? size() : red;
+    const std::size_t second0 = reverse ? 0 : red, second1 = reverse ? red : size();
+    for (std::size_t k = second0; k < second1; ++k) x[k] = 0.0;
+    for (std::size_t k = first0; k < first1; ++k) x[k] = b[k] / diag[k];
+    for (std::size_t k = second0; k < second1; ++k) x[k] = (b[k] + neighbours(x, k)) / diag[k];
   }
 };
 
 // Geometric multigrid on nested grids (every other node; each level's operator built from
 // the outline itself), bilinear prolongation P and restriction Pᵀ (which also carries the
 // h² scaling: 4·full weighting), symmetric Gauss–Seidel: a symmetric V-cycle, used as the
-// preconditioner of conjugate gradients.
+// preconditioner of conjugate gradients. Each level's vectors are allocated once, not per
+// cycle (at SLS 1 the finest is a megabyte: a fresh one per cycle was a third of the time
+// in page faults).
 class Multigrid {
  public:
   Multigrid(const Domain& loops, const Grid& fine) {
-    grids_.push_back(std::make_unique<Grid>(fine));
-    ops_.push_back(std::make_unique<Operator>(*grids_.back()));
-    while (ops_.back()->size() > 256 && grids_.back()->nx > 8 && grids_.back()->ny > 8) {
-      const Grid& f = *grids_.back();
-      auto c = std::make_unique<Grid>(loops, 2 * f.h, f.x0, f.y0, f.nx / 2 + 2, f.ny / 2 + 2);
+    ops_.push_back(std::make_unique<Operator>(fine));
+    const Grid* f = &fine;
+    while (ops_.back()->size() > 256 && f->nx > 8 && f->ny > 8) {
+      auto c = std::make_unique<Grid>(loops, 2 * f->h, f->x0, f->y0, f->nx / 2 + 2, f->ny / 2 + 2);
       auto op = std::make_unique<Operator>(*c);
       if (op->size() == 0) break;
+      f = c.get();
       grids_.push_back(std::move(c));
       ops_.push_back(std::move(op));
+    }
+    x_.resize(ops_.size()), b_.resize(ops_.size()), r_.resize(ops_.size());
+    for (std::size_t l = 0; l < ops_.size(); ++l) {
+      r_[l].resize(ops_[l]->size());
+      if (l > 0) x_[l].resize(ops_[l]->size()), b_[l].resize(ops_[l]->size());
     }
   }
   const Operator& fine() const { return *ops_.front(); }
   std::size_t levels() const { return ops_.size(); }
-  void precondition(const std::vector<double>& r, std::vector<double>& z) const { cycle(0, r, z); }
+  void precondition(const std::vector<double>& r, std::vector<double>& z) { cycle(0, r.data(), z.data()); }
 
  private:
-  void cycle(std::size_t l, const std::vector<double>& b, std::vector<double>& x) const {
+  void cycle(std::size_t l, const double* b, double* x) {
     const Operator& A = *ops_[l];
-    x.assign(A.size(), 0.0);
     if (l + 1 == ops_.size()) {
-      A.smooth(x, b, 40, false);
+      A.smooth_from_zero(x, b, false);
+      A.smooth(x, b, 39, false);
       A.smooth(x, b, 40, true);
       return;
     }
-    A.smooth(x, b, 2, false);
-    std::vector<double> ax(A.size()), r(A.size());
-    A.apply(x, ax);
-    for (std::size_t k = 0; k < A.size(); ++k) r[k] = b[k] - ax[k];
-    const Operator& C = *ops_[l + 1];
-    std::vector<double> rc(C.size(), 0.0), ec;
-    transfer(l, r, rc, /*restrict=*/true);
-    cycle(l + 1, rc, ec);
-    transfer(l, ec, x, /*restrict=*/false);
+    A.smooth_from_zero(x, b, false);
+    A.smooth(x, b, 1, false);
+    double* r = r_[l].data();
+    for (std::size_t k = 0; k < A.size(); ++k) r[k] = b[k] - (A.diag[k] * x[k] - A.neighbours(x, k));
+    double* bc = b_[l + 1].data();
+    std::fill(bc, bc + ops_[l + 1]->size(), 0.0);
+    transfer(l, r, bc, /*restrict=*/true);
+    double* xc = x_[l + 1].data();
+    cycle(l + 1, bc, xc);
+    transfer(l, xc, x, /*restrict=*/false);
     A.smooth(x, b, 2, true);
   }
 
+  const Grid& grid(std::size_t l) const { return l == 0 ? *ops_[0]->g : *grids_[l - 1]; }
+
   // Prolongation (coarse → fine, added into `f`) or its transpose (fine → coarse).
-  void transfer(std::size_t l, const std::vector<double>& from, std::vector<double>& to, bool restrict) const {
+  void transfer(std::size_t l, const double* from, double* to, bool restrict) const {
     const Operator& A = *ops_[l];
     const Operator& C = *ops_[l + 1];
-    const Grid& cg = *grids_[l + 1];
+    const Grid& cg = grid(l + 1);
     for (std::size_t k = 0; k < A.size(); ++k) {
       const int i = A.gi[k], j = A.gj[k], I = i / 2, J = j / 2;
       const int ni = (i & 1) ? 2 : 1, nj = (j & 1) ? 2 : 1;
@@ -384,13 +403,14 @@ class Multigrid {
     }
   }
 
-  std::vector<std::unique_ptr<Grid>> grids_;
+  std::vector<std::unique_ptr<Grid>> grids_;  // the coarser levels (the finest is the caller's)
   std::vector<std::unique_ptr<Operator>> ops_;
+  std::vector<std::vector<double>> x_, b_, r_;  // per level: solution, right-hand side, residual
 };
 
 // −Δu = 4 by multigrid-preconditioned conjugate gradients to a relative residual of 1e−8.
 std::vector<double> solve_poisson(const Domain& loops, const Grid& g, std::size_t& iterations) {
-  const Multigrid mg(loops, g);
+  Multigrid mg(loops, g);
   const Operator& A = mg.fine();
   const std::size_t n = A.size();
   std::vector<double> x(n, 0.0), r(n, 4.0 * g.h * g.h), z(n), p, ap(n);
@@ -402,7 +422,7 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, std::size_
   for (std::size_t k = 0; k < n; ++k) rz += r[k] * z[k];
   iterations = 0;
   for (std::size_t it = 0; it < 500; ++it) {
-    A.apply(p, ap);
+    A.apply(p.data(), ap.data());
     double pap = 0;
     for (std::size_t k = 0; k < n; ++k) pap += p[k] * ap[k];
     if (!(pap > 0)) break;
