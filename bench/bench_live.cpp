@@ -17,6 +17,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "sketch/huge_pages.hpp"
 #include "sketch/live.hpp"
 #include "sketch/shading/canvas.hpp"
 
@@ -47,6 +48,7 @@ double percentile(std::vector<double> v, double p) {
 }
 
 void BM_Live(benchmark::State& state) {
+  keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
   std::vector<double> shade, outline, lift;
   for (auto _ : state) {
     shade.clear(), outline.clear(), lift.clear();

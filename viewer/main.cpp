@@ -8,11 +8,13 @@
 #include <string>
 
 #include "render/renderer.hpp"
+#include "sketch/huge_pages.hpp"
 #include "window.hpp"
 
 using namespace sketch::viewer;
 
 int main(int argc, char** argv) {
+  sketch::keep_freed_memory();  // the model is rebuilt for every stroke (sketch/huge_pages.hpp)
   CLI::App app{"sketch-viewer: draw a silhouette, shade it, see the model (Sketchform)"};
   Options o;
   app.add_option("session", o.open, "Open a session file");

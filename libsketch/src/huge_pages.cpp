@@ -1,5 +1,6 @@
 #include "sketch/huge_pages.hpp"
 
+#include <malloc.h>
 #include <sys/mman.h>
 
 #include <new>
@@ -17,6 +18,11 @@ void* huge_page_allocate(std::size_t bytes) {
   if (p == MAP_FAILED) throw std::bad_alloc();
   ::madvise(p, rounded(bytes), MADV_HUGEPAGE);  // a hint: harmless where THP is off
   return p;
+}
+
+void keep_freed_memory() noexcept {
+  ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
 }
 
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept {

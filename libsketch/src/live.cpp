@@ -66,7 +66,6 @@ void LiveModel::rebuild_outline(const Session& session) {
   model_ = std::move(m);
   has_model_ = true;
   const IndexedMesh& mesh = model_.mesh;
-  base_ = mesh.vertices;
   base_mesh_ = mesh;  // Eq. 3.4 reads the undisplaced vertex (its height bounds the carving)
   const std::size_t nv = mesh.vertices.size();
   offset_.assign(nv, Vec3(0, 0, 0));
@@ -93,8 +92,17 @@ void LiveModel::rebuild_outline(const Session& session) {
   mask_ = silhouette_mask(model_.parts, c);
   rim_distance_ = distance_to_outside(mask_);
   if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = vertex_normals(mesh);
-  normals_ = vertex_normals(mesh);
-  z_blank_ = tsai_shah(Image(c.width, c.height, 1.0f), params_.shading.sfs);
+  // (normals_ follow in reapply_all_ink, which set_session always calls next.)
+  // The blank paper's depth depends on the canvas and the SFS parameters only.
+  const SfsParams& sp = params_.shading.sfs;
+  const bool same_blank = z_blank_.width == c.width && z_blank_.height == c.height && blank_sfs_.light.x == sp.light.x &&
+                          blank_sfs_.light.y == sp.light.y && blank_sfs_.light.z == sp.light.z &&
+                          blank_sfs_.iterations == sp.iterations && blank_sfs_.precision == sp.precision &&
+                          blank_sfs_.wn == sp.wn;
+  if (!same_blank) {
+    z_blank_ = tsai_shah(Image(c.width, c.height, 1.0f), sp);
+    blank_sfs_ = sp;
+  }
   changes_.all = true;
 }
 
@@ -102,9 +110,9 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   if (!has_model_) return;
   const CanvasSize c = params_.canvas;
   IndexedMesh& mesh = model_.mesh;
-  mesh.vertices = base_;
-  offset_.assign(base_.size(), Vec3(0, 0, 0));
-  limited_.assign(base_.size(), 0);
+  mesh.vertices = base_mesh_.vertices;
+  offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));
+  limited_.assign(base_mesh_.vertices.size(), 0);
   dark_ = Image(c.width, c.height, 0.0f);
   for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
   inked_ = !strokes.empty();
@@ -159,7 +167,7 @@ void LiveModel::full_height_and_apply() {
   for (std::size_t i = 0; i < offset.size(); ++i)
     if (offset[i] != Vec3(0, 0, 0)) moved.push_back(static_cast<std::uint32_t>(i));
   const std::vector<Vec3> unlimited = offset;
-  model_.shading.limited = limit_turning(mesh.vertices, base_, offset, mesh.triangles, candidates, moved);
+  model_.shading.limited = limit_turning(mesh.vertices, base_mesh_.vertices, offset, mesh.triangles, candidates, moved);
   limited_.assign(offset.size(), 0);
   for (std::size_t i = 0; i < offset.size(); ++i) limited_[i] = offset[i] != unlimited[i];
   offset_ = std::move(offset);
@@ -405,8 +413,8 @@ void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
     saved.resize(moved.size());
     for (std::size_t k = 0; k < moved.size(); ++k) saved[k] = offset_[moved[k]];
     for (std::uint32_t v : fresh)
-      if (!in_moved[v]) mesh.vertices[v] = base_[v] + offset_[v];
-    limit_turning(mesh.vertices, base_, offset_, mesh.triangles, candidates, moved);
+      if (!in_moved[v]) mesh.vertices[v] = base_mesh_.vertices[v] + offset_[v];
+    limit_turning(mesh.vertices, base_mesh_.vertices, offset_, mesh.triangles, candidates, moved);
     // Limited outside the fresh vertices: grow and redo (their offsets back as they were).
     for (std::size_t k = 0; k < moved.size(); ++k) {
       const std::uint32_t v = moved[k];
@@ -419,7 +427,7 @@ void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
       break;
     }
     for (std::size_t k = 0; k < moved.size(); ++k) offset_[moved[k]] = saved[k];
-    for (std::uint32_t v : moved) mesh.vertices[v] = base_[v] + offset_[v];
+    for (std::uint32_t v : moved) mesh.vertices[v] = base_mesh_.vertices[v] + offset_[v];
   }
   stats_.vertices = fresh.size();
   std::vector<std::uint32_t> changed = fresh;

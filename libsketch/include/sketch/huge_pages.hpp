@@ -15,6 +15,13 @@ namespace sketch {
 void* huge_page_allocate(std::size_t bytes);
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
 
+// For a long-running process that rebuilds models again and again (the viewer): glibc
+// keeps freed blocks of up to 32 MiB in its heap for the next build instead of unmapping
+// them (each fresh mapping is first-touch page faults again: a third of a full-resolution
+// build here), and returns memory to the system only beyond 256 MiB free. The peak stays
+// what it was; nothing grows with the number of builds.
+void keep_freed_memory() noexcept;
+
 template <class T>
 struct HugePageAllocator {
   using value_type = T;

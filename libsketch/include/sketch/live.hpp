@@ -69,9 +69,8 @@ class LiveModel {
   ModelParams params_;
   bool has_model_ = false;
   Model model_;
-  MeshVector<Vec3> base_;          // the undisplaced vertices
   IndexedMesh base_mesh_;          // the undisplaced mesh (sides, rim)
-  std::vector<Vec3> offset_;       // base_ + offset_ = the displaced vertices
+  std::vector<Vec3> offset_;       // base_mesh_.vertices + offset_ = the displaced vertices
   std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced
   std::vector<Vec3> normals_;
   std::vector<std::uint32_t> tri_start_, tri_ids_;  // vertex → incident triangles (CSR)
@@ -84,7 +83,8 @@ class LiveModel {
   Image dark_, before_, stroke_ink_;  // darkness; before the current stroke; the stroke's own ink
   Image canvas_;                      // brightness, 1 outside the silhouette: the SFS input
   SfsSolver sfs_;
-  Image z_blank_;
+  Image z_blank_;                     // the depth of blank paper, for blank_sfs_
+  SfsParams blank_sfs_;
   std::vector<float> hraw_;           // sign · (Z − Z_blank) per pixel, as height_field makes it
   std::vector<double> row_peak_;      // the largest finite hraw_ of each row
   double signed_sum_ = 0, sign_ = 1, peak_ = 0;

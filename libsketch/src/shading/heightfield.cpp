@@ -69,28 +69,41 @@ void dt1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>
 
 }  // namespace
 
+// Computed on the inside pixels' bounding box grown by one pixel (clamped to the canvas):
+// every pixel beyond it is outside, and for a pixel in the box the nearest outside pixel
+// is never farther than that ring (clamping any outside pixel's coordinates to the ring
+// brings it no farther away), so the result is the whole canvas's transform, exactly.
 Image distance_to_outside(const Image& mask) {
   const int W = mask.width, H = mask.height;
-  std::vector<double> grid(std::size_t(W) * H);
-  for (std::size_t i = 0; i < grid.size(); ++i) grid[i] = mask.pixels[i] > 0.5f ? kFar : 0.0;
-  const int n = std::max(W, H);
-  std::vector<double> f(n), d(n), z(n + 1);
-  std::vector<int> v(n);
-  // Columns, then rows. Pixels beyond the canvas count as outside: pad with one zero.
-  for (int x = 0; x < W; ++x) {
-    f.assign(H + 2, 0.0), d.resize(H + 2), z.resize(H + 3), v.resize(H + 2);
-    for (int y = 0; y < H; ++y) f[y + 1] = grid[std::size_t(y) * W + x];
-    dt1d(f, d, v, z);
-    for (int y = 0; y < H; ++y) grid[std::size_t(y) * W + x] = d[y + 1];
-  }
-  for (int y = 0; y < H; ++y) {
-    f.assign(W + 2, 0.0), d.resize(W + 2), z.resize(W + 3), v.resize(W + 2);
-    for (int x = 0; x < W; ++x) f[x + 1] = grid[std::size_t(y) * W + x];
-    dt1d(f, d, v, z);
-    for (int x = 0; x < W; ++x) grid[std::size_t(y) * W + x] = d[x + 1];
-  }
+  int bx0 = W, by0 = H, bx1 = -1, by1 = -1;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (mask.pixels[std::size_t(y) * W + x] > 0.5f)
+        bx0 = std::min(bx0, x), bx1 = std::max(bx1, x), by0 = std::min(by0, y), by1 = std::max(by1, y);
   Image out(W, H, 0.0f);
-  for (std::size_t i = 0; i < grid.size(); ++i) out.pixels[i] = static_cast<float>(std::sqrt(grid[i]));
+  if (bx1 < bx0) return out;
+  bx0 = std::max(0, bx0 - 1), by0 = std::max(0, by0 - 1), bx1 = std::min(W - 1, bx1 + 1), by1 = std::min(H - 1, by1 + 1);
+  const int w = bx1 - bx0 + 1, h = by1 - by0 + 1;
+  std::vector<double> grid(std::size_t(w) * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      grid[std::size_t(y) * w + x] = mask.pixels[std::size_t(y + by0) * W + x + bx0] > 0.5f ? kFar : 0.0;
+  const int n = std::max(w, h);
+  std::vector<double> f(n + 2), d(n + 2), z(n + 3);
+  std::vector<int> v(n + 2);
+  // Columns, then rows. Pixels beyond the canvas count as outside: pad with one zero.
+  for (int x = 0; x < w; ++x) {
+    f.assign(h + 2, 0.0), d.resize(h + 2), z.resize(h + 3), v.resize(h + 2);
+    for (int y = 0; y < h; ++y) f[y + 1] = grid[std::size_t(y) * w + x];
+    dt1d(f, d, v, z);
+    for (int y = 0; y < h; ++y) grid[std::size_t(y) * w + x] = d[y + 1];
+  }
+  for (int y = 0; y < h; ++y) {
+    f.assign(w + 2, 0.0), d.resize(w + 2), z.resize(w + 3), v.resize(w + 2);
+    for (int x = 0; x < w; ++x) f[x + 1] = grid[std::size_t(y) * w + x];
+    dt1d(f, d, v, z);
+    for (int x = 0; x < w; ++x) out.pixels[std::size_t(y + by0) * W + x + bx0] = static_cast<float>(std::sqrt(d[x + 1]));
+  }
   return out;
 }
 

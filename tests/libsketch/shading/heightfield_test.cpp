@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
@@ -54,6 +56,32 @@ TEST(HeightField, DistanceTransformIsEuclidean) {
   // The canvas border counts as outside.
   Image full(10, 10, 1.0f);
   EXPECT_FLOAT_EQ(distance_to_outside(full).at(0, 5), 1.0f);
+}
+
+// Against the definition (the nearest outside pixel, or the canvas's edge one pixel
+// beyond it, by brute force) on random blobs, some touching the canvas's edges: the
+// transform works on the blobs' bounding box only, and must give the same numbers.
+TEST(HeightField, DistanceTransformEqualsBruteForce) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int W = 30 + static_cast<int>(rng() % 20), H = 20 + static_cast<int>(rng() % 20);
+    Image mask(W, H, 0.0f);
+    const int cx = static_cast<int>(rng() % W), cy = static_cast<int>(rng() % H);
+    const double r = 3 + rng() % 12;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (std::hypot(x - cx, 0.7 * (y - cy)) < r && rng() % 9) mask.at(x, y) = 1.0f;
+    const Image d = distance_to_outside(mask);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        double best = std::min({x + 1.0, y + 1.0, double(W - x), double(H - y)});  // the edge
+        for (int v = 0; v < H; ++v)
+          for (int u = 0; u < W; ++u)
+            if (mask.at(u, v) <= 0.5f) best = std::min(best, std::hypot(u - x, v - y));
+        if (mask.at(x, y) <= 0.5f) best = 0;
+        ASSERT_NEAR(d.at(x, y), best, 1e-5 * best) << "trial " << trial << " at " << x << "," << y;
+      }
+  }
 }
 
 // Eq. 3.4 on a constant height field h = 1: the mean of the 3×3 neighbourhood is 1, so
