@@ -14,6 +14,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -49,6 +51,7 @@ double percentile(std::vector<double> v, double p) {
 
 void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
+  bool warm = false;
   std::vector<double> shade, outline, lift;
   for (auto _ : state) {
     shade.clear(), outline.clear(), lift.clear();
@@ -61,6 +64,7 @@ void BM_Live(benchmark::State& state) {
       preview.inflate.sls_px = preview.inflate.tec_px = 4;
       preview.close_last = true;
       preview.shading.enabled = false;
+      if (!warm) LiveModel::warm_up(full), warm = true;  // as the viewer does at start
       LiveModel live(full);
       Session so_far = s;
       so_far.strokes.clear();
@@ -109,6 +113,7 @@ void BM_Live(benchmark::State& state) {
           live.set_session(so_far);
           busy_until = start + ms(a, Clock::now());
           lift.push_back(busy_until - t);
+          if (std::getenv("BENCH_LIVE_VERBOSE")) std::fprintf(stderr, "%s lift %.1f ms (waited %.1f)\n", ex.name.c_str(), busy_until - t, start - t);
         }
       }
     }

@@ -68,6 +68,9 @@ class App {
     folder_ = fs::absolute(o.save_dir).string();
     init_imgui();
     install_callbacks();
+    // While the welcome screen shows: one throwaway full build, so the first outline's
+    // model comes as fast as every later one (sketch/live.hpp).
+    warm_ = std::async(std::launch::async, [p = params_] { LiveModel::warm_up(p); });
     if (!o.open.empty()) open_file(o.open);
     if (!o.replay.empty()) start_replay(o.replay);
     if (!o.attract.empty()) attract_ = read_session_file(o.attract);
@@ -75,6 +78,7 @@ class App {
     last_input_ = Clock::now();
   }
   ~App() {
+    if (warm_.valid()) warm_.wait();
     if (full_.valid()) full_.wait();
     if (preview_.valid()) preview_.wait();
     pen_.reset();
@@ -893,6 +897,7 @@ class App {
   std::unique_ptr<LiveModel> live_;
   std::optional<Model> preview_model_;
   std::future<FullBuild> full_;
+  std::future<void> warm_;
   std::future<std::optional<Model>> preview_;
   std::uint64_t preview_rev_ = 0;
   bool rebuild_ = true, ink_dirty_ = true;

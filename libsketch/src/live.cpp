@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <mutex>
 
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
@@ -34,7 +36,56 @@ std::vector<std::vector<Vec2>> outline_key(const Session& s) {
   return key;
 }
 
+bool same_sfs(const SfsParams& a, const SfsParams& b) {
+  return a.light.x == b.light.x && a.light.y == b.light.y && a.light.z == b.light.z && a.iterations == b.iterations &&
+         a.precision == b.precision && a.wn == b.wn;
+}
+
+// The depth of blank paper depends on the canvas and the SFS parameters only: computed
+// once per process for each (the viewer starts a LiveModel for every full build).
+std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
+  struct Entry {
+    CanvasSize c;
+    SfsParams sfs;
+    std::shared_ptr<const Image> z;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;  // the last few, newest last
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const Entry& e : cache)
+    if (e.c.width == c.width && e.c.height == c.height && same_sfs(e.sfs, sfs)) return e.z;
+  auto z = std::make_shared<const Image>(tsai_shah(Image(c.width, c.height, 1.0f), sfs));
+  if (cache.size() >= 4) cache.erase(cache.begin());
+  cache.push_back({c, sfs, z});
+  return z;
+}
+
 }  // namespace
+
+void LiveModel::warm_up(const ModelParams& params) {
+  const CanvasSize c = params.canvas;
+  Session s;
+  Stroke st;
+  st.device = 1, st.id = 1, st.phase = Phase::silhouette, st.ended = true;
+  const double r = 0.3 * std::min(c.width, c.height);
+  for (int k = 0; k < 200; ++k) {
+    Sample smp;
+    smp.device = 1, smp.stroke = 1, smp.seq = std::uint64_t(k) + 1, smp.t_us = k * 5000, smp.pressure = 1;
+    smp.x = (0.5 * c.width + r * std::cos(2 * M_PI * k / 200)) / c.width;
+    smp.y = (0.5 * c.height + r * std::sin(2 * M_PI * k / 200)) / c.height;
+    st.samples.push_back(smp);
+  }
+  s.strokes.push_back(std::move(st));
+  try {
+    LiveModel live(params);
+    live.set_session(s);
+    live.begin_ink(false, {0.5 * c.width, 0.5 * c.height}, 1.0);
+    for (int k = 1; k <= 8; ++k) live.extend_ink({0.5 * c.width + 4.0 * k, 0.5 * c.height}, 1.0);
+    live.end_ink();
+  } catch (const std::exception&) {
+    // Parameters no model can be built with: the real build will say so.
+  }
+}
 
 LiveModel::LiveModel(ModelParams params) : params_(std::move(params)) {}
 
@@ -93,16 +144,7 @@ void LiveModel::rebuild_outline(const Session& session) {
   rim_distance_ = distance_to_outside(mask_);
   if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = vertex_normals(mesh);
   // (normals_ follow in reapply_all_ink, which set_session always calls next.)
-  // The blank paper's depth depends on the canvas and the SFS parameters only.
-  const SfsParams& sp = params_.shading.sfs;
-  const bool same_blank = z_blank_.width == c.width && z_blank_.height == c.height && blank_sfs_.light.x == sp.light.x &&
-                          blank_sfs_.light.y == sp.light.y && blank_sfs_.light.z == sp.light.z &&
-                          blank_sfs_.iterations == sp.iterations && blank_sfs_.precision == sp.precision &&
-                          blank_sfs_.wn == sp.wn;
-  if (!same_blank) {
-    z_blank_ = tsai_shah(Image(c.width, c.height, 1.0f), sp);
-    blank_sfs_ = sp;
-  }
+  z_blank_ = blank_depth(c, params_.shading.sfs);
   changes_.all = true;
 }
 
@@ -147,7 +189,7 @@ void LiveModel::full_height_and_apply() {
     const Image& z = sfs_.solve(canvas_, params_.shading.sfs);
     signed_sum_ = 0;
     for (std::size_t i = 0; i < n; ++i)
-      if (canvas_.pixels[i] < 1.0f) signed_sum_ += double(z.pixels[i]) - z_blank_.pixels[i];
+      if (canvas_.pixels[i] < 1.0f) signed_sum_ += double(z.pixels[i]) - z_blank_->pixels[i];
     renormalize();
   } else {
     sfs_ = SfsSolver{};
@@ -180,7 +222,7 @@ void LiveModel::renormalize() {
   const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, Rect{0, 0, -1, -1});  // the cached depth
   sign_ = signed_sum_ < 0 ? -1.0 : 1.0;
   for (std::size_t i = 0; i < hraw_.size(); ++i)
-    hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_.pixels[i]));
+    hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_->pixels[i]));
   peak_ = 0;
   for (int y = 0; y < c.height; ++y) {
     double m = 0;
@@ -284,7 +326,7 @@ void LiveModel::update_window(Rect changed) {
   // sign is all it decides, as in height_field).
   double sum = 0;
   for (std::size_t i = 0; i < canvas_.pixels.size(); ++i)
-    if (canvas_.pixels[i] < 1.0f) sum += double(z.pixels[i]) - z_blank_.pixels[i];
+    if (canvas_.pixels[i] < 1.0f) sum += double(z.pixels[i]) - z_blank_->pixels[i];
   signed_sum_ = sum;
   const double new_sign = signed_sum_ < 0 ? -1.0 : 1.0;
   std::vector<std::uint32_t> ids;
@@ -296,7 +338,7 @@ void LiveModel::update_window(Rect changed) {
     for (int y = t.y0; y <= t.y1; ++y)
       for (int x = t.x0; x <= t.x1; ++x) {
         const std::size_t i = std::size_t(y) * W + x;
-        hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_.pixels[i]));
+        hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_->pixels[i]));
       }
     double peak = 0;
     for (int y = 0; y < c.height; ++y) {

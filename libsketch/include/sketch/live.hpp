@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,12 @@ namespace sketch {
 class LiveModel {
  public:
   explicit LiveModel(ModelParams params);
+
+  // Before the first drawing: one throwaway full build and stroke of ink (a disk), so the
+  // process's heap (with keep_freed_memory, sketch/huge_pages.hpp) and the blank paper's
+  // depth for these parameters are there when the first outline is finished — a
+  // process's first build otherwise pays first-touch page faults, 3× a later one here.
+  static void warm_up(const ModelParams& params);
 
   // The whole drawing (load, undo, redo, a parameter or brush change, an outline
   // finished): rebuilds what depends on what changed — the outline's mesh only when the
@@ -83,8 +90,7 @@ class LiveModel {
   Image dark_, before_, stroke_ink_;  // darkness; before the current stroke; the stroke's own ink
   Image canvas_;                      // brightness, 1 outside the silhouette: the SFS input
   SfsSolver sfs_;
-  Image z_blank_;                     // the depth of blank paper, for blank_sfs_
-  SfsParams blank_sfs_;
+  std::shared_ptr<const Image> z_blank_;  // the depth of blank paper (shared by the process)
   std::vector<float> hraw_;           // sign · (Z − Z_blank) per pixel, as height_field makes it
   std::vector<double> row_peak_;      // the largest finite hraw_ of each row
   double signed_sum_ = 0, sign_ = 1, peak_ = 0;
