@@ -39,6 +39,18 @@ if(SKETCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Under the sanitizers the programs' front ends (command lines, UI, test drivers that
+# mostly start processes and compare files) compile at -O0: CLI11's and GoogleTest's
+# headers take 2.5× longer to compile instrumented at -O1, and the work these files do is
+# in the libraries, which keep -O1. (-O0 hides nothing from ASan or UBSan.)
+function(sketch_front_end)
+  if(SKETCH_SANITIZE)
+    foreach(t ${ARGN})
+      target_compile_options(${t} PRIVATE -O0)
+    endforeach()
+  endif()
+endfunction()
+
 if(SKETCH_BUILD_FUZZERS)
   # Every library a fuzz target links is instrumented for coverage, so that libFuzzer sees
   # the parsers' branches (the targets themselves add -fsanitize=fuzzer).

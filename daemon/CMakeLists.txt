@@ -16,6 +16,7 @@ target_link_libraries(sketchd_core
   PUBLIC sketch_hid sketch_proto
   PRIVATE PkgConfig::HIDAPI PkgConfig::LIBUSB PkgConfig::LIBUDEV PkgConfig::LIBSYSTEMD sketch_warnings)
 add_executable(sketchd main.cpp)
+sketch_front_end(sketchd)
 target_link_libraries(sketchd PRIVATE sketchd_core PkgConfig::LIBSYSTEMD CLI11::CLI11 sketch_warnings)
 target_compile_definitions(sketchd PRIVATE SKETCH_VERSION="${PROJECT_VERSION}")
 install(TARGETS sketchd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -193,3 +193,9 @@ sketch_cli_test(decode_needs_protocol 1 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/
                 ERR "no_descriptor.txt: nothing decoded: no report descriptor and no device ids \\(I: line\\): give --device VID:PID or --protocol NAME")
 sketch_cli_test(decode_forced 0 ARGS decode ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/no_descriptor.txt --protocol wacom-bpt
                 --device 056a:037a -o ${CLI_OUT}/bpt.jsonl OUT "wacom-bpt\\): 3 reports, 2 samples, 1 strokes")
+
+# Test drivers that start processes and compare files (see sketch_front_end).
+sketch_front_end(hid_tests sketchd_tests install_tests e2e_tests)
+if(TARGET live_tests)
+  sketch_front_end(live_tests uhid-replay usbip-tablet)
+endif()

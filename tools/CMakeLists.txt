@@ -1,5 +1,6 @@
 # `sketch`: mesh, decode, sfs, listen, run, devices — one file per subcommand.
 add_executable(sketch_cli main.cpp mesh.cpp decode.cpp sfs.cpp listen.cpp run.cpp devices.cpp batch.cpp gallery.cpp)
+sketch_front_end(sketch_cli)
 if(NOT SKETCH_SANITIZE)
   target_sources(sketch_cli PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
 endif()
