@@ -151,6 +151,7 @@ void LiveModel::rebuild_outline(const Session& session) {
 void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   if (!has_model_) return;
   const CanvasSize c = params_.canvas;
+  z_blank_ = blank_depth(c, params_.shading.sfs);  // the SFS parameters may have changed alone
   IndexedMesh& mesh = model_.mesh;
   mesh.vertices = base_mesh_.vertices;
   offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));

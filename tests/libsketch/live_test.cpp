@@ -70,3 +70,21 @@ TEST_P(LiveEqualsRebuild, AfterEveryStrokeAndUndo) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Gallery, LiveEqualsRebuild, ::testing::Values("almond", "fish", "leaf", "dress"));
+
+// A parameter change that keeps the outline's mesh (the light, the SFS sweeps, the depth)
+// still rebuilds everything that depends on it, the blank paper's depth included: equal to
+// build_model with the new parameters.
+TEST(LiveModel, ShadingParameterChangeEqualsRebuild) {
+  const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/almond.jsonl");
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 3;
+  LiveModel live(p);
+  live.set_session(s);
+  expect_same(live.model(), build_model(s, p), "first build");
+  p.shading.sfs.light = {0.3, -0.2, 0.93};
+  p.shading.sfs.iterations = 3;
+  p.shading.apply.depth_px = 9;
+  live.set_params(p);
+  live.set_session(s);
+  expect_same(live.model(), build_model(s, p), "after the light, sweeps and depth changed");
+}
