@@ -70,7 +70,26 @@ std::vector<std::uint16_t>& vendors() {
 
 }  // namespace
 
+namespace {
+std::vector<DeviceEntry> parse_table(const std::string& text);
+}
+
+// The table's own errors name the entry; the JSON library's (not JSON, a field of the
+// wrong type, a missing one) come out the same way: "device table: ...", without the
+// library's "[json.exception...]" tag.
 std::vector<DeviceEntry> parse_device_table(const std::string& text) {
+  try {
+    return parse_table(text);
+  } catch (const json::exception& e) {
+    const std::string what = e.what();
+    const auto tag = what.find("] ");
+    throw std::runtime_error("device table: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
+  }
+}
+
+namespace {
+
+std::vector<DeviceEntry> parse_table(const std::string& text) {
   json doc = json::parse(text);
   const int version = doc.value("version", 0);
   if (version != 1 && version != 2) throw std::runtime_error("device table: version must be 1 or 2");
@@ -158,6 +177,8 @@ std::vector<DeviceEntry> parse_device_table(const std::string& text) {
   }
   return out;
 }
+
+}  // namespace
 
 const std::vector<DeviceEntry>& device_table() {
   static const std::vector<DeviceEntry> table = [] {

@@ -53,3 +53,29 @@ put("settings", "example.json", open(f"{src}/docs/settings.md").read().split("``
 put("settings", "empty.json", b"{}")
 put("settings", "curve.json", b'{"pressure_curve": [10, 60, 40, 95], "tip_threshold": 0.05}')
 put("settings", "bad.json", b'{\n "rotation": 45\n}')
+
+# Images as `sketch sfs` reads them (PGM P5 and P2, PNG gray 8-bit) and PFM height fields.
+import json
+import zlib
+
+
+def png_gray(w, h, pixels):
+    def chunk(kind, body):
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body) & 0xFFFFFFFF)
+    rows = b"".join(b"\x00" + bytes(pixels[y * w:(y + 1) * w]) for y in range(h))
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+
+
+ramp = [(x * 37 + y * 11) % 256 for y in range(6) for x in range(8)]
+put("image", "ramp.pgm", b"P5\n8 6\n255\n" + bytes(ramp))
+put("image", "ramp_text.pgm", b"P2\n# a comment\n8 6\n255\n" + " ".join(map(str, ramp)).encode() + b"\n")
+put("image", "ramp.png", png_gray(8, 6, ramp))
+put("image", "ramp.pfm", b"Pf\n4 3\n-1.0\n" + struct.pack("<12f", *[0.1 * k for k in range(12)]))
+
+# Device tables: slices of whole entries of the generated one (ours with quirks and init
+# reports come first; imported ones further on).
+table = json.load(open(f"{src}/hid/data/devices.json"))
+for k in range(0, len(table["devices"]), 96):
+    part = {"version": table["version"], "devices": table["devices"][k:k + 4]}
+    put("device_table", f"entries_{k}.json", json.dumps(part, indent=1).encode()[:16384])

@@ -128,6 +128,22 @@ TEST(DeviceTable, IsWhatItsGeneratorMakesOfItsSources) {
   EXPECT_EQ(rc, 0) << "hid/data/devices.json differs from what scripts/import-devices.py generates";
 }
 
+// The JSON library's own errors come out as the table's, without its "[json.exception...]"
+// tag: not JSON at all, a field of the wrong type, a required one missing.
+TEST(DeviceTable, JsonErrorsAreTheTablesErrors) {
+  for (const char* text : {"{\"version\":1,\"devices\":[", R"({"version":1,"devices":[{"name":7}]})",
+                           R"({"version":1,"devices":[{"vendor_id":"28bd"}]})", R"({"version":"one"})"}) {
+    try {
+      parse_device_table(text);
+      ADD_FAILURE() << text;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("device table: ", 0), 0u) << what;
+      EXPECT_EQ(what.find("json.exception"), std::string::npos) << what;
+    }
+  }
+}
+
 TEST(DeviceTable, BadDataNamesTheEntry) {
   EXPECT_THROW(parse_device_table(R"({"version":1,"devices":[{"name":"x","vendor_id":"12","product_id":"0042"}]})"),
                std::runtime_error);
