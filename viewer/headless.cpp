@@ -3,12 +3,16 @@
 #include <epoxy/gl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fmt/format.h>
 #include <fstream>
 
 #include "core/document.hpp"
 #include "render/renderer.hpp"
+#include "sketch/live.hpp"
 #include "sketch/model.hpp"
+#include "sketch/shading/canvas.hpp"
 #include "sketch/quickdraw.hpp"
 #include "window.hpp"
 
@@ -102,6 +106,56 @@ struct SheetItem {
 // A contact sheet: every session of the files given (session files, or Quick, Draw!
 // .ndjson with many drawings each) as a tile — the strokes coloured by what they became,
 // and the model — in one PNG. For looking at hundreds of drawings at once.
+int bench_upload(const Options& o) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a) { return std::chrono::duration<double, std::milli>(Clock::now() - a).count(); };
+  const Session s = read_session_file(o.bench_upload);
+  const ModelParams params = full_params(o);
+  Session outline = s;
+  std::erase_if(outline.strokes, [](const Stroke& st) { return st.phase != Phase::silhouette; });
+  LiveModel live(params);
+  live.set_session(outline);
+  GLFWwindow* win = make_window(64, 64, false, false, "sketch-viewer (benchmark)");
+  {
+    Renderer r;
+    const std::string renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    std::vector<double> full, shade;
+    for (int k = 0; k < 10; ++k) {  // the pen lift's upload: every vertex and triangle
+      const auto t = Clock::now();
+      r.set_mesh(live.model().mesh, live.normals(), true);
+      glFinish();
+      full.push_back(ms(t));
+    }
+    live.take_changes();
+    std::size_t uploaded = 0;
+    for (const InkStroke& ink : shading_strokes(s, params.canvas)) {  // each sample's vertices
+      for (std::size_t i = 0; i < ink.points.size(); ++i) {
+        if (i == 0) live.begin_ink(ink.eraser, ink.points[0], ink.pressure[0]);
+        else live.extend_ink(ink.points[i], ink.pressure[i]);
+        const LiveModel::Changes c = live.take_changes();
+        const auto t = Clock::now();
+        if (c.all) r.set_mesh(live.model().mesh, live.normals(), true);
+        else uploaded += r.update_vertices(live.model().mesh, live.normals(), c.vertices);
+        glFinish();
+        shade.push_back(ms(t));
+      }
+      live.end_ink();
+    }
+    auto pct = [](std::vector<double> v, double p) {
+      if (v.empty()) return 0.0;
+      std::sort(v.begin(), v.end());
+      return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
+    };
+    fmt::print("renderer: {}\n", renderer);
+    fmt::print("full model upload: {} vertices, {} triangles: p50 {:.2f} ms, max {:.2f} ms (10 uploads)\n",
+               live.model().mesh.vertices.size(), live.model().mesh.triangles.size(), pct(full, 0.5), pct(full, 1));
+    fmt::print("shading sample upload: {} samples, {} vertices in all: p50 {:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n",
+               shade.size(), uploaded, pct(shade, 0.5), pct(shade, 0.99), pct(shade, 1));
+  }
+  glfwDestroyWindow(win);
+  return 0;
+}
+
 int render_sheet(const Options& o, const std::vector<std::string>& files) {
   std::vector<SheetItem> items;
   for (const auto& f : files) {

@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   app.add_option("--sheet", o.sheet, "Render these sessions or Quick, Draw! .ndjson files as a contact sheet (--screenshot, --size per tile)");
   app.add_option("--columns", o.sheet_columns, "Contact sheet: tiles per row")->capture_default_str();
   app.add_option("--ui-map", o.ui_map, "Tests: keep this JSON file of the widgets' screen rectangles up to date");
+  app.add_option("--bench-upload", o.bench_upload,
+                 "Benchmark: time the GPU upload of this session's model and of each shading sample's vertices");
   app.add_option("--soak", o.soak, "Test: run this many drawings headless and check memory and handles");
   try {
     app.parse(argc, argv);
@@ -62,6 +64,8 @@ int main(int argc, char** argv) {
     } else if (!o.render.empty()) {
       if (o.screenshot.empty()) throw std::invalid_argument("--render needs --screenshot OUT.png");
       rc = render_headless(o);
+    } else if (!o.bench_upload.empty()) {
+      rc = bench_upload(o);
     } else if (o.soak > 0) {
       rc = soak(o);
     } else {

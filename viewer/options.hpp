@@ -16,6 +16,7 @@ struct Options {
   int soak = 0, sheet_columns = 10;
   std::vector<std::string> sheet;  // --sheet: files to put on a contact sheet
   std::string ui_map;              // tests: write the widgets' screen rectangles here (JSON)
+  std::string bench_upload;        // benchmark: the GPU upload of this session's model and shading
   bool kiosk = false, wireframe = false, flat = false, no_pen = false;
   cli::ModelOptions model;
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 
 #include "support/process.hpp"
 
@@ -160,4 +161,26 @@ TEST(ViewerRender, SoakThousandsOfDrawingsWithoutGrowth) {
                             (dir / "soak.log").string());
     EXPECT_EQ(p.wait(std::chrono::seconds(300)), 0) << session;
   }
+}
+
+// The GPU upload benchmark (docs/performance.md, issue 15) runs on Xvfb's renderer: it
+// says which one, uploads the whole model, then one update per shading sample — every
+// sample of the session's shading strokes, and some vertices re-sent.
+TEST(ViewerRender, BenchUploadSaysItsRendererAndTimesEverySample) {
+  SKIP_WITHOUT_XVFB();
+  sketch::test::TempDir dir;
+  const std::string log = (dir / "bench.log").string();
+  sketch::test::Process p({"/bin/sh", "-c",
+                           std::string("exec /usr/bin/xvfb-run -a '") + SKETCH_VIEWER_BINARY + "' --bench-upload '" + kAlmond +
+                               "' --sls 4 --tec 4 > '" + log + "'"},
+                          (dir / "stderr.log").string());
+  ASSERT_EQ(p.wait(std::chrono::seconds(300)), 0);
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("renderer: "), std::string::npos) << text;
+  EXPECT_NE(text.find("full model upload: "), std::string::npos) << text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(shading sample upload: (\d+) samples, (\d+) vertices)"))) << text;
+  EXPECT_GT(std::stoul(m[1]), 500u);  // the almond's shading strokes have about a thousand samples
+  EXPECT_GT(std::stoul(m[2]), 0u);
 }
