@@ -732,7 +732,15 @@ class App {
       } else if (pen_input_.devices().empty()) {
         ImGui::TextWrapped("sketchd is running; no tablet is connected.");
       } else {
-        for (const auto& [id, d] : pen_input_.devices()) ImGui::BulletText("%s (%04x:%04x)", d.name.c_str(), d.vendor_id, d.product_id);
+        for (const auto& [id, d] : pen_input_.devices()) {
+          ImGui::BulletText("%s (%04x:%04x)", d.name.c_str(), d.vendor_id, d.product_id);
+          // What it has, as the device table or libwacom say (nothing when neither knows).
+          std::string has;
+          for (auto [n, what] : {std::pair{d.pen_buttons, "pen buttons"}, std::pair{d.pad_buttons, "pad buttons"},
+                                 std::pair{d.pad_wheels, "wheels"}, std::pair{d.pad_strips, "strips"}})
+            if (n > 0) has += fmt::format("{}{} {}", has.empty() ? "" : ", ", n, what);
+          if (!has.empty()) ImGui::TextDisabled("  %s", has.c_str());
+        }
         const auto& pen = pen_input_.pen();
         ImGui::Text("%s%s", pen.in_proximity ? "pen near" : "pen away", pen.tip ? ", touching" : "");
         ImGui::ProgressBar(float(pen.pressure), {-1, 0}, fmt::format("pressure {:.0f} %", pen.pressure * 100).c_str());

@@ -119,10 +119,19 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
   dec->info_.vendor_id = vid;
   dec->info_.product_id = pid;
   dec->info_.name = entry ? entry->name : (device.name.empty() ? "unknown tablet" : device.name);
+  if (entry) {
+    dec->info_.pen_buttons = entry->pen_buttons;
+    dec->info_.pad_buttons = entry->aux_buttons;
+    dec->info_.pad_wheels = entry->wheels;
+  }
   if (o.use_libwacom && vid) {
     if (auto lw = libwacom_lookup(vid, pid)) {
       if (!entry && !lw->name.empty()) dec->info_.name = lw->name;
       if (!ranges.width_mm && lw->width_mm > 0) ranges.width_mm = lw->width_mm, ranges.height_mm = lw->height_mm;
+      // The pad as libwacom knows it, where the table did not say.
+      if (!dec->info_.pad_buttons) dec->info_.pad_buttons = lw->buttons;
+      if (!dec->info_.pad_wheels) dec->info_.pad_wheels = lw->rings;
+      dec->info_.pad_strips = lw->strips;
     }
   }
   // Where no range is known, the one rule decode, replay and live share: the extent of

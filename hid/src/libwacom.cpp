@@ -27,6 +27,9 @@ std::optional<LibwacomInfo> libwacom_lookup(std::uint16_t vid, std::uint16_t pid
   if (const char* n = libwacom_get_name(dev)) info.name = n;
   info.width_mm = libwacom_get_width(dev) * 25.4;  // libwacom sizes are in inches
   info.height_mm = libwacom_get_height(dev) * 25.4;
+  info.buttons = libwacom_get_num_buttons(dev);
+  info.rings = (libwacom_has_ring(dev) ? 1 : 0) + (libwacom_has_ring2(dev) ? 1 : 0);
+  info.strips = libwacom_get_num_strips(dev);
   libwacom_destroy(dev);
   return info;
 }

@@ -177,6 +177,13 @@ DeviceInfo read_device(const LineReader& r, const json& obj) {
   d.y_max = r.integer(obj, "y_max", false);
   if (auto it = obj.find("protocol"); it != obj.end() && it->is_string()) d.protocol = *it;
   if (auto it = obj.find("ranges_estimated"); it != obj.end() && it->is_boolean()) d.ranges_estimated = *it;
+  auto count = [&](const char* key) {
+    const std::int64_t v = r.integer(obj, key, false);
+    if (v < 0 || v > 255) r.fail(fmt::format("{} must be 0-255", key));
+    return static_cast<int>(v);
+  };
+  d.pen_buttons = count("pen_buttons"), d.pad_buttons = count("pad_buttons");
+  d.pad_wheels = count("pad_wheels"), d.pad_strips = count("pad_strips");
   return d;
 }
 
@@ -311,6 +318,10 @@ std::string device_json(const DeviceInfo& d) {
   }
   if (!d.protocol.empty()) j["protocol"] = d.protocol;
   if (d.ranges_estimated) j["ranges_estimated"] = true;
+  if (d.pen_buttons > 0) j["pen_buttons"] = d.pen_buttons;
+  if (d.pad_buttons > 0) j["pad_buttons"] = d.pad_buttons;
+  if (d.pad_wheels > 0) j["pad_wheels"] = d.pad_wheels;
+  if (d.pad_strips > 0) j["pad_strips"] = d.pad_strips;
   return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 

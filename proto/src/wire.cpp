@@ -69,6 +69,8 @@ void Writer::device(const DeviceInfo& m) {
   put(static_cast<std::uint8_t>(np));
   buf_.insert(buf_.end(), m.protocol.begin(), m.protocol.begin() + static_cast<long>(np));
   put(static_cast<std::uint8_t>(m.ranges_estimated ? 1 : 0));
+  // 1.2: what the tablet has (one byte each, 0 unknown).
+  for (int v : {m.pen_buttons, m.pad_buttons, m.pad_wheels, m.pad_strips}) put(static_cast<std::uint8_t>(std::clamp(v, 0, 255)));
   end(at);
 }
 void Writer::device_removed(const DeviceRemoved& m) {
@@ -202,6 +204,8 @@ std::optional<Event> read_event(const Record& r, bool& known) {
       if (!rest.empty() && rest.size() >= 1u + rest[0] + 1u) {
         m.protocol.assign(rest.begin() + 1, rest.begin() + 1 + rest[0]);
         m.ranges_estimated = rest[1 + rest[0]] & 1;
+        rest = rest.subspan(2u + rest[0]);
+        if (rest.size() >= 4) m.pen_buttons = rest[0], m.pad_buttons = rest[1], m.pad_wheels = rest[2], m.pad_strips = rest[3];
       }
       return m;
     }

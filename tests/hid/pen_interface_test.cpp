@@ -142,4 +142,27 @@ TEST(PenInterface, LibwacomKnowsWhatTheTableDoesNot) {
   EXPECT_STREQ(dec->protocol(), "generic");
   const auto lw = hid::libwacom_lookup(0x056a, 0x035a);
   EXPECT_EQ(dec->info().name, lw->name);
+  // What the pad has, from libwacom as well (the table does not know the tablet).
+  EXPECT_EQ(dec->info().pad_buttons, lw->buttons);
+  EXPECT_EQ(dec->info().pad_wheels, lw->rings);
+  EXPECT_EQ(dec->info().pad_strips, lw->strips);
+}
+
+// What a tablet has comes from its device-table entry: the pen's and the pad's buttons and
+// the wheels, in the DeviceInfo that decode, replay and sketchd publish. (An imported
+// entry: Adesso Cybertablet K8, 28bd:0910, on an XP-Pen descriptor.)
+TEST(PenInterface, ButtonsAndWheelsFromTheTable) {
+  const Trace t = test::load_trace(test::bundled_traces() / "descriptors" / "XPPen_Artist24_28bd_093a.hid.txt");
+  ASSERT_FALSE(t.devices.empty());
+  DeviceDescription d = t.devices[0];
+  d.vendor_id = 0x28bd, d.product_id = 0x0910;
+  const DeviceMatch m = match_device(0x28bd, 0x0910, d);
+  ASSERT_NE(m.entry, nullptr);
+  ASSERT_GT(m.entry->aux_buttons, 0) << "the table's entry lost its pad: pick another tablet";
+  std::string why;
+  auto dec = DeviceDecoder::create(d, 1, {}, why);
+  ASSERT_NE(dec, nullptr) << why;
+  EXPECT_EQ(dec->info().pen_buttons, m.entry->pen_buttons);
+  EXPECT_EQ(dec->info().pad_buttons, m.entry->aux_buttons);
+  EXPECT_EQ(dec->info().pad_wheels, m.entry->wheels);
 }

@@ -127,6 +127,7 @@ TEST(Session, EveryFieldRoundTrips) {
   DeviceInfo d;
   d.id = 3, d.name = "Tablet \"T\"", d.vendor_id = 0x256c, d.product_id = 0x006d, d.width_mm = 160, d.height_mm = 100;
   d.max_pressure = 8191, d.x_max = 32000, d.y_max = 20000;
+  d.pen_buttons = 2, d.pad_buttons = 8, d.pad_wheels = 1, d.pad_strips = 2;
   s.devices.push_back(d);
   Stroke st;
   st.device = 3, st.id = 7, st.t_begin_us = 100, st.t_end_us = 300, st.ended = true;
@@ -145,6 +146,10 @@ TEST(Session, EveryFieldRoundTrips) {
   EXPECT_EQ(back.devices[0].x_max, 32000);
   EXPECT_EQ(back.devices[0].y_max, 20000);
   EXPECT_EQ(back.devices[0].max_pressure, 8191);
+  EXPECT_EQ(back.devices[0].pen_buttons, 2);
+  EXPECT_EQ(back.devices[0].pad_buttons, 8);
+  EXPECT_EQ(back.devices[0].pad_wheels, 1);
+  EXPECT_EQ(back.devices[0].pad_strips, 2);
   ASSERT_EQ(back.strokes.size(), 1u);
   ASSERT_TRUE(back.strokes[0].end_reason);
   EXPECT_EQ(*back.strokes[0].end_reason, StrokeEndReason::device_lost);
@@ -166,6 +171,17 @@ TEST(Session, EveryFieldRoundTrips) {
 
 // A stroke_end without a reason (files from before the reason was recorded, drawings
 // saved by the viewer) reads as ended with no reason, and is written back without one.
+TEST(Session, ButtonCountsOutOfRangeNameTheLine) {
+  std::istringstream in(R"({"type":"device","device":1,"pad_buttons":-3})" "\n");
+  try {
+    read_session(in, "t.jsonl");
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("t.jsonl:1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pad_buttons"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Session, StrokeEndWithoutReasonStaysWithoutOne) {
   const Session s = parse(kTwoStrokes);
   EXPECT_TRUE(s.strokes[0].ended);

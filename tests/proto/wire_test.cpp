@@ -25,7 +25,7 @@ Event round_trip(const Event& in) {
 }  // namespace
 
 TEST(Wire, EveryEventRoundTrips) {
-  DeviceInfo d{5, "Wacom Intuos S", 0x056a, 0x0374, 152.0, 95.0, 4095, 15200, 9500, "generic", true};
+  DeviceInfo d{5, "Wacom Intuos S", 0x056a, 0x0374, 152.0, 95.0, 4095, 15200, 9500, "generic", true, 2, 4, 1, 2};
   const auto dd = std::get<DeviceInfo>(round_trip(d));
   EXPECT_EQ(dd.id, 5);
   EXPECT_EQ(dd.name, d.name);
@@ -37,6 +37,26 @@ TEST(Wire, EveryEventRoundTrips) {
   EXPECT_EQ(dd.max_pressure, 4095);
   EXPECT_EQ(dd.protocol, "generic");  // 1.1 fields
   EXPECT_TRUE(dd.ranges_estimated);
+  EXPECT_EQ(dd.pen_buttons, 2);  // 1.2 fields
+  EXPECT_EQ(dd.pad_buttons, 4);
+  EXPECT_EQ(dd.pad_wheels, 1);
+  EXPECT_EQ(dd.pad_strips, 2);
+  // A 1.1 daemon's record (no 1.2 bytes): the counts read as unknown.
+  {
+    wire::Writer w;
+    w.device(d);
+    std::vector<std::uint8_t> b = w.bytes();
+    b.resize(b.size() - 4);
+    b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
+    std::vector<wire::Record> recs;
+    ASSERT_TRUE(wire::records(b, recs));
+    bool known = false;
+    const auto old = wire::read_event(recs.at(0), known);
+    ASSERT_TRUE(old);
+    const auto& od = std::get<DeviceInfo>(*old);
+    EXPECT_EQ(od.protocol, "generic");
+    EXPECT_EQ(od.pen_buttons + od.pad_buttons + od.pad_wheels + od.pad_strips, 0);
+  }
   EXPECT_FALSE(std::get<DeviceInfo>(round_trip(DeviceInfo{1, "", 0, 0, {}, {}, 0, 0, 0, "", false})).width_mm);
 
   Sample s;

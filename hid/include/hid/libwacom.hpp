@@ -10,6 +10,7 @@ namespace sketch::hid {
 struct LibwacomInfo {
   std::string name;
   double width_mm = 0, height_mm = 0;
+  int buttons = 0, rings = 0, strips = 0;  // the pad's (express keys, touch rings, touch strips)
 };
 
 std::optional<LibwacomInfo> libwacom_lookup(std::uint16_t vendor_id, std::uint16_t product_id);

@@ -72,6 +72,9 @@ struct DeviceInfo {
   std::int64_t x_max = 0, y_max = 0;          // device units of the active area (0: unknown)
   std::string protocol;                       // the protocol family's parser ("huion-v2", ...)
   bool ranges_estimated = false;              // no range known: estimated from what it sent so far
+  // What the tablet has, from the device table or libwacom (0: not known): the pen's
+  // barrel buttons, the pad's buttons, its wheels, dials or touch rings, its touch strips.
+  int pen_buttons = 0, pad_buttons = 0, pad_wheels = 0, pad_strips = 0;
 };
 
 struct DeviceRemoved {
