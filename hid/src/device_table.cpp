@@ -68,29 +68,7 @@ std::vector<std::uint16_t>& vendors() {
   return v;
 }
 
-}  // namespace
-
-namespace {
-std::vector<DeviceEntry> parse_table(const std::string& text);
-}
-
-// The table's own errors name the entry; the JSON library's (not JSON, a field of the
-// wrong type, a missing one) come out the same way: "device table: ...", without the
-// library's "[json.exception...]" tag.
-std::vector<DeviceEntry> parse_device_table(const std::string& text) {
-  try {
-    return parse_table(text);
-  } catch (const json::exception& e) {
-    const std::string what = e.what();
-    const auto tag = what.find("] ");
-    throw std::runtime_error("device table: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
-  }
-}
-
-namespace {
-
-std::vector<DeviceEntry> parse_table(const std::string& text) {
-  json doc = json::parse(text);
+std::vector<DeviceEntry> entries_of(const json& doc) {
   const int version = doc.value("version", 0);
   if (version != 1 && version != 2) throw std::runtime_error("device table: version must be 1 or 2");
   std::vector<DeviceEntry> out;
@@ -180,13 +158,25 @@ std::vector<DeviceEntry> parse_table(const std::string& text) {
 
 }  // namespace
 
+// The table's own errors name the entry; the JSON library's (not JSON, a field of the
+// wrong type, a missing one) come out the same way: "device table: ...", without the
+// library's "[json.exception...]" tag.
+std::vector<DeviceEntry> parse_device_table(const std::string& text) {
+  try {
+    return entries_of(json::parse(text));
+  } catch (const json::exception& e) {
+    const std::string what = e.what();
+    const auto tag = what.find("] ");
+    throw std::runtime_error("device table: " + (tag == std::string::npos ? what : what.substr(tag + 2)));
+  }
+}
+
 const std::vector<DeviceEntry>& device_table() {
   static const std::vector<DeviceEntry> table = [] {
-    auto t = parse_device_table(kDeviceTableJson);
-    const json doc = json::parse(kDeviceTableJson);  // named: a range-for over a temporary's member dangles
+    const json doc = json::parse(kDeviceTableJson);  // once: the entries and the vendor list
     for (const auto& v : doc.at("tablet_vendors"))
       vendors().push_back(static_cast<std::uint16_t>(std::stoul(v.get<std::string>(), nullptr, 16)));
-    return t;
+    return entries_of(doc);
   }();
   return table;
 }

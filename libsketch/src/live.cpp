@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <memory>
-#include <mutex>
 
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
@@ -34,30 +32,6 @@ std::vector<std::vector<Vec2>> outline_key(const Session& s) {
     key.push_back(std::move(pts));
   }
   return key;
-}
-
-bool same_sfs(const SfsParams& a, const SfsParams& b) {
-  return a.light.x == b.light.x && a.light.y == b.light.y && a.light.z == b.light.z && a.iterations == b.iterations &&
-         a.precision == b.precision && a.wn == b.wn;
-}
-
-// The depth of blank paper depends on the canvas and the SFS parameters only: computed
-// once per process for each (the viewer starts a LiveModel for every full build).
-std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
-  struct Entry {
-    CanvasSize c;
-    SfsParams sfs;
-    std::shared_ptr<const Image> z;
-  };
-  static std::mutex mutex;
-  static std::vector<Entry> cache;  // the last few, newest last
-  const std::lock_guard<std::mutex> lock(mutex);
-  for (const Entry& e : cache)
-    if (e.c.width == c.width && e.c.height == c.height && same_sfs(e.sfs, sfs)) return e.z;
-  auto z = std::make_shared<const Image>(tsai_shah(Image(c.width, c.height, 1.0f), sfs));
-  if (cache.size() >= 4) cache.erase(cache.begin());
-  cache.push_back({c, sfs, z});
-  return z;
 }
 
 }  // namespace
@@ -143,8 +117,8 @@ void LiveModel::rebuild_outline(const Session& session) {
   mask_ = silhouette_mask(model_.parts, c);
   rim_distance_ = distance_to_outside(mask_);
   if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = vertex_normals(mesh);
-  // (normals_ follow in reapply_all_ink, which set_session always calls next.)
-  z_blank_ = blank_depth(c, params_.shading.sfs);
+  // (normals_ and the blank paper's depth follow in reapply_all_ink, which set_session
+  // always calls next.)
   changes_.all = true;
 }
 

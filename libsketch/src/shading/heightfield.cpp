@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 namespace sketch {
 
@@ -107,6 +108,23 @@ Image distance_to_outside(const Image& mask) {
   return out;
 }
 
+std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
+  struct Entry {
+    CanvasSize c;
+    SfsParams sfs;
+    std::shared_ptr<const Image> z;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;  // the last few, newest last
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const Entry& e : cache)
+    if (e.c.width == c.width && e.c.height == c.height && e.sfs == sfs) return e.z;
+  auto z = std::make_shared<const Image>(SfsSolver{}.solve(Image(c.width, c.height, 1.0f), sfs));
+  if (cache.size() >= 4) cache.erase(cache.begin());
+  cache.push_back({c, sfs, z});
+  return z;
+}
+
 Image height_field(const Image& canvas, const SfsParams& sfs) {
   Image h(canvas.width, canvas.height, 0.0f);
   bool inked = false;
@@ -114,7 +132,7 @@ Image height_field(const Image& canvas, const SfsParams& sfs) {
   if (!inked || sfs.iterations == 0) return h;
   SfsSolver solver;
   const Image z = solver.solve(canvas, sfs);
-  const Image z_blank = solver.solve(Image(canvas.width, canvas.height, 1.0f), sfs);
+  const Image& z_blank = *blank_depth({canvas.width, canvas.height}, sfs);
   double signed_sum = 0;
   for (std::size_t i = 0; i < h.pixels.size(); ++i)
     if (canvas.pixels[i] < 1.0f) signed_sum += double(z.pixels[i]) - z_blank.pixels[i];

@@ -2,6 +2,7 @@
 // Eq. 3.4).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "sketch/image.hpp"
@@ -27,6 +28,11 @@ Image distance_to_outside(const Image& mask);
 // clamped to [0,1]. Blank paper gives 0, the strongest response of the ink 1. An empty
 // or blank canvas gives h = 0 everywhere.
 Image height_field(const Image& shading_canvas, const SfsParams& sfs);
+
+// The depth of blank paper that height_field subtracts: it depends on the canvas size and
+// the SFS parameters only, so it is computed once per process for each (the last four
+// kept) — the viewer builds a model for every stroke.
+std::shared_ptr<const Image> blank_depth(CanvasSize canvas, const SfsParams& sfs);
 
 enum class Displace { z, normal };
 

@@ -14,6 +14,7 @@ enum class Precision { f32, f64 };
 
 struct Light {
   double x = 0, y = 0, z = 1;  // direction toward the light; z > 0
+  bool operator==(const Light&) const = default;
 };
 // "X,Y,Z"; throws std::invalid_argument.
 Light parse_light(const std::string& text);
@@ -26,6 +27,7 @@ struct SfsParams {
   // moves again; float64 keeps moving. float32 is offered for speed.
   Precision precision = Precision::f64;
   double wn = 1e-8;  // the reference's noise variance W_n
+  bool operator==(const SfsParams&) const = default;
 };
 
 class SfsError : public std::invalid_argument {
