@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -163,7 +164,20 @@ std::vector<DeviceEntry> entries_of(const json& doc) {
 // library's "[json.exception...]" tag.
 std::vector<DeviceEntry> parse_device_table(const std::string& text) {
   try {
-    return entries_of(json::parse(text));
+    const json doc = json::parse(text);
+    // The table reads its numbers as integers, and a float beyond an integer's range
+    // does not convert (undefined behaviour; found by fuzz_device_table: "version":
+    // 3.7e25). No value in a device table comes near 1e9.
+    std::vector<const json*> todo{&doc};
+    while (!todo.empty()) {
+      const json* j = todo.back();
+      todo.pop_back();
+      if (j->is_number_float() && !(std::abs(j->get<double>()) <= 1e9))
+        throw std::runtime_error("device table: a number out of range");
+      if (j->is_structured())
+        for (const json& v : *j) todo.push_back(&v);
+    }
+    return entries_of(doc);
   } catch (const json::exception& e) {
     const std::string what = e.what();
     const auto tag = what.find("] ");

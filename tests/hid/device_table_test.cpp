@@ -132,7 +132,8 @@ TEST(DeviceTable, IsWhatItsGeneratorMakesOfItsSources) {
 // tag: not JSON at all, a field of the wrong type, a required one missing.
 TEST(DeviceTable, JsonErrorsAreTheTablesErrors) {
   for (const char* text : {"{\"version\":1,\"devices\":[", R"({"version":1,"devices":[{"name":7}]})",
-                           R"({"version":1,"devices":[{"vendor_id":"28bd"}]})", R"({"version":"one"})"}) {
+                           R"({"version":1,"devices":[{"vendor_id":"28bd"}]})", R"({"version":"one"})",
+                           R"({"version":3.7e25})"}) {
     try {
       parse_device_table(text);
       ADD_FAILURE() << text;
