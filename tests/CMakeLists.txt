@@ -42,6 +42,7 @@ sketch_test(hid_tests
   hid/trace_test.cpp
   hid/descriptor_test.cpp
   hid/parser_test.cpp
+  hid/pad_test.cpp
   hid/settings_test.cpp
   hid/usb_id_test.cpp
   hid/pen_interface_test.cpp

@@ -296,4 +296,39 @@ std::vector<PenFields> find_pen_reports(const ReportDescriptor& desc) {
   return pens;
 }
 
+std::vector<PadFields> find_pad_reports(const ReportDescriptor& desc) {
+  std::vector<PadFields> pads;
+  const auto pens = find_pen_reports(desc);
+  constexpr std::uint32_t function_keys = usage(0x0d, 0x39), wacom_function_keys = 0xff0d0039;
+  auto in_function_keys = [&](const Field& f) {
+    for (std::uint32_t c : {f.application, f.physical})
+      if (c == function_keys || c == wacom_function_keys) return true;
+    return false;
+  };
+  for (const ReportInfo& r : desc.reports) {
+    if (r.type != ReportType::input) continue;
+    if (std::any_of(pens.begin(), pens.end(), [&](const PenFields& p) { return p.report_id == r.id; })) continue;
+    PadFields p;
+    p.report_id = r.id;
+    for (const Field& f : desc.fields) {
+      if (f.report_id != r.id || f.type != ReportType::input || !f.variable || f.constant || f.bit_size == 0 ||
+          f.bit_size > 32)
+        continue;
+      const std::uint32_t u = f.usage;
+      const bool wacom_key = (u >= 0xff0d0910 && u <= 0xff0d091f) || (u >= 0xff0d0990 && u <= 0xff0d099f);
+      if (f.bit_size == 1 && (wacom_key || ((u >> 16) == 0x09 && in_function_keys(f)))) {
+        if (p.buttons.size() < 32) p.buttons.push_back(&f);
+      } else if (u == 0xff0d0138 || (u == usage(0x01, 0x38) && in_function_keys(f))) {
+        if (!p.ring) p.ring = &f;
+      } else if (u == 0xff0d0139) {
+        if (!p.ring_status) p.ring_status = &f;
+      } else if (u == 0xff0d0136) {
+        if (!p.strip) p.strip = &f;
+      }
+    }
+    if (!p.empty()) pads.push_back(std::move(p));
+  }
+  return pads;
+}
+
 }  // namespace sketch::hid

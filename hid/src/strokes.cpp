@@ -132,12 +132,15 @@ void PadTracker::feed(const PadFrame& f, std::int64_t t, std::vector<TabletEvent
         out.push_back(PadEvent{device_, t, PadControl::button, k, (f.buttons >> k) & 1 ? 1 : 0, 1});
     buttons_ = f.buttons;
   }
-  if (f.strip >= 0) {
-    if (strips_.size() <= std::size_t(f.strip)) strips_.resize(std::size_t(f.strip) + 1, -1);
-    std::int32_t& last = strips_[std::size_t(f.strip)];
-    if (f.strip_value != last) out.push_back(PadEvent{device_, t, f.strip_kind, f.strip, f.strip_value, f.strip_max});
-    last = f.strip_value;
-  }
+  auto strip = [&](int index, std::int32_t value) {
+    if (index < 0) return;
+    if (strips_.size() <= std::size_t(index)) strips_.resize(std::size_t(index) + 1, -1);
+    std::int32_t& last = strips_[std::size_t(index)];
+    if (value != last) out.push_back(PadEvent{device_, t, f.strip_kind, index, value, f.strip_max});
+    last = value;
+  };
+  strip(f.strip, f.strip_value);
+  strip(f.strip2, f.strip2_value);
   if (f.dial >= 0 && f.dial_steps != 0) out.push_back(PadEvent{device_, t, PadControl::dial, f.dial, f.dial_steps, 0});
   events_ += out.size() - before;
 }

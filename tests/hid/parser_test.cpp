@@ -161,7 +161,8 @@ TEST(XpPenV2, LayoutAndFrameReports) {
   EXPECT_DOUBLE_EQ(f.tilt_x_deg, -60);
   EXPECT_FALSE(parse_ok(*p, {0x02, 0xc0, 0, 0, 0, 0, 0, 0, 0, 0}).in_range);
   PenFrame g;
-  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x02, 0xf0, 0, 0, 0, 0, 0, 0, 0, 0}, g).kind, ReportKind::other);
+  // The frame report is the pad's (tests/hid/pad_test.cpp reads it).
+  EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x02, 0xf0, 0, 0, 0, 0, 0, 0, 0, 0}, g).kind, ReportKind::pad);
 }
 
 TEST(Generic, QuirksRemapFirmwareButtons) {

@@ -102,4 +102,22 @@ struct PenFields {
 // first, mouse-emulation reports with pressure after them.
 std::vector<PenFields> find_pen_reports(const ReportDescriptor& descriptor);
 
+// The pad fields of one input report: express keys, a touch ring and a touch strip.
+// Buttons are the Button page inside a Tablet Function Keys collection (HID Usage Tables
+// 16.6, usage 0x0D 0x39, Wacom's 0xFF0D0039 too) and Wacom's ExpressKey (0xFF0D0910..)
+// and Button (0xFF0D0990..) usages, numbered in descriptor order; Wacom's capacitive key
+// sensors (0xFF0D0940..) are not buttons. The ring is Wacom's TouchRing (0xFF0D0138, with
+// TouchRingStatus 0xFF0D0139 saying a finger is on it) or a Wheel inside Tablet Function
+// Keys; the strip is Wacom's TouchStrip (0xFF0D0136) (linuxwacom/input-wacom wacom_wac.h
+// WACOM_HID_WD_*).
+struct PadFields {
+  std::uint8_t report_id = 0;
+  std::vector<const Field*> buttons;  // button k (0-based)
+  const Field *ring = nullptr, *ring_status = nullptr, *strip = nullptr;
+  bool empty() const { return buttons.empty() && !ring && !strip; }
+};
+
+// Every input report with pad fields that is not a pen report.
+std::vector<PadFields> find_pad_reports(const ReportDescriptor& descriptor);
+
 }  // namespace sketch::hid

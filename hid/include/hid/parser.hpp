@@ -40,6 +40,8 @@ struct PadFrame {
   PadControl strip_kind = PadControl::strip;
   std::int32_t strip_value = -1;  // its position, −1 when the finger left
   std::int32_t strip_max = 0;     // 0: not known
+  int strip2 = -1;                // a second strip of the same kind and range in the same report
+  std::int32_t strip2_value = -1;
   int dial = -1;                  // which dial turned (-1: none)
   std::int32_t dial_steps = 0;    // detents, + clockwise
 };

@@ -30,6 +30,7 @@ class GenericParser final : public PenParser {
   GenericParser(ReportDescriptor desc, const DeviceEntry* entry)
       : desc_(std::move(desc)), quirks_(entry ? entry->quirks : Quirks{}) {
     pens_ = find_pen_reports(desc_);
+    pads_ = find_pad_reports(desc_);
     data_offset_ = desc_.uses_report_ids ? 1 : 0;
     auto listed = [](const std::vector<int>& ids, int id) { return std::find(ids.begin(), ids.end(), id) != ids.end(); };
     for (const auto& p : pens_) {
@@ -64,6 +65,8 @@ class GenericParser final : public PenParser {
     while (k < pens_.size() && pens_[k].report_id != id) ++k;
     if (k == pens_.size()) {
       if (desc_.uses_report_ids && !desc_.report(id)) return malformed("report ID not in the descriptor");
+      for (const PadFields& pad : pads_)
+        if (pad.report_id == id) return pad_report(pad, report);
       return other("not a pen report");
     }
     const PenReport& pr = reports_[k];
@@ -181,9 +184,39 @@ class GenericParser final : public PenParser {
     return kPen;
   }
 
+  // A pad report: its buttons as a bitmap, its ring's position (−1 while no finger is on
+  // it, as TouchRingStatus says), its strip's (0 means the finger left, as on Wacom's
+  // strips).
+  ReportResult pad_report(const PadFields& pad, std::span<const std::uint8_t> report) {
+    pad_ = {};
+    const std::size_t off = data_offset_;
+    for (const Field* f : {pad.ring, pad.ring_status, pad.strip})
+      if (f && !f->extract(report, off)) return malformed("pad report shorter than its descriptor says");
+    for (std::size_t b = 0; b < pad.buttons.size(); ++b) {
+      const auto v = pad.buttons[b]->extract(report, off);
+      if (!v) return malformed("pad report shorter than its descriptor says");
+      if (*v) pad_.buttons |= 1u << b;
+    }
+    pad_.has_buttons = !pad.buttons.empty();
+    if (pad.ring) {
+      const std::int64_t v = *pad.ring->extract(report, off) - pad.ring->logical_min;
+      const bool on = pad.ring_status ? *pad.ring_status->extract(report, off) != 0 : true;
+      pad_.strip = 0, pad_.strip_kind = PadControl::ring;
+      pad_.strip_max = static_cast<std::int32_t>(pad.ring->logical_max - pad.ring->logical_min);
+      pad_.strip_value = on && v >= 0 && v <= pad_.strip_max ? static_cast<std::int32_t>(v) : -1;
+    } else if (pad.strip) {
+      const std::int64_t v = *pad.strip->extract(report, off);
+      pad_.strip = 0, pad_.strip_kind = PadControl::strip;
+      pad_.strip_max = static_cast<std::int32_t>(std::clamp<std::int64_t>(pad.strip->logical_max, 0, INT32_MAX));
+      pad_.strip_value = v > 0 && v <= pad_.strip_max ? static_cast<std::int32_t>(v) : -1;
+    }
+    return {ReportKind::pad, ""};
+  }
+
   ReportDescriptor desc_;
   Quirks quirks_;
   std::vector<PenFields> pens_;
+  std::vector<PadFields> pads_;
   std::vector<PenReport> reports_;  // pens_[k] compiled
   std::vector<std::uint8_t> inverted_, unsettled_;
   std::size_t data_offset_ = 0;

@@ -17,6 +17,7 @@ class KyeParser final : public VendorParser {
   using VendorParser::VendorParser;
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
     if (!d.empty() && d[0] == 0x11) return other("mouse tool");
+    if (!d.empty() && d[0] == 0x12) return frame(d);
     if (auto r = check(d); r.kind != ReportKind::pen) return r;
     const std::uint8_t s = d[1];
     PenFrame f;
@@ -29,6 +30,20 @@ class KyeParser final : public VendorParser {
   }
 
  private:
+  // The frame buttons, report 0x12 beside the pen's (hid-kye.c kye_tablet_fixup appends
+  // the *_control_rdesc of EasyPen M406/M506/M610X, PenSketch M912/T609A and MousePen
+  // M508X to the pen's descriptor): byte 1 a bitmap of up to 8 keys; the MousePen M508X's
+  // scroll wheel is a signed step count in byte 4 (AC Scroll, relative), which the others
+  // leave 0.
+  ReportResult frame(std::span<const std::uint8_t> d) {
+    pad_ = {};
+    if (d.size() < 2) return malformed("frame report shorter than 2 bytes");
+    pad_.has_buttons = true;
+    pad_.buttons = d[1];
+    if (d.size() >= 5 && d[4] != 0) pad_.dial = 0, pad_.dial_steps = s8(d[4]);
+    return {ReportKind::pad, ""};
+  }
+
   BitOnceSeen in_range_;
 };
 

@@ -1,5 +1,7 @@
 // Wacom's own report layouts, for tablets whose descriptor does not describe their pen
 // report (linuxwacom/input-wacom wacom_wac.c; OpenTabletDriver's Wacom parsers).
+#include <algorithm>
+
 #include "parsers/families.hpp"
 
 namespace sketch::hid::parsers {
@@ -37,6 +39,7 @@ class WacomIntuosParser final : public VendorParser {
  public:
   using VendorParser::VendorParser;
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (!d.empty() && (d[0] == 0x0c || d[0] == 0x03)) return pad(d);
     if (auto r = check(d); r.kind != ReportKind::pen) return r;
     const std::uint8_t s = d[1];
     if ((s & 0xfc) == 0xc0) {  // tool enters: serial and tool id
@@ -82,6 +85,36 @@ class WacomIntuosParser final : public VendorParser {
   }
 
  private:
+  // The pad, a tool of its own that is always in proximity (wacom_intuos_pad): report 12
+  // on Intuos4 (ring in byte 1, bit 7 a finger on it; the ring's button byte 2 bit 0, the
+  // keys byte 3) and on Intuos3 and the first Cintiqs (two strips, 13 bits each @1 and @3,
+  // keys in bytes 5 and 6), which the pressure tells apart (1024 levels against 2048);
+  // report 3 on Intuos5 and Intuos Pro (ring byte 2, its button byte 3 bit 0, keys byte 4).
+  // The ring's button is button 0, the keys follow, as the kernel numbers them.
+  ReportResult pad(std::span<const std::uint8_t> d) {
+    pad_ = {};
+    const bool intuos3 = d[0] == 0x0c && r_.pressure_max > 0 && r_.pressure_max < 2047;
+    if (d.size() < (intuos3 ? 7u : d[0] == 0x03 ? 5u : 4u)) return malformed("pad report too short");
+    auto ring = [&](std::uint8_t v) {
+      pad_.strip = 0, pad_.strip_kind = PadControl::ring, pad_.strip_max = 71;
+      pad_.strip_value = (v & 0x80) ? std::min(v & 0x7f, 71) : -1;
+    };
+    pad_.has_buttons = true;
+    if (intuos3) {
+      pad_.buttons = ((d[6] & 0x10u) << 5) | ((d[5] & 0x10u) << 4) | ((d[6] & 0x0fu) << 4) | (d[5] & 0x0fu);
+      const std::int32_t s1 = ((d[1] & 0x1f) << 8) | d[2], s2 = ((d[3] & 0x1f) << 8) | d[4];
+      pad_.strip = 0, pad_.strip2 = 1, pad_.strip_kind = PadControl::strip, pad_.strip_max = 0x1fff;
+      pad_.strip_value = s1 ? s1 : -1, pad_.strip2_value = s2 ? s2 : -1;
+    } else if (d[0] == 0x0c) {
+      pad_.buttons = (std::uint32_t(d[3]) << 1) | (d[2] & 0x01u);
+      ring(d[1]);
+    } else {
+      pad_.buttons = (std::uint32_t(d[4]) << 1) | (d[3] & 0x01u);
+      ring(d[2]);
+    }
+    return {ReportKind::pad, ""};
+  }
+
   bool tool_known_ = false, eraser_ = false;
   std::uint64_t serial_ = 0;
   std::int64_t last_x_ = 0, last_y_ = 0;
@@ -143,6 +176,7 @@ class WacomIntuosV2Parser final : public VendorParser {
  public:
   using VendorParser::VendorParser;
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
+    if (!d.empty() && d[0] == 0x11) return pad(d);
     if (auto r = check(d); r.kind != ReportKind::pen) return r;
     const std::uint8_t s = d[1];
     PenFrame f;
@@ -154,6 +188,22 @@ class WacomIntuosV2Parser final : public VendorParser {
     f.x = le24(d, 2), f.y = le24(d, 5), f.pressure = le16(d, 8);
     if (d.size() >= 12) f.tilt_x_deg = s8(d[10]), f.tilt_y_deg = s8(d[11]);
     return done(d, f, out);
+  }
+
+ private:
+  // The pad report 0x11 as the PTH-660's descriptor lays it out (tests/data/traces/
+  // descriptors/wacom_pth660_v145_056a_0357.hid.txt; OpenTabletDriver IntuosV2AuxReport
+  // reads byte 1): the keys in byte 1, their capacitive sensors in byte 2 (not presses),
+  // the ring's centre button byte 3 bit 0 (button 8), the ring 0-71 in byte 4 bits 0-6
+  // with bit 7 a finger on it. Tablets without a ring send zeros there.
+  ReportResult pad(std::span<const std::uint8_t> d) {
+    pad_ = {};
+    if (d.size() < 5) return malformed("pad report shorter than 5 bytes");
+    pad_.has_buttons = true;
+    pad_.buttons = d[1] | (std::uint32_t(d[3] & 0x01) << 8);
+    pad_.strip = 0, pad_.strip_kind = PadControl::ring, pad_.strip_max = 71;
+    pad_.strip_value = (d[4] & 0x80) ? std::min(d[4] & 0x7f, 71) : -1;
+    return {ReportKind::pad, ""};
   }
 };
 

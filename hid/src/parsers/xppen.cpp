@@ -28,15 +28,15 @@ class XpPenParser final : public VendorParser {
     const std::uint8_t s = d[1];
     PenFrame f;
     if (s == 0xc0) return done(d, f, out);  // the pen left
-    if (s >= 0xf0) return other("frame (pad) report");
+    if (s >= 0xf0) return frame(d);
     if constexpr (V == Variant::offset_aux) {
-      if (s & 0x20) return other("auxiliary (pad) report");
+      if (s & 0x20) return frame(d);
       f.in_range = true;
     } else if constexpr (V == Variant::gen2) {
       if ((s & 0xf0) != 0xa0) return other("not a pen report");
       f.in_range = true;
     } else {
-      if ((s & 0x10) && V != Variant::xencelabs) return other("auxiliary (pad) report");
+      if ((s & 0x10) && V != Variant::xencelabs) return frame(d);
       f.in_range = s & 0x20;
     }
     f.tip = s & 0x01;
@@ -62,6 +62,28 @@ class XpPenParser final : public VendorParser {
     if (wide && V != Variant::offset_pressure) f.x |= std::int64_t(d[10]) << 16, f.y |= std::int64_t(d[11]) << 16;
     if (d.size() >= 10) f.tilt_x_deg = s8(d[8]), f.tilt_y_deg = s8(d[9]);
     return done(d, f, out);
+  }
+
+ private:
+  // The frame (pad) report: the express keys as a bitmap from byte 2, up to 20 of them
+  // (OpenTabletDriver XP_PenAuxReport), and the dials in byte 7 (hid-uclogic-params.c
+  // bitmap_dial_byte 7, uclogic_raw_event_frame): 1 the first dial clockwise, 2 against
+  // it; 0x10 and 0x20 the second dial (Artist 22R Pro).
+  ReportResult frame(std::span<const std::uint8_t> d) {
+    pad_ = {};
+    if (d.size() < 5) return malformed("frame report shorter than 5 bytes");
+    pad_.has_buttons = true;
+    pad_.buttons = le24(d, 2) & 0xfffffu;
+    if (d.size() >= 8) {
+      switch (d[7]) {
+        case 0x01: pad_.dial = 0, pad_.dial_steps = 1; break;
+        case 0x02: pad_.dial = 0, pad_.dial_steps = -1; break;
+        case 0x10: pad_.dial = 1, pad_.dial_steps = 1; break;
+        case 0x20: pad_.dial = 1, pad_.dial_steps = -1; break;
+        default: break;
+      }
+    }
+    return {ReportKind::pad, ""};
   }
 };
 
