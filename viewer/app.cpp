@@ -746,6 +746,10 @@ class App {
         ImGui::ProgressBar(float(pen.pressure), {-1, 0}, fmt::format("pressure {:.0f} %", pen.pressure * 100).c_str());
         ImGui::Text("tilt %+.0f° %+.0f°   buttons %u   %s", pen.tilt_x, pen.tilt_y, pen.buttons,
                     pen.tool == Tool::eraser ? "eraser" : "tip");
+        if (pen.distance >= 0 && pen.in_proximity && !pen.tip)
+          ImGui::ProgressBar(float(1 - pen.distance), {-1, 0}, fmt::format("hover {:.0f} %", pen.distance * 100).c_str());
+        if (pen.tool_serial || pen.tool_type)
+          ImGui::TextDisabled("pen 0x%x, serial %llx", pen.tool_type, static_cast<unsigned long long>(pen.tool_serial));
         ImGui::TextDisabled("barrel button: outline ⇄ shade");
         if (pen_input_.pad_seen()) {
           ImGui::TextUnformatted("Pad");
@@ -753,7 +757,7 @@ class App {
             const PadAction a = pad_action(PadEvent{0, 0, PadControl::button, k, 1, 1});
             ImGui::BulletText("button %d: %s", k + 1, describe(a));
           }
-          ImGui::BulletText("dial: brush size");
+          ImGui::BulletText("dial, ring: brush size");
         }
       }
     }

@@ -276,6 +276,9 @@ std::vector<PenFields> find_pen_reports(const ReportDescriptor& desc) {
         case usages::y_tilt: take(p.y_tilt); break;
         case usages::twist: take(p.twist); break;
         case usages::serial: take(p.serial); break;
+        case usages::serial_hi: take(p.serial_hi); break;
+        case usages::tool_type: take(p.tool_type); break;
+        case usages::z: take(p.z); break;
         case usages::wacom_sense: take(p.sense); break;
         case usages::button1: take(p.button1); break;
         case usages::button2: take(p.button2); break;

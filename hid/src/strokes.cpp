@@ -110,6 +110,11 @@ void StrokeSegmenter::feed(const PenFrame& f, std::int64_t t_raw, std::vector<Ta
   s.pressure = !stroke_open_ ? 0.0 : settings_.linear_curve() ? pressure : apply_pressure_curve(settings_.pressure_curve, pressure);
   s.buttons = buttons;
   s.tool = tool_;
+  if (f.distance >= 0 && f.distance_max > 0) {
+    s.distance = std::clamp(static_cast<double>(f.distance) / f.distance_max, 0.0, 1.0);
+    s.flags |= kDistance;
+  }
+  if (f.serial || f.tool_type) s.tool_serial = f.serial, s.tool_type = f.tool_type, s.flags |= kToolId;
   ++stats_.samples;
 }
 

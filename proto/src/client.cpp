@@ -155,6 +155,7 @@ sketch_event to_c(const sketch::Event& event) {
       s.seq = m.seq, s.t_us = m.t_us, s.x = m.x, s.y = m.y, s.pressure = m.pressure, s.pressure_raw = m.pressure_raw;
       s.tilt_x = static_cast<float>(m.tilt_x), s.tilt_y = static_cast<float>(m.tilt_y), s.buttons = m.buttons;
       s.tool = static_cast<int>(m.tool), s.flags = m.flags;
+      s.distance = m.distance, s.tool_serial = m.tool_serial, s.tool_type = m.tool_type;
     }
     void operator()(const sketch::StrokeBegin& m) const {
       ev.type = SKETCH_EVENT_STROKE_BEGIN;

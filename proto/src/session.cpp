@@ -142,6 +142,17 @@ struct LineReader {
     return it->get<std::int64_t>();
   }
 
+  std::uint64_t u64(const json& obj, const char* key, bool required) const {
+    auto it = obj.find(key);
+    if (it == obj.end() || it->is_null()) {
+      if (required) fail(fmt::format("record has no \"{}\"", key));
+      return 0;
+    }
+    if (it->is_number_unsigned()) return it->get<std::uint64_t>();
+    if (it->is_number_integer() && it->get<std::int64_t>() >= 0) return static_cast<std::uint64_t>(it->get<std::int64_t>());
+    fail(fmt::format("\"{}\" is not a 64-bit count", key));
+  }
+
   std::uint32_t u32(const json& obj, const char* key, const char* what) const {
     const auto v = integer(obj, key, false);
     if (v < 0 || v > 0xffffffffLL) fail(fmt::format("\"{}\" is not {}", key, what));
@@ -210,6 +221,11 @@ Sample read_sample(const LineReader& r, const json& obj) {
   if (s.flags & kSmoothed) {
     s.raw_x = r.in_range(r.number(obj, "raw_x", true), "raw_x", 0.0, 1.0);
     s.raw_y = r.in_range(r.number(obj, "raw_y", true), "raw_y", 0.0, 1.0);
+  }
+  if (s.flags & kDistance) s.distance = r.in_range(r.number(obj, "distance", true), "distance", 0.0, 1.0);
+  if (s.flags & kToolId) {
+    s.tool_serial = r.u64(obj, "tool_serial", true);
+    s.tool_type = r.u32(obj, "tool_type", "a 32-bit id");
   }
   return s;
 }
@@ -334,6 +350,8 @@ std::string sample_json(const Sample& s) {
   if (s.pressure_raw) out += fmt::format(R"(,"pressure_raw":{})", s.pressure_raw);
   if (s.flags) out += fmt::format(R"(,"flags":{})", s.flags);
   if (s.flags & kSmoothed) out += fmt::format(R"(,"raw_x":{},"raw_y":{})", s.raw_x, s.raw_y);
+  if (s.flags & kDistance) out += fmt::format(R"(,"distance":{})", s.distance);
+  if (s.flags & kToolId) out += fmt::format(R"(,"tool_serial":{},"tool_type":{})", s.tool_serial, s.tool_type);
   out += '}';
   return out;
 }

@@ -86,6 +86,8 @@ void Writer::sample(const Sample& m) {
   put(static_cast<std::uint8_t>(m.tool));
   put(std::uint8_t(0)), put(std::uint16_t(0)), put(m.flags);
   if (m.flags & kSmoothed) put(m.raw_x), put(m.raw_y);  // appended fields (minor 1.1)
+  if (m.flags & kDistance) put(m.distance);            // minor 1.3
+  if (m.flags & kToolId) put(m.tool_serial), put(m.tool_type);
   end(at);
 }
 void Writer::stroke_begin(const StrokeBegin& m) {
@@ -228,7 +230,12 @@ std::optional<Event> read_event(const Record& r, bool& known) {
       if (stroke) m.stroke = static_cast<int>(stroke);
       m.tilt_x = tx, m.tilt_y = ty;
       m.tool = tool == static_cast<std::uint8_t>(Tool::eraser) ? Tool::eraser : Tool::pen;
-      if ((m.flags & kSmoothed) && !(in.get(m.raw_x) && in.get(m.raw_y))) m.flags &= ~std::uint32_t(kSmoothed);
+      // Appended fields the flags announce; a record without them (a writer that set the
+      // flag but not the field) loses the flag, and what follows is not read.
+      if ((m.flags & kSmoothed) && !(in.get(m.raw_x) && in.get(m.raw_y)))
+        m.flags &= ~std::uint32_t(kSmoothed | kDistance | kToolId);
+      if ((m.flags & kDistance) && !in.get(m.distance)) m.flags &= ~std::uint32_t(kDistance | kToolId);
+      if ((m.flags & kToolId) && !(in.get(m.tool_serial) && in.get(m.tool_type))) m.flags &= ~std::uint32_t(kToolId);
       return m;
     }
     case Type::stroke_begin: {

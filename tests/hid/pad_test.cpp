@@ -240,3 +240,84 @@ TEST(PadKye, ControlReport0x12) {
   PenFrame f;
   EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x12}, f).kind, ReportKind::malformed);
 }
+
+// Tool identity and hover distance, where the tablet reports them.
+TEST(ToolIdentity, WacomBptDistance) {
+  // One by Wacom S (2048 levels): distance_max 63, distance = 63 − byte 8 (wacom_bpt_pen).
+  auto p = parser_for("wacom-bpt", 0x056a, 0x037a);
+  PenFrame f;
+  ASSERT_EQ(p->parse(std::vector<std::uint8_t>{0x02, 0xe0, 0x4f, 0x01, 0x79, 0x02, 0x00, 0x00, 0x10, 0x00}, f).kind,
+            ReportKind::pen);
+  EXPECT_EQ(f.distance_max, 63);
+  EXPECT_EQ(f.distance, 63 - 0x10);
+  // Byte 8 beyond the maximum once the pen presses: distance 0, never negative.
+  ASSERT_EQ(p->parse(std::vector<std::uint8_t>{0x02, 0xe1, 0, 0, 0, 0, 0x07, 0x03, 0x50, 0x00}, f).kind,
+            ReportKind::pen);
+  EXPECT_EQ(f.distance, 0);
+}
+
+TEST(ToolIdentity, WacomIntuosSerialToolIdAndDistance) {
+  auto p = parser_for("wacom-intuos", 0x056a, 0x00b1);
+  PenFrame f;
+  // Enter: tool id (d2 << 4 | d3 >> 4 | (d7 & 0x0f) << 16 | (d8 & 0xf0) << 8) = 0x802, serial
+  // ((d3 & 0x0f) << 28 | d4 << 20 | d5 << 12 | d6 << 4 | d7 >> 4) = 0x12345678.
+  ASSERT_EQ(p->parse(std::vector<std::uint8_t>{0x02, 0xc2, 0x80, 0x21, 0x23, 0x45, 0x67, 0x80, 0x00, 0x00}, f).kind,
+            ReportKind::pen);
+  EXPECT_EQ(f.tool_type, 0x802u);
+  EXPECT_EQ(f.serial, 0x12345678u);
+  // A pen packet: distance in the top 6 bits of byte 9.
+  ASSERT_EQ(p->parse(std::vector<std::uint8_t>{0x02, 0xa0, 0x10, 0x00, 0x10, 0x00, 0x00, 0x00, 0x40, 40 << 2}, f).kind,
+            ReportKind::pen);
+  EXPECT_EQ(f.distance, 40);
+  EXPECT_EQ(f.distance_max, 63);
+  EXPECT_EQ(f.tool_type, 0x802u);
+  EXPECT_EQ(f.serial, 0x12345678u);
+}
+
+TEST(ToolIdentity, Pth660DescriptorAndFixedLayoutAgree) {
+  // Report 0x10 of the PTH-660 (27 bytes): in range + sense, distance @16 (Z, counting up
+  // to the surface: distance = 63 − 20), serial @17, serial hi @21, tool type @25.
+  std::vector<std::uint8_t> r(27, 0);
+  r[0] = 0x10, r[1] = 0x60;
+  r[2] = 0x00, r[3] = 0x10;               // X 4096
+  r[5] = 0x00, r[6] = 0x08;               // Y 2048
+  r[16] = 20;
+  r[17] = 0x78, r[18] = 0x56, r[19] = 0x34, r[20] = 0x12;
+  r[21] = 0x01;
+  r[25] = 0x02, r[26] = 0x08;             // 0x802
+  auto generic = parser_for("", 0x056a, 0x0357, pth660_descriptor());
+  auto fixed = parser_for("wacom-intuos-v2", 0x056a, 0x0357);
+  for (PenParser* p : {generic.get(), fixed.get()}) {
+    SCOPED_TRACE(p->protocol());
+    PenFrame f;
+    ASSERT_EQ(p->parse(r, f).kind, ReportKind::pen);
+    EXPECT_TRUE(f.in_range);
+    EXPECT_EQ(f.x, 4096);
+    EXPECT_EQ(f.y, 2048);
+    EXPECT_EQ(f.distance, 43);
+    EXPECT_EQ(f.distance_max, 63);
+    EXPECT_EQ(f.serial, 0x112345678ull);
+    EXPECT_EQ(f.tool_type, 0x802u);
+  }
+}
+
+TEST(ToolIdentity, SamplesCarryThemWithTheirFlags) {
+  StrokeSegmenter seg(1, PenRanges{0, 1000, 0, 1000, 1023, {}, {}, "test"}, 0.02);
+  std::vector<TabletEvent> out;
+  PenFrame f;
+  f.in_range = true, f.x = 500, f.y = 500, f.distance = 21, f.distance_max = 63, f.serial = 99, f.tool_type = 0x80a;
+  seg.feed(f, 0, out);
+  PenFrame plain;
+  plain.in_range = true, plain.x = 500, plain.y = 500;
+  seg.feed(plain, 1000, out);
+  std::vector<Sample> samples;
+  for (const auto& e : out)
+    if (const auto* s = std::get_if<Sample>(&e)) samples.push_back(*s);
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_TRUE(samples[0].flags & kDistance);
+  EXPECT_DOUBLE_EQ(samples[0].distance, 21.0 / 63.0);
+  EXPECT_TRUE(samples[0].flags & kToolId);
+  EXPECT_EQ(samples[0].tool_serial, 99u);
+  EXPECT_EQ(samples[0].tool_type, 0x80au);
+  EXPECT_FALSE(samples[1].flags & (kDistance | kToolId));
+}

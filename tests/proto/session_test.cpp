@@ -239,6 +239,44 @@ TEST(SessionRecorder, BuildsTheSessionFromEvents) {
   EXPECT_TRUE(r.session().strokes.empty());  // finished: the recorder starts over
 }
 
+// Hover distance and the tool's identity travel in the file where the tablet gave them.
+TEST(Session, DistanceAndToolIdRoundTrip) {
+  Sample s;
+  s.device = 1, s.stroke = 1, s.seq = 3, s.t_us = 10, s.x = 0.25, s.y = 0.5, s.pressure = 0.5;
+  s.flags = kDistance | kToolId, s.distance = 0.625, s.tool_serial = 0xffffffff00000001ull, s.tool_type = 0x802;
+  const std::string line = record_json(Event{s});
+  EXPECT_NE(line.find(R"("distance":0.625,"tool_serial":18446744069414584321,"tool_type":2050)"), std::string::npos)
+      << line;
+  auto read = [](const std::string& sample_line) {
+    std::istringstream in("{\"type\":\"session\",\"version\":1}\n"
+                          "{\"type\":\"stroke_begin\",\"device\":1,\"stroke\":1,\"t_us\":10}\n" +
+                          sample_line + "\n{\"type\":\"stroke_end\",\"device\":1,\"stroke\":1,\"t_us\":10,\"reason\":\"tip_up\"}\n");
+    return read_session(in);
+  };
+  const Session back = read(line);
+  ASSERT_EQ(back.strokes.size(), 1u);
+  const Sample& b = back.strokes[0].samples.at(0);
+  EXPECT_EQ(b.distance, 0.625);
+  EXPECT_EQ(b.tool_serial, 0xffffffff00000001ull);
+  EXPECT_EQ(b.tool_type, 0x802u);
+  // A distance outside [0,1] or a negative serial names the line.
+  std::string bad = line;
+  bad.replace(bad.find("0.625"), 5, "1.500");
+  try {
+    read(bad);
+    ADD_FAILURE() << "a distance of 1.5 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.reason().find("distance"), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), 3u);
+  }
+  bad = line;
+  bad.replace(bad.find("18446744069414584321"), 20, "-5");
+  EXPECT_THROW(read(bad), InputError);
+  Sample plain = s;
+  plain.flags = 0;
+  EXPECT_EQ(record_json(Event{plain}).find("distance"), std::string::npos);
+}
+
 // A smoothed sample keeps the raw position beside the filtered one, in the file too.
 TEST(Session, SmoothedSampleKeepsItsRawPosition) {
   Sample s;

@@ -82,6 +82,21 @@ TEST(Wire, EveryEventRoundTrips) {
   EXPECT_EQ(sms.flags, sm.flags);
   EXPECT_EQ(sms.raw_x, 0.125);
   EXPECT_EQ(sms.raw_y, 0.875);
+  // Hover distance and the tool's identity (minor 1.3), after the raw position.
+  Sample id = sm;
+  id.flags |= kDistance | kToolId, id.distance = 0.375, id.tool_serial = 0x1234abcd5678ull, id.tool_type = 0x802;
+  const auto ids = std::get<Sample>(round_trip(id));
+  EXPECT_EQ(ids.flags, id.flags);
+  EXPECT_EQ(ids.raw_x, 0.125);
+  EXPECT_EQ(ids.distance, 0.375);
+  EXPECT_EQ(ids.tool_serial, 0x1234abcd5678ull);
+  EXPECT_EQ(ids.tool_type, 0x802u);
+  Sample only_tool = s;
+  only_tool.flags |= kToolId, only_tool.tool_serial = 7, only_tool.tool_type = 0x80a;
+  const auto ots = std::get<Sample>(round_trip(only_tool));
+  EXPECT_EQ(ots.tool_serial, 7u);
+  EXPECT_EQ(ots.tool_type, 0x80au);
+  EXPECT_EQ(ots.distance, 0.0);
   s.stroke.reset();
   EXPECT_FALSE(std::get<Sample>(round_trip(s)).stroke);  // hover: stroke 0 on the wire
 
@@ -114,6 +129,17 @@ TEST(Wire, ReadersSkipTheUnknownAndRefuseTheShort) {
   ASSERT_TRUE(records(unknown, recs));
   EXPECT_FALSE(read_event(recs[0], known));
   EXPECT_FALSE(known);
+  // A 1.2 writer's sample (no appended fields) that sets the new flags by accident: the
+  // flags whose fields are missing are cleared, nothing past the record is read.
+  w.clear();
+  Sample flagged;
+  flagged.flags = kTipDown | kDistance | kToolId;
+  w.sample(flagged);
+  std::vector<std::uint8_t> old(w.bytes().begin(), w.bytes().end() - 20);  // without f64 + u64 + u32
+  old[2] = static_cast<std::uint8_t>(old.size());
+  ASSERT_TRUE(records(old, recs));
+  const auto older = std::get<Sample>(*read_event(recs[0], known));
+  EXPECT_EQ(older.flags, std::uint32_t(kTipDown));
   // A sample cut short is malformed, not unknown.
   w.clear();
   w.sample(Sample{});

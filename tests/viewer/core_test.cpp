@@ -250,3 +250,39 @@ TEST(PenInput, PadButtonsAndDialsBindToActions) {
   EXPECT_TRUE(in.take_pad_actions().empty());
   EXPECT_STREQ(describe(PadAction::undo), "undo");
 }
+
+// A touch ring (Wacom's 72 positions) sizes the brush like a dial: a step per 4
+// positions travelled, the short way round across 71 → 0, nothing for a finger that
+// just landed or lifted.
+TEST(PenInput, RingSizesTheBrush) {
+  Document doc;
+  PenInput in;
+  auto ring = [](int v) { return Event{PadEvent{1, 0, PadControl::ring, 0, v, 71}}; };
+  EXPECT_FALSE(in.apply(ring(10), doc));  // landed
+  EXPECT_FALSE(in.apply(ring(12), doc));  // 2 < 4
+  EXPECT_TRUE(in.apply(ring(15), doc));   // +5 from 10: larger
+  EXPECT_TRUE(in.apply(ring(70), doc));   // 15 → 70 is −17 the short way: smaller
+  EXPECT_TRUE(in.apply(ring(3), doc));    // 70 → 3 is +5 across the zero: larger
+  EXPECT_FALSE(in.apply(ring(-1), doc));  // lifted
+  EXPECT_FALSE(in.apply(ring(40), doc));  // landed again: no jump from 3
+  const std::vector<PadAction> want = {PadAction::brush_larger, PadAction::brush_smaller, PadAction::brush_larger};
+  EXPECT_EQ(in.take_pad_actions(), want);
+}
+
+// Hover distance and the pen's identity reach the tablet panel's state.
+TEST(PenInput, DistanceAndToolIdentity) {
+  Document doc;
+  PenInput in;
+  in.apply(Event{DeviceInfo{1, "Intuos", 0x056a, 0x0357, 224.0, 148.0, 8191, 44800, 29600, "generic", false}}, doc);
+  Sample s;
+  s.device = 1, s.x = 0.5, s.y = 0.5, s.flags = kProximityIn | kDistance | kToolId;
+  s.distance = 0.25, s.tool_serial = 0xabc, s.tool_type = 0x802;
+  in.apply(Event{s}, doc);
+  EXPECT_DOUBLE_EQ(in.pen().distance, 0.25);
+  EXPECT_EQ(in.pen().tool_serial, 0xabcu);
+  EXPECT_EQ(in.pen().tool_type, 0x802u);
+  s.flags = 0;
+  in.apply(Event{s}, doc);
+  EXPECT_LT(in.pen().distance, 0);        // not reported by this sample
+  EXPECT_EQ(in.pen().tool_type, 0x802u);  // the pen stays known
+}

@@ -1,5 +1,8 @@
 #include "core/pen_input.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+
 namespace sketch::viewer {
 
 PadAction pad_action(const PadEvent& e) {
@@ -35,10 +38,32 @@ const char* describe(PadAction a) {
   return "nothing";
 }
 
+// A touch ring turns the brush size like a dial: every eighteenth of a turn the finger
+// travels (the shorter way round, so crossing the ring's zero is a small step) is one
+// step; lifting the finger forgets where it was.
+PadAction PenInput::ring_action(const PadEvent& e) {
+  auto& last = rings_[{e.device, e.index}];
+  if (e.value < 0 || e.max <= 0) {
+    last.reset();
+    return PadAction::none;
+  }
+  if (!last) {
+    last = e.value;
+    return PadAction::none;
+  }
+  const int n = e.max + 1, step = std::max(1, n / 18);
+  int delta = ((e.value - *last) % n + n) % n;
+  if (delta > n / 2) delta -= n;
+  if (std::abs(delta) < step) return PadAction::none;
+  last = e.value;
+  return delta > 0 ? PadAction::brush_larger : PadAction::brush_smaller;
+}
+
 bool PenInput::apply(const Event& event, Document& doc) {
   if (const auto* pad = std::get_if<PadEvent>(&event)) {
     pad_seen_ = true;
-    const PadAction a = pad_action(*pad);
+    PadAction a = pad_action(*pad);
+    if (pad->control == PadControl::ring) a = ring_action(*pad);
     if (a == PadAction::toggle_phase) doc.toggle_phase();
     if (a != PadAction::none) actions_.push_back(a);
     return a != PadAction::none;
@@ -75,6 +100,8 @@ bool PenInput::apply(const Event& event, Document& doc) {
   if (!s) return false;
   pen_.in_proximity = true, pen_.tip = s->stroke.has_value(), pen_.pressure = s->pressure;
   pen_.tilt_x = s->tilt_x, pen_.tilt_y = s->tilt_y, pen_.buttons = s->buttons, pen_.tool = s->tool;
+  pen_.distance = (s->flags & kDistance) ? s->distance : -1;
+  if (s->flags & kToolId) pen_.tool_serial = s->tool_serial, pen_.tool_type = s->tool_type;
   pen_.t_us = s->t_us, pen_.device = s->device;
   auto map = maps_.find(s->device);
   const CanvasMapping m = map != maps_.end() ? map->second : canvas_mapping(nullptr, doc.canvas());

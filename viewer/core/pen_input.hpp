@@ -5,6 +5,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,11 @@ class PenInput {
     Tool tool = Tool::pen;
     std::int64_t t_us = 0;
     int device = 0;
+    // Where the tablet reports them: the hover distance ([0,1], 0 nearest; −1 not
+    // reported) and the pen's identity (serial and tool id; 0 not reported).
+    double distance = -1;
+    std::uint64_t tool_serial = 0;
+    std::uint32_t tool_type = 0;
   };
   const std::map<int, DeviceInfo>& devices() const { return devices_; }
   const PenState& pen() const { return pen_; }
@@ -46,7 +52,10 @@ class PenInput {
   bool pad_seen() const { return pad_seen_; }
 
  private:
+  PadAction ring_action(const PadEvent& e);
+
   std::vector<PadAction> actions_;
+  std::map<std::pair<int, int>, std::optional<int>> rings_;  // (device, ring) → last position
   bool pad_seen_ = false;
   std::map<int, CanvasMapping> maps_;
   std::map<int, DeviceInfo> devices_;

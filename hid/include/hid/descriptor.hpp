@@ -29,6 +29,10 @@ constexpr std::uint32_t tip_switch = usage(0x0d, 0x42), secondary_tip = usage(0x
 constexpr std::uint32_t barrel = usage(0x0d, 0x44), eraser = usage(0x0d, 0x45);
 constexpr std::uint32_t secondary_barrel = usage(0x0d, 0x5a);
 constexpr std::uint32_t serial = usage(0x0d, 0x5b);
+// Wacom's Serial Hi (0xFF0D005C), Tool Type (0xFF0D0077) and Distance (0xFF0D0132) after
+// wacom_equivalent_usage; the last is Generic Desktop Z, which counts up towards the
+// surface (the kernel reports logical maximum − Z as ABS_DISTANCE).
+constexpr std::uint32_t serial_hi = usage(0x0d, 0x5c), tool_type = usage(0x0d, 0x77), z = usage(0x01, 0x32);
 constexpr std::uint32_t button1 = usage(0x09, 1), button2 = usage(0x09, 2), button3 = usage(0x09, 3);
 // Wacom's vendor page (linuxwacom/input-wacom wacom_wac.h WACOM_HID_WD_*).
 constexpr std::uint32_t wacom_sense = 0xff0d0036;
@@ -91,6 +95,7 @@ struct PenFields {
   const Field *tip = nullptr, *barrel = nullptr, *secondary_barrel = nullptr;
   const Field *eraser = nullptr, *invert = nullptr, *x_tilt = nullptr, *y_tilt = nullptr;
   const Field *twist = nullptr, *serial = nullptr, *sense = nullptr;
+  const Field *serial_hi = nullptr, *tool_type = nullptr, *z = nullptr;
   const Field *secondary_tip = nullptr;
   const Field *button1 = nullptr, *button2 = nullptr, *button3 = nullptr;  // mouse-mode pens
   bool in_digitizer = false;  // inside a Digitizer/Pen application collection

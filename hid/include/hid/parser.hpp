@@ -28,7 +28,12 @@ struct PenFrame {
   // to 0..32767), not in the device's ranges.
   std::int64_t x_scale = 0, y_scale = 0;
   double tilt_x_deg = 0, tilt_y_deg = 0;
+  // The tool's identity where the tablet reports it (Wacom: the pen's serial number and
+  // tool id, 0 when not reported) and its hover distance (device units, 0 nearest, up to
+  // distance_max; −1 when not reported).
   std::uint64_t serial = 0;
+  std::uint32_t tool_type = 0;
+  std::int32_t distance = -1, distance_max = 0;
 };
 
 // What one pad report said: the state of the express keys, a touch strip's or ring's

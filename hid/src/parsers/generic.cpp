@@ -13,7 +13,7 @@ namespace {
 // The pen fields the parser reads, in one order: each report's values are extracted into
 // an array indexed by these.
 enum Slot { kX, kY, kPressure, kInRange, kSense, kTip, kButton1, kBarrel, kButton2, kSecondaryBarrel, kButton3,
-            kEraser, kInvert, kSecondaryTip, kXTilt, kYTilt, kSerial, kSlots };
+            kEraser, kInvert, kSecondaryTip, kXTilt, kYTilt, kSerial, kSerialHi, kToolType, kZ, kSlots };
 
 // A field compiled for extraction: a 64-bit little-endian read at `byte`, a shift and a
 // mask (fields are at most 32 bits, so shift + size <= 39 bits fit the read).
@@ -113,7 +113,8 @@ class GenericParser final : public PenParser {
   static const Field* field_of(const PenFields& p, int slot) {
     const Field* const all[kSlots] = {p.x,      p.y,      p.pressure, p.in_range,         p.sense,   p.tip,
                                       p.button1, p.barrel, p.button2, p.secondary_barrel, p.button3, p.eraser,
-                                      p.invert,  p.secondary_tip, p.x_tilt, p.y_tilt, p.serial};
+                                      p.invert,  p.secondary_tip, p.x_tilt, p.y_tilt, p.serial, p.serial_hi,
+                                      p.tool_type, p.z};
     return all[slot];
   }
 
@@ -179,7 +180,12 @@ class GenericParser final : public PenParser {
     fr.eraser = eraser || invert;
     fr.tilt_x_deg = p.x_tilt ? pr.tilt[0].degrees(v[kXTilt]) : 0;
     fr.tilt_y_deg = (p.y_tilt ? pr.tilt[1].degrees(v[kYTilt]) : 0) * (quirks_.tilt_y_inverted ? -1 : 1);
-    fr.serial = static_cast<std::uint64_t>(v[kSerial]);
+    fr.serial = static_cast<std::uint64_t>(v[kSerial] & 0xffffffff) | (static_cast<std::uint64_t>(v[kSerialHi] & 0xffffffff) << 32);
+    fr.tool_type = static_cast<std::uint32_t>(v[kToolType]);
+    if (p.z && p.z->logical_max > p.z->logical_min && fr.in_range) {
+      fr.distance_max = static_cast<std::int32_t>(std::min<std::int64_t>(p.z->logical_max - p.z->logical_min, INT32_MAX));
+      fr.distance = static_cast<std::int32_t>(std::clamp<std::int64_t>(p.z->logical_max - v[kZ], 0, fr.distance_max));
+    }
     out = fr;
     return kPen;
   }

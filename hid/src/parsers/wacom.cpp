@@ -21,6 +21,13 @@ class WacomBptParser final : public VendorParser {
     const bool ready = (s & 0x20) != 0;  // pressure and buttons are valid
     if (f.in_range) {
       f.x = le16(d, 2), f.y = le16(d, 4);
+      // Hover distance: distance_max − byte 8, which passes the maximum once the pen
+      // presses (wacom_bpt_pen); the maximum is 63 on the tablets of 2048 levels and more
+      // (One by Wacom, CTL-4xx), 31 on the older ones of 1024 (wacom_features_0x30E, 0xD4).
+      if (d.size() >= 9) {
+        f.distance_max = r_.pressure_max >= 2047 ? 63 : 31;
+        f.distance = d[8] <= f.distance_max ? f.distance_max - d[8] : 0;
+      }
       if (ready) {
         f.pressure = le16(d, 6);
         f.tip = s & 0x01;
@@ -48,11 +55,13 @@ class WacomIntuosParser final : public VendorParser {
       const std::uint32_t id = (std::uint32_t(d[2]) << 4) | (d[3] >> 4) | (std::uint32_t(d[7] & 0x0f) << 16) |
                                (std::uint32_t(d[8] & 0xf0) << 8);
       eraser_ = (id & 0x0008) != 0;
+      tool_type_ = id;
       tool_known_ = true;
       out = PenFrame{};
       out.in_range = true;
       out.eraser = eraser_;
       out.serial = serial_;
+      out.tool_type = tool_type_;
       out.x = last_x_, out.y = last_y_;
       return kPen;
     }
@@ -80,6 +89,9 @@ class WacomIntuosParser final : public VendorParser {
     f.has_tip_bit = true;
     f.eraser = eraser_;
     f.serial = serial_;
+    f.tool_type = tool_type_;
+    // Distance: the top 6 bits of byte 9 (Intuos3 and later, distance_max 63).
+    f.distance = d[9] >> 2, f.distance_max = 63;
     last_x_ = f.x, last_y_ = f.y;
     return done(d, f, out);
   }
@@ -117,6 +129,7 @@ class WacomIntuosParser final : public VendorParser {
 
   bool tool_known_ = false, eraser_ = false;
   std::uint64_t serial_ = 0;
+  std::uint32_t tool_type_ = 0;
   std::int64_t last_x_ = 0, last_y_ = 0;
 };
 
@@ -187,6 +200,14 @@ class WacomIntuosV2Parser final : public VendorParser {
     f.eraser = (s & 0x18) != 0;
     f.x = le24(d, 2), f.y = le24(d, 5), f.pressure = le16(d, 8);
     if (d.size() >= 12) f.tilt_x_deg = s8(d[10]), f.tilt_y_deg = s8(d[11]);
+    // Distance @16 counts up towards the surface (Z; the kernel reports 63 − it), the
+    // serial @17 and its high half @21, the tool type @25.
+    if (d.size() >= 17 && f.in_range) f.distance_max = 63, f.distance = 63 - std::min<int>(d[16], 63);
+    if (d.size() >= 27) {
+      f.serial = (std::uint64_t(le16(d, 17)) | (std::uint64_t(le16(d, 19)) << 16)) |
+                 ((std::uint64_t(le16(d, 21)) | (std::uint64_t(le16(d, 23)) << 16)) << 32);
+      f.tool_type = le16(d, 25);
+    }
     return done(d, f, out);
   }
 

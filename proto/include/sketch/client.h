@@ -60,7 +60,9 @@ enum sketch_sample_flags {
   SKETCH_FLAG_TIP_UP = 8,
   SKETCH_FLAG_TOOL_CHANGE = 16,
   SKETCH_FLAG_BUTTONS_CHANGE = 32,
-  SKETCH_FLAG_SMOOTHED = 64 /* x, y are smoothed (the tablet's settings); C++: Sample::raw_x, raw_y */
+  SKETCH_FLAG_SMOOTHED = 64, /* x, y are smoothed (the tablet's settings); C++: Sample::raw_x, raw_y */
+  SKETCH_FLAG_DISTANCE = 128, /* the tablet reports hover distance: sample.distance */
+  SKETCH_FLAG_TOOL_ID = 256   /* the tablet identifies the tool: sample.tool_serial, sample.tool_type */
 };
 
 typedef struct sketch_event {
@@ -85,6 +87,9 @@ typedef struct sketch_event {
       uint32_t buttons;     /* bit 0 barrel, bit 1 secondary, bit 2 third */
       int tool;             /* enum sketch_tool */
       uint32_t flags;       /* enum sketch_sample_flags */
+      double distance;      /* with SKETCH_FLAG_DISTANCE: hover distance in [0,1], 0 nearest */
+      uint64_t tool_serial; /* with SKETCH_FLAG_TOOL_ID: the pen's serial number (Wacom) */
+      uint32_t tool_type;   /* with SKETCH_FLAG_TOOL_ID: the vendor's tool id (Wacom: libwacom's stylus id) */
     } sample;
     struct {
       uint32_t device, stroke;

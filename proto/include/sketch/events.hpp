@@ -40,6 +40,8 @@ enum SampleFlag : std::uint32_t {
   kToolChange = SKETCH_FLAG_TOOL_CHANGE,
   kButtonsChange = SKETCH_FLAG_BUTTONS_CHANGE,
   kSmoothed = SKETCH_FLAG_SMOOTHED,
+  kDistance = SKETCH_FLAG_DISTANCE,
+  kToolId = SKETCH_FLAG_TOOL_ID,
 };
 
 // The controls on a tablet's pad (not the pen): express keys, touch rings, touch strips
@@ -97,6 +99,12 @@ struct Sample {
   std::uint32_t flags = 0;         // SampleFlag bits
   // With kSmoothed: where the pen was before smoothing (x, y are the filter's).
   double raw_x = 0, raw_y = 0;
+  // With kDistance: how far the pen hovers, in [0,1] of what the tablet senses (0 nearest).
+  double distance = 0;
+  // With kToolId: which pen this is (Wacom reports a serial number and a tool id; the id
+  // is libwacom's stylus id, e.g. 0x802 Grip Pen, 0x80a its eraser end).
+  std::uint64_t tool_serial = 0;
+  std::uint32_t tool_type = 0;
 };
 
 struct StrokeBegin {
