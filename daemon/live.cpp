@@ -331,10 +331,14 @@ void LiveDevices::stop(StrokeEndReason why) {
 
 void LiveDevices::apply_settings() {
   if (!opt_.settings) return;
-  for (auto& [path, dev] : devices_)
-    if (dev->decoder)
-      dev->decoder->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dev->decoder->info().vendor_id),
-                                                           static_cast<std::uint16_t>(dev->decoder->info().product_id)));
+  for (auto& [path, dev] : devices_) {
+    if (!dev->decoder) continue;
+    const std::string monitor = dev->decoder->info().monitor;
+    dev->decoder->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dev->decoder->info().vendor_id),
+                                                         static_cast<std::uint16_t>(dev->decoder->info().product_id)));
+    // A new monitor mapping is news for the clients: the device record again, same id.
+    if (dev->decoder->info().monitor != monitor) pub_.add_device(dev->decoder->info());
+  }
 }
 
 }  // namespace sketch::daemon

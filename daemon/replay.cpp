@@ -150,10 +150,13 @@ void ReplaySource::stop(StrokeEndReason why) {
 
 void ReplaySource::apply_settings() {
   if (!opt_.settings) return;
-  for (auto& dec : decoders_)
-    if (dec)
-      dec->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dec->info().vendor_id),
-                                                  static_cast<std::uint16_t>(dec->info().product_id)));
+  for (auto& dec : decoders_) {
+    if (!dec) continue;
+    const std::string monitor = dec->info().monitor;
+    dec->set_settings(opt_.settings->for_device(static_cast<std::uint16_t>(dec->info().vendor_id),
+                                                static_cast<std::uint16_t>(dec->info().product_id)));
+    if (dec->info().monitor != monitor) pub_.add_device(dec->info());  // clients learn the new mapping
+  }
 }
 
 }  // namespace sketch::daemon

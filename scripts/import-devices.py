@@ -200,6 +200,16 @@ def apply_overlay(imported, overlay):
     for e in overlay.get("entries", []):
         e = dict(e)
         e.setdefault("source", "overlay")
+        # What the tablet has (buttons, wheels), which our entries do not say: from the
+        # imported entries of the same ids where they all agree (a shared id of several
+        # models with different pads gets none).
+        if e.get("role", "pen") == "pen":
+            same = [i for i in imported if i["vendor_id"] == e["vendor_id"] and i["product_id"] == e["product_id"]
+                    and i.get("role", "pen") == "pen"]
+            for k in ("pen_buttons", "aux_buttons", "wheels"):
+                values = {i.get(k) for i in same}
+                if k not in e and len(values) == 1 and None not in values:
+                    e[k] = values.pop()
         own.append(e)
     # Ours first: a device both describe is matched by the more specific entry (device
     # strings, report length) and otherwise by the first, which is ours.

@@ -95,6 +95,11 @@ if(SKETCH_BUILD_VIEWER)
                    $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/window)
   set_tests_properties(viewer.window_driven_by_mouse_and_keys PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^SKIP:"
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  # The names a pen display's "monitor" setting takes, as GLFW (and xrandr) say them.
+  add_test(NAME viewer.monitors_by_name
+           COMMAND xvfb-run -a -s "-screen 0 1600x900x24" $<TARGET_FILE:sketch_viewer> --monitors)
+  set_tests_properties(viewer.monitors_by_name PROPERTIES PASS_REGULAR_EXPRESSION "^screen  1600x900 at 0,0  \\(primary\\)"
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
 sketch_test(e2e_tests tools/e2e_test.cpp)

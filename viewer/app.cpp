@@ -68,6 +68,7 @@ class App {
     folder_ = fs::absolute(o.save_dir).string();
     init_imgui();
     install_callbacks();
+    pen_input_.set_screen_mapping([this](const std::string& name, double x, double y) { return on_monitor(name, x, y); });
     // While the welcome screen shows: one throwaway full build, so the first outline's
     // model comes as fast as every later one (sketch/live.hpp).
     warm_ = std::async(std::launch::async, [p = params_] { LiveModel::warm_up(p); });
@@ -193,6 +194,24 @@ class App {
       attract_player_.reset();
       new_drawing();
     }
+  }
+
+  // A pen display's position (x, y of its active area) on the monitor `name` its settings
+  // map it to, in canvas pixels: the monitor's place on the desktop, less the window's.
+  // nullopt when no monitor of that name is connected.
+  std::optional<Vec2> on_monitor(const std::string& name, double x, double y) const {
+    int n = 0;
+    GLFWmonitor** monitors = glfwGetMonitors(&n);
+    for (int i = 0; i < n; ++i) {
+      const char* mn = glfwGetMonitorName(monitors[i]);
+      const GLFWvidmode* mode = glfwGetVideoMode(monitors[i]);
+      if (!mn || name != mn || !mode) continue;
+      int mx = 0, my = 0, wx = 0, wy = 0;
+      glfwGetMonitorPos(monitors[i], &mx, &my);
+      glfwGetWindowPos(win_, &wx, &wy);
+      return to_canvas(mx + x * mode->width - wx, my + y * mode->height - wy);
+    }
+    return std::nullopt;
   }
 
   Vec2 to_canvas(double x, double y) const {
@@ -740,6 +759,9 @@ class App {
                                  std::pair{d.pad_wheels, "wheels"}, std::pair{d.pad_strips, "strips"}})
             if (n > 0) has += fmt::format("{}{} {}", has.empty() ? "" : ", ", n, what);
           if (!has.empty()) ImGui::TextDisabled("  %s", has.c_str());
+          if (!d.monitor.empty())
+            ImGui::TextDisabled(on_monitor(d.monitor, 0.5, 0.5) ? "  pen display on %s" : "  mapped to %s, which is not connected: onto the canvas",
+                                d.monitor.c_str());
         }
         const auto& pen = pen_input_.pen();
         ImGui::Text("%s%s", pen.in_proximity ? "pen near" : "pen away", pen.tip ? ", touching" : "");

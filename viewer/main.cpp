@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_option("--bench-upload", o.bench_upload,
                  "Benchmark: time the GPU upload of this session's model and of each shading sample's vertices");
   app.add_option("--soak", o.soak, "Test: run this many drawings headless and check memory and handles");
+  bool monitors = false;
+  app.add_flag("--monitors", monitors, "List the connected monitors by the names a pen display's \"monitor\" setting takes");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -58,7 +60,19 @@ int main(int argc, char** argv) {
     parse_material(o.material);
     parse_view(o.view);
     full_params(o);  // the model's options, checked before any window opens
-    if (!o.sheet.empty()) {
+    if (monitors) {
+      int n = 0;
+      GLFWmonitor** list = glfwGetMonitors(&n);
+      if (n == 0) fmt::print("no monitor connected\n");
+      for (int i = 0; i < n; ++i) {
+        int x = 0, y = 0;
+        glfwGetMonitorPos(list[i], &x, &y);
+        const GLFWvidmode* mode = glfwGetVideoMode(list[i]);
+        const char* name = glfwGetMonitorName(list[i]);
+        fmt::print("{}  {}x{} at {},{}{}\n", name ? name : "?", mode ? mode->width : 0, mode ? mode->height : 0, x, y,
+                   i == 0 ? "  (primary)" : "");
+      }
+    } else if (!o.sheet.empty()) {
       if (o.screenshot.empty()) throw std::invalid_argument("--sheet needs --screenshot OUT.png");
       rc = render_sheet(o, o.sheet);
     } else if (!o.render.empty()) {

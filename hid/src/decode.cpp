@@ -150,7 +150,7 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
   dec->parser_ = std::move(parser);
   dec->segmenter_ = std::make_unique<StrokeSegmenter>(device_id, ranges);
   dec->pad_.set_device(device_id);
-  if (o.settings) dec->segmenter_->set_settings(*o.settings);
+  if (o.settings) dec->set_settings(*o.settings);
   return dec;
 }
 

@@ -101,10 +101,17 @@ PenSettings parse_settings(const std::string& text) {
         }
       }
       s.smoothing = e;
+    } else if (key == "monitor") {
+      if (!v.is_string()) bad(text, key, "must be the monitor's output name as xrandr lists it (\"DP-1\")");
+      const std::string m = v.get<std::string>();
+      if (m.empty() || m.size() > 63 ||
+          std::any_of(m.begin(), m.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
+        bad(text, key, "must be 1-63 printable characters (the output name, \"DP-1\")");
+      s.monitor = m;
     } else if (key == "comment" || key.rfind("_", 0) == 0) {
       // free text for the user
     } else {
-      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed, smoothing)");
+      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed, smoothing, monitor)");
     }
   }
   return s;
@@ -121,6 +128,7 @@ std::string settings_json(const PenSettings& s) {
   if (s.smoothing)
     j["smoothing"] = {{"filter", "one-euro"}, {"min_cutoff", s.smoothing->min_cutoff}, {"beta", s.smoothing->beta},
                       {"d_cutoff", s.smoothing->d_cutoff}};
+  if (!s.monitor.empty()) j["monitor"] = s.monitor;
   return j.dump();
 }
 

@@ -195,6 +195,10 @@ DeviceInfo read_device(const LineReader& r, const json& obj) {
   };
   d.pen_buttons = count("pen_buttons"), d.pad_buttons = count("pad_buttons");
   d.pad_wheels = count("pad_wheels"), d.pad_strips = count("pad_strips");
+  if (auto it = obj.find("monitor"); it != obj.end()) {
+    if (!it->is_string() || it->get<std::string>().size() > 63) r.fail("\"monitor\" must be an output name of at most 63 bytes");
+    d.monitor = *it;
+  }
   return d;
 }
 
@@ -338,6 +342,7 @@ std::string device_json(const DeviceInfo& d) {
   if (d.pad_buttons > 0) j["pad_buttons"] = d.pad_buttons;
   if (d.pad_wheels > 0) j["pad_wheels"] = d.pad_wheels;
   if (d.pad_strips > 0) j["pad_strips"] = d.pad_strips;
+  if (!d.monitor.empty()) j["monitor"] = d.monitor;
   return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
 }
 

@@ -71,6 +71,10 @@ void Writer::device(const DeviceInfo& m) {
   put(static_cast<std::uint8_t>(m.ranges_estimated ? 1 : 0));
   // 1.2: what the tablet has (one byte each, 0 unknown).
   for (int v : {m.pen_buttons, m.pad_buttons, m.pad_wheels, m.pad_strips}) put(static_cast<std::uint8_t>(std::clamp(v, 0, 255)));
+  // 1.3: the monitor a pen display is mapped to (empty: none).
+  const std::size_t nm = std::min<std::size_t>(m.monitor.size(), 63);
+  put(static_cast<std::uint8_t>(nm));
+  buf_.insert(buf_.end(), m.monitor.begin(), m.monitor.begin() + static_cast<long>(nm));
   end(at);
 }
 void Writer::device_removed(const DeviceRemoved& m) {
@@ -207,7 +211,12 @@ std::optional<Event> read_event(const Record& r, bool& known) {
         m.protocol.assign(rest.begin() + 1, rest.begin() + 1 + rest[0]);
         m.ranges_estimated = rest[1 + rest[0]] & 1;
         rest = rest.subspan(2u + rest[0]);
-        if (rest.size() >= 4) m.pen_buttons = rest[0], m.pad_buttons = rest[1], m.pad_wheels = rest[2], m.pad_strips = rest[3];
+        if (rest.size() >= 4) {
+          m.pen_buttons = rest[0], m.pad_buttons = rest[1], m.pad_wheels = rest[2], m.pad_strips = rest[3];
+          rest = rest.subspan(4);
+          // 1.3: the monitor (a length the record does not hold reads as none).
+          if (!rest.empty() && rest.size() >= 1u + rest[0]) m.monitor.assign(rest.begin() + 1, rest.begin() + 1 + rest[0]);
+        }
       }
       return m;
     }

@@ -392,7 +392,8 @@ TEST(Sketchd, MalformedHelloGetsAClearErrorAndAClosedConnection) {
 TEST(Sketchd, SettingsFileIsApplied) {
   test::TempDir dir;
   std::filesystem::create_directories(dir / "settings");
-  const std::string text = R"({"left_handed": true, "pressure_curve": [0, 40, 60, 100], "worn_tip_offset": false})";
+  const std::string text =
+      R"({"left_handed": true, "pressure_curve": [0, 40, 60, 100], "worn_tip_offset": false, "monitor": "HDMI-A-1"})";
   std::ofstream(dir / "settings/default.json") << text;
   Daemon d(dir, {"--replay", kAlmondTrace, "--as-fast-as-possible", "--wait-clients", "1", "--exit-when-done",
                  "--settings-dir", (dir / "settings").string()});
@@ -401,10 +402,15 @@ TEST(Sketchd, SettingsFileIsApplied) {
   auto c = Client::connect(d.socket(), &err);
   ASSERT_NE(c, nullptr) << sketch_client_strerror(err);
   std::vector<Sample> got;
+  std::vector<DeviceInfo> devices;
   Event ev;
-  while (c->next(ev, 20000) == 1)
+  while (c->next(ev, 20000) == 1) {
     if (const auto* s = std::get_if<Sample>(&ev)) got.push_back(*s);
+    if (const auto* di = std::get_if<DeviceInfo>(&ev)) devices.push_back(*di);
+  }
   c.reset();
+  ASSERT_EQ(devices.size(), 1u);
+  EXPECT_EQ(devices[0].monitor, "HDMI-A-1");  // the pen display's monitor, for the clients to map onto
   EXPECT_EQ(d.process().wait(), 0) << d.log();
 
   auto t = hid::read_trace_file(kAlmondTrace);
@@ -447,13 +453,13 @@ TEST(Sketchd, SettingsReloadAndBadFile) {
     }
     return false;
   };
-  {  // the first sample: the device is open and has read its settings
-    int err = 0;
-    auto c = Client::connect(d.socket(), &err);
-    ASSERT_NE(c, nullptr) << sketch_client_strerror(err);
-    Event ev;
-    while (c->next(ev, 20000) == 1 && !std::holds_alternative<Sample>(ev)) {
-    }
+  // The first sample: the device is open and has read its settings. The client stays to
+  // hear the device record again when the monitor mapping changes.
+  int err = 0;
+  auto c = Client::connect(d.socket(), &err);
+  ASSERT_NE(c, nullptr) << sketch_client_strerror(err);
+  Event ev;
+  while (c->next(ev, 20000) == 1 && !std::holds_alternative<Sample>(ev)) {
   }
   {
     std::ofstream(file.string() + ".new") << "{\n  \"rotation\": 45\n}\n";
@@ -462,8 +468,13 @@ TEST(Sketchd, SettingsReloadAndBadFile) {
   EXPECT_TRUE(wait_log("settings " + file.string() + ": line 2: rotation: must be 0, 90, 180 or 270 (degrees "
                        "clockwise); keeping the last good settings"))
       << d.log();
-  std::ofstream(file) << R"({"rotation": 90})";
+  std::ofstream(file) << R"({"rotation": 90, "monitor": "DP-2"})";
   EXPECT_TRUE(wait_log("changed: applied")) << d.log();
+  std::string monitor;
+  for (int k = 0; k < 100000 && monitor.empty() && c->next(ev, 5000) == 1; ++k)
+    if (const auto* di = std::get_if<DeviceInfo>(&ev)) monitor = di->monitor;
+  EXPECT_EQ(monitor, "DP-2");
+  c.reset();
   ::kill(d.process().pid(), SIGTERM);
   EXPECT_EQ(d.process().wait(), 0) << d.log();
 }

@@ -22,7 +22,8 @@ TEST(Settings, ParsesEveryKey) {
     "worn_tip_offset": false,
     "area": [0.1, 0.2, 0.9, 0.8],
     "rotation": 90,
-    "left_handed": true
+    "left_handed": true,
+    "monitor": "DP-1"
   })");
   EXPECT_EQ(s.pressure_curve, (std::array<double, 4>{0, 20, 80, 100}));
   EXPECT_DOUBLE_EQ(*s.tip_threshold, 0.05);
@@ -30,6 +31,7 @@ TEST(Settings, ParsesEveryKey) {
   EXPECT_EQ(s.area, (std::array<double, 4>{0.1, 0.2, 0.9, 0.8}));
   EXPECT_EQ(s.rotation, 90);
   EXPECT_TRUE(s.left_handed);
+  EXPECT_EQ(s.monitor, "DP-1");
   EXPECT_EQ(parse_settings(settings_json(s)), s);  // what --list prints reads back
   EXPECT_EQ(parse_settings("{}"), PenSettings{});
 }
@@ -50,6 +52,9 @@ TEST(Settings, ErrorsNameTheLineAndTheKey) {
   EXPECT_EQ(error("{\n\"tip_treshold\": 0.1\n}").rfind("line 2: tip_treshold: not a setting", 0), 0u);
   EXPECT_EQ(error("{\n \"left_handed\": true,\n \"rotation\": 90,\n}").rfind("line 4: not JSON", 0), 0u) << error("{\n \"left_handed\": true,\n \"rotation\": 90,\n}");
   EXPECT_EQ(error("[1, 2]"), "line 1: the settings must be a JSON object");
+  EXPECT_EQ(error("{\n\"monitor\": 1\n}"), "line 2: monitor: must be the monitor's output name as xrandr lists it (\"DP-1\")");
+  EXPECT_EQ(error("{\"monitor\": \"\"}"), "line 1: monitor: must be 1-63 printable characters (the output name, \"DP-1\")");
+  EXPECT_EQ(error("{\"monitor\": \"DP\\n1\"}"), "line 1: monitor: must be 1-63 printable characters (the output name, \"DP-1\")");
   // A number too large for any type (fuzz_settings found that it escaped as an exception
   // of another kind; tests/fuzz/corpus/settings/number-overflow).
   EXPECT_EQ(error("{\"rotation\": 8e888888}").rfind("line 1: not JSON we can read: number overflow", 0), 0u)

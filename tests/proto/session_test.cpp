@@ -127,7 +127,7 @@ TEST(Session, EveryFieldRoundTrips) {
   DeviceInfo d;
   d.id = 3, d.name = "Tablet \"T\"", d.vendor_id = 0x256c, d.product_id = 0x006d, d.width_mm = 160, d.height_mm = 100;
   d.max_pressure = 8191, d.x_max = 32000, d.y_max = 20000;
-  d.pen_buttons = 2, d.pad_buttons = 8, d.pad_wheels = 1, d.pad_strips = 2;
+  d.pen_buttons = 2, d.pad_buttons = 8, d.pad_wheels = 1, d.pad_strips = 2, d.monitor = "DP-1";
   s.devices.push_back(d);
   Stroke st;
   st.device = 3, st.id = 7, st.t_begin_us = 100, st.t_end_us = 300, st.ended = true;
@@ -150,6 +150,7 @@ TEST(Session, EveryFieldRoundTrips) {
   EXPECT_EQ(back.devices[0].pad_buttons, 8);
   EXPECT_EQ(back.devices[0].pad_wheels, 1);
   EXPECT_EQ(back.devices[0].pad_strips, 2);
+  EXPECT_EQ(back.devices[0].monitor, "DP-1");
   ASSERT_EQ(back.strokes.size(), 1u);
   ASSERT_TRUE(back.strokes[0].end_reason);
   EXPECT_EQ(*back.strokes[0].end_reason, StrokeEndReason::device_lost);

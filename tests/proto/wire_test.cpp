@@ -57,6 +57,30 @@ TEST(Wire, EveryEventRoundTrips) {
     EXPECT_EQ(od.protocol, "generic");
     EXPECT_EQ(od.pen_buttons + od.pad_buttons + od.pad_wheels + od.pad_strips, 0);
   }
+  // 1.3: the monitor a pen display maps to; a 1.2 record (without it) reads as none.
+  {
+    DeviceInfo pd = d;
+    pd.monitor = "DP-1";
+    EXPECT_EQ(std::get<DeviceInfo>(round_trip(pd)).monitor, "DP-1");
+    wire::Writer w;
+    w.device(pd);
+    std::vector<std::uint8_t> b = w.bytes();
+    b.resize(b.size() - 5);
+    b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
+    std::vector<wire::Record> recs;
+    ASSERT_TRUE(wire::records(b, recs));
+    bool known = false;
+    const auto old = wire::read_event(recs.at(0), known);
+    ASSERT_TRUE(old);
+    EXPECT_EQ(std::get<DeviceInfo>(*old).pad_strips, 2);
+    EXPECT_TRUE(std::get<DeviceInfo>(*old).monitor.empty());
+    // A length byte that runs past the record: no monitor, no overread.
+    b = w.bytes();
+    b.resize(b.size() - 2);
+    b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
+    ASSERT_TRUE(wire::records(b, recs));
+    EXPECT_TRUE(std::get<DeviceInfo>(*wire::read_event(recs.at(0), known)).monitor.empty());
+  }
   EXPECT_FALSE(std::get<DeviceInfo>(round_trip(DeviceInfo{1, "", 0, 0, {}, {}, 0, 0, 0, "", false})).width_mm);
 
   Sample s;

@@ -269,6 +269,45 @@ TEST(PenInput, RingSizesTheBrush) {
   EXPECT_EQ(in.take_pad_actions(), want);
 }
 
+// A pen display mapped to a monitor lands where the app's screen mapping says; without a
+// connected monitor of that name, onto the canvas like any tablet.
+TEST(PenInput, PenDisplayMapsThroughTheMonitor) {
+  Document doc;
+  PenInput in;
+  std::vector<std::string> asked;
+  in.set_screen_mapping([&](const std::string& name, double x, double y) -> std::optional<Vec2> {
+    asked.push_back(name);
+    if (name != "DP-1") return std::nullopt;
+    return Vec2{100 + 200 * x, 50 + 100 * y};  // the monitor covers 200 × 100 canvas pixels at (100, 50)
+  });
+  DeviceInfo display{1, "Kamvas", 0x256c, 0x006b, 409.0, 230.0, 8191, 0, 0, "generic", false};
+  display.monitor = "DP-1";
+  DeviceInfo unplugged = display;
+  unplugged.id = 2, unplugged.monitor = "HDMI-9";
+  DeviceInfo desk{3, "Deco", 0x28bd, 0x0905, 254.0, 158.75, 8191, 0, 0, "xppen", false};
+  for (const auto& d : {display, unplugged, desk}) in.apply(Event{d}, doc);
+  auto draw = [&](int device) {
+    Document page;
+    in.apply(Event{StrokeBegin{device, 1, 0}}, page);
+    Sample s;
+    s.device = device, s.stroke = 1, s.x = 0.5, s.y = 0.25, s.pressure = 0.5;
+    in.apply(Event{s}, page);
+    in.apply(Event{StrokeEnd{device, 1, 0, StrokeEndReason::tip_up}}, page);
+    return page;
+  };
+  const CanvasSize c = doc.canvas();
+  const Document a = draw(1);
+  ASSERT_EQ(a.strokes().size(), 1u);
+  EXPECT_NEAR(a.strokes()[0].samples[0].x * c.width, 200, 1e-9);
+  EXPECT_NEAR(a.strokes()[0].samples[0].y * c.height, 75, 1e-9);
+  const Vec2 fit = canvas_mapping(&unplugged, c)(0.5, 0.25);
+  const Document b = draw(2);
+  EXPECT_NEAR(b.strokes()[0].samples[0].x * c.width, fit.x, 1e-9);
+  EXPECT_NEAR(b.strokes()[0].samples[0].y * c.height, fit.y, 1e-9);
+  draw(3);
+  EXPECT_EQ(asked, (std::vector<std::string>{"DP-1", "HDMI-9"}));  // the desk tablet is not a pen display
+}
+
 // Hover distance and the pen's identity reach the tablet panel's state.
 TEST(PenInput, DistanceAndToolIdentity) {
   Document doc;

@@ -105,7 +105,11 @@ bool PenInput::apply(const Event& event, Document& doc) {
   pen_.t_us = s->t_us, pen_.device = s->device;
   auto map = maps_.find(s->device);
   const CanvasMapping m = map != maps_.end() ? map->second : canvas_mapping(nullptr, doc.canvas());
-  const Sample p = doc.pad_sample(m(s->x, s->y), s->pressure, s->t_us);
+  std::optional<Vec2> on_screen;
+  if (screen_)
+    if (auto d = devices_.find(s->device); d != devices_.end() && !d->second.monitor.empty())
+      on_screen = screen_(d->second.monitor, s->x, s->y);
+  const Sample p = doc.pad_sample(on_screen ? *on_screen : m(s->x, s->y), s->pressure, s->t_us);
   const bool barrel = s->buttons & 1;
   if (barrel && !barrel_ && !s->stroke) doc.toggle_phase();
   barrel_ = barrel;

@@ -4,7 +4,9 @@
 // hovering, changes the phase — the one-action phase change a kiosk needs.
 #pragma once
 
+#include <functional>
 #include <map>
+#include <string>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -44,6 +46,12 @@ class PenInput {
     std::uint32_t tool_type = 0;
   };
   const std::map<int, DeviceInfo>& devices() const { return devices_; }
+  // Pen displays mapped to one monitor (DeviceInfo::monitor, from the tablet's settings):
+  // where a normalized pen position lands in canvas pixels, as the app works it out from
+  // the monitor's and the window's geometry; nullopt when that monitor is not connected,
+  // and the tablet then maps onto the canvas like any other.
+  using ScreenMapping = std::function<std::optional<Vec2>(const std::string& monitor, double x, double y)>;
+  void set_screen_mapping(ScreenMapping m) { screen_ = std::move(m); }
   const PenState& pen() const { return pen_; }
   // The pad's actions since the last call, in order (the document's own ones — the phase —
   // are applied already; the others are the app's to run).
@@ -55,6 +63,7 @@ class PenInput {
   PadAction ring_action(const PadEvent& e);
 
   std::vector<PadAction> actions_;
+  ScreenMapping screen_;
   std::map<std::pair<int, int>, std::optional<int>> rings_;  // (device, ring) → last position
   bool pad_seen_ = false;
   std::map<int, CanvasMapping> maps_;

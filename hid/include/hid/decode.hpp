@@ -66,8 +66,12 @@ class DeviceDecoder {
   // Which table entry the device matched and why (or that it is not in the table).
   const std::string& match_why() const { return match_why_; }
   const SegmenterStats& stats() const { return segmenter_->stats(); }
-  // The user's settings for this tablet (hid/settings.hpp), from the next report on.
-  void set_settings(const PenSettings& s) { segmenter_->set_settings(s); }
+  // The user's settings for this tablet (hid/settings.hpp), from the next report on; the
+  // monitor a pen display maps to goes into the device record.
+  void set_settings(const PenSettings& s) {
+    segmenter_->set_settings(s);
+    info_.monitor = s.monitor;
+  }
   const PenSettings& settings() const { return segmenter_->settings(); }
   std::size_t pad_events() const { return pad_.events(); }
 

@@ -33,6 +33,11 @@ struct PenSettings {
     bool operator==(const OneEuro&) const = default;
   };
   std::optional<OneEuro> smoothing;
+  // A pen display: the monitor (its output name as xrandr and GLFW say it, "DP-1") the
+  // tablet lies on, so that clients map the pen onto that monitor's pixels instead of
+  // their own canvas (xf86-input-wacom's MapToOutput). Empty: not a pen display, or not
+  // mapped. The daemon passes it on in the device record; the viewer uses it.
+  std::string monitor;
 
   bool linear_curve() const { return pressure_curve == std::array<double, 4>{0, 0, 100, 100}; }
   bool operator==(const PenSettings&) const = default;

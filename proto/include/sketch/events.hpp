@@ -77,6 +77,9 @@ struct DeviceInfo {
   // What the tablet has, from the device table or libwacom (0: not known): the pen's
   // barrel buttons, the pad's buttons, its wheels, dials or touch rings, its touch strips.
   int pen_buttons = 0, pad_buttons = 0, pad_wheels = 0, pad_strips = 0;
+  // A pen display mapped to one monitor by its settings: the output name ("DP-1"); empty
+  // when not mapped. Clients put the pen onto that monitor's pixels.
+  std::string monitor{};
 };
 
 struct DeviceRemoved {
