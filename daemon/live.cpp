@@ -112,6 +112,10 @@ struct LiveDevices::Open {
   std::unique_ptr<hid::DeviceDecoder> decoder;
   std::unique_ptr<Recorder> record;
   std::int64_t first_us = -1;
+  // Input reports' lengths as the descriptor declares them, ID byte included (by ID; 0
+  // without IDs), to tell once that the device sends longer ones.
+  std::map<int, std::size_t> declared;
+  bool told_longer = false;
 };
 
 std::vector<Candidate> enumerate_tablets() {
@@ -192,8 +196,11 @@ LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id
       while (udev_device* dev = udev_monitor_receive_device(monitor_)) {
         const char* action = udev_device_get_action(dev);
         const char* node = udev_device_get_devnode(dev);
-        if (action && node && std::strcmp(action, "remove") == 0 && devices_.count(node))
-          close_device(node, StrokeEndReason::device_lost);
+        if (action && node && std::strcmp(action, "remove") == 0) {
+          if (devices_.count(node)) close_device(node, StrokeEndReason::device_lost);
+          // The next device on this node is told about afresh.
+          skipped_.erase(node), unopenable_.erase(node);
+        }
         udev_device_unref(dev);
         if (action && std::strcmp(action, "add") == 0) scan();
       }
@@ -217,7 +224,16 @@ void LiveDevices::scan() {
   for (Candidate& c : enumerate_tablets()) {
     if (devices_.count(c.path)) continue;
     if (!c.pen.pen) {
-      if (opt_.verbose && skipped_.insert(c.path).second) log("{}: not the pen: {}", c.path, c.pen.why);
+      // A descriptor that does not parse is the device's fault, and always told (once per
+      // device); any other node that is not the pen (keyboards, mice, pads) only with -v.
+      const bool broken = c.pen.why.rfind("report descriptor:", 0) == 0;
+      if ((broken || opt_.verbose) && skipped_.insert(c.path).second) {
+        if (broken)
+          bugs_.bug(Culprit::device, fmt::format("{} ({:04x}:{:04x})", c.path, c.vendor_id, c.product_id),
+                    fmt::format("{}; not opened", c.pen.why), monotonic_us());
+        else
+          log("{}: not the pen: {}", c.path, c.pen.why);
+      }
       continue;
     }
     if (!c.openable) {
@@ -250,7 +266,11 @@ void LiveDevices::scan() {
           const int r = step.kind == hid::InitStep::Kind::feature_report
                             ? hid_send_feature_report(h, step.bytes.data(), step.bytes.size())
                             : hid_write(h, step.bytes.data(), step.bytes.size());
-          if (r < 0 && opt_.verbose) log("{}: init report failed", c.path);
+          if (r < 0)
+            bugs_.bug(Culprit::device, c.path,
+                      fmt::format("its vendor initialization ({} report) failed",
+                                  step.kind == hid::InitStep::Kind::feature_report ? "feature" : "output"),
+                      monotonic_us());
           hid_close(h);
         }
       }
@@ -264,7 +284,10 @@ void LiveDevices::scan() {
       continue;
     }
     dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (dev->fd < 0) continue;
+    if (dev->fd < 0) {
+      log("{}: gone before it could be read ({}): not opened", c.path, std::strerror(errno));
+      continue;
+    }
     if (opt_.settings) dev->decoder->set_settings(opt_.settings->for_device(c.vendor_id, c.product_id));
     ++next_id_;
     if (!opt_.record_dir.empty()) {
@@ -274,6 +297,11 @@ void LiveDevices::scan() {
                                                                      node_name(c.path), monotonic_us() / 1'000'000);
       dev->record = std::make_unique<Recorder>(base.string(), dev->description);
     }
+    if (dev->description.has_descriptor)
+      if (auto desc = hid::parse_descriptor(dev->description.descriptor))
+        for (const hid::ReportInfo& r : desc->reports)
+          if (r.type == hid::ReportType::input)
+            dev->declared[desc->uses_report_ids ? r.id : 0] = (r.size_bits + 7) / 8 + (desc->uses_report_ids ? 1 : 0);
     pub_.add_device(dev->decoder->info());
     log("{}: {}, {} {} (matched {}; {})", c.path, dev->decoder->info().name, dev->decoder->family(),
         dev->decoder->protocol(), dev->decoder->match_why(), c.pen.why);
@@ -305,6 +333,18 @@ void LiveDevices::on_readable(const std::string& path) {
     events.clear();
     const hid::ReportResult r = d.decoder->feed({buf, static_cast<std::size_t>(n)}, now, events);
     if (r.kind == hid::ReportKind::malformed) bugs_.bug(Culprit::device, path, r.reason, now);
+    // Longer than declared: read as the protocol lays it out (firmware does this: Huion's
+    // New 1060 Plus, KYE), and told once per device.
+    if (!d.told_longer && !d.declared.empty()) {
+      const auto it = d.declared.find(d.declared.count(0) ? 0 : buf[0]);
+      if (it != d.declared.end() && static_cast<std::size_t>(n) > it->second) {
+        d.told_longer = true;
+        bugs_.bug(Culprit::device, path,
+                  fmt::format("report {} is {} bytes, its descriptor declares {} (read by its protocol's layout; told once)",
+                              it->first, n, it->second),
+                  now);
+      }
+    }
     pub_.publish(events);
   }
 }

@@ -45,12 +45,13 @@ wait $R1
 
 # 2. Hotplug: a second tablet appears while the daemon runs, then is unplugged in the
 #    middle of a stroke, its last reports written back to back just before.
-uhid-replay --speed 4 --unplug-after "$(cat /data/unplug_after)" --burst-end 60 $PEN >/tmp/replay2.log 2>&1
+uhid-replay --speed 4 --unplug-after "$(cat /data/unplug_after)" --burst-end 60 --wait-added /tmp/listen.txt $PEN \
+  >/tmp/replay2.log 2>&1
 sleep 0.5
 
 # 3. A tablet the device table initializes (Graphire4: feature report 02 02), here the
 #    PenStation2's descriptor under the Graphire4's id.
-uhid-replay --speed 4 --id 056a:0015 --unplug-after 50 $PEN >/tmp/replay3.log 2>&1
+uhid-replay --speed 4 --id 056a:0015 --unplug-after 50 --wait-added /tmp/listen.txt $PEN >/tmp/replay3.log 2>&1
 sleep 0.5
 
 # 4. A whole USB tablet through the kernel's USB stack (USB/IP): the device table's init
@@ -65,29 +66,89 @@ sleep 0.5
 #    feature report; a UC-Logic v1 tablet as a whole USB device, whose parameter string
 #    100 switches it to its proprietary report 7; an XP-Pen Deco 01 V2's report 7.
 if [ -e /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt ]; then
-  uhid-replay --speed 4 /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt >/tmp/replay-kye.log 2>&1
+  uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt \
+    >/tmp/replay-kye.log 2>&1
   sleep 0.5
   usbip-tablet --speed 4 --after-string 100 /data/Huion_580__dumps_proprietary_pen_pressure.hid.txt \
     >/tmp/usbip-580.log 2>&1
   sleep 0.5
-  uhid-replay --speed 4 /data/XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt >/tmp/replay-deco2.log 2>&1
+  uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt \
+    >/tmp/replay-deco2.log 2>&1
   sleep 0.5
 fi
+
+# What sketchd holds: resident memory (kB) and open file descriptors, at the named moment.
+res() { echo "$1 $(awk '/VmRSS/ {print $2}' /proc/$D/status) $(ls /proc/$D/fd | wc -l)" >>/tmp/resources.txt; }
+res before-hostile
+ls /tmp/rec >/tmp/rec-before.txt  # the recordings the host checks (the hostile ones are not)
+
+# 6. Hostile tablets beside a healthy one (the almond again): a flood of reports too short,
+#    too long and of an undeclared ID at 10 000 a second; a descriptor of 4 KiB, the most
+#    the kernel takes; a descriptor the kernel takes and ours refuses; a tablet that
+#    vanishes while the device table's vendor init talks to it.
+n0=$(grep -c " added: " /tmp/listen.txt)
+uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/almond.hid.txt >/tmp/replay-healthy.log 2>&1 &
+H=$!
+i=0; while [ "$(grep -c " added: " /tmp/listen.txt)" -le "$n0" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+uhid-replay --id 056a:0061 --flood-ms 2000 --flood-rate 10000 --wait-added /tmp/listen.txt /data/hostile-flood.hid.txt \
+  >/tmp/flood.log 2>&1
+uhid-replay --id 056a:0061 --speed 8 --unplug-after 200 --wait-added /tmp/listen.txt /data/hostile-4k.hid.txt \
+  >/tmp/big.log 2>&1
+uhid-replay --id 056a:0061 --open-timeout-ms 1500 --wait-added /tmp/listen.txt /data/hostile-baddesc.hid.txt \
+  >/tmp/baddesc.log 2>&1
+uhid-replay --id 056a:0015 --vanish-on-init $PEN >/tmp/vanish.log 2>&1
+wait $H
+sleep 0.5
+res after-hostile
+
+# 7. A hundred plugs and unplugs, each in the middle of a stroke.
+uhid-replay --id 056a:0061 --cycles 100 --speed 20 --unplug-after "$(cat /data/unplug_after)" \
+  --wait-added /tmp/listen.txt $PEN >/tmp/cycles.log 2>&1
+sleep 0.5
+res after-cycles
 
 kill -TERM $D
 wait $D
 echo "sketchd exit $?" >/tmp/exit.txt
 wait $L1 $L2
+
+# 8. Recording onto a disk that fills up (16 KiB), then onto one made read-only: one clear
+#    line each, every sample still published, what was written a whole trace.
+mkdir -p /small
+mount -t tmpfs -o size=16k tmpfs /small
+S2=/run/sketchd2/samples.sock
+sketchd --socket $S2 --record /small >/tmp/sketchd2.log 2>&1 &
+D=$!
+wait_file $S2
+uhid-replay --speed 4 --wait-file /tmp/go2 /data/almond.hid.txt >/tmp/replay-full.log 2>&1 &
+R2=$!
+sketch listen --socket $S2 --json >/tmp/listen2.jsonl 2>&1 &
+L3=$!
+wait_grep '"type":"device"' /tmp/listen2.jsonl
+touch /tmp/go2
+wait $R2
+sleep 0.3
+mount -o remount,ro /small
+uhid-replay --speed 8 --unplug-after 200 $PEN >/tmp/replay-ro.log 2>&1
+sleep 0.3
+kill -TERM $D
+wait $D
+echo "sketchd exit $?" >/tmp/exit2.txt
+wait $L3
+ls /small >/tmp/small.txt
 echo
 for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log \
-         replay-kye.log usbip-580.log replay-deco2.log exit.txt; do
+         replay-kye.log usbip-580.log replay-deco2.log exit.txt resources.txt replay-healthy.log flood.log big.log \
+         baddesc.log vanish.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt; do
   [ -e /tmp/$f ] || continue
   echo "@@ FILE $f"
   cat /tmp/$f
   echo "@@ END"
 done
-for f in /tmp/rec/*; do
-  echo "@@ FILE rec/${f##*/}"
+for f in $(sed 's|^|/tmp/rec/|' /tmp/rec-before.txt) /small/*; do
+  [ -e "$f" ] || continue
+  case "$f" in /small/*) name="small/${f##*/}" ;; *) name="rec/${f##*/}" ;; esac
+  echo "@@ FILE $name"
   cat "$f"
   echo "@@ END"
 done

@@ -154,6 +154,57 @@ hid::Trace huion_from(const std::vector<Sample>& samples) {
   return t;
 }
 
+// The hostile devices of stage 6, made from the PenPartner's trace (tests/live/guest-init.sh
+// says what each does): the flood's reports — too short, too long (and all zero, so
+// out of range), of an undeclared ID; the same tablet with a descriptor of 4096 bytes
+// (its own items, then vendor reports 0x10.. and push/pop pairs up to the kernel's limit);
+// and one whose descriptor ends in a reserved item, which the kernel skips and ours refuses.
+hid::Trace hostile_flood(const hid::Trace& pen) {
+  hid::Trace t = pen;
+  t.devices.resize(1);
+  auto& d = t.devices[0];
+  std::vector<std::uint8_t> longer(64, 0x00);
+  longer[0] = 0x02;
+  d.events.clear();
+  d.add_event(0, std::vector<std::uint8_t>{0x02, 0x00});
+  d.add_event(0, longer);
+  d.add_event(0, std::vector<std::uint8_t>{0x77, 0x01, 0x02, 0x03});
+  return t;
+}
+
+hid::Trace hostile_big_descriptor(const hid::Trace& pen) {
+  hid::Trace t = pen;
+  t.devices.resize(1);
+  auto& desc = t.devices[0].descriptor;
+  for (int id = 0x10; desc.size() + 18 <= 4096; ++id)
+    desc.insert(desc.end(), {0x06, 0x00, 0xff, 0x09, 0x01, 0xa1, 0x01, 0x85, std::uint8_t(id), 0x75, 0x08, 0x95, 0x01,
+                             0x09, 0x01, 0x81, 0x02, 0xc0});
+  while (desc.size() + 2 <= 4096) desc.insert(desc.end(), {0xa4, 0xb4});
+  return t;
+}
+
+hid::Trace hostile_bad_descriptor(const hid::Trace& pen) {
+  hid::Trace t = pen;
+  t.devices.resize(1);
+  t.devices[0].descriptor.push_back(0x0c);  // item type 3, tag 0: reserved
+  return t;
+}
+
+// "device N added: NAME (VVVV:PPPP)" lines in order: the ids of the devices with `usb_id`.
+std::vector<int> added_ids(const std::string& listen, const std::string& usb_id) {
+  std::vector<int> ids;
+  const std::regex re(R"(device (\d+) added: .*\()" + usb_id + R"(\))");
+  for (auto it = std::sregex_iterator(listen.begin(), listen.end(), re); it != std::sregex_iterator(); ++it)
+    ids.push_back(std::stoi((*it)[1]));
+  return ids;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
 }  // namespace
 
 TEST(Live, TabletsThroughARealKernel) {
@@ -196,6 +247,14 @@ TEST(Live, TabletsThroughARealKernel) {
   // hidraw (hid-uclogic fixes the descriptor on a real machine). The guest's copy declares
   // report 7 as an opaque vendor report after the original items — nothing else changes,
   // and the offline decode of both is the same (checked below).
+  std::string hostile_args;
+  for (const auto& [name, trace] : {std::pair{"hostile-flood.hid.txt", hostile_flood(*pen)},
+                                    std::pair{"hostile-4k.hid.txt", hostile_big_descriptor(*pen)},
+                                    std::pair{"hostile-baddesc.hid.txt", hostile_bad_descriptor(*pen)}}) {
+    std::ofstream out(dir / name);
+    hid::write_trace(out, trace);
+    hostile_args += " '" + (dir / name).string() + "'";
+  }
   std::string family_args;
   for (std::size_t k = 0; k < families.size(); ++k) {
     if (k == 2) {
@@ -211,9 +270,9 @@ TEST(Live, TabletsThroughARealKernel) {
     family_args += " '" + families[k].string() + "'";
   }
   const std::string make = fmt::format(
-      "bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} {} {}{} 2>&1", SKETCH_SOURCE_DIR,
+      "bash {}/tests/live/make-guest.sh {} {} {} {} {} {} {} {} {} {}{}{} 2>&1", SKETCH_SOURCE_DIR,
       initrd, kernel_dir(), SKETCHD_BINARY, SKETCH_BINARY, UHID_REPLAY_BINARY, USBIP_TABLET_BINARY,
-      unplug_after, kAlmond, kPenPartner, huion_file, family_args);
+      unplug_after, kAlmond, kPenPartner, huion_file, hostile_args, family_args);
   ASSERT_EQ(std::system(make.c_str()), 0) << make;
   // TCG (no KVM on CI machines): two emulated CPUs, the serial console on stdout.
   const std::string qemu = fmt::format(
@@ -389,6 +448,110 @@ TEST(Live, TabletsThroughARealKernel) {
     EXPECT_NE(text.find("device 7 added"), std::string::npos) << context;
     EXPECT_NE(files["sketchd.log"].find("XP-Pen xppen"), std::string::npos) << context;
   }
+
+  // 6. Hostile tablets. The healthy one beside them lost nothing: every sample of the
+  //    almond again, equal to the offline decode.
+  const auto decks = added_ids(text, "28bd:0042");
+  ASSERT_EQ(decks.size(), 2u) << context;
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[decks[1]], want, context + files["replay-healthy.log"]));
+  //    The flood reached 10 000 reports a second, and the log said once what the device
+  //    did wrong (rate-limited), not once per report.
+  std::smatch fm;
+  const std::string& flood = files["flood.log"];
+  ASSERT_TRUE(std::regex_search(flood, fm, std::regex(R"(FLOOD (\d+) reports in (\d+) ms)"))) << flood;
+  const double rate = std::stod(fm[1]) / (std::stod(fm[2]) / 1000.0);
+  EXPECT_GE(rate, 10000.0 * 0.95) << flood;  // the pacing's last millisecond may fall short
+  const auto pens = added_ids(text, "056a:0061");
+  ASSERT_GE(pens.size(), 3u) << context;  // stage 2, the flood, the 4 KiB descriptor, the cycles
+  const std::string& log = files["sketchd.log"];
+  // Of the flood, Debian 12's kernel hands on only the long reports: it drops those of an
+  // undeclared ID and, since 6.1.x stable, those shorter than declared ("Event data for
+  // report 2 was too short") before hidraw. The long ones are told once, not per report.
+  EXPECT_EQ(count_of(log, "report 2 is 64 bytes, its descriptor declares 8"), 1u) << log;
+  EXPECT_TRUE(live[pens[1]].empty());  // nothing it sent was a sample
+  //    The 4 KiB descriptor: read from sysfs and parsed; its samples as the offline decode.
+  auto big = hostile_big_descriptor(*pen);
+  EXPECT_EQ(big.devices[0].descriptor.size(), 4096u);
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[pens[2]], decoded_samples(first_reports(big, 200)),
+                                              context + files["big.log"]));
+  //    The descriptor the kernel takes and ours refuses: told, not opened.
+  EXPECT_TRUE(std::regex_search(
+      log, std::regex(R"(device bug: /dev/hidraw\d+ \(056a:0061\): report descriptor: byte 110: reserved item type.*not opened)")))
+      << log;
+  EXPECT_TRUE(files["baddesc.log"].find("NOT OPENED") != std::string::npos ||
+              files["baddesc.log"].find("NOT ANNOUNCED") != std::string::npos)
+      << files["baddesc.log"];
+  //    The tablet that vanished during its init: the daemon went on (and said so).
+  EXPECT_NE(files["vanish.log"].find("VANISHED"), std::string::npos) << files["vanish.log"];
+  EXPECT_TRUE(std::regex_search(log, std::regex(R"(device bug: /dev/hidraw\d+: its vendor initialization \(feature report\) failed)")))
+      << log;
+  // It may have been opened before the kernel removed it (then it was removed at once),
+  // or not at all.
+  const auto graphires = added_ids(text, "056a:0015");
+  ASSERT_GE(graphires.size(), 1u) << context;
+  ASSERT_LE(graphires.size(), 2u) << context;
+  if (graphires.size() == 2) {
+    EXPECT_TRUE(live[graphires[1]].empty());
+    EXPECT_NE(text.find(fmt::format("device {} removed", graphires[1])), std::string::npos) << context;
+  }
+
+  // 7. A hundred plugs and unplugs mid-stroke: each an added device with the samples of
+  //    the reports it sent, its stroke ended as "device lost", and removed.
+  EXPECT_NE(files["cycles.log"].find("CYCLES 100"), std::string::npos) << files["cycles.log"];
+  ASSERT_EQ(pens.size(), 103u) << context;
+  for (std::size_t k = 3; k < pens.size(); ++k) {
+    SCOPED_TRACE(k);
+    ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[pens[k]], want2, ""));
+    EXPECT_TRUE(std::regex_search(
+        text, std::regex(fmt::format(R"(stroke \d+ ends on device {} at \d+ us \(device_lost\))", pens[k]))));
+    EXPECT_NE(text.find(fmt::format("device {} removed", pens[k])), std::string::npos);
+  }
+  //    What sketchd holds: the same file descriptors after as before, and its memory
+  //    bounded (without the sanitizers, whose quarantine keeps freed memory on purpose).
+  std::map<std::string, std::pair<long, long>> res;
+  {
+    std::istringstream in(files["resources.txt"]);
+    std::string what;
+    long rss, fds;
+    while (in >> what >> rss >> fds) res[what] = {rss, fds};
+  }
+  ASSERT_EQ(res.size(), 3u) << files["resources.txt"];
+  EXPECT_EQ(res["after-hostile"].second, res["before-hostile"].second) << files["resources.txt"];
+  EXPECT_EQ(res["after-cycles"].second, res["before-hostile"].second) << files["resources.txt"];
+#ifndef SKETCH_SANITIZED
+  EXPECT_LT(res["after-cycles"].first - res["before-hostile"].first, 2048) << files["resources.txt"];
+#endif
+  std::printf("sketchd: %s", files["resources.txt"].c_str());
+
+  // 8. The disk that filled up, then went read-only: one line each, every sample published.
+  const std::string& log2 = files["sketchd2.log"];
+  EXPECT_EQ(count_of(log2, "No space left on device; the tablet is still published"), 1u) << log2;
+  EXPECT_EQ(count_of(log2, "Read-only file system; the tablet is still published"), 1u) << log2;
+  std::map<int, std::vector<LiveSample>> live2;
+  for (const auto& sample : json_samples(files["listen2.jsonl"])) live2[sample.device].push_back(sample);
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live2[1], want, "\nsketchd2.log:\n" + log2));
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live2[2], decoded_samples(first_reports(*pen, 200)), log2));
+  //    What reached the full disk is a whole trace: its reports a prefix of the almond's.
+  bool checked = false;
+  for (const auto& [name, body] : files) {
+    if (name.rfind("small/28bd-0042-", 0) != 0) continue;
+    EXPECT_EQ(name.find(".part"), std::string::npos) << name;
+    const fs::path p = dir / "full.hid.txt";
+    std::ofstream(p) << body;
+    auto t = hid::read_trace_file(p.string());
+    ASSERT_TRUE(t) << t.error().reason;
+    const auto& r = t->devices.at(0);
+    const auto& o = almond->devices[0];
+    ASSERT_GT(r.events.size(), 10u);
+    ASSERT_LT(r.events.size(), o.events.size());
+    for (std::size_t i = 0; i < r.events.size(); ++i) {
+      const auto a = r.data(r.events[i]), b = o.data(o.events[i]);
+      ASSERT_TRUE(std::equal(a.begin(), a.end(), b.begin(), b.end())) << i;
+    }
+    checked = true;
+  }
+  EXPECT_TRUE(checked) << files["small.txt"];
+  EXPECT_EQ(files["exit2.txt"], "sketchd exit 0\n") << log2;
 
   // SIGTERM: a clean exit.
   EXPECT_EQ(files["exit.txt"], "sketchd exit 0\n") << context;
