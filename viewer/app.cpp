@@ -19,6 +19,8 @@
 #include <memory>
 #include <optional>
 
+#include <unistd.h>
+
 #include "core/camera.hpp"
 #include "core/document.hpp"
 #include "core/files.hpp"
@@ -75,6 +77,11 @@ class App {
     if (!o.open.empty()) open_file(o.open);
     if (!o.replay.empty()) start_replay(o.replay);
     if (!o.attract.empty()) attract_ = read_session_file(o.attract);
+    if (o.kiosk_soak > 0) {
+      soak_.emplace();
+      soak_->target = o.kiosk_soak;
+      soak_->visitor = read_session_file(o.open);
+    }
     if (!o.no_pen) connect_pen();
     last_input_ = Clock::now();
   }
@@ -90,17 +97,19 @@ class App {
     glfwDestroyWindow(win_);
   }
 
-  void run() {
+  int run() {
     while (!glfwWindowShouldClose(win_)) {
       glfwPollEvents();
       poll_pen();
       tick_replay();
       run_pad_actions();
+      tick_soak();
       tick_kiosk();
       update_model();
       draw();
       glfwSwapBuffers(win_);
     }
+    return soak_ ? soak_->result : 0;
   }
 
  private:
@@ -416,6 +425,74 @@ class App {
       attract_start_ = Clock::now();
     }
     last_input_ = Clock::now();
+  }
+
+  // The kiosk soak (--kiosk-soak N, tests) -------------------------------------------------
+  // The kiosk's life in this window, N times over: a visitor's drawing (the session opened
+  // by a touch, its model built), the visitor walks away (the idle reset clears it and the
+  // attract loop plays for a few frames), the next visitor's touch. After a tenth as
+  // warm-up and at the end: resident memory, open file descriptors and the GL objects
+  // alive (every buffer, texture, vertex array, framebuffer, renderbuffer, shader and
+  // program name the context knows).
+  struct KioskSoak {
+    int target = 0, done = 0, resets = 0, phase = 0, frames = 0, result = 0;
+    long rss0 = 0;
+    int fds0 = 0, gl0 = 0;
+    Session visitor;
+  };
+
+  static long soak_rss_kb() {
+    std::ifstream in("/proc/self/statm");
+    long pages = 0, resident = 0;
+    in >> pages >> resident;
+    return resident * (sysconf(_SC_PAGESIZE) / 1024);
+  }
+  static int soak_fds() {
+    int n = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
+    return n;
+  }
+  static int gl_objects() {
+    int n = 0;
+    for (GLuint name = 1; name <= 8192; ++name)
+      n += glIsBuffer(name) + glIsTexture(name) + glIsVertexArray(name) + glIsFramebuffer(name) +
+           glIsRenderbuffer(name) + glIsShader(name) + glIsProgram(name);
+    return n;
+  }
+
+  void tick_soak() {
+    if (!soak_) return;
+    KioskSoak& s = *soak_;
+    const bool ready = !rebuild_ && !full_.valid() && live_ && live_->has_model();
+    switch (s.phase) {
+      case 0:  // a visitor: a touch (the attract loop gives way), the drawing, its model
+        if (s.frames++ == 0) {
+          touched();
+          doc_.load(s.visitor);
+          rebuild_ = true;
+        } else if (ready) {
+          s.phase = 1, s.frames = 0;
+          last_input_ = Clock::now() - std::chrono::milliseconds(static_cast<long>(o_.idle_reset * 1000) + 1000);
+        }
+        break;
+      case 1:  // walked away: tick_kiosk resets and starts the attract loop
+        if (attract_player_) ++s.resets, s.phase = 2, s.frames = 0;
+        break;
+      default:  // the attract loop, a few frames of it
+        if (++s.frames < 3) break;
+        s.phase = 0, s.frames = 0;
+        if (++s.done == std::max(1, s.target / 10)) s.rss0 = soak_rss_kb(), s.fds0 = soak_fds(), s.gl0 = gl_objects();
+        if (s.done == s.target) {
+          const long rss1 = soak_rss_kb();
+          const int fds1 = soak_fds(), gl1 = gl_objects();
+          fmt::print("kiosk soak: {} visitors, {} idle resets with the attract loop; resident {} kB after warm-up, "
+                     "{} kB at the end ({:+} kB); open fds {} -> {}; GL objects {} -> {}\n",
+                     s.done, s.resets, s.rss0, rss1, rss1 - s.rss0, s.fds0, fds1, s.gl0, gl1);
+          std::fflush(stdout);
+          s.result = (rss1 - s.rss0 > 16 * 1024 || fds1 > s.fds0 || gl1 > s.gl0 || s.resets != s.done) ? 1 : 0;
+          glfwSetWindowShouldClose(win_, GLFW_TRUE);
+        }
+    }
   }
 
   // The model follows the drawing ---------------------------------------------------------
@@ -958,6 +1035,7 @@ class App {
   std::unique_ptr<Client> pen_;
   PenInput pen_input_;
   std::unique_ptr<SessionPlayer> player_, attract_player_;
+  std::optional<KioskSoak> soak_;
   std::optional<Session> attract_;
   Clock::time_point replay_start_, attract_start_, last_input_;
   // Tests.
@@ -969,8 +1047,7 @@ class App {
 
 int run_app(const Options& o) {
   App a(o);
-  a.run();
-  return 0;
+  return a.run();
 }
 
 }  // namespace sketch::viewer

@@ -42,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--bench-upload", o.bench_upload,
                  "Benchmark: time the GPU upload of this session's model and of each shading sample's vertices");
   app.add_option("--soak", o.soak, "Test: run this many drawings headless and check memory and handles");
+  app.add_option("--kiosk-soak", o.kiosk_soak,
+                 "Test: the kiosk's life this many times over in the real window (a visitor's drawing, the idle "
+                 "reset, the attract loop); checks memory, handles and GL objects");
   bool monitors = false;
   app.add_flag("--monitors", monitors, "List the connected monitors by the names a pen display's \"monitor\" setting takes");
   try {
@@ -80,6 +83,10 @@ int main(int argc, char** argv) {
       rc = render_headless(o);
     } else if (!o.bench_upload.empty()) {
       rc = bench_upload(o);
+    } else if (o.kiosk_soak > 0) {
+      if (!o.kiosk || o.attract.empty() || o.open.empty())
+        throw std::invalid_argument("--kiosk-soak needs --kiosk, --attract SESSION and a visitor's SESSION");
+      rc = run_app(o);
     } else if (o.soak > 0) {
       rc = soak(o);
     } else {

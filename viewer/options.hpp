@@ -14,6 +14,7 @@ struct Options {
   std::string save_dir = ".", layout = "model";
   double speed = 1, idle_reset = 90;
   int soak = 0, sheet_columns = 10;
+  int kiosk_soak = 0;  // tests: the kiosk's life in the real window, this many visitors
   std::vector<std::string> sheet;  // --sheet: files to put on a contact sheet
   std::string ui_map;              // tests: write the widgets' screen rectangles here (JSON)
   std::string bench_upload;        // benchmark: the GPU upload of this session's model and shading

@@ -163,6 +163,32 @@ TEST(ViewerRender, SoakThousandsOfDrawingsWithoutGrowth) {
   }
 }
 
+// The kiosk itself, in its real window under Xvfb (a 320 × 240 screen, which the kiosk
+// fills): a thousand visitors, each drawing (the session's model built), walking away
+// (the idle reset, the attract loop) and the next one touching the screen. Resident
+// memory may not grow by 16 MB after the warm-up, nor file descriptors or GL objects at
+// all; the viewer measures itself and exits non-zero otherwise.
+TEST(ViewerRender, KioskSoakThousandVisitors) {
+  SKIP_WITHOUT_XVFB();
+  sketch::test::TempDir dir;
+  const std::string log = (dir / "kiosk.log").string();
+  const std::string count = std::to_string(1000 / SKETCH_SOAK_DIVISOR);
+  sketch::test::Process p({"/bin/sh", "-c",
+                           std::string("exec /usr/bin/xvfb-run -a -s '-screen 0 320x240x24' '") + SKETCH_VIEWER_BINARY +
+                               "' --kiosk --no-pen --kiosk-soak " + count + " --idle-reset 0.1 --attract '" + kAlmond +
+                               "' --sls 4 --tec 4 '" + kDisk + "' > '" + log + "'"},
+                          (dir / "stderr.log").string());
+  const auto rc = p.wait(std::chrono::seconds(600));
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(rc, std::optional<int>(0)) << text;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex(R"(kiosk soak: (\d+) visitors, (\d+) idle resets)"))) << text;
+  EXPECT_EQ(m[1], count);
+  EXPECT_EQ(m[2], count);
+  std::printf("%s", text.c_str());
+}
+
 // The GPU upload benchmark (docs/performance.md, issue 15) runs on Xvfb's renderer: it
 // says which one, uploads the whole model, then one update per shading sample — every
 // sample of the session's shading strokes, and some vertices re-sent.
