@@ -65,10 +65,15 @@ struct Grid {
 
   void scan(const Domain& loops, bool keep_topology = true) {
     scan_raw(loops);
-    if (!keep_topology) return snap_to_outline(loops, false);
+    if (!keep_topology) return void(snap_to_outline(loops, false));
     // Snapping keeps the domain's pieces and holes — except where a node is the only link
     // to a diagonal neighbour through a saddle cell. Rare (thin diagonal necks); when it
-    // happens, snap again without taking such nodes out.
+    // happens, snap again without taking such nodes out. Where no snapped node is such a
+    // link (the usual case), the strict snapping would decide every node the same way, so
+    // the result is the same whatever the topology says: the two whole-grid counts are
+    // made only when it may differ.
+    if (!snap_to_outline(loops, false)) return;
+    scan_raw(loops);
     const auto before = topology(loops);
     snap_to_outline(loops, false);
     if (topology(loops) != before) {
@@ -160,7 +165,9 @@ struct Grid {
   // vertex placed at its nearest crossing, which lies on the outline. Only where the rim
   // stays one arc through it: a node between two parts of the domain (a slit thinner than
   // the grid passing through it, a pinhole) keeps its crossings, or the parts would touch.
-  void snap_to_outline(const Domain& loops, bool strict) {
+  // Returns whether the strict snapping would have decided some node otherwise (a node
+  // taken out that is the only link to a diagonal neighbour).
+  bool snap_to_outline(const Domain& loops, bool strict) {
     const double lim = kSnap * h;
     const std::size_t n = inside.size();
     std::vector<Vec2> nearest(n, Vec2{kNone, kNone});
@@ -180,6 +187,7 @@ struct Grid {
     // A snapped node's inside neighbours (E, N, W, S) must be none or one contiguous arc of
     // one to three, and a cell between two of them whose far corner is outside (a saddle
     // once the node is out) must have its centre inside, so the mesher makes it one polygon.
+    bool strict_hit = false, differs = false;
     auto one_arc = [&, strict](int i, int j) {
       static constexpr int di[4] = {1, 0, -1, 0}, dj[4] = {0, 1, 0, -1};
       bool nb[4];
@@ -191,9 +199,10 @@ struct Grid {
       // cell, and taking this node out would cut that link.
       for (int q = 0; q < 4; ++q) {
         const int a = di[q] + di[(q + 1) % 4], b = dj[q] + dj[(q + 1) % 4];
-        if (strict && in(i + a, j + b) && !nb[q] && !nb[(q + 1) % 4] &&
-            loops.contains({x(i) + 0.5 * h * a, y(j) + 0.5 * h * b}))
-          return false;
+        if (in(i + a, j + b) && !nb[q] && !nb[(q + 1) % 4] && loops.contains({x(i) + 0.5 * h * a, y(j) + 0.5 * h * b})) {
+          if (strict) return false;
+          strict_hit = true;
+        }
       }
       if (count == 0) return true;  // an inside node alone (a tip finer than the grid): it goes
       if (count == 4 || starts != 1) return false;
@@ -211,6 +220,7 @@ struct Grid {
         if (std::isnan(nearest[k].x)) continue;
         const std::uint8_t was = inside[k];
         inside[k] = 0, snap[k] = nearest[k];
+        strict_hit = false;
         bool good = one_arc(i, j);  // and the snapped nodes around still have one arc each
         for (int b = -1; b <= 1 && good; ++b)
           for (int a = -1; a <= 1 && good; ++a)
@@ -229,6 +239,7 @@ struct Grid {
           good = !(side_a && side_b);
         }
         if (!good) inside[k] = was, snap[k] = Vec2{kNone, kNone};
+        differs = differs || (good && strict_hit);
       }
     // Edges at a snapped node: a crossing at the node if the other end is inside, else none.
     for (int j = 0; j < ny; ++j)
@@ -243,6 +254,7 @@ struct Grid {
           cross_v[a] = inside[a] == inside[b] ? kNone : inside[a] ? y(j + 1) : y(j);
         }
       }
+    return differs;
   }
 
   // Distance fraction θ ∈ (0,1] from inside node (i,j) to the outline toward a neighbour.
