@@ -3,6 +3,7 @@
 #include "settings.hpp"
 
 #include <fcntl.h>
+#include <sys/eventfd.h>
 #include <hidapi/hidapi.h>
 #include <libudev.h>
 #include <libusb-1.0/libusb.h>
@@ -105,6 +106,42 @@ std::map<int, std::vector<std::uint8_t>> identifying_strings_of(const std::strin
 
 }  // namespace
 
+// Whether the entry a node matched has vendor initialization for this interface.
+bool LiveDevices::needs_init(const Candidate& c) {
+  if (!c.entry) return false;
+  for (const hid::InitStep& step : c.entry->init)
+    if (step.interface < 0 || step.interface == c.interface) return true;
+  return false;
+}
+
+// The entry's vendor initialization (worker thread: talks to the device only, logs
+// nothing): its parameter and identifying strings through libusb, then its feature and
+// output reports through hidapi, in the table's order.
+LiveDevices::InitResult LiveDevices::vendor_init(const Candidate& c) {
+  InitResult r;
+  std::vector<int> strings;
+  for (const hid::InitStep& step : c.entry->init)
+    if (step.kind == hid::InitStep::Kind::read_string && (step.interface < 0 || step.interface == c.interface))
+      strings.push_back(step.string_index);
+  if (!strings.empty()) {
+    if (auto addr = usb_address(c.path))
+      r.strings = read_string_descriptors(addr->first, addr->second, strings, r.string_problem);
+    else
+      r.string_problem = "not a USB device";
+  }
+  for (const hid::InitStep& step : c.entry->init) {
+    if (step.interface >= 0 && step.interface != c.interface) continue;
+    if (step.kind == hid::InitStep::Kind::read_string) continue;
+    const bool feature = step.kind == hid::InitStep::Kind::feature_report;
+    hid_device* h = hid_open_path(c.path.c_str());
+    const int n = !h ? -1 : feature ? hid_send_feature_report(h, step.bytes.data(), step.bytes.size())
+                                    : hid_write(h, step.bytes.data(), step.bytes.size());
+    if (h) hid_close(h);
+    if (n < 0) r.failed.push_back(feature ? "feature" : "output");
+  }
+  return r;
+}
+
 struct LiveDevices::Open {
   int fd = -1;
   std::string path;
@@ -179,6 +216,8 @@ std::vector<Candidate> enumerate_tablets() {
 LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id)
     : loop_(loop), pub_(pub), opt_(std::move(o)), next_id_(next_id) {
   hid_init();
+  wake_fd_ = ::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ >= 0) loop_.add(wake_fd_, EPOLLIN, [this](std::uint32_t) { on_init_done(); });
   // Hotplug through libudev, not libusb: a hidraw node appears only after the kernel
   // driver bound the interface, and libudev tells us exactly then (subsystem hidraw);
   // libusb's hotplug fires for the USB device earlier, before there is anything to open.
@@ -211,6 +250,9 @@ LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id
 }
 
 LiveDevices::~LiveDevices() {
+  for (auto& [path, p] : pending_) p.worker.join();  // the inits under way end by the kernel's timeout
+  pending_.clear();
+  if (wake_fd_ >= 0) loop_.remove(wake_fd_), ::close(wake_fd_);
   stop(StrokeEndReason::end_of_input);
   if (monitor_) {
     loop_.remove(udev_monitor_get_fd(monitor_));
@@ -240,53 +282,66 @@ void LiveDevices::scan() {
       if (unopenable_.insert(c.path).second) log("{} ({:04x}:{:04x}): {}", c.path, c.vendor_id, c.product_id, c.problem);
       continue;
     }
+    if (pending_.count(c.path)) continue;  // its vendor init is under way
+    // Vendor initialization of the entry the device matched, as data in the device table:
+    // off the loop, since a device may take the kernel's whole timeout (5 s) to answer, or
+    // never does, while the other tablets' reports wait in their 64-report hidraw buffers.
+    if (needs_init(c)) {
+      const std::string path = c.path;
+      Pending& p = pending_[path];
+      p.candidate = std::move(c);
+      std::promise<InitResult> result;
+      p.done = result.get_future();
+      // The result first, then the wake-up: the loop finds it ready when it wakes.
+      p.worker = std::thread([cand = p.candidate, fd = wake_fd_, result = std::move(result)]() mutable {
+        result.set_value(vendor_init(cand));
+        const std::uint64_t one = 1;
+        [[maybe_unused]] const ssize_t n = ::write(fd, &one, sizeof one);
+      });
+      continue;
+    }
+    finish_open(std::move(c), InitResult{});
+  }
+}
+
+void LiveDevices::on_init_done() {
+  std::uint64_t n = 0;
+  [[maybe_unused]] const ssize_t r = ::read(wake_fd_, &n, sizeof n);
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->second.done.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+      ++it;
+      continue;
+    }
+    InitResult result = it->second.done.get();
+    it->second.worker.join();  // past its result: only the wake-up was left
+    Candidate c = std::move(it->second.candidate);
+    it = pending_.erase(it);
+    finish_open(std::move(c), std::move(result));
+  }
+}
+
+void LiveDevices::finish_open(Candidate c, InitResult init) {
+  {
     auto dev = std::make_unique<Open>();
     dev->path = c.path;
     dev->description = std::move(c.description);
-    // Vendor initialization of the entry the device matched, as data in the device table.
-    if (const hid::DeviceEntry* entry = c.entry) {
-      std::vector<int> strings;
-      for (const hid::InitStep& step : entry->init)
-        if (step.kind == hid::InitStep::Kind::read_string && (step.interface < 0 || step.interface == c.interface))
-          strings.push_back(step.string_index);
-      if (!strings.empty()) {
-        std::string problem;
-        if (auto addr = usb_address(c.path)) {
-          for (auto& [index, raw] : read_string_descriptors(addr->first, addr->second, strings, problem))
-            dev->description.strings[index] = std::move(raw);
-        } else {
-          problem = "not a USB device";
-        }
-        if (!problem.empty()) log("{}: cannot switch it to its vendor reports: {}", c.path, problem);
-      }
-      for (const hid::InitStep& step : entry->init) {
-        if (step.interface >= 0 && step.interface != c.interface) continue;
-        if (step.kind == hid::InitStep::Kind::read_string) continue;
-        if (hid_device* h = hid_open_path(c.path.c_str())) {
-          const int r = step.kind == hid::InitStep::Kind::feature_report
-                            ? hid_send_feature_report(h, step.bytes.data(), step.bytes.size())
-                            : hid_write(h, step.bytes.data(), step.bytes.size());
-          if (r < 0)
-            bugs_.bug(Culprit::device, c.path,
-                      fmt::format("its vendor initialization ({} report) failed",
-                                  step.kind == hid::InitStep::Kind::feature_report ? "feature" : "output"),
-                      monotonic_us());
-          hid_close(h);
-        }
-      }
-      // After a vendor switch the node's descriptor may have changed (uclogic rewrites it).
+    for (auto& [index, raw] : init.strings) dev->description.strings[index] = std::move(raw);
+    if (!init.string_problem.empty()) log("{}: cannot switch it to its vendor reports: {}", c.path, init.string_problem);
+    for (const std::string& what : init.failed)
+      bugs_.bug(Culprit::device, c.path, fmt::format("its vendor initialization ({} report) failed", what), monotonic_us());
+    // After a vendor switch the node's descriptor may have changed (uclogic rewrites it).
+    if (c.entry)
       if (auto desc = sysfs_descriptor(c.path)) dev->description.descriptor = *desc;
-    }
     std::string why;
     dev->decoder = hid::DeviceDecoder::create(dev->description, next_id_, {}, why);
     if (!dev->decoder) {
       if (skipped_.insert(c.path).second) log("{}: cannot decode it: {}", c.path, why);
-      continue;
+      return;
     }
     dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
     if (dev->fd < 0) {
       log("{}: gone before it could be read ({}): not opened", c.path, std::strerror(errno));
-      continue;
+      return;
     }
     if (opt_.settings) dev->decoder->set_settings(opt_.settings->for_device(c.vendor_id, c.product_id));
     ++next_id_;

@@ -3,6 +3,8 @@
 // descriptors, hidapi for output/feature reports), and recording to hid-recorder traces.
 #pragma once
 
+#include <future>
+#include <thread>
 #include <map>
 #include <memory>
 #include <optional>
@@ -57,6 +59,21 @@ class LiveDevices {
 
  private:
   struct Open;
+  // What a device's vendor initialization gave (strings) and what of it failed.
+  struct InitResult {
+    std::map<int, std::vector<std::uint8_t>> strings;
+    std::string string_problem;
+    std::vector<std::string> failed;  // "feature", "output": the reports the device refused
+  };
+  struct Pending {
+    Candidate candidate;
+    std::future<InitResult> done;
+    std::thread worker;
+  };
+  static bool needs_init(const Candidate& c);
+  static InitResult vendor_init(const Candidate& c);
+  void on_init_done();
+  void finish_open(Candidate c, InitResult init);
   void on_readable(const std::string& path);
   void close_device(const std::string& path, StrokeEndReason why);
 
@@ -65,6 +82,8 @@ class LiveDevices {
   LiveOptions opt_;
   int& next_id_;
   std::map<std::string, std::unique_ptr<Open>> devices_;
+  std::map<std::string, Pending> pending_;  // nodes whose vendor init runs off the loop
+  int wake_fd_ = -1;                         // eventfd: an init finished
   struct udev* udev_ = nullptr;
   struct udev_monitor* monitor_ = nullptr;
   std::set<std::string> unopenable_;  // told once that they cannot be opened

@@ -90,12 +90,18 @@ n0=$(grep -c " added: " /tmp/listen.txt)
 uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/almond.hid.txt >/tmp/replay-healthy.log 2>&1 &
 H=$!
 i=0; while [ "$(grep -c " added: " /tmp/listen.txt)" -le "$n0" ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+# (a tablet whose init is never answered: sketchd waits for the kernel's timeout off its
+# loop, so the healthy one streams on meanwhile)
+uhid-replay --id 056a:0015 --silent-init --unplug-after 50 --wait-added /tmp/listen.txt $PEN >/tmp/silent.log 2>&1 &
+S1=$!
+sleep 0.5
 uhid-replay --id 056a:0061 --flood-ms 2000 --flood-rate 10000 --wait-added /tmp/listen.txt /data/hostile-flood.hid.txt \
   >/tmp/flood.log 2>&1
 uhid-replay --id 056a:0061 --speed 8 --unplug-after 200 --wait-added /tmp/listen.txt /data/hostile-4k.hid.txt \
   >/tmp/big.log 2>&1
 uhid-replay --id 056a:0061 --open-timeout-ms 1500 --wait-added /tmp/listen.txt /data/hostile-baddesc.hid.txt \
   >/tmp/baddesc.log 2>&1
+wait $S1
 uhid-replay --id 056a:0015 --vanish-on-init $PEN >/tmp/vanish.log 2>&1
 wait $H
 sleep 0.5
@@ -139,7 +145,7 @@ ls /small >/tmp/small.txt
 echo
 for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log \
          replay-kye.log usbip-580.log replay-deco2.log exit.txt resources.txt replay-healthy.log flood.log big.log \
-         baddesc.log vanish.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt; do
+         baddesc.log vanish.log silent.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt; do
   [ -e /tmp/$f ] || continue
   echo "@@ FILE $f"
   cat /tmp/$f

@@ -481,18 +481,26 @@ TEST(Live, TabletsThroughARealKernel) {
   EXPECT_TRUE(files["baddesc.log"].find("NOT OPENED") != std::string::npos ||
               files["baddesc.log"].find("NOT ANNOUNCED") != std::string::npos)
       << files["baddesc.log"];
+  //    The tablet that never answers its init: it cost the healthy one nothing (above);
+  //    after the kernel's timeout its init is told as failed, and it is read as it is.
+  EXPECT_NE(files["silent.log"].find("IGNORED SET_REPORT 02 02"), std::string::npos) << files["silent.log"];
+  EXPECT_NE(files["silent.log"].find("SENT 50"), std::string::npos) << files["silent.log"];
+  EXPECT_GE(count_of(log, "its vendor initialization (feature report) failed"), 2u) << log;
   //    The tablet that vanished during its init: the daemon went on (and said so).
   EXPECT_NE(files["vanish.log"].find("VANISHED"), std::string::npos) << files["vanish.log"];
   EXPECT_TRUE(std::regex_search(log, std::regex(R"(device bug: /dev/hidraw\d+: its vendor initialization \(feature report\) failed)")))
       << log;
   // It may have been opened before the kernel removed it (then it was removed at once),
   // or not at all.
-  const auto graphires = added_ids(text, "056a:0015");
-  ASSERT_GE(graphires.size(), 1u) << context;
-  ASSERT_LE(graphires.size(), 2u) << context;
-  if (graphires.size() == 2) {
-    EXPECT_TRUE(live[graphires[1]].empty());
-    EXPECT_NE(text.find(fmt::format("device {} removed", graphires[1])), std::string::npos) << context;
+  const auto graphires = added_ids(text, "056a:0015");  // stage 3, the silent one, maybe the vanishing one
+  ASSERT_GE(graphires.size(), 2u) << context;
+  ASSERT_LE(graphires.size(), 3u) << context;
+  hid::Trace as_graphire4 = first_reports(*pen, 50);
+  as_graphire4.devices[0].product_id = 0x0015;  // --id 056a:0015: the Graphire4's ranges
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[graphires[1]], decoded_samples(as_graphire4), context));
+  if (graphires.size() == 3) {
+    EXPECT_TRUE(live[graphires[2]].empty());
+    EXPECT_NE(text.find(fmt::format("device {} removed", graphires[2])), std::string::npos) << context;
   }
 
   // 7. A hundred plugs and unplugs mid-stroke: each an added device with the samples of

@@ -22,7 +22,8 @@
 // --flood-ms MS sends the trace's reports round and round at --flood-rate per second for
 // MS milliseconds instead of at their spacing ("FLOOD n reports in ms ms", the rate it
 // reached); --vanish-on-init destroys the device the moment the host sends it a feature
-// or output report (its vendor initialization), without answering ("VANISHED").
+// or output report (its vendor initialization), without answering ("VANISHED");
+// --silent-init never answers the host's feature reports and stays ("IGNORED SET_REPORT").
 // --wait-added FILE holds each device's reports until FILE (the output of `sketch listen`,
 // text or JSON) announces one device more than before the device was made: the daemon,
 // not merely someone, has opened it (the kernel's own input handlers may open a node too).
@@ -64,7 +65,7 @@ bool write_event(int fd, const uhid_event& ev) {
   return true;
 }
 
-bool vanish_on_init = false, vanished = false;
+bool vanish_on_init = false, vanished = false, silent_init = false;
 long open_timeout_ms = 30000;
 
 // Handles what the kernel sends; returns false when the device can no longer be used.
@@ -86,6 +87,11 @@ bool handle(int fd, bool& opened) {
       break;
     case UHID_SET_REPORT: {
       if (vanish_on_init) return vanished = true, false;
+      if (silent_init) {  // never answered: the host waits for the kernel's timeout
+        fmt::print("IGNORED SET_REPORT {:02x}\n", fmt::join(ev.u.set_report.data, ev.u.set_report.data + ev.u.set_report.size, " "));
+        std::fflush(stdout);
+        break;
+      }
       fmt::print("SET_REPORT {:02x}\n",
                  fmt::join(ev.u.set_report.data, ev.u.set_report.data + ev.u.set_report.size, " "));
       uhid_event r{};
@@ -255,6 +261,7 @@ int main(int argc, char** argv) {
   app.add_option("--flood-ms", o.flood_ms, "Send the reports round and round for this long");
   app.add_option("--flood-rate", o.flood_rate, "Reports per second of --flood-ms")->check(CLI::PositiveNumber);
   app.add_flag("--vanish-on-init", vanish_on_init, "Vanish when the host sends a feature or output report");
+  app.add_flag("--silent-init", silent_init, "Never answer the host's feature reports");
   app.add_option("--open-timeout-ms", open_timeout_ms, "Give up when nobody opens the device in this long");
   app.add_option("--wait-added", o.wait_added, "Send only once this `sketch listen` output announces the device");
   CLI11_PARSE(app, argc, argv);
