@@ -286,6 +286,11 @@ void LiveDevices::scan() {
     // Vendor initialization of the entry the device matched, as data in the device table:
     // off the loop, since a device may take the kernel's whole timeout (5 s) to answer, or
     // never does, while the other tablets' reports wait in their 64-report hidraw buffers.
+    if (needs_init(c) && wake_fd_ < 0) {  // no eventfd: on the loop, as a last resort
+      InitResult r = vendor_init(c);
+      finish_open(std::move(c), std::move(r));
+      continue;
+    }
     if (needs_init(c)) {
       const std::string path = c.path;
       Pending& p = pending_[path];
@@ -321,55 +326,53 @@ void LiveDevices::on_init_done() {
 }
 
 void LiveDevices::finish_open(Candidate c, InitResult init) {
-  {
-    auto dev = std::make_unique<Open>();
-    dev->path = c.path;
-    dev->description = std::move(c.description);
-    for (auto& [index, raw] : init.strings) dev->description.strings[index] = std::move(raw);
-    if (!init.string_problem.empty()) log("{}: cannot switch it to its vendor reports: {}", c.path, init.string_problem);
-    for (const std::string& what : init.failed)
-      bugs_.bug(Culprit::device, c.path, fmt::format("its vendor initialization ({} report) failed", what), monotonic_us());
-    // After a vendor switch the node's descriptor may have changed (uclogic rewrites it).
-    if (c.entry)
-      if (auto desc = sysfs_descriptor(c.path)) dev->description.descriptor = *desc;
-    std::string why;
-    dev->decoder = hid::DeviceDecoder::create(dev->description, next_id_, {}, why);
-    if (!dev->decoder) {
-      if (skipped_.insert(c.path).second) log("{}: cannot decode it: {}", c.path, why);
-      return;
-    }
-    dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (dev->fd < 0) {
-      log("{}: gone before it could be read ({}): not opened", c.path, std::strerror(errno));
-      return;
-    }
-    if (opt_.settings) dev->decoder->set_settings(opt_.settings->for_device(c.vendor_id, c.product_id));
-    ++next_id_;
-    if (!opt_.record_dir.empty()) {
-      std::error_code ec;
-      fs::create_directories(opt_.record_dir, ec);  // a failure is told by the recorder's first write
-      const fs::path base = fs::path(opt_.record_dir) / fmt::format("{:04x}-{:04x}-{}-{}", c.vendor_id, c.product_id,
-                                                                     node_name(c.path), monotonic_us() / 1'000'000);
-      dev->record = std::make_unique<Recorder>(base.string(), dev->description);
-    }
-    if (dev->description.has_descriptor)
-      if (auto desc = hid::parse_descriptor(dev->description.descriptor))
-        for (const hid::ReportInfo& r : desc->reports)
-          if (r.type == hid::ReportType::input)
-            dev->declared[desc->uses_report_ids ? r.id : 0] = (r.size_bits + 7) / 8 + (desc->uses_report_ids ? 1 : 0);
-    pub_.add_device(dev->decoder->info());
-    log("{}: {}, {} {} (matched {}; {})", c.path, dev->decoder->info().name, dev->decoder->family(),
-        dev->decoder->protocol(), dev->decoder->match_why(), c.pen.why);
-    if (!c.pen.caveat.empty()) log("{}: {}", c.path, c.pen.caveat);
-    const std::string path = c.path;
-    loop_.add(dev->fd, EPOLLIN, [this, path](std::uint32_t ev) {
-      // An unplugged node still hands out the reports it holds (EPOLLIN with EPOLLHUP):
-      // they are read first, so an unplug loses nothing that reached the node.
-      if (ev & EPOLLIN) on_readable(path);
-      if ((ev & (EPOLLERR | EPOLLHUP)) && devices_.count(path)) close_device(path, StrokeEndReason::device_lost);
-    });
-    devices_[path] = std::move(dev);
+  auto dev = std::make_unique<Open>();
+  dev->path = c.path;
+  dev->description = std::move(c.description);
+  for (auto& [index, raw] : init.strings) dev->description.strings[index] = std::move(raw);
+  if (!init.string_problem.empty()) log("{}: cannot switch it to its vendor reports: {}", c.path, init.string_problem);
+  for (const std::string& what : init.failed)
+    bugs_.bug(Culprit::device, c.path, fmt::format("its vendor initialization ({} report) failed", what), monotonic_us());
+  // After a vendor switch the node's descriptor may have changed (uclogic rewrites it).
+  if (c.entry)
+    if (auto desc = sysfs_descriptor(c.path)) dev->description.descriptor = *desc;
+  std::string why;
+  dev->decoder = hid::DeviceDecoder::create(dev->description, next_id_, {}, why);
+  if (!dev->decoder) {
+    if (skipped_.insert(c.path).second) log("{}: cannot decode it: {}", c.path, why);
+    return;
   }
+  dev->fd = ::open(c.path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (dev->fd < 0) {
+    log("{}: gone before it could be read ({}): not opened", c.path, std::strerror(errno));
+    return;
+  }
+  if (opt_.settings) dev->decoder->set_settings(opt_.settings->for_device(c.vendor_id, c.product_id));
+  ++next_id_;
+  if (!opt_.record_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(opt_.record_dir, ec);  // a failure is told by the recorder's first write
+    const fs::path base = fs::path(opt_.record_dir) / fmt::format("{:04x}-{:04x}-{}-{}", c.vendor_id, c.product_id,
+                                                                   node_name(c.path), monotonic_us() / 1'000'000);
+    dev->record = std::make_unique<Recorder>(base.string(), dev->description);
+  }
+  if (dev->description.has_descriptor)
+    if (auto desc = hid::parse_descriptor(dev->description.descriptor))
+      for (const hid::ReportInfo& r : desc->reports)
+        if (r.type == hid::ReportType::input)
+          dev->declared[desc->uses_report_ids ? r.id : 0] = (r.size_bits + 7) / 8 + (desc->uses_report_ids ? 1 : 0);
+  pub_.add_device(dev->decoder->info());
+  log("{}: {}, {} {} (matched {}; {})", c.path, dev->decoder->info().name, dev->decoder->family(),
+      dev->decoder->protocol(), dev->decoder->match_why(), c.pen.why);
+  if (!c.pen.caveat.empty()) log("{}: {}", c.path, c.pen.caveat);
+  const std::string path = c.path;
+  loop_.add(dev->fd, EPOLLIN, [this, path](std::uint32_t ev) {
+    // An unplugged node still hands out the reports it holds (EPOLLIN with EPOLLHUP):
+    // they are read first, so an unplug loses nothing that reached the node.
+    if (ev & EPOLLIN) on_readable(path);
+    if ((ev & (EPOLLERR | EPOLLHUP)) && devices_.count(path)) close_device(path, StrokeEndReason::device_lost);
+  });
+  devices_[path] = std::move(dev);
 }
 
 void LiveDevices::on_readable(const std::string& path) {

@@ -83,11 +83,13 @@ if(SKETCH_BUILD_VIEWER)
   gtest_discover_tests(viewer_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=0")
   target_link_libraries(viewer_render_tests PRIVATE PkgConfig::STB_TEST)
-  # Under the sanitizers the soak runs a fifth of the drawings (ASan is ~10× slower), and
+  # Under the sanitizers the soak runs a fifth of the drawings (ASan is ~10× slower), the
+  # kiosk soak a fiftieth of its visitors (the viewer's own code runs at -O0 there), and
   # the viewer processes run without LeakSanitizer (Mesa and X11 keep allocations to exit)
   # and without ASan's quarantine of freed memory, which would read as growth.
   target_compile_definitions(viewer_render_tests PRIVATE SKETCH_VIEWER_BINARY="$<TARGET_FILE:sketch_viewer>"
-                             SKETCH_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,5,1>)
+                             SKETCH_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,5,1>
+                             SKETCH_KIOSK_SOAK_DIVISOR=$<IF:$<BOOL:${SKETCH_SANITIZE}>,50,1>)
   add_dependencies(viewer_render_tests sketch_viewer)
   # The real window under Xvfb, driven with synthesized mouse and keys (xdotool).
   add_test(NAME viewer.window_driven_by_mouse_and_keys

@@ -4,11 +4,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "hid/decode.hpp"
 #include "hid/descriptor.hpp"
 #include "hid/device_table.hpp"
+#include "hid/parser.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::span<const std::uint8_t> bytes(data, size);
@@ -30,5 +33,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)f.physical_extent_mm();
   }
   (void)sketch::hid::find_pen_reports(*d);
+  // Pad fields, and the descriptor's parser fed the same bytes as reports of each ID it
+  // declares (pen and pad reports alike).
+  for (const auto& pad : sketch::hid::find_pad_reports(*d))
+    for (const auto* b : pad.buttons) (void)b->extract(bytes, 1);
+  std::string why;
+  if (auto parser = make_pen_parser(nullptr, desc.descriptor, true, "", why)) {
+    std::vector<std::uint8_t> report(bytes.begin(), bytes.end());
+    for (const auto& r : d->reports) {
+      if (report.empty()) break;
+      report[0] = r.id;
+      PenFrame f;
+      if (parser->parse(report, f).kind == ReportKind::pad) (void)parser->pad_frame();
+    }
+  }
   return 0;
 }

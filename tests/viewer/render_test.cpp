@@ -172,7 +172,8 @@ TEST(ViewerRender, KioskSoakThousandVisitors) {
   SKIP_WITHOUT_XVFB();
   sketch::test::TempDir dir;
   const std::string log = (dir / "kiosk.log").string();
-  const std::string count = std::to_string(1000 / SKETCH_SOAK_DIVISOR);
+  // Under the sanitizers (the viewer's own code at -O0, ~2 s a visitor) a fiftieth.
+  const std::string count = std::to_string(1000 / SKETCH_KIOSK_SOAK_DIVISOR);
   sketch::test::Process p({"/bin/sh", "-c",
                            std::string("exec /usr/bin/xvfb-run -a -s '-screen 0 320x240x24' '") + SKETCH_VIEWER_BINARY +
                                "' --kiosk --no-pen --kiosk-soak " + count + " --idle-reset 0.1 --attract '" + kAlmond +
