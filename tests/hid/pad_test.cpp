@@ -12,6 +12,7 @@
 #include "hid/descriptor.hpp"
 #include "hid/parser.hpp"
 #include "hid/strokes.hpp"
+#include "support/parsers.hpp"
 #include "support/traces.hpp"
 
 using namespace sketch;
@@ -19,13 +20,7 @@ using namespace sketch::hid;
 
 namespace {
 
-std::unique_ptr<PenParser> parser_for(const std::string& protocol, std::uint16_t vid = 0, std::uint16_t pid = 0,
-                                      std::vector<std::uint8_t> desc = {}) {
-  std::string why;
-  auto p = make_pen_parser(find_device(vid, pid), desc, !desc.empty(), protocol, why);
-  EXPECT_TRUE(p) << why;
-  return p;
-}
+using test::parser_for;
 
 // The pad frame of `report`, which must be a pad report.
 PadFrame pad(PenParser& p, std::vector<std::uint8_t> report) {

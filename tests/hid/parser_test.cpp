@@ -5,19 +5,14 @@
 #include <gtest/gtest.h>
 
 #include "hid/strokes.hpp"
+#include "support/parsers.hpp"
 
 using namespace sketch;
 using namespace sketch::hid;
 
 namespace {
 
-std::unique_ptr<PenParser> parser_for(const std::string& protocol, std::uint16_t vid = 0, std::uint16_t pid = 0,
-                                      std::vector<std::uint8_t> desc = {}) {
-  std::string why;
-  auto p = make_pen_parser(find_device(vid, pid), desc, !desc.empty(), protocol, why);
-  EXPECT_TRUE(p) << why;
-  return p;
-}
+using test::parser_for;
 
 PenFrame parse_ok(PenParser& p, std::vector<std::uint8_t> report) {
   PenFrame f;

@@ -22,6 +22,21 @@ Event round_trip(const Event& in) {
   return out ? *out : Event{};
 }
 
+// A device record as an older writer made it: its last `cut` bytes gone (the length
+// field says so), read back.
+DeviceInfo read_cut(const DeviceInfo& device, std::size_t cut) {
+  Writer w;
+  w.device(device);
+  std::vector<std::uint8_t> b = w.bytes();
+  b.resize(b.size() - cut);
+  b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
+  std::vector<Record> recs;
+  bool known = false;
+  const auto e = records(b, recs) && !recs.empty() ? read_event(recs.at(0), known) : std::nullopt;
+  EXPECT_TRUE(e && std::holds_alternative<DeviceInfo>(*e));
+  return e && std::holds_alternative<DeviceInfo>(*e) ? std::get<DeviceInfo>(*e) : DeviceInfo{};
+}
+
 }  // namespace
 
 TEST(Wire, EveryEventRoundTrips) {
@@ -41,45 +56,23 @@ TEST(Wire, EveryEventRoundTrips) {
   EXPECT_EQ(dd.pad_buttons, 4);
   EXPECT_EQ(dd.pad_wheels, 1);
   EXPECT_EQ(dd.pad_strips, 2);
-  // A 1.1 daemon's record (no 1.2 bytes): the counts read as unknown.
+  // A 1.1 daemon's record (no 1.2 bytes; the 1.3 monitor's length byte goes too): the
+  // counts read as unknown.
   {
-    wire::Writer w;
-    w.device(d);
-    std::vector<std::uint8_t> b = w.bytes();
-    b.resize(b.size() - 4);
-    b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
-    std::vector<wire::Record> recs;
-    ASSERT_TRUE(wire::records(b, recs));
-    bool known = false;
-    const auto old = wire::read_event(recs.at(0), known);
-    ASSERT_TRUE(old);
-    const auto& od = std::get<DeviceInfo>(*old);
+    const DeviceInfo od = read_cut(d, 5);
     EXPECT_EQ(od.protocol, "generic");
     EXPECT_EQ(od.pen_buttons + od.pad_buttons + od.pad_wheels + od.pad_strips, 0);
   }
-  // 1.3: the monitor a pen display maps to; a 1.2 record (without it) reads as none.
+  // 1.3: the monitor a pen display maps to; a 1.2 record (without it) reads as none, and
+  // a length byte that runs past the record as none too, without reading past it.
   {
     DeviceInfo pd = d;
     pd.monitor = "DP-1";
     EXPECT_EQ(std::get<DeviceInfo>(round_trip(pd)).monitor, "DP-1");
-    wire::Writer w;
-    w.device(pd);
-    std::vector<std::uint8_t> b = w.bytes();
-    b.resize(b.size() - 5);
-    b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
-    std::vector<wire::Record> recs;
-    ASSERT_TRUE(wire::records(b, recs));
-    bool known = false;
-    const auto old = wire::read_event(recs.at(0), known);
-    ASSERT_TRUE(old);
-    EXPECT_EQ(std::get<DeviceInfo>(*old).pad_strips, 2);
-    EXPECT_TRUE(std::get<DeviceInfo>(*old).monitor.empty());
-    // A length byte that runs past the record: no monitor, no overread.
-    b = w.bytes();
-    b.resize(b.size() - 2);
-    b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
-    ASSERT_TRUE(wire::records(b, recs));
-    EXPECT_TRUE(std::get<DeviceInfo>(*wire::read_event(recs.at(0), known)).monitor.empty());
+    const DeviceInfo older = read_cut(pd, 5);
+    EXPECT_EQ(older.pad_strips, 2);
+    EXPECT_TRUE(older.monitor.empty());
+    EXPECT_TRUE(read_cut(pd, 2).monitor.empty());
   }
   EXPECT_FALSE(std::get<DeviceInfo>(round_trip(DeviceInfo{1, "", 0, 0, {}, {}, 0, 0, 0, "", false})).width_mm);
 
