@@ -196,22 +196,27 @@ class GenericParser final : public PenParser {
   ReportResult pad_report(const PadFields& pad, std::span<const std::uint8_t> report) {
     pad_ = {};
     const std::size_t off = data_offset_;
-    for (const Field* f : {pad.ring, pad.ring_status, pad.strip})
-      if (f && !f->extract(report, off)) return malformed("pad report shorter than its descriptor says");
-    for (std::size_t b = 0; b < pad.buttons.size(); ++b) {
-      const auto v = pad.buttons[b]->extract(report, off);
-      if (!v) return malformed("pad report shorter than its descriptor says");
-      if (*v) pad_.buttons |= 1u << b;
+    std::optional<std::int64_t> ring, status, strip;
+    bool whole = true;
+    auto read = [&](const Field* f, std::optional<std::int64_t>& v) {
+      if (f) v = f->extract(report, off), whole = whole && v.has_value();
+    };
+    read(pad.ring, ring), read(pad.ring_status, status), read(pad.strip, strip);
+    for (std::size_t b = 0; b < pad.buttons.size() && whole; ++b) {
+      std::optional<std::int64_t> v;
+      read(pad.buttons[b], v);
+      if (v && *v) pad_.buttons |= 1u << b;
     }
+    if (!whole) return malformed("pad report shorter than its descriptor says");
     pad_.has_buttons = !pad.buttons.empty();
-    if (pad.ring) {
-      const std::int64_t v = *pad.ring->extract(report, off) - pad.ring->logical_min;
-      const bool on = pad.ring_status ? *pad.ring_status->extract(report, off) != 0 : true;
+    if (ring) {
+      const std::int64_t v = *ring - pad.ring->logical_min;
+      const bool on = status ? *status != 0 : true;
       pad_.strip = 0, pad_.strip_kind = PadControl::ring;
       pad_.strip_max = static_cast<std::int32_t>(pad.ring->logical_max - pad.ring->logical_min);
       pad_.strip_value = on && v >= 0 && v <= pad_.strip_max ? static_cast<std::int32_t>(v) : -1;
-    } else if (pad.strip) {
-      const std::int64_t v = *pad.strip->extract(report, off);
+    } else if (strip) {
+      const std::int64_t v = *strip;
       pad_.strip = 0, pad_.strip_kind = PadControl::strip;
       pad_.strip_max = static_cast<std::int32_t>(std::clamp<std::int64_t>(pad.strip->logical_max, 0, INT32_MAX));
       pad_.strip_value = v > 0 && v <= pad_.strip_max ? static_cast<std::int32_t>(v) : -1;

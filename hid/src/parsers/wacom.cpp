@@ -8,6 +8,13 @@ namespace sketch::hid::parsers {
 
 namespace {
 
+// A Wacom touch ring's byte (wacom_intuos_pad; the PTH-660's TouchRing and its status):
+// bit 7 a finger on it, bits 0-6 its position of 72.
+void wacom_ring(PadFrame& pad, std::uint8_t v) {
+  pad.strip = 0, pad.strip_kind = PadControl::ring, pad.strip_max = 71;
+  pad.strip_value = (v & 0x80) ? std::min(v & 0x7f, 71) : -1;
+}
+
 // Bamboo / One by Wacom / Intuos CTL-4xx pen, report 2 (wacom_bpt_pen; OpenTabletDriver
 // IntuosTabletReport).
 class WacomBptParser final : public VendorParser {
@@ -107,10 +114,6 @@ class WacomIntuosParser final : public VendorParser {
     pad_ = {};
     const bool intuos3 = d[0] == 0x0c && r_.pressure_max > 0 && r_.pressure_max < 2047;
     if (d.size() < (intuos3 ? 7u : d[0] == 0x03 ? 5u : 4u)) return malformed("pad report too short");
-    auto ring = [&](std::uint8_t v) {
-      pad_.strip = 0, pad_.strip_kind = PadControl::ring, pad_.strip_max = 71;
-      pad_.strip_value = (v & 0x80) ? std::min(v & 0x7f, 71) : -1;
-    };
     pad_.has_buttons = true;
     if (intuos3) {
       pad_.buttons = ((d[6] & 0x10u) << 5) | ((d[5] & 0x10u) << 4) | ((d[6] & 0x0fu) << 4) | (d[5] & 0x0fu);
@@ -119,10 +122,10 @@ class WacomIntuosParser final : public VendorParser {
       pad_.strip_value = s1 ? s1 : -1, pad_.strip2_value = s2 ? s2 : -1;
     } else if (d[0] == 0x0c) {
       pad_.buttons = (std::uint32_t(d[3]) << 1) | (d[2] & 0x01u);
-      ring(d[1]);
+      wacom_ring(pad_, d[1]);
     } else {
       pad_.buttons = (std::uint32_t(d[4]) << 1) | (d[3] & 0x01u);
-      ring(d[2]);
+      wacom_ring(pad_, d[2]);
     }
     return {ReportKind::pad, ""};
   }
@@ -222,8 +225,7 @@ class WacomIntuosV2Parser final : public VendorParser {
     if (d.size() < 5) return malformed("pad report shorter than 5 bytes");
     pad_.has_buttons = true;
     pad_.buttons = d[1] | (std::uint32_t(d[3] & 0x01) << 8);
-    pad_.strip = 0, pad_.strip_kind = PadControl::ring, pad_.strip_max = 71;
-    pad_.strip_value = (d[4] & 0x80) ? std::min(d[4] & 0x7f, 71) : -1;
+    wacom_ring(pad_, d[4]);
     return {ReportKind::pad, ""};
   }
 };
