@@ -3,31 +3,103 @@
 #include <malloc.h>
 #include <sys/mman.h>
 
+#include <atomic>
+#include <mutex>
 #include <new>
+#include <vector>
 
 namespace sketch {
 
 namespace {
+
 constexpr std::size_t kHugePage = std::size_t(2) << 20;  // 2 MiB: one huge page
+constexpr std::size_t kKeepBytes = std::size_t(256) << 20, kKeepMappings = 32;
+
 std::size_t rounded(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
+
+struct Mapping {
+  void* p = nullptr;
+  std::size_t bytes = 0;  // its length
+};
+
+// Freed mappings kept for the next build (keep_freed_memory), and the live ones that are
+// longer than their owner asked for (a kept mapping reused for a smaller buffer), whose
+// length deallocate cannot know from the size it is given.
+struct Kept {
+  std::mutex mutex;
+  std::vector<Mapping> free, lent;
+  std::size_t free_bytes = 0;
+  Kept() { free.reserve(kKeepMappings), lent.reserve(kKeepMappings); }
+};
+std::atomic<bool> keeping{false};
+
+Kept& kept() {
+  static Kept* k = new Kept;  // never destroyed: buffers may be freed during exit
+  return *k;
+}
+
+void* map(std::size_t length) {
+  void* p = ::mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) throw std::bad_alloc();
+  ::madvise(p, length, MADV_HUGEPAGE);  // a hint: harmless where THP is off
+  return p;
+}
+
 }  // namespace
 
 void* huge_page_allocate(std::size_t bytes) {
   if (bytes < kHugePage) return ::operator new(bytes);
-  void* p = ::mmap(nullptr, rounded(bytes), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-  if (p == MAP_FAILED) throw std::bad_alloc();
-  ::madvise(p, rounded(bytes), MADV_HUGEPAGE);  // a hint: harmless where THP is off
-  return p;
+  const std::size_t need = rounded(bytes);
+  if (keeping.load(std::memory_order_relaxed)) {
+    Kept& k = kept();
+    std::lock_guard lock(k.mutex);
+    // The shortest kept mapping that is long enough, and not more than twice as long.
+    std::size_t best = k.free.size();
+    for (std::size_t i = 0; i < k.free.size(); ++i)
+      if (k.free[i].bytes >= need && k.free[i].bytes <= 2 * need && (best == k.free.size() || k.free[i].bytes < k.free[best].bytes))
+        best = i;
+    if (best < k.free.size() && (k.free[best].bytes == need || k.lent.size() < kKeepMappings)) {
+      const Mapping m = k.free[best];
+      k.free.erase(k.free.begin() + static_cast<std::ptrdiff_t>(best));
+      k.free_bytes -= m.bytes;
+      if (m.bytes != need) k.lent.push_back(m);
+      return m.p;
+    }
+  }
+  return map(need);
+}
+
+void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
+  if (bytes < kHugePage) return ::operator delete(p);
+  std::size_t length = rounded(bytes);
+  if (keeping.load(std::memory_order_relaxed)) {
+    Kept& k = kept();
+    std::lock_guard lock(k.mutex);
+    for (std::size_t i = 0; i < k.lent.size(); ++i)
+      if (k.lent[i].p == p) {
+        length = k.lent[i].bytes;
+        k.lent.erase(k.lent.begin() + static_cast<std::ptrdiff_t>(i));
+        break;
+      }
+    if (length <= kKeepBytes) {
+      // The oldest go first when the kept ones would exceed the limits.
+      while (!k.free.empty() && (k.free_bytes + length > kKeepBytes || k.free.size() >= kKeepMappings)) {
+        ::munmap(k.free.front().p, k.free.front().bytes);
+        k.free_bytes -= k.free.front().bytes;
+        k.free.erase(k.free.begin());
+      }
+      k.free.push_back({p, length});
+      k.free_bytes += length;
+      return;
+    }
+  }
+  ::munmap(p, length);
 }
 
 void keep_freed_memory() noexcept {
   ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
   ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
-}
-
-void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
-  if (bytes < kHugePage) return ::operator delete(p);
-  ::munmap(p, rounded(bytes));
+  keeping.store(true, std::memory_order_relaxed);
 }
 
 }  // namespace sketch

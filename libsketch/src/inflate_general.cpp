@@ -271,194 +271,285 @@ struct Grid {
 // The discrete operator on a grid's inside nodes: −Δ (scaled by h²) with u = 0 on the
 // outline, the symmetric second-order cut-cell discretization of Gibou et al. (2002) — an
 // outside neighbour at fraction θ of the spacing contributes 1/θ to the diagonal, every
-// inside neighbour −1. The unknowns are numbered red ((i + j) even) first, then black, so
-// each half-sweep of red-black Gauss–Seidel is one contiguous loop.
-struct Operator {
+// inside neighbour −1. It is kept on the whole grid with 0 for every outside node (its
+// inverse diagonal is 0, so its value stays 0): the 5-point stencil then needs no
+// neighbour lists and no branches. The nodes are stored by colour, red ((i + j) even)
+// then black, each colour's rows padded by a ring of zeros: a red node's four neighbours
+// are black, so each half-sweep of red-black Gauss–Seidel reads one array and writes the
+// other, row by contiguous row, and the compiler vectorizes it.
+//
+// Node (i, j) is entry m = i / 2 of row j of its colour. In a row whose nodes of colour c
+// have odd i (q = 1), the other colour's nodes beside entry m are entries m and m + 1;
+// where they have even i (q = 0), entries m − 1 and m. Above and below: entry m.
+struct Level {
   const Grid* g = nullptr;
-  std::vector<std::int32_t> index;  // node → unknown (−1 outside)
-  std::vector<int> gi, gj;
-  std::vector<double> diag;
-  std::vector<std::array<std::int32_t, 4>> nb;  // right, left, up, down (−1: outside)
-  std::size_t red = 0;                          // unknowns [0, red) are red, [red, n) black
+  int nx = 0, ny = 0;
+  int w = 0;           // a colour's padded row: (nx + 1) / 2 entries and one zero each side
+  std::size_t S = 0;   // one colour's padded size, w · (ny + 2)
+  double h = 1;
+  std::size_t unknowns = 0;
+  std::vector<float> diag, inv_diag, mask;  // 0 outside
+  std::vector<float> x, b, r;               // the V-cycle's solution, right-hand side, residual
 
-  explicit Operator(const Grid& grid) : g(&grid) {
-    index.assign(grid.inside.size(), -1);
-    for (int colour = 0; colour < 2; ++colour) {
-      for (int j = 0; j < grid.ny; ++j)
-        for (int i = (j + colour) & 1; i < grid.nx; i += 2)
-          if (grid.inside[grid.id(i, j)]) {
-            index[grid.id(i, j)] = static_cast<std::int32_t>(gi.size());
-            gi.push_back(i), gj.push_back(j);
-          }
-      if (colour == 0) red = gi.size();
-    }
-    const std::size_t n = gi.size();
-    diag.resize(n);
-    nb.resize(n);
-    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-    for (std::size_t k = 0; k < n; ++k) {
-      double d = 0;
-      for (int q = 0; q < 4; ++q) {
-        const int i = gi[k] + di[q], j = gj[k] + dj[q];
-        if (grid.in(i, j)) {
-          nb[k][q] = index[grid.id(i, j)];
-          d += 1;
-        } else {
-          nb[k][q] = -1;
-          d += 1.0 / (q < 2 ? grid.theta_h(gi[k], gj[k], di[q]) : grid.theta_v(gi[k], gj[k], dj[q]));
-        }
-      }
-      diag[k] = d;
-    }
-  }
-  std::size_t size() const { return gi.size(); }
-  double neighbours(const double* x, std::size_t k) const {
-    double s = 0;
-    for (int q = 0; q < 4; ++q)
-      if (nb[k][q] >= 0) s += x[static_cast<std::size_t>(nb[k][q])];
-    return s;
-  }
-  void apply(const double* x, double* y) const {
-    for (std::size_t k = 0; k < size(); ++k) y[k] = diag[k] * x[k] - neighbours(x, k);
-  }
-  // Gauss–Seidel sweeps in red-black order (`reverse`: black first, for a symmetric cycle).
-  void smooth(double* x, const double* b, int sweeps, bool reverse) const {
-    for (int s = 0; s < sweeps; ++s)
-      for (int c = 0; c < 2; ++c) {
-        const bool black = reverse ? c == 0 : c == 1;
-        const std::size_t k0 = black ? red : 0, k1 = black ? size() : red;
-        for (std::size_t k = k0; k < k1; ++k) x[k] = (b[k] + neighbours(x, k)) / diag[k];
+  explicit Level(const Grid& grid)
+      : g(&grid), nx(grid.nx), ny(grid.ny), w((grid.nx + 1) / 2 + 2),
+        S(std::size_t(w) * std::size_t(grid.ny + 2)), h(grid.h) {
+    diag.assign(size(), 0.0f), inv_diag.assign(size(), 0.0f), mask.assign(size(), 0.0f);
+    x.assign(size(), 0.0f), b.assign(size(), 0.0f), r.assign(size(), 0.0f);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        if (!grid.inside[grid.id(i, j)]) continue;
+        const double d = diagonal(i, j);
+        diag[at(i, j)] = static_cast<float>(d);
+        inv_diag[at(i, j)] = static_cast<float>(1.0 / d);
+        mask[at(i, j)] = 1.0f;
+        ++unknowns;
       }
   }
-  // The first sweep from x = 0: red from b alone, then black as usual.
-  void smooth_from_zero(double* x, const double* b, bool reverse) const {
-    const std::size_t first0 = reverse ? red : 0, first1 = reverse ? size() : red;
-    const std::size_t second0 = reverse ? 0 : red, second1 = reverse ? red : size();
-    for (std::size_t k = second0; k < second1; ++k) x[k] = 0.0;
-    for (std::size_t k = first0; k < first1; ++k) x[k] = b[k] / diag[k];
-    for (std::size_t k = second0; k < second1; ++k) x[k] = (b[k] + neighbours(x, k)) / diag[k];
+  std::size_t size() const { return 2 * S; }
+  int row_length() const { return (nx + 1) / 2; }
+  // Entry 0 of row j (−1 … ny: the padding rows too) of colour c.
+  std::size_t row(int c, int j) const { return std::size_t(c) * S + std::size_t(j + 1) * std::size_t(w) + 1; }
+  std::size_t at(int i, int j) const { return row((i + j) & 1, j) + std::size_t(i >> 1); }
+  double diagonal(int i, int j) const {
+    double d = 0;
+    d += g->in(i + 1, j) ? 1.0 : 1.0 / g->theta_h(i, j, +1);
+    d += g->in(i - 1, j) ? 1.0 : 1.0 / g->theta_h(i, j, -1);
+    d += g->in(i, j + 1) ? 1.0 : 1.0 / g->theta_v(i, j, +1);
+    d += g->in(i, j - 1) ? 1.0 : 1.0 / g->theta_v(i, j, -1);
+    return d;
   }
 };
+
+// One colour of red-black Gauss–Seidel.
+void half_sweep(const Level& L, const float* b, float* x, int c) {
+  const int n = L.row_length(), w = L.w;
+  for (int j = 0; j < L.ny; ++j) {
+    const int q = (c + j) & 1;
+    float* __restrict xc = x + L.row(c, j);
+    const float* __restrict xo = x + L.row(1 - c, j);
+    const float* __restrict bc = b + L.row(c, j);
+    const float* __restrict id = L.inv_diag.data() + L.row(c, j);
+    const float *left = xo + q - 1, *right = xo + q;
+    for (int m = 0; m < n; ++m) xc[m] = id[m] * (bc[m] + left[m] + right[m] + xo[m - w] + xo[m + w]);
+  }
+}
+void sweeps(const Level& L, const float* b, float* x, int count, bool reverse) {
+  for (int s = 0; s < count; ++s) {
+    half_sweep(L, b, x, reverse ? 1 : 0);
+    half_sweep(L, b, x, reverse ? 0 : 1);
+  }
+}
+
+// out = mask · (b − A x), or with b = nullptr out = mask · (A x): one pattern for the
+// multigrid's residual (float) and the CG's operator (double).
+template <class T, class D>
+void stencil(const Level& L, const D* diag, const T* b, const T* x, T* out) {
+  const int n = L.row_length(), w = L.w;
+  for (int c = 0; c < 2; ++c)
+    for (int j = 0; j < L.ny; ++j) {
+      const int q = (c + j) & 1;
+      const std::size_t at = L.row(c, j);
+      const T* __restrict xc = x + at;
+      const T* __restrict xo = x + L.row(1 - c, j);
+      const D* __restrict d = diag + at;
+      const float* __restrict m = L.mask.data() + at;
+      T* __restrict o = out + at;
+      const T *left = xo + q - 1, *right = xo + q;
+      if (b) {
+        const T* __restrict bc = b + at;
+        for (int k = 0; k < n; ++k) o[k] = m[k] * (bc[k] - d[k] * xc[k] + (left[k] + right[k] + xo[k - w] + xo[k + w]));
+      } else {
+        for (int k = 0; k < n; ++k) o[k] = m[k] * (d[k] * xc[k] - (left[k] + right[k] + xo[k - w] + xo[k + w]));
+      }
+    }
+}
 
 // Geometric multigrid on nested grids (every other node; each level's operator built from
 // the outline itself), bilinear prolongation P and restriction Pᵀ (which also carries the
 // h² scaling: 4·full weighting), symmetric Gauss–Seidel: a symmetric V-cycle, used as the
-// preconditioner of conjugate gradients. Each level's vectors are allocated once, not per
-// cycle (at SLS 1 the finest is a megabyte: a fresh one per cycle was a third of the time
-// in page faults).
+// preconditioner of conjugate gradients, and nested (full multigrid) for its first guess.
+// Single precision: the CG around it carries the accuracy.
 class Multigrid {
  public:
   Multigrid(const Domain& loops, const Grid& fine) {
-    ops_.push_back(std::make_unique<Operator>(fine));
+    levels_.push_back(std::make_unique<Level>(fine));
     const Grid* f = &fine;
-    while (ops_.back()->size() > 256 && f->nx > 8 && f->ny > 8) {
+    while (levels_.back()->unknowns > 256 && f->nx > 8 && f->ny > 8) {
       auto c = std::make_unique<Grid>(loops, 2 * f->h, f->x0, f->y0, f->nx / 2 + 2, f->ny / 2 + 2);
-      auto op = std::make_unique<Operator>(*c);
-      if (op->size() == 0) break;
+      auto level = std::make_unique<Level>(*c);
+      if (level->unknowns == 0) break;
       f = c.get();
       grids_.push_back(std::move(c));
-      ops_.push_back(std::move(op));
-    }
-    x_.resize(ops_.size()), b_.resize(ops_.size()), r_.resize(ops_.size());
-    for (std::size_t l = 0; l < ops_.size(); ++l) {
-      r_[l].resize(ops_[l]->size());
-      if (l > 0) x_[l].resize(ops_[l]->size()), b_[l].resize(ops_[l]->size());
+      levels_.push_back(std::move(level));
     }
   }
-  const Operator& fine() const { return *ops_.front(); }
-  std::size_t levels() const { return ops_.size(); }
-  void precondition(const std::vector<double>& r, std::vector<double>& z) { cycle(0, r.data(), z.data()); }
+  Level& fine() { return *levels_.front(); }
+
+  // z ≈ A⁻¹ r by one V-cycle from zero (r and z in the finest level's layout).
+  void precondition(const double* r, double* z) {
+    Level& L = fine();
+    for (std::size_t k = 0; k < L.size(); ++k) L.b[k] = static_cast<float>(r[k]);
+    cycle(0, true);
+    for (std::size_t k = 0; k < L.size(); ++k) z[k] = L.x[k];
+  }
+
+  // Full multigrid for −Δu = 4: each level's own equation, solved on the coarsest, its
+  // solution interpolated to the next finer level as the start of one V-cycle there.
+  void first_guess(double* u) {
+    for (std::size_t l = levels_.size(); l-- > 0;) {
+      Level& L = *levels_[l];
+      const float rhs = static_cast<float>(4.0 * L.h * L.h);
+      for (std::size_t k = 0; k < L.size(); ++k) L.b[k] = rhs * L.mask[k];
+      if (l + 1 == levels_.size()) {
+        cycle(l, true);
+        continue;
+      }
+      std::fill(L.x.begin(), L.x.end(), 0.0f);
+      prolong(l, levels_[l + 1]->x.data(), L.x.data());
+      cycle(l, false);
+    }
+    const Level& L = fine();
+    for (std::size_t k = 0; k < L.size(); ++k) u[k] = L.x[k];
+  }
 
  private:
-  void cycle(std::size_t l, const double* b, double* x) {
-    const Operator& A = *ops_[l];
-    if (l + 1 == ops_.size()) {
-      A.smooth_from_zero(x, b, false);
-      A.smooth(x, b, 39, false);
-      A.smooth(x, b, 40, true);
+  // One V-cycle on level l for its b, from x = 0 or from its x.
+  void cycle(std::size_t l, bool from_zero) {
+    Level& L = *levels_[l];
+    float *x = L.x.data(), *b = L.b.data();
+    if (from_zero) std::fill(L.x.begin(), L.x.end(), 0.0f);
+    if (l + 1 == levels_.size()) {
+      sweeps(L, b, x, 40, false);
+      sweeps(L, b, x, 40, true);
       return;
     }
-    A.smooth_from_zero(x, b, false);
-    A.smooth(x, b, 1, false);
-    double* r = r_[l].data();
-    for (std::size_t k = 0; k < A.size(); ++k) r[k] = b[k] - (A.diag[k] * x[k] - A.neighbours(x, k));
-    double* bc = b_[l + 1].data();
-    std::fill(bc, bc + ops_[l + 1]->size(), 0.0);
-    transfer(l, r, bc, /*restrict=*/true);
-    double* xc = x_[l + 1].data();
-    cycle(l + 1, bc, xc);
-    transfer(l, xc, x, /*restrict=*/false);
-    A.smooth(x, b, 2, true);
+    sweeps(L, b, x, 2, false);
+    stencil(L, L.diag.data(), b, x, L.r.data());
+    Level& C = *levels_[l + 1];
+    restrict_to(l, L.r.data(), C.b.data());
+    cycle(l + 1, true);
+    prolong(l, C.x.data(), x);
+    sweeps(L, b, x, 2, true);
   }
 
-  const Grid& grid(std::size_t l) const { return l == 0 ? *ops_[0]->g : *grids_[l - 1]; }
+  // Pᵀ: each coarse node gathers its fine node (weight 1), the four beside it (½) and the
+  // four diagonal ones (¼) — the transpose of the bilinear prolongation. By fine rows:
+  // the even-i and odd-i nodes of row j are entries of its two colours.
+  void restrict_to(std::size_t l, const float* r, float* bc) const {
+    const Level &F = *levels_[l], &C = *levels_[l + 1];
+    const int w = F.w;
+    even_.assign(std::size_t(w), 0.0f), odd_.assign(std::size_t(w), 0.0f);
+    std::fill(bc, bc + C.size(), 0.0f);
+    for (int J = 0; J < C.ny && 2 * J + 1 <= F.ny; ++J) {
+      // Rows 2J − 1, 2J, 2J + 1 (the first and last may be padding), from entry −1.
+      for (int s = 0; s < 2; ++s) {  // s = 0: even i; 1: odd i
+        float* __restrict out = (s == 0 ? even_ : odd_).data();
+        const float* __restrict r0 = r + F.row((2 * J - 1 + s) & 1, 2 * J - 1) - 1;
+        const float* __restrict r1 = r + F.row((2 * J + s) & 1, 2 * J) - 1;
+        const float* __restrict r2 = r + F.row((2 * J + 1 + s) & 1, 2 * J + 1) - 1;
+        for (int k = 0; k < w; ++k) out[k] = 0.5f * r0[k] + r1[k] + 0.5f * r2[k];
+      }
+      // Coarse node I is fine i = 2I: even entry I, odd entries I − 1 and I (+1: padding).
+      for (int I = 0; I < C.nx && I + 2 < w; ++I)
+        bc[C.at(I, J)] = C.mask[C.at(I, J)] * (even_[I + 1] + 0.5f * (odd_[I] + odd_[I + 1]));
+    }
+  }
 
-  // Prolongation (coarse → fine, added into `f`) or its transpose (fine → coarse).
-  void transfer(std::size_t l, const double* from, double* to, bool restrict) const {
-    const Operator& A = *ops_[l];
-    const Operator& C = *ops_[l + 1];
-    const Grid& cg = grid(l + 1);
-    for (std::size_t k = 0; k < A.size(); ++k) {
-      const int i = A.gi[k], j = A.gj[k], I = i / 2, J = j / 2;
-      const int ni = (i & 1) ? 2 : 1, nj = (j & 1) ? 2 : 1;
-      const double w = 1.0 / (ni * nj);
-      for (int a = 0; a < ni; ++a)
-        for (int b = 0; b < nj; ++b) {
-          if (I + a >= cg.nx || J + b >= cg.ny) continue;
-          const std::int32_t c = C.index[cg.id(I + a, J + b)];
-          if (c < 0) continue;  // the correction is 0 outside
-          if (restrict)
-            to[static_cast<std::size_t>(c)] += w * from[k];
-          else
-            to[k] += w * from[static_cast<std::size_t>(c)];
-        }
+  // P, added into x on the finer level's inside nodes: bilinear from the coarse nodes
+  // (0 outside). The coarse rows in natural order first, then each fine row's colours.
+  void prolong(std::size_t l, const float* xc, float* x) const {
+    const Level &F = *levels_[l], &C = *levels_[l + 1];
+    const std::size_t cw = std::size_t(C.nx) + 1;
+    natural_.assign(cw * std::size_t(C.ny), 0.0f);
+    for (int J = 0; J < C.ny; ++J)
+      for (int I = 0; I < C.nx; ++I) natural_[std::size_t(J) * cw + std::size_t(I)] = xc[C.at(I, J)];
+    row_.assign(cw, 0.0f);
+    const int n = F.row_length();
+    for (int j = 0; j < F.ny; ++j) {
+      const float* __restrict c0 = natural_.data() + std::size_t(j >> 1) * cw;
+      const float* __restrict c1 = natural_.data() + std::size_t((j + 1) >> 1) * cw;
+      float* __restrict t = row_.data();
+      for (std::size_t I = 0; I < cw; ++I) t[I] = 0.5f * (c0[I] + c1[I]);
+      for (int c = 0; c < 2; ++c) {
+        const std::size_t at = F.row(c, j);
+        float* __restrict o = x + at;
+        const float* __restrict m = F.mask.data() + at;
+        if (((c + j) & 1) == 0)  // even i = 2k: coarse node k
+          for (int k = 0; k < n; ++k) o[k] += m[k] * t[k];
+        else  // odd i = 2k + 1: between coarse nodes k and k + 1
+          for (int k = 0; k < n && std::size_t(k) + 1 < cw; ++k) o[k] += m[k] * (0.5f * (t[k] + t[k + 1]));
+      }
     }
   }
 
   std::vector<std::unique_ptr<Grid>> grids_;  // the coarser levels (the finest is the caller's)
-  std::vector<std::unique_ptr<Operator>> ops_;
-  std::vector<std::vector<double>> x_, b_, r_;  // per level: solution, right-hand side, residual
+  std::vector<std::unique_ptr<Level>> levels_;
+  mutable std::vector<float> even_, odd_, natural_, row_;
 };
 
-// −Δu = 4 by multigrid-preconditioned conjugate gradients to a relative residual of 1e−8.
-std::vector<double> solve_poisson(const Domain& loops, const Grid& g, std::size_t& iterations) {
-  Multigrid mg(loops, g);
-  const Operator& A = mg.fine();
-  const std::size_t n = A.size();
-  std::vector<double> x(n, 0.0), r(n, 4.0 * g.h * g.h), z(n), p, ap(n);
-  double b2 = 0;
-  for (double v : r) b2 += v * v;
-  mg.precondition(r, z);
-  p = z;
-  double rz = 0;
-  for (std::size_t k = 0; k < n; ++k) rz += r[k] * z[k];
-  iterations = 0;
-  for (std::size_t it = 0; it < 500; ++it) {
-    A.apply(p.data(), ap.data());
-    double pap = 0;
-    for (std::size_t k = 0; k < n; ++k) pap += p[k] * ap[k];
-    if (!(pap > 0)) break;
-    const double alpha = rz / pap;
-    double rr = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      x[k] += alpha * p[k];
-      r[k] -= alpha * ap[k];
-      rr += r[k] * r[k];
-    }
-    ++iterations;
-    if (rr <= 1e-16 * b2) break;
-    mg.precondition(r, z);
-    double rz_new = 0;
-    for (std::size_t k = 0; k < n; ++k) rz_new += r[k] * z[k];
-    const double beta = rz_new / rz;
-    rz = rz_new;
-    for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
-  }
-  std::vector<double> u(g.inside.size(), 0.0);
-  for (std::size_t k = 0; k < n; ++k) u[g.id(A.gi[k], A.gj[k])] = x[k];
-  return u;
+// Deterministic sums of products: four lanes, always added in the same order.
+double dot(const double* a, const double* b, std::size_t n) {
+  double s[4] = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4)
+    for (int q = 0; q < 4; ++q) s[q] += a[k + q] * b[k + q];
+  for (; k < n; ++k) s[0] += a[k] * b[k];
+  return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
+// −Δu = 4 by multigrid-preconditioned conjugate gradients (flexible: the single-precision
+// preconditioner is symmetric only to its rounding), from the full-multigrid guess, to the
+// given relative residual. At the default 1e−5 the vertices lie within 5·10⁻⁵ px of the
+// exact discrete solution's (the gallery at SLS 1 and 2; 1e−8 before, at twice the cost).
+std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tolerance, std::size_t& iterations,
+                                  double& relative_residual) {
+  iterations = 0;
+  relative_residual = 0;
+  std::vector<double> u(g.inside.size(), 0.0);
+  Multigrid mg(loops, g);
+  Level& L = mg.fine();
+  if (L.unknowns == 0) return u;
+  const std::size_t n = L.size();
+  std::vector<double> diag(n, 0.0);
+  for (int j = 0; j < L.ny; ++j)
+    for (int i = 0; i < L.nx; ++i)
+      if (g.inside[g.id(i, j)]) diag[L.at(i, j)] = L.diagonal(i, j);  // exact, not the float
+  const double rhs = 4.0 * g.h * g.h;
+  std::vector<double> x(n, 0.0), r(n, 0.0), z(n, 0.0), p(n, 0.0), ap(n, 0.0);
+  mg.first_guess(x.data());
+  stencil<double, double>(L, diag.data(), nullptr, x.data(), ap.data());
+  for (std::size_t k = 0; k < n; ++k) r[k] = L.mask[k] * rhs - ap[k];
+  const double b2 = rhs * rhs * double(L.unknowns);
+  const double stop = tolerance * tolerance * b2;
+  double rr = dot(r.data(), r.data(), n);
+  if (rr > stop) {
+    mg.precondition(r.data(), z.data());
+    p = z;
+    double rz = dot(r.data(), z.data(), n);
+    for (std::size_t it = 0; it < 500; ++it) {
+      stencil<double, double>(L, diag.data(), nullptr, p.data(), ap.data());
+      const double pap = dot(p.data(), ap.data(), n);
+      if (!(pap > 0) || !(rz > 0)) break;
+      const double alpha = rz / pap;
+      for (std::size_t k = 0; k < n; ++k) x[k] += alpha * p[k], r[k] -= alpha * ap[k];
+      ++iterations;
+      rr = dot(r.data(), r.data(), n);
+      if (rr <= stop) break;
+      mg.precondition(r.data(), z.data());
+      const double rz_new = dot(r.data(), z.data(), n);
+      // Polak–Ribière: β = z'·(r' − r) / (z·r), and r' − r = −α·Ap.
+      const double beta = -alpha * dot(ap.data(), z.data(), n) / rz;
+      rz = rz_new;
+      for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
+    }
+  }
+  relative_residual = std::sqrt(rr / b2);
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      if (g.inside[g.id(i, j)]) u[g.id(i, j)] = x[L.at(i, j)];
+  return u;
+}
 
 // Distance from p to the polyline (segments between consecutive points).
 double distance_to_polyline(const std::vector<Vec2>& line, Vec2 p) {
@@ -489,6 +580,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
   if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
   if (!std::isfinite(p.raised) || p.raised < 0) throw ModelError("the raised parts' relief must be a number >= 0");
+  if (!(p.solver_tolerance > 0 && p.solver_tolerance < 1)) throw ModelError("the solver tolerance must lie in (0, 1)");
   if (parts.empty()) throw ModelError("no silhouette to inflate");
   Domain domain;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -509,13 +601,14 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   const Grid g(domain, p.sls_px);
   const std::size_t N = g.inside.size();
   std::size_t iterations = 0;
+  double residual = 0;
 
   // Each part's own inflation, on the nodes of the grid inside its outline (less the
   // holes in it): u_p with −Δu_p = 4. One part alone (the usual case, and every caller
   // before drawings had parts) is solved on the whole grid, exactly as before.
   std::vector<double> uf, ub;  // per node, the front and back "u" the height comes from
   if (parts.size() == 1 && grooves.empty()) {
-    uf = solve_poisson(domain, g, iterations);
+    uf = solve_poisson(domain, g, p.solver_tolerance, iterations, residual);
     ub = uf;
   } else {
     auto height_of = [&](double u) { return p.ic > 0 ? p.ic * std::sqrt(std::max(u, 0.0)) : std::max(u, 0.0); };
@@ -554,8 +647,10 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
       s.nx = i1 - s.i0 + 1, s.ny = j1 - s.j0 + 1;
       const Grid pg(own, g.h, g.x(s.i0), g.y(s.j0), s.nx, s.ny);
       std::size_t its = 0;
-      const std::vector<double> u = solve_poisson(own, pg, its);
+      double res = 0;
+      const std::vector<double> u = solve_poisson(own, pg, p.solver_tolerance, its, res);
       iterations += its;
+      residual = std::max(residual, res);
       s.t.resize(u.size());
       for (std::size_t k = 0; k < u.size(); ++k) s.t[k] = height_of(u[k]);
       // Raised parts on this one: their stacked height, scaled, on top.
@@ -624,14 +719,20 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     const double inset = std::max(0.0, r_slab - d);
     return std::max(std::sqrt(std::max(0.0, r_slab * r_slab - inset * inset)), 1e-3 * p.sls_px);
   };
-  // Vertices: front/back per inside node, one rim vertex per crossing.
-  std::vector<std::uint32_t> front(N, UINT32_MAX), back(N, UINT32_MAX), rim_h(N, UINT32_MAX), rim_v(N, UINT32_MAX);
+  // Vertices: front and back (the next one) per inside node, one rim vertex per crossing.
+  // Reserved for the most a mesh of this grid can have (a partial cell has two crossings
+  // or more and at most two fans of eight triangles a side), so the buffers never move.
+  std::size_t inside_nodes = 0, crossings = 0;
+  for (std::size_t k = 0; k < N; ++k)
+    inside_nodes += g.inside[k], crossings += !std::isnan(g.cross_h[k]) + !std::isnan(g.cross_v[k]);
+  mesh.reserve(2 * inside_nodes + 5 * crossings, 4 * inside_nodes + 16 * crossings);
+  std::vector<std::uint32_t> front(N, UINT32_MAX), rim_h(N, UINT32_MAX), rim_v(N, UINT32_MAX);
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t k = g.id(i, j);
       if (g.inside[k]) {
         front[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), height(uf[k])), +1, false);
-        back[k] = mesh.add_vertex(Vec3(g.x(i), g.y(j), -height(ub[k])), -1, false);
+        mesh.add_vertex(Vec3(g.x(i), g.y(j), -height(ub[k])), -1, false);
       }
     }
   // Rim vertices: one per crossing, or the snapped node's one for every edge at it (made
@@ -641,17 +742,15 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     if (snap_v[k] == UINT32_MAX) snap_v[k] = mesh.add_vertex(Vec3(g.snap[k].x, g.snap[k].y, 0), 0, true);
     return snap_v[k];
   };
-  std::vector<Vec2> rim_h_at(N), rim_v_at(N);
-  auto make_rim = [&](std::size_t k, std::size_t other, Vec2 crossing, std::uint32_t& vertex, Vec2& at) {
+  auto make_rim = [&](std::size_t k, std::size_t other, Vec2 crossing, std::uint32_t& vertex) {
     const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
-    at = s < N ? g.snap[s] : crossing;
-    vertex = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(at.x, at.y, 0), 0, true);
+    vertex = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(crossing.x, crossing.y, 0), 0, true);
   };
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) {
       const std::size_t k = g.id(i, j);
-      if (!std::isnan(g.cross_h[k])) make_rim(k, g.id(i + 1, j), {g.cross_h[k], g.y(j)}, rim_h[k], rim_h_at[k]);
-      if (!std::isnan(g.cross_v[k])) make_rim(k, g.id(i, j + 1), {g.x(i), g.cross_v[k]}, rim_v[k], rim_v_at[k]);
+      if (!std::isnan(g.cross_h[k])) make_rim(k, g.id(i + 1, j), {g.cross_h[k], g.y(j)}, rim_h[k]);
+      if (!std::isnan(g.cross_v[k])) make_rim(k, g.id(i, j + 1), {g.x(i), g.cross_v[k]}, rim_v[k]);
     }
 
   struct Item {
@@ -673,17 +772,19 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
       poly.clear();
       for (int q = 0; q < 4; ++q) {
         const std::size_t k = g.id(ci[q], cj[q]);
-        if (g.inside[k]) poly.push_back({front[k], back[k], g.x(ci[q]), g.y(cj[q]), uf[k], ub[k]});
+        if (g.inside[k]) poly.push_back({front[k], front[k] + 1, g.x(ci[q]), g.y(cj[q]), uf[k], ub[k]});
         std::uint32_t rv = UINT32_MAX;
-        Vec2 at;
         switch (q) {
-          case 0: rv = rim_h[g.id(i, j)], at = rim_h_at[g.id(i, j)]; break;
-          case 1: rv = rim_v[g.id(i + 1, j)], at = rim_v_at[g.id(i + 1, j)]; break;
-          case 2: rv = rim_h[g.id(i, j + 1)], at = rim_h_at[g.id(i, j + 1)]; break;
-          case 3: rv = rim_v[g.id(i, j)], at = rim_v_at[g.id(i, j)]; break;
+          case 0: rv = rim_h[g.id(i, j)]; break;
+          case 1: rv = rim_v[g.id(i + 1, j)]; break;
+          case 2: rv = rim_h[g.id(i, j + 1)]; break;
+          case 3: rv = rim_v[g.id(i, j)]; break;
         }
         // The two edges at a snapped corner bring its one rim vertex twice: keep it once.
-        if (rv != UINT32_MAX && (poly.empty() || poly.back().f != rv)) poly.push_back({rv, rv, at.x, at.y, 0.0, 0.0});
+        if (rv != UINT32_MAX && (poly.empty() || poly.back().f != rv)) {
+          const Vec3& at = mesh.vertices[rv];  // where the crossing (or the snapped node) is
+          poly.push_back({rv, rv, at[0], at[1], 0.0, 0.0});
+        }
       }
       if (poly.size() > 1 && poly.front().f == poly.back().f) poly.pop_back();
       if (n_in == 4) {  // a whole cell: two triangles
@@ -722,7 +823,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
       }
       fan(poly);
     }
-  if (report) report->solver_iterations = iterations;
+  if (report) report->solver_iterations = iterations, report->relative_residual = residual;
   return mesh;
 }
 

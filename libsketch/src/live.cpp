@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
+#include <system_error>
+#include <tuple>
 
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
@@ -11,6 +14,17 @@ namespace sketch {
 namespace {
 
 constexpr int kTile = 16;
+
+// f on another thread (the machine's other core), its result or exception in the future;
+// where no thread can be started, f runs when the result is asked for.
+template <class F>
+auto beside(F f) -> std::future<decltype(f())> {
+  try {
+    return std::async(std::launch::async, f);
+  } catch (const std::system_error&) {
+    return std::async(std::launch::deferred, f);
+  }
+}
 
 bool same_outline(const std::vector<std::vector<Vec2>>& a, const std::vector<std::vector<Vec2>>& b) {
   if (a.size() != b.size()) return false;
@@ -87,38 +101,61 @@ void LiveModel::set_session(const Session& session) {
 void LiveModel::rebuild_outline(const Session& session) {
   ModelParams p = params_;
   p.shading.enabled = false;
-  Model m = build_model(session, p);  // throws ModelError: the last model stays
+  const CanvasSize c = params_.canvas;
+  // The canvas mask and each pixel's distance to the rim depend on the outline alone: on
+  // the other core while the outline is inflated.
+  std::future<std::pair<Image, Image>> masks;
+  Model m = build_model(session, p, [&](const Silhouette& sil) {
+    masks = beside([parts = sil.parts, c] {
+      Image mask = silhouette_mask(parts, c);
+      Image distance = distance_to_outside(mask);
+      return std::pair(std::move(mask), std::move(distance));
+    });
+  });  // throws ModelError: the last model stays
   model_ = std::move(m);
   has_model_ = true;
   const IndexedMesh& mesh = model_.mesh;
-  base_mesh_ = mesh;  // Eq. 3.4 reads the undisplaced vertex (its height bounds the carving)
   const std::size_t nv = mesh.vertices.size();
+  // Beside: each vertex's triangles, its canvas pixel, the vertices by tile. Here: the
+  // undisplaced vertices (Eq. 3.4 reads them: their height bounds the carving) and normals.
+  auto index = beside([this, &mesh, nv, c] {
+    tri_start_.assign(nv + 1, 0);
+    for (const Triangle& t : mesh.triangles)
+      for (auto v : t) ++tri_start_[v + 1];
+    for (std::size_t i = 0; i < nv; ++i) tri_start_[i + 1] += tri_start_[i];
+    tri_ids_.resize(tri_start_[nv]);
+    std::vector<std::uint32_t> fill(tri_start_.begin(), tri_start_.end() - 1);
+    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
+      for (auto v : mesh.triangles[f]) tri_ids_[fill[v]++] = static_cast<std::uint32_t>(f);
+    vx_.resize(nv), vy_.resize(nv);
+    tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
+    const std::size_t tiles = std::size_t(tiles_x_) * std::size_t(tiles_y_);
+    std::vector<std::uint32_t> tile_of(nv);
+    tile_start_.assign(tiles + 1, 0);
+    for (std::size_t i = 0; i < nv; ++i) {
+      vx_[i] = static_cast<int>(std::floor(mesh.vertices[i][0]));
+      vy_[i] = static_cast<int>(std::floor(c.height - mesh.vertices[i][1]));
+      const int tx = std::clamp(vx_[i] / kTile + 1, 0, tiles_x_ - 1), ty = std::clamp(vy_[i] / kTile + 1, 0, tiles_y_ - 1);
+      tile_of[i] = static_cast<std::uint32_t>(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx));
+      ++tile_start_[tile_of[i] + 1];
+    }
+    for (std::size_t t = 0; t < tiles; ++t) tile_start_[t + 1] += tile_start_[t];
+    tile_ids_.resize(nv);
+    std::vector<std::uint32_t> next(tile_start_.begin(), tile_start_.end() - 1);
+    for (std::size_t i = 0; i < nv; ++i) tile_ids_[next[tile_of[i]]++] = static_cast<std::uint32_t>(i);
+  });
+  base_mesh_.vertices = mesh.vertices;
+  base_mesh_.side = mesh.side;
+  base_mesh_.on_rim = mesh.on_rim;
   offset_.assign(nv, Vec3(0, 0, 0));
-  // Vertex → triangles.
-  tri_start_.assign(nv + 1, 0);
-  for (const Triangle& t : mesh.triangles)
-    for (auto v : t) ++tri_start_[v + 1];
-  for (std::size_t i = 0; i < nv; ++i) tri_start_[i + 1] += tri_start_[i];
-  tri_ids_.resize(tri_start_[nv]);
-  std::vector<std::uint32_t> fill(tri_start_.begin(), tri_start_.end() - 1);
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-    for (auto v : mesh.triangles[f]) tri_ids_[fill[v]++] = static_cast<std::uint32_t>(f);
-  // Each vertex's canvas pixel, and the vertices by tile.
-  const CanvasSize c = params_.canvas;
-  vx_.resize(nv), vy_.resize(nv);
-  tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
-  tiles_.assign(std::size_t(tiles_x_) * tiles_y_, {});
-  for (std::size_t i = 0; i < nv; ++i) {
-    vx_[i] = static_cast<int>(std::floor(mesh.vertices[i][0]));
-    vy_[i] = static_cast<int>(std::floor(c.height - mesh.vertices[i][1]));
-    const int tx = std::clamp(vx_[i] / kTile + 1, 0, tiles_x_ - 1), ty = std::clamp(vy_[i] / kTile + 1, 0, tiles_y_ - 1);
-    tiles_[std::size_t(ty) * tiles_x_ + tx].push_back(static_cast<std::uint32_t>(i));
-  }
-  mask_ = silhouette_mask(model_.parts, c);
-  rim_distance_ = distance_to_outside(mask_);
-  if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = vertex_normals(mesh);
-  // (normals_ and the blank paper's depth follow in reapply_all_ink, which set_session
-  // always calls next.)
+  limited_.assign(nv, 0);
+  normals_ = vertex_normals(mesh);
+  if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
+  undisplaced_ = true;
+  index.get();
+  std::tie(mask_, rim_distance_) = masks.get();
+  // (The blank paper's depth follows in reapply_all_ink, which set_session always calls
+  // next.)
   changes_.all = true;
 }
 
@@ -127,10 +164,15 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   const CanvasSize c = params_.canvas;
   z_blank_ = blank_depth(c, params_.shading.sfs);  // the SFS parameters may have changed alone
   IndexedMesh& mesh = model_.mesh;
-  mesh.vertices = base_mesh_.vertices;
-  offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));
-  limited_.assign(base_mesh_.vertices.size(), 0);
-  dark_ = Image(c.width, c.height, 0.0f);
+  if (!undisplaced_) {
+    mesh.vertices = base_mesh_.vertices;
+    offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));
+    limited_.assign(base_mesh_.vertices.size(), 0);
+  }
+  if (dark_.width == c.width && dark_.height == c.height)
+    std::fill(dark_.pixels.begin(), dark_.pixels.end(), 0.0f);
+  else
+    dark_ = Image(c.width, c.height, 0.0f);
   for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
   inked_ = !strokes.empty();
   model_.shading_strokes = strokes.size();
@@ -138,7 +180,8 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   if (!inked_) {
     model_.canvas = Image{}, model_.height_field = Image{};
     canvas_ = Image{};
-    normals_ = vertex_normals(mesh);
+    if (!undisplaced_) normals_ = vertex_normals(mesh);
+    undisplaced_ = true;
     changes_.all = true;
     return;
   }
@@ -151,6 +194,7 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
 
 // The height field and the displacement from scratch, exactly as build_model makes them.
 void LiveModel::full_height_and_apply() {
+  undisplaced_ = false;
   const CanvasSize c = params_.canvas;
   IndexedMesh& mesh = model_.mesh;
   bool any = false;
@@ -375,9 +419,12 @@ std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
   const int tx0 = std::clamp(r.x0 / kTile + 1 - 1, 0, tiles_x_ - 1), tx1 = std::clamp(r.x1 / kTile + 1 + 1, 0, tiles_x_ - 1);
   const int ty0 = std::clamp(r.y0 / kTile + 1 - 1, 0, tiles_y_ - 1), ty1 = std::clamp(r.y1 / kTile + 1 + 1, 0, tiles_y_ - 1);
   for (int ty = ty0; ty <= ty1; ++ty)
-    for (int tx = tx0; tx <= tx1; ++tx)
-      for (std::uint32_t v : tiles_[std::size_t(ty) * tiles_x_ + tx])
-        if (vx_[v] >= r.x0 && vx_[v] <= r.x1 && vy_[v] >= r.y0 && vy_[v] <= r.y1) out.push_back(v);
+    for (int tx = tx0; tx <= tx1; ++tx) {
+      const std::size_t t = std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx);
+      for (std::uint32_t q = tile_start_[t]; q < tile_start_[t + 1]; ++q)
+        if (const std::uint32_t v = tile_ids_[q]; vx_[v] >= r.x0 && vx_[v] <= r.x1 && vy_[v] >= r.y0 && vy_[v] <= r.y1)
+          out.push_back(v);
+    }
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -386,6 +433,7 @@ std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
 // around them: every vertex of those triangles takes part, the others with the offsets
 // they have.
 void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
+  undisplaced_ = false;
   IndexedMesh& mesh = model_.mesh;
   const CanvasSize c = params_.canvas;
   const std::vector<Vec3>* nn = params_.shading.apply.displace == Displace::normal ? &undisplaced_normals_ : nullptr;

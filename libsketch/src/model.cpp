@@ -58,7 +58,8 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
   return sweep_refusal(sil.loops, axis, params);
 }
 
-Model build_model(const Session& session, const ModelParams& params) {
+Model build_model(const Session& session, const ModelParams& params,
+                  const std::function<void(const Silhouette&)>& on_silhouette) {
   Model model;
   auto t0 = std::chrono::steady_clock::now();
   SilhouetteOptions so;
@@ -69,6 +70,7 @@ Model build_model(const Session& session, const ModelParams& params) {
   model.silhouette = sil.report;
   model.interpretation = describe(sil);
   model.timings.push_back({"silhouette", ms_since(t0)});
+  if (on_silhouette) on_silhouette(sil);
 
   t0 = std::chrono::steady_clock::now();
   model.axis = choose_sweep_axis(sil.loops);

@@ -122,8 +122,35 @@ TEST(InflateGeneral, SolverConvergesInAFewIterations) {
     p.sls_px = h;
     GeneralReport rep;
     inflate_general(sil.loops, p, &rep);
-    EXPECT_GE(rep.solver_iterations, 1u);
     EXPECT_LE(rep.solver_iterations, 15u) << "h = " << h;
+    EXPECT_LE(rep.relative_residual, p.solver_tolerance) << "h = " << h;
+    EXPECT_GT(rep.relative_residual, 0.0) << "h = " << h;
+  }
+}
+
+// The solve stops at a relative residual of 1e-5 (from a full-multigrid guess, with a
+// single-precision preconditioner): every vertex of every gallery outline lies within
+// 1e-4 px of the one a solve to 1e-12 gives — twice the largest difference measured
+// (4.3e-5 px, the disk at SLS 2), and below float32's resolution across the canvas. The
+// hand's slits between the fingers are where a coarse grid sees them least.
+TEST(InflateGeneral, TheFastSolveIsTheConvergedOne) {
+  for (const char* name : {"almond", "fish", "wall", "disk", "hand", "complex"}) {
+    const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + name + ".jsonl");
+    for (double sls : {1.0, 2.0}) {
+      ModelParams p;
+      p.method = InflateMethod::general;
+      p.shading.enabled = false;
+      p.inflate.sls_px = p.inflate.tec_px = sls;
+      const Model fast = build_model(s, p);
+      p.inflate.solver_tolerance = 1e-12;
+      const Model exact = build_model(s, p);
+      ASSERT_EQ(fast.mesh.triangles, exact.mesh.triangles) << name;
+      ASSERT_EQ(fast.mesh.vertices.size(), exact.mesh.vertices.size()) << name;
+      double worst = 0;
+      for (std::size_t i = 0; i < fast.mesh.vertices.size(); ++i)
+        worst = std::max(worst, (fast.mesh.vertices[i] - exact.mesh.vertices[i]).norm());
+      EXPECT_LE(worst, 1e-4) << name << " at SLS " << sls;
+    }
   }
 }
 

@@ -18,8 +18,10 @@ void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
 // For a long-running process that rebuilds models again and again (the viewer): glibc
 // keeps freed blocks of up to 32 MiB in its heap for the next build instead of unmapping
 // them (each fresh mapping is first-touch page faults again: a third of a full-resolution
-// build here), and returns memory to the system only beyond 256 MiB free. The peak stays
-// what it was; nothing grows with the number of builds.
+// build here), and returns memory to the system only beyond 256 MiB free. The huge-page
+// mappings are kept the same way: up to 32 of them and 256 MiB, reused for a buffer as
+// long or up to half as long. The peak stays what it was; nothing grows with the number
+// of builds.
 void keep_freed_memory() noexcept;
 
 template <class T>

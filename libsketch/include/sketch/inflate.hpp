@@ -26,6 +26,9 @@ struct InflateParams {
   double ic = 0.6;            // Inflation Constant (Eq. 3.3): 0 flat, 1 round sections (the thesis's objects, Ch. 4)
   double thickness_px = 2.0;  // slab thickness used when ic == 0
   double raised = 0.5;        // a raised part's height over its parent, relative to its own inflation
+  // The general method's Poisson solve stops at this relative residual: its vertices then
+  // lie within 10⁻⁴ px of the exact discrete solution's (tested on the gallery).
+  double solver_tolerance = 1e-5;
 };
 
 // Polygons are in the mesh frame (x right, y up). Lines perpendicular to the axis of
@@ -38,7 +41,8 @@ IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
                           const InflateParams& params);
 
 struct GeneralReport {
-  std::size_t solver_iterations = 0;  // multigrid-preconditioned CG iterations
+  std::size_t solver_iterations = 0;  // multigrid-preconditioned CG iterations after the full-multigrid guess
+  double relative_residual = 0;       // the largest of the solves' (one per part)
 };
 
 // Any silhouette (issue 8): the loops by the even-odd rule (an outline inside another is a

@@ -80,9 +80,10 @@ class LiveModel {
   std::vector<Vec3> offset_;       // base_mesh_.vertices + offset_ = the displaced vertices
   std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced
   std::vector<Vec3> normals_;
+  bool undisplaced_ = false;       // the mesh is base_mesh_, offset_ and limited_ zero, normals_ its own
   std::vector<std::uint32_t> tri_start_, tri_ids_;  // vertex → incident triangles (CSR)
   std::vector<int> vx_, vy_;       // each vertex's canvas pixel (⌊x⌋, ⌊y⌋)
-  std::vector<std::vector<std::uint32_t>> tiles_;  // vertices by 16-px tile of their pixel
+  std::vector<std::uint32_t> tile_start_, tile_ids_;  // vertices by 16-px tile of their pixel (CSR)
   int tiles_x_ = 0, tiles_y_ = 0;
   std::vector<Vec3> undisplaced_normals_;  // Displace::normal only
   std::vector<std::vector<Vec2>> outline_key_;     // the silhouette strokes the mesh was built from

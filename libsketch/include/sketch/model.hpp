@@ -2,6 +2,7 @@
 // inflated mesh (→ shading → height field → perturbed mesh).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -62,8 +63,11 @@ struct Model {
   std::vector<StageTime> timings;
 };
 
-// Throws ModelError when the session cannot be modelled.
-Model build_model(const Session& session, const ModelParams& params);
+// Throws ModelError when the session cannot be modelled. `on_silhouette`, when given, is
+// called once the silhouette is known and before it is inflated (the live model starts
+// what depends only on the outline beside the inflation).
+Model build_model(const Session& session, const ModelParams& params,
+                  const std::function<void(const Silhouette&)>& on_silhouette = {});
 
 // Why the sweep method cannot model this silhouette (parts other than separate closed
 // outlines, loops that overlap, or what sweep_refusal says), or nullopt.
