@@ -53,11 +53,10 @@ void* huge_page_allocate(std::size_t bytes) {
   if (keeping.load(std::memory_order_relaxed)) {
     Kept& k = kept();
     std::lock_guard lock(k.mutex);
-    // The shortest kept mapping that is long enough, and not more than twice as long.
+    // The shortest kept mapping that is long enough.
     std::size_t best = k.free.size();
     for (std::size_t i = 0; i < k.free.size(); ++i)
-      if (k.free[i].bytes >= need && k.free[i].bytes <= 2 * need && (best == k.free.size() || k.free[i].bytes < k.free[best].bytes))
-        best = i;
+      if (k.free[i].bytes >= need && (best == k.free.size() || k.free[i].bytes < k.free[best].bytes)) best = i;
     if (best < k.free.size() && (k.free[best].bytes == need || k.lent.size() < kKeepMappings)) {
       const Mapping m = k.free[best];
       k.free.erase(k.free.begin() + static_cast<std::ptrdiff_t>(best));

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "sketch/inflate.hpp"
+#include "halves.hpp"
 
 namespace sketch {
 
@@ -126,35 +127,46 @@ struct Grid {
 
   // Pieces of the inside nodes (4-connected, and diagonally through a saddle cell whose
   // centre is inside, as the mesher joins them) and of the outside ones (the other way).
+  // By runs: each row's nodes of equal value are one run; runs join where they touch a run
+  // of the row above, and across each saddle cell the way its centre says (one point test
+  // per saddle).
   std::pair<std::size_t, std::size_t> topology(const Domain& loops) const {
-    std::vector<std::uint8_t> seen(inside.size(), 0);
-    std::size_t pieces = 0, gaps = 0;
-    std::vector<std::size_t> stack;
-    for (std::size_t start = 0; start < inside.size(); ++start) {
-      if (seen[start]) continue;
-      const bool value = inside[start];
-      stack.assign(1, start);
-      seen[start] = 1;
-      while (!stack.empty()) {
-        const std::size_t k = stack.back();
-        stack.pop_back();
-        const int i = static_cast<int>(k % std::size_t(nx)), j = static_cast<int>(k / std::size_t(nx));
-        for (int b = -1; b <= 1; ++b)
-          for (int a = -1; a <= 1; ++a) {
-            if (!a && !b) continue;
-            const int p = i + a, q = j + b;
-            if (p < 0 || q < 0 || p >= nx || q >= ny) continue;
-            const std::size_t m = id(p, q);
-            if (seen[m] || bool(inside[m]) != value) continue;
-            if (a && b) {
-              if (bool(inside[id(p, j)]) == value || bool(inside[id(i, q)]) == value) continue;
-              if (loops.contains({x(i) + 0.5 * h * a, y(j) + 0.5 * h * b}) != value) continue;
-            }
-            seen[m] = 1, stack.push_back(m);
-          }
+    std::vector<std::uint32_t> run(inside.size()), parent;
+    std::vector<std::uint8_t> value;
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t k = id(i, j);
+        if (i == 0 || inside[k] != inside[k - 1]) {
+          parent.push_back(static_cast<std::uint32_t>(parent.size()));
+          value.push_back(inside[k]);
+        }
+        run[k] = static_cast<std::uint32_t>(parent.size() - 1);
       }
-      ++(value ? pieces : gaps);
-    }
+    auto find = [&](std::uint32_t r) {
+      while (parent[r] != r) r = parent[r] = parent[parent[r]];
+      return r;
+    };
+    auto join = [&](std::uint32_t a, std::uint32_t b) {
+      a = find(a), b = find(b);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    };
+    for (int j = 0; j + 1 < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::size_t k = id(i, j), up = id(i, j + 1);
+        if (inside[k] == inside[up] && (i == 0 || run[k - 1] != run[k] || run[up - 1] != run[up])) join(run[k], run[up]);
+        if (i + 1 == nx) continue;
+        // A saddle: diagonal corners equal, the other two the other value.
+        if (inside[k] == inside[up + 1] && inside[k + 1] == inside[up] && inside[k] != inside[k + 1]) {
+          const bool centre = loops.contains({x(i) + 0.5 * h, y(j) + 0.5 * h});
+          if (centre == bool(inside[k]))
+            join(run[k], run[up + 1]);
+          else
+            join(run[k + 1], run[up]);
+        }
+      }
+    std::size_t pieces = 0, gaps = 0;
+    for (std::uint32_t r = 0; r < parent.size(); ++r)
+      if (find(r) == r) ++(value[r] ? pieces : gaps);
     return {pieces, gaps};
   }
 
@@ -290,16 +302,19 @@ struct Level {
   std::size_t unknowns = 0;
   std::vector<float> diag, inv_diag, mask;  // 0 outside
   std::vector<float> x, b, r;               // the V-cycle's solution, right-hand side, residual
+  std::vector<double> exact_diag;           // the finest level's, for the CG
 
-  explicit Level(const Grid& grid)
+  explicit Level(const Grid& grid, bool finest = false)
       : g(&grid), nx(grid.nx), ny(grid.ny), w((grid.nx + 1) / 2 + 2),
         S(std::size_t(w) * std::size_t(grid.ny + 2)), h(grid.h) {
     diag.assign(size(), 0.0f), inv_diag.assign(size(), 0.0f), mask.assign(size(), 0.0f);
     x.assign(size(), 0.0f), b.assign(size(), 0.0f), r.assign(size(), 0.0f);
+    if (finest) exact_diag.assign(size(), 0.0);
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         if (!grid.inside[grid.id(i, j)]) continue;
         const double d = diagonal(i, j);
+        if (finest) exact_diag[at(i, j)] = d;
         diag[at(i, j)] = static_cast<float>(d);
         inv_diag[at(i, j)] = static_cast<float>(1.0 / d);
         mask[at(i, j)] = 1.0f;
@@ -321,10 +336,29 @@ struct Level {
   }
 };
 
-// One colour of red-black Gauss–Seidel.
-void half_sweep(const Level& L, const float* b, float* x, int c) {
+// Rows [j0, j1) of a level's work, or entries [k0, k1) of a vector, for one half. Levels
+// smaller than this are not worth a hand-over: both halves run here, in order.
+constexpr std::size_t kSplitEntries = 1 << 15;
+std::pair<int, int> half_of(int n, int half) { return half == 0 ? std::pair(0, n / 2) : std::pair(n / 2, n); }
+std::pair<std::size_t, std::size_t> half_of(std::size_t n, int half) {
+  return half == 0 ? std::pair(std::size_t(0), n / 2) : std::pair(n / 2, n);
+}
+
+// job(half) for both halves: on the two threads when the level is large enough.
+template <class F>
+void both(Halves& team, std::size_t entries, F&& job) {
+  if (entries >= kSplitEntries && team.two()) {
+    team.run(job);
+  } else {
+    job(0);
+    job(1);
+  }
+}
+
+// One colour of red-black Gauss–Seidel, rows [j0, j1).
+void half_sweep(const Level& L, const float* b, float* x, int c, int j0, int j1) {
   const int n = L.row_length(), w = L.w;
-  for (int j = 0; j < L.ny; ++j) {
+  for (int j = j0; j < j1; ++j) {
     const int q = (c + j) & 1;
     float* __restrict xc = x + L.row(c, j);
     const float* __restrict xo = x + L.row(1 - c, j);
@@ -334,20 +368,14 @@ void half_sweep(const Level& L, const float* b, float* x, int c) {
     for (int m = 0; m < n; ++m) xc[m] = id[m] * (bc[m] + left[m] + right[m] + xo[m - w] + xo[m + w]);
   }
 }
-void sweeps(const Level& L, const float* b, float* x, int count, bool reverse) {
-  for (int s = 0; s < count; ++s) {
-    half_sweep(L, b, x, reverse ? 1 : 0);
-    half_sweep(L, b, x, reverse ? 0 : 1);
-  }
-}
 
-// out = mask · (b − A x), or with b = nullptr out = mask · (A x): one pattern for the
-// multigrid's residual (float) and the CG's operator (double).
+// out = mask · (b − A x), or with b = nullptr out = mask · (A x), rows [j0, j1): one
+// pattern for the multigrid's residual (float) and the CG's operator (double).
 template <class T, class D>
-void stencil(const Level& L, const D* diag, const T* b, const T* x, T* out) {
+void stencil(const Level& L, const D* diag, const T* b, const T* x, T* out, int j0, int j1) {
   const int n = L.row_length(), w = L.w;
   for (int c = 0; c < 2; ++c)
-    for (int j = 0; j < L.ny; ++j) {
+    for (int j = j0; j < j1; ++j) {
       const int q = (c + j) & 1;
       const std::size_t at = L.row(c, j);
       const T* __restrict xc = x + at;
@@ -369,11 +397,12 @@ void stencil(const Level& L, const D* diag, const T* b, const T* x, T* out) {
 // the outline itself), bilinear prolongation P and restriction Pᵀ (which also carries the
 // h² scaling: 4·full weighting), symmetric Gauss–Seidel: a symmetric V-cycle, used as the
 // preconditioner of conjugate gradients, and nested (full multigrid) for its first guess.
-// Single precision: the CG around it carries the accuracy.
+// Single precision: the CG around it carries the accuracy. Each step of the larger
+// levels runs on two threads, by halves of the rows; the result does not depend on it.
 class Multigrid {
  public:
-  Multigrid(const Domain& loops, const Grid& fine) {
-    levels_.push_back(std::make_unique<Level>(fine));
+  Multigrid(const Domain& loops, const Grid& fine, Halves& team) : team_(team) {
+    levels_.push_back(std::make_unique<Level>(fine, true));
     const Grid* f = &fine;
     while (levels_.back()->unknowns > 256 && f->nx > 8 && f->ny > 8) {
       auto c = std::make_unique<Grid>(loops, 2 * f->h, f->x0, f->y0, f->nx / 2 + 2, f->ny / 2 + 2);
@@ -383,15 +412,27 @@ class Multigrid {
       grids_.push_back(std::move(c));
       levels_.push_back(std::move(level));
     }
+    // Scratch rows for each half: as long as the longest any level needs.
+    std::size_t longest = 0;
+    for (const auto& l : levels_) longest = std::max(longest, std::size_t(l->nx) + 2);
+    for (auto& s : scratch_) s.even.resize(longest), s.odd.resize(longest), s.row.resize(longest);
   }
   Level& fine() { return *levels_.front(); }
 
   // z ≈ A⁻¹ r by one V-cycle from zero (r and z in the finest level's layout).
   void precondition(const double* r, double* z) {
     Level& L = fine();
-    for (std::size_t k = 0; k < L.size(); ++k) L.b[k] = static_cast<float>(r[k]);
+    auto to_float = [&](int half) {
+      const auto [k0, k1] = half_of(L.size(), half);
+      for (std::size_t k = k0; k < k1; ++k) L.b[k] = static_cast<float>(r[k]);
+    };
+    both(team_, L.size(), to_float);
     cycle(0, true);
-    for (std::size_t k = 0; k < L.size(); ++k) z[k] = L.x[k];
+    auto to_double = [&](int half) {
+      const auto [k0, k1] = half_of(L.size(), half);
+      for (std::size_t k = k0; k < k1; ++k) z[k] = L.x[k];
+    };
+    both(team_, L.size(), to_double);
   }
 
   // Full multigrid for −Δu = 4: each level's own equation, solved on the coarsest, its
@@ -400,101 +441,153 @@ class Multigrid {
     for (std::size_t l = levels_.size(); l-- > 0;) {
       Level& L = *levels_[l];
       const float rhs = static_cast<float>(4.0 * L.h * L.h);
-      for (std::size_t k = 0; k < L.size(); ++k) L.b[k] = rhs * L.mask[k];
-      if (l + 1 == levels_.size()) {
-        cycle(l, true);
+      const bool coarsest = l + 1 == levels_.size();
+      auto start = [&](int half) {
+        const auto [k0, k1] = half_of(L.size(), half);
+        for (std::size_t k = k0; k < k1; ++k) L.b[k] = rhs * L.mask[k];
+        std::fill(L.x.begin() + std::ptrdiff_t(k0), L.x.begin() + std::ptrdiff_t(k1), 0.0f);
+      };
+      both(team_, L.size(), start);
+      if (coarsest) {
+        cycle(l, false);
         continue;
       }
-      std::fill(L.x.begin(), L.x.end(), 0.0f);
       prolong(l, levels_[l + 1]->x.data(), L.x.data());
       cycle(l, false);
     }
     const Level& L = fine();
-    for (std::size_t k = 0; k < L.size(); ++k) u[k] = L.x[k];
+    auto out = [&](int half) {
+      const auto [k0, k1] = half_of(L.size(), half);
+      for (std::size_t k = k0; k < k1; ++k) u[k] = L.x[k];
+    };
+    both(team_, L.size(), out);
   }
 
  private:
+  void sweeps(Level& L, int count, bool reverse) {
+    for (int s = 0; s < 2 * count; ++s) {
+      const int colour = (s & 1) ^ (reverse ? 1 : 0);
+      auto job = [&](int half) {
+        const auto [j0, j1] = half_of(L.ny, half);
+        half_sweep(L, L.b.data(), L.x.data(), colour, j0, j1);
+      };
+      both(team_, L.size(), job);
+    }
+  }
+
   // One V-cycle on level l for its b, from x = 0 or from its x.
   void cycle(std::size_t l, bool from_zero) {
     Level& L = *levels_[l];
-    float *x = L.x.data(), *b = L.b.data();
-    if (from_zero) std::fill(L.x.begin(), L.x.end(), 0.0f);
+    if (from_zero) {
+      auto zero = [&](int half) {
+        const auto [k0, k1] = half_of(L.size(), half);
+        std::fill(L.x.begin() + std::ptrdiff_t(k0), L.x.begin() + std::ptrdiff_t(k1), 0.0f);
+      };
+      both(team_, L.size(), zero);
+    }
     if (l + 1 == levels_.size()) {
-      sweeps(L, b, x, 40, false);
-      sweeps(L, b, x, 40, true);
+      sweeps(L, 40, false);
+      sweeps(L, 40, true);
       return;
     }
-    sweeps(L, b, x, 2, false);
-    stencil(L, L.diag.data(), b, x, L.r.data());
-    Level& C = *levels_[l + 1];
-    restrict_to(l, L.r.data(), C.b.data());
+    sweeps(L, 2, false);
+    auto residual = [&](int half) {
+      const auto [j0, j1] = half_of(L.ny, half);
+      stencil(L, L.diag.data(), L.b.data(), L.x.data(), L.r.data(), j0, j1);
+    };
+    both(team_, L.size(), residual);
+    restrict_to(l);
     cycle(l + 1, true);
-    prolong(l, C.x.data(), x);
-    sweeps(L, b, x, 2, true);
+    prolong(l, levels_[l + 1]->x.data(), L.x.data());
+    sweeps(L, 2, true);
   }
 
   // Pᵀ: each coarse node gathers its fine node (weight 1), the four beside it (½) and the
   // four diagonal ones (¼) — the transpose of the bilinear prolongation. By fine rows:
-  // the even-i and odd-i nodes of row j are entries of its two colours.
-  void restrict_to(std::size_t l, const float* r, float* bc) const {
-    const Level &F = *levels_[l], &C = *levels_[l + 1];
+  // the even-i and odd-i nodes of row j are entries of its two colours. (Only the coarse
+  // inside nodes are written: elsewhere b is never read.)
+  void restrict_to(std::size_t l) {
+    const Level& F = *levels_[l];
+    Level& C = *levels_[l + 1];
+    const float* r = F.r.data();
     const int w = F.w;
-    even_.assign(std::size_t(w), 0.0f), odd_.assign(std::size_t(w), 0.0f);
-    std::fill(bc, bc + C.size(), 0.0f);
-    for (int J = 0; J < C.ny && 2 * J + 1 <= F.ny; ++J) {
-      // Rows 2J − 1, 2J, 2J + 1 (the first and last may be padding), from entry −1.
-      for (int s = 0; s < 2; ++s) {  // s = 0: even i; 1: odd i
-        float* __restrict out = (s == 0 ? even_ : odd_).data();
-        const float* __restrict r0 = r + F.row((2 * J - 1 + s) & 1, 2 * J - 1) - 1;
-        const float* __restrict r1 = r + F.row((2 * J + s) & 1, 2 * J) - 1;
-        const float* __restrict r2 = r + F.row((2 * J + 1 + s) & 1, 2 * J + 1) - 1;
-        for (int k = 0; k < w; ++k) out[k] = 0.5f * r0[k] + r1[k] + 0.5f * r2[k];
+    const int rows = std::min(C.ny, (F.ny - 1) / 2 + 1);  // 2J + 1 ≤ F.ny
+    auto job = [&](int half) {
+      float* __restrict even = scratch_[half].even.data();
+      float* __restrict odd = scratch_[half].odd.data();
+      const auto [J0, J1] = half_of(rows, half);
+      for (int J = J0; J < J1; ++J) {
+        // Rows 2J − 1, 2J, 2J + 1 (the first and last may be padding), from entry −1.
+        for (int s = 0; s < 2; ++s) {  // s = 0: even i; 1: odd i
+          float* __restrict out = s == 0 ? even : odd;
+          const float* __restrict r0 = r + F.row((2 * J - 1 + s) & 1, 2 * J - 1) - 1;
+          const float* __restrict r1 = r + F.row((2 * J + s) & 1, 2 * J) - 1;
+          const float* __restrict r2 = r + F.row((2 * J + 1 + s) & 1, 2 * J + 1) - 1;
+          for (int k = 0; k < w; ++k) out[k] = 0.5f * r0[k] + r1[k] + 0.5f * r2[k];
+        }
+        // Coarse node I is fine i = 2I: even entry I, odd entries I − 1 and I (+1: padding).
+        for (int I = 0; I < C.nx && I + 2 < w; ++I)
+          C.b[C.at(I, J)] = C.mask[C.at(I, J)] * (even[I + 1] + 0.5f * (odd[I] + odd[I + 1]));
       }
-      // Coarse node I is fine i = 2I: even entry I, odd entries I − 1 and I (+1: padding).
-      for (int I = 0; I < C.nx && I + 2 < w; ++I)
-        bc[C.at(I, J)] = C.mask[C.at(I, J)] * (even_[I + 1] + 0.5f * (odd_[I] + odd_[I + 1]));
-    }
+    };
+    both(team_, F.size(), job);
   }
 
   // P, added into x on the finer level's inside nodes: bilinear from the coarse nodes
   // (0 outside). The coarse rows in natural order first, then each fine row's colours.
-  void prolong(std::size_t l, const float* xc, float* x) const {
+  void prolong(std::size_t l, const float* xc, float* x) {
     const Level &F = *levels_[l], &C = *levels_[l + 1];
     const std::size_t cw = std::size_t(C.nx) + 1;
-    natural_.assign(cw * std::size_t(C.ny), 0.0f);
-    for (int J = 0; J < C.ny; ++J)
-      for (int I = 0; I < C.nx; ++I) natural_[std::size_t(J) * cw + std::size_t(I)] = xc[C.at(I, J)];
-    row_.assign(cw, 0.0f);
-    const int n = F.row_length();
-    for (int j = 0; j < F.ny; ++j) {
-      const float* __restrict c0 = natural_.data() + std::size_t(j >> 1) * cw;
-      const float* __restrict c1 = natural_.data() + std::size_t((j + 1) >> 1) * cw;
-      float* __restrict t = row_.data();
-      for (std::size_t I = 0; I < cw; ++I) t[I] = 0.5f * (c0[I] + c1[I]);
-      for (int c = 0; c < 2; ++c) {
-        const std::size_t at = F.row(c, j);
-        float* __restrict o = x + at;
-        const float* __restrict m = F.mask.data() + at;
-        if (((c + j) & 1) == 0)  // even i = 2k: coarse node k
-          for (int k = 0; k < n; ++k) o[k] += m[k] * t[k];
-        else  // odd i = 2k + 1: between coarse nodes k and k + 1
-          for (int k = 0; k < n && std::size_t(k) + 1 < cw; ++k) o[k] += m[k] * (0.5f * (t[k] + t[k + 1]));
+    natural_.resize(cw * std::size_t(C.ny));
+    auto gather = [&](int half) {
+      const auto [J0, J1] = half_of(C.ny, half);
+      for (int J = J0; J < J1; ++J) {
+        float* row = natural_.data() + std::size_t(J) * cw;
+        for (int I = 0; I < C.nx; ++I) row[I] = xc[C.at(I, J)];
+        row[C.nx] = 0.0f;
       }
-    }
+    };
+    both(team_, F.size(), gather);
+    const int n = F.row_length();
+    auto job = [&](int half) {
+      float* __restrict t = scratch_[half].row.data();
+      const auto [j0, j1] = half_of(F.ny, half);
+      for (int j = j0; j < j1; ++j) {
+        const float* __restrict c0 = natural_.data() + std::size_t(j >> 1) * cw;
+        const float* __restrict c1 = natural_.data() + std::size_t((j + 1) >> 1) * cw;
+        for (std::size_t I = 0; I < cw; ++I) t[I] = 0.5f * (c0[I] + c1[I]);
+        for (int c = 0; c < 2; ++c) {
+          const std::size_t at = F.row(c, j);
+          float* __restrict o = x + at;
+          const float* __restrict m = F.mask.data() + at;
+          if (((c + j) & 1) == 0)  // even i = 2k: coarse node k
+            for (int k = 0; k < n; ++k) o[k] += m[k] * t[k];
+          else  // odd i = 2k + 1: between coarse nodes k and k + 1
+            for (int k = 0; k < n && std::size_t(k) + 1 < cw; ++k) o[k] += m[k] * (0.5f * (t[k] + t[k + 1]));
+        }
+      }
+    };
+    both(team_, F.size(), job);
   }
 
+  Halves& team_;
   std::vector<std::unique_ptr<Grid>> grids_;  // the coarser levels (the finest is the caller's)
   std::vector<std::unique_ptr<Level>> levels_;
-  mutable std::vector<float> even_, odd_, natural_, row_;
+  struct Scratch {
+    std::vector<float> even, odd, row;
+  };
+  Scratch scratch_[2];
+  std::vector<float> natural_;
 };
 
-// Deterministic sums of products: four lanes, always added in the same order.
-double dot(const double* a, const double* b, std::size_t n) {
+// Deterministic sums of products: each half in four lanes, always added in the same
+// order, whether the halves ran on one thread or two.
+double dot_range(const double* a, const double* b, std::size_t k0, std::size_t k1) {
   double s[4] = {0, 0, 0, 0};
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4)
+  std::size_t k = k0;
+  for (; k + 4 <= k1; k += 4)
     for (int q = 0; q < 4; ++q) s[q] += a[k + q] * b[k + q];
-  for (; k < n; ++k) s[0] += a[k] * b[k];
+  for (; k < k1; ++k) s[0] += a[k] * b[k];
   return (s[0] + s[1]) + (s[2] + s[3]);
 }
 
@@ -507,41 +600,70 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
   iterations = 0;
   relative_residual = 0;
   std::vector<double> u(g.inside.size(), 0.0);
-  Multigrid mg(loops, g);
+  std::size_t inside_nodes = 0;
+  for (std::uint8_t v : g.inside) inside_nodes += v;
+  if (inside_nodes == 0) return u;
+  Halves team(2 * inside_nodes >= kSplitEntries);
+  Multigrid mg(loops, g, team);
   Level& L = mg.fine();
-  if (L.unknowns == 0) return u;
   const std::size_t n = L.size();
-  std::vector<double> diag(n, 0.0);
-  for (int j = 0; j < L.ny; ++j)
-    for (int i = 0; i < L.nx; ++i)
-      if (g.inside[g.id(i, j)]) diag[L.at(i, j)] = L.diagonal(i, j);  // exact, not the float
+  const std::vector<double>& diag = L.exact_diag;
   const double rhs = 4.0 * g.h * g.h;
   std::vector<double> x(n, 0.0), r(n, 0.0), z(n, 0.0), p(n, 0.0), ap(n, 0.0);
+  double sums[2][2];  // per half: two sums of products
+  // ap = A·v, and per half the sums v·ap.
+  auto apply = [&](const std::vector<double>& v) {
+    auto job = [&](int half) {
+      const auto [j0, j1] = half_of(L.ny, half);
+      stencil<double, double>(L, diag.data(), nullptr, v.data(), ap.data(), j0, j1);
+    };
+    both(team, n, job);
+  };
+  auto dots = [&](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>* c,
+                  const std::vector<double>* d) {
+    auto job = [&](int half) {
+      const auto [k0, k1] = half_of(n, half);
+      sums[half][0] = dot_range(a.data(), b.data(), k0, k1);
+      sums[half][1] = c ? dot_range(c->data(), d->data(), k0, k1) : 0.0;
+    };
+    both(team, n, job);
+    return std::pair(sums[0][0] + sums[1][0], sums[0][1] + sums[1][1]);
+  };
+  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) { return dots(a, b, nullptr, nullptr).first; };
   mg.first_guess(x.data());
-  stencil<double, double>(L, diag.data(), nullptr, x.data(), ap.data());
+  apply(x);
   for (std::size_t k = 0; k < n; ++k) r[k] = L.mask[k] * rhs - ap[k];
   const double b2 = rhs * rhs * double(L.unknowns);
   const double stop = tolerance * tolerance * b2;
-  double rr = dot(r.data(), r.data(), n);
+  double rr = dot(r, r);
   if (rr > stop) {
     mg.precondition(r.data(), z.data());
     p = z;
-    double rz = dot(r.data(), z.data(), n);
+    double rz = dot(r, z);
     for (std::size_t it = 0; it < 500; ++it) {
-      stencil<double, double>(L, diag.data(), nullptr, p.data(), ap.data());
-      const double pap = dot(p.data(), ap.data(), n);
+      apply(p);
+      const double pap = dot(p, ap);
       if (!(pap > 0) || !(rz > 0)) break;
       const double alpha = rz / pap;
-      for (std::size_t k = 0; k < n; ++k) x[k] += alpha * p[k], r[k] -= alpha * ap[k];
+      auto step = [&](int half) {  // and r·r, as dot_range sums it
+        const auto [k0, k1] = half_of(n, half);
+        for (std::size_t k = k0; k < k1; ++k) x[k] += alpha * p[k], r[k] -= alpha * ap[k];
+        sums[half][0] = dot_range(r.data(), r.data(), k0, k1);
+      };
+      both(team, n, step);
       ++iterations;
-      rr = dot(r.data(), r.data(), n);
+      rr = sums[0][0] + sums[1][0];
       if (rr <= stop) break;
       mg.precondition(r.data(), z.data());
-      const double rz_new = dot(r.data(), z.data(), n);
+      const auto [rz_new, apz] = dots(r, z, &ap, &z);
       // Polak–Ribière: β = z'·(r' − r) / (z·r), and r' − r = −α·Ap.
-      const double beta = -alpha * dot(ap.data(), z.data(), n) / rz;
+      const double beta = -alpha * apz / rz;
       rz = rz_new;
-      for (std::size_t k = 0; k < n; ++k) p[k] = z[k] + beta * p[k];
+      auto direction = [&](int half) {
+        const auto [k0, k1] = half_of(n, half);
+        for (std::size_t k = k0; k < k1; ++k) p[k] = z[k] + beta * p[k];
+      };
+      both(team, n, direction);
     }
   }
   relative_residual = std::sqrt(rr / b2);

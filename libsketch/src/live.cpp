@@ -55,7 +55,7 @@ void LiveModel::warm_up(const ModelParams& params) {
   Session s;
   Stroke st;
   st.device = 1, st.id = 1, st.phase = Phase::silhouette, st.ended = true;
-  const double r = 0.3 * std::min(c.width, c.height);
+  const double r = 0.45 * std::min(c.width, c.height);
   for (int k = 0; k < 200; ++k) {
     Sample smp;
     smp.device = 1, smp.stroke = 1, smp.seq = std::uint64_t(k) + 1, smp.t_us = k * 5000, smp.pressure = 1;
@@ -117,7 +117,7 @@ void LiveModel::rebuild_outline(const Session& session) {
   const IndexedMesh& mesh = model_.mesh;
   const std::size_t nv = mesh.vertices.size();
   // Beside: each vertex's triangles, its canvas pixel, the vertices by tile. Here: the
-  // undisplaced vertices (Eq. 3.4 reads them: their height bounds the carving) and normals.
+  // normals.
   auto index = beside([this, &mesh, nv, c] {
     tri_start_.assign(nv + 1, 0);
     for (const Triangle& t : mesh.triangles)
@@ -144,11 +144,7 @@ void LiveModel::rebuild_outline(const Session& session) {
     std::vector<std::uint32_t> next(tile_start_.begin(), tile_start_.end() - 1);
     for (std::size_t i = 0; i < nv; ++i) tile_ids_[next[tile_of[i]]++] = static_cast<std::uint32_t>(i);
   });
-  base_mesh_.vertices = mesh.vertices;
-  base_mesh_.side = mesh.side;
-  base_mesh_.on_rim = mesh.on_rim;
-  offset_.assign(nv, Vec3(0, 0, 0));
-  limited_.assign(nv, 0);
+  base_ready_ = false;  // copied when the first ink needs it (prepare_displacement)
   normals_ = vertex_normals(mesh);
   if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
   undisplaced_ = true;
@@ -192,8 +188,22 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   changes_.all = true;
 }
 
+// The undisplaced vertices (Eq. 3.4 reads them: their height bounds the carving) and zero
+// offsets, before the first displacement of a new outline's mesh (not at its pen lift).
+void LiveModel::prepare_displacement() {
+  if (base_ready_) return;
+  const IndexedMesh& mesh = model_.mesh;
+  base_mesh_.vertices = mesh.vertices;
+  base_mesh_.side = mesh.side;
+  base_mesh_.on_rim = mesh.on_rim;
+  offset_.assign(mesh.vertices.size(), Vec3(0, 0, 0));
+  limited_.assign(mesh.vertices.size(), 0);
+  base_ready_ = true;
+}
+
 // The height field and the displacement from scratch, exactly as build_model makes them.
 void LiveModel::full_height_and_apply() {
+  prepare_displacement();
   undisplaced_ = false;
   const CanvasSize c = params_.canvas;
   IndexedMesh& mesh = model_.mesh;
@@ -333,6 +343,7 @@ void LiveModel::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
 }
 
 void LiveModel::update_window(Rect changed) {
+  prepare_displacement();
   const CanvasSize c = params_.canvas;
   const int W = c.width;
   for (int y = changed.y0; y <= changed.y1; ++y)
@@ -433,6 +444,7 @@ std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
 // around them: every vertex of those triangles takes part, the others with the offsets
 // they have.
 void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
+  prepare_displacement();
   undisplaced_ = false;
   IndexedMesh& mesh = model_.mesh;
   const CanvasSize c = params_.canvas;

@@ -67,6 +67,7 @@ class LiveModel {
   void reapply_all_ink(const std::vector<InkStroke>& strokes);
   void ink_segment(Vec2 a, Vec2 b, double pa, double pb);
   void update_window(Rect changed);  // canvas → depth → height field → vertices, in a window
+  void prepare_displacement();
   void full_height_and_apply();
   void renormalize();                // sign and peak of the height field from hraw_
   void apply_vertices(const std::vector<std::uint32_t>& ids);
@@ -81,6 +82,7 @@ class LiveModel {
   std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced
   std::vector<Vec3> normals_;
   bool undisplaced_ = false;       // the mesh is base_mesh_, offset_ and limited_ zero, normals_ its own
+  bool base_ready_ = false;        // base_mesh_, offset_ and limited_ are this mesh's
   std::vector<std::uint32_t> tri_start_, tri_ids_;  // vertex → incident triangles (CSR)
   std::vector<int> vx_, vy_;       // each vertex's canvas pixel (⌊x⌋, ⌊y⌋)
   std::vector<std::uint32_t> tile_start_, tile_ids_;  // vertices by 16-px tile of their pixel (CSR)
