@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "sketch/huge_pages.hpp"
@@ -89,6 +90,9 @@ void BM_Live(benchmark::State& state) {
             else live.extend_ink(p, smp.pressure);
             busy_until = start + ms(a, Clock::now());
             shade.push_back(busy_until - t);
+            if (const char* v = std::getenv("BENCH_LIVE_VERBOSE"); v && std::string(v) == "2" && busy_until - t > 16.7)
+              std::fprintf(stderr, "%s shade sample %zu: %.1f ms (waited %.1f)%s, %zu vertices\n", ex.name.c_str(), k,
+                           busy_until - t, start - t, live.last().renormalized ? ", renormalized" : "", live.last().vertices);
           } else {
             waiting.push_back(t);
             if (t < busy_until) continue;  // shown by the next build

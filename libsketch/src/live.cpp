@@ -48,6 +48,14 @@ std::vector<std::vector<Vec2>> outline_key(const Session& s) {
   return key;
 }
 
+using Rect = SfsSolver::Rect;
+bool empty(const Rect& r) { return r.x1 < r.x0 || r.y1 < r.y0; }
+void grow(Rect& r, const Rect& by) {
+  if (empty(by)) return;
+  if (empty(r)) return void(r = by);
+  r.x0 = std::min(r.x0, by.x0), r.y0 = std::min(r.y0, by.y0), r.x1 = std::max(r.x1, by.x1), r.y1 = std::max(r.y1, by.y1);
+}
+
 }  // namespace
 
 void LiveModel::warm_up(const ModelParams& params) {
@@ -214,11 +222,16 @@ void LiveModel::full_height_and_apply() {
   row_peak_.assign(std::size_t(c.height), 0.0);
   model_.canvas = canvas_;
   model_.height_field = Image(c.width, c.height, 0.0f);
+  ink_box_ = depth_box_ = Rect{};
   if (any && params_.shading.sfs.iterations > 0) {
     const Image& z = sfs_.solve(canvas_, params_.shading.sfs);
     signed_sum_ = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      if (canvas_.pixels[i] < 1.0f) signed_sum_ += double(z.pixels[i]) - z_blank_->pixels[i];
+    for (int y = 0; y < c.height; ++y)
+      for (int x = 0; x < c.width; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
+        if (canvas_.pixels[i] < 1.0f) signed_sum_ += double(z.pixels[i]) - z_blank_->pixels[i], grow(ink_box_, {x, y, x, y});
+        if (z.pixels[i] != z_blank_->pixels[i]) grow(depth_box_, {x, y, x, y});
+      }
     renormalize();
   } else {
     sfs_ = SfsSolver{};
@@ -250,23 +263,33 @@ void LiveModel::renormalize() {
   const CanvasSize c = params_.canvas;
   const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, Rect{0, 0, -1, -1});  // the cached depth
   sign_ = signed_sum_ < 0 ? -1.0 : 1.0;
-  for (std::size_t i = 0; i < hraw_.size(); ++i)
-    hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_->pixels[i]));
+  // Outside the depth box the depth is blank paper's: hraw_ and the field stay 0 there.
+  const Rect& d = depth_box_;
   peak_ = 0;
-  for (int y = 0; y < c.height; ++y) {
+  for (int y = d.y0; y <= d.y1; ++y) {
     double m = 0;
-    for (int x = 0; x < c.width; ++x) {
-      const float v = hraw_[std::size_t(y) * c.width + x];
+    for (int x = d.x0; x <= d.x1; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
+      const float v = hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_->pixels[i]));
       if (std::isfinite(v)) m = std::max(m, double(v));
     }
     row_peak_[std::size_t(y)] = m;
     peak_ = std::max(peak_, m);
   }
-  for (std::size_t i = 0; i < hraw_.size(); ++i) {
-    const float v = hraw_[i];
-    model_.height_field.pixels[i] =
-        peak_ > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak_, 0.0, 1.0)) : 0.0f;
-  }
+  rescale_field();
+}
+
+// The height field over the depth box from hraw_ and the peak.
+void LiveModel::rescale_field() {
+  const CanvasSize c = params_.canvas;
+  const Rect& d = depth_box_;
+  for (int y = d.y0; y <= d.y1; ++y)
+    for (int x = d.x0; x <= d.x1; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
+      const float v = hraw_[i];
+      model_.height_field.pixels[i] =
+          peak_ > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak_, 0.0, 1.0)) : 0.0f;
+    }
 }
 
 void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
@@ -280,6 +303,10 @@ void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
     hraw_.assign(canvas_.pixels.size(), 0.0f);
     row_peak_.assign(std::size_t(c.height), 0.0);
     signed_sum_ = 0, sign_ = 1, peak_ = 0;
+    // Blank paper's solve goes on where the ink falls (a copy of its state, not a solve
+    // of the whole canvas).
+    sfs_ = *blank_solver(c, params_.shading.sfs);
+    ink_box_ = depth_box_ = Rect{};
   }
   before_ = dark_;
   stroke_ink_ = Image(c.width, c.height, 0.0f);
@@ -352,43 +379,42 @@ void LiveModel::update_window(Rect changed) {
   Rect t;
   const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, changed, &t);
   stats_.pixels = std::size_t(t.x1 - t.x0 + 1) * std::size_t(t.y1 - t.y0 + 1);
-  // The sum over all inked pixels, recomputed in index order where the window lies (the
-  // sign is all it decides, as in height_field).
+  grow(ink_box_, changed);  // (where the canvas is inked, and more where ink was erased)
+  grow(depth_box_, t);      // (where the depth differs from blank paper's)
+  // The sum over all inked pixels in index order, as height_field makes it (the sign is all
+  // it decides): over the box of the ink.
   double sum = 0;
-  for (std::size_t i = 0; i < canvas_.pixels.size(); ++i)
-    if (canvas_.pixels[i] < 1.0f) sum += double(z.pixels[i]) - z_blank_->pixels[i];
+  for (int y = ink_box_.y0; y <= ink_box_.y1; ++y)
+    for (int x = ink_box_.x0; x <= ink_box_.x1; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(W) + std::size_t(x);
+      if (canvas_.pixels[i] < 1.0f) sum += double(z.pixels[i]) - z_blank_->pixels[i];
+    }
   signed_sum_ = sum;
   const double new_sign = signed_sum_ < 0 ? -1.0 : 1.0;
   std::vector<std::uint32_t> ids;
+  const Rect& d = depth_box_;
   if (new_sign != sign_ || !inked_) {
     inked_ = true;
     renormalize();
     stats_.renormalized = true;
   } else {
-    for (int y = t.y0; y <= t.y1; ++y)
+    for (int y = t.y0; y <= t.y1; ++y) {
       for (int x = t.x0; x <= t.x1; ++x) {
         const std::size_t i = std::size_t(y) * W + x;
         hraw_[i] = static_cast<float>(sign_ * (double(z.pixels[i]) - z_blank_->pixels[i]));
       }
-    double peak = 0;
-    for (int y = 0; y < c.height; ++y) {
-      if (y >= t.y0 && y <= t.y1) {
-        double m = 0;
-        for (int x = 0; x < W; ++x) {
-          const float v = hraw_[std::size_t(y) * W + x];
-          if (std::isfinite(v)) m = std::max(m, double(v));
-        }
-        row_peak_[std::size_t(y)] = m;
+      double m = 0;
+      for (int x = d.x0; x <= d.x1; ++x) {
+        const float v = hraw_[std::size_t(y) * W + x];
+        if (std::isfinite(v)) m = std::max(m, double(v));
       }
-      peak = std::max(peak, row_peak_[std::size_t(y)]);
+      row_peak_[std::size_t(y)] = m;
     }
+    double peak = 0;
+    for (int y = d.y0; y <= d.y1; ++y) peak = std::max(peak, row_peak_[std::size_t(y)]);
     if (peak != peak_) {
       peak_ = peak;
-      for (std::size_t i = 0; i < hraw_.size(); ++i) {
-        const float v = hraw_[i];
-        model_.height_field.pixels[i] =
-            peak_ > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak_, 0.0, 1.0)) : 0.0f;
-      }
+      rescale_field();
       stats_.renormalized = true;
     } else {
       for (int y = t.y0; y <= t.y1; ++y)
@@ -401,22 +427,9 @@ void LiveModel::update_window(Rect changed) {
     }
   }
   if (stats_.renormalized) {
-    // The field's scale moved: every vertex that is displaced, or may now be.
-    for (std::size_t i = 0; i < offset_.size(); ++i)
-      if (offset_[i] != Vec3(0, 0, 0)) ids.push_back(static_cast<std::uint32_t>(i));
-    auto more = vertices_over({t.x0 - 1, t.y0 - 1, t.x1 + 1, t.y1 + 1});
-    ids.insert(ids.end(), more.begin(), more.end());
-    // Any vertex over a positive height (a renormalization can only scale positive heights).
-    for (std::size_t i = 0; i < offset_.size(); ++i) {
-      const int x = vx_[i], y = vy_[i];
-      bool pos = false;
-      for (int dy = -1; dy <= 1 && !pos; ++dy)
-        for (int dx = -1; dx <= 1 && !pos; ++dx) {
-          const int px = x + dx, py = y + dy;
-          pos = px >= 0 && py >= 0 && px < W && py < c.height && model_.height_field.at(px, py) > 0;
-        }
-      if (pos) ids.push_back(static_cast<std::uint32_t>(i));
-    }
+    // The field's scale or sign moved: every vertex that is displaced or may now be, all of
+    // them over the depth box (the field is 0 outside it, and so are their offsets).
+    ids = vertices_over({d.x0 - 1, d.y0 - 1, d.x1 + 1, d.y1 + 1});
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   } else {

@@ -70,6 +70,7 @@ class LiveModel {
   void prepare_displacement();
   void full_height_and_apply();
   void renormalize();                // sign and peak of the height field from hraw_
+  void rescale_field();              // the field over the depth box from hraw_ and the peak
   void apply_vertices(const std::vector<std::uint32_t>& ids);
   void update_normals(const std::vector<std::uint32_t>& moved);
   std::vector<std::uint32_t> vertices_over(Rect r) const;
@@ -97,6 +98,7 @@ class LiveModel {
   std::vector<float> hraw_;           // sign · (Z − Z_blank) per pixel, as height_field makes it
   std::vector<double> row_peak_;      // the largest finite hraw_ of each row
   double signed_sum_ = 0, sign_ = 1, peak_ = 0;
+  Rect ink_box_, depth_box_;          // where the canvas is inked; where the depth is not blank paper's
   bool inked_ = false;
   std::optional<InkStroke> current_;
   Changes changes_;

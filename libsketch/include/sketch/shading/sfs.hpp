@@ -58,6 +58,7 @@ class SfsSolver {
     int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
   };
   const Image& solve_window(const Image& brightness, const SfsParams& params, Rect changed, Rect* rewritten = nullptr);
+  const Image& depth() const { return out_; }  // the last solve's
 
  private:
   template <class T>
