@@ -8,7 +8,10 @@
 //               rebuilt from everything drawn so far, samples that arrive meanwhile shown
 //               by the next build (as the viewer coalesces them per frame);
 //   lift_*    — an outline stroke's pen lift: the full-resolution model (SLS 1) with the
-//               ink already drawn (LiveModel::set_session).
+//               ink already drawn (LiveModel::set_session);
+//   edit_*    — after the whole session: undo of the last stroke, redo, and a change of
+//               the brush, the carving depth, the light and IC, each the model of the
+//               whole drawing again (set_params, set_session on the same LiveModel).
 // Counters: p50, p99 and max per kind, over every sample of every gallery example.
 #include <benchmark/benchmark.h>
 
@@ -53,9 +56,9 @@ double percentile(std::vector<double> v, double p) {
 void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
   bool warm = false;
-  std::vector<double> shade, outline, lift;
+  std::vector<double> shade, outline, lift, edit;
   for (auto _ : state) {
-    shade.clear(), outline.clear(), lift.clear();
+    shade.clear(), outline.clear(), lift.clear(), edit.clear();
     for (const Example& ex : gallery()) {
       const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + ex.name + ".jsonl");
       ModelParams full;
@@ -120,6 +123,32 @@ void BM_Live(benchmark::State& state) {
           if (std::getenv("BENCH_LIVE_VERBOSE")) std::fprintf(stderr, "%s lift %.1f ms (waited %.1f)\n", ex.name.c_str(), busy_until - t, start - t);
         }
       }
+      // The edits, each timed alone.
+      auto timed = [&](const char* what, const ModelParams& p, const Session& session) {
+        const auto a = Clock::now();
+        live.set_params(p);
+        try {
+          live.set_session(session);
+        } catch (const ModelError&) {
+          return;  // nothing left to model (the undo took the only outline): the viewer clears
+        }
+        edit.push_back(ms(a, Clock::now()));
+        if (std::getenv("BENCH_LIVE_VERBOSE")) std::fprintf(stderr, "%s %s %.1f ms\n", ex.name.c_str(), what, edit.back());
+      };
+      Session undone = s;
+      if (!undone.strokes.empty()) undone.strokes.pop_back();
+      timed("undo", full, undone);
+      timed("redo", full, s);
+      ModelParams brush = full, depth = full, light = full, ic = full;
+      brush.shading.brush.radius_px *= 1.5;
+      depth.shading.apply.depth_px *= 1.5;
+      light.shading.sfs.light.x += 0.2;
+      ic.inflate.ic = ex.ic > 0 ? ex.ic + 0.1 : 0.0;
+      if (ex.ic == 0) ic.inflate.thickness_px = 1.5 * full.inflate.thickness_px;
+      timed("brush", brush, s);
+      timed("depth", depth, s);
+      timed("light", light, s);
+      timed("ic", ic, s);
     }
   }
   state.counters["shade_p50_ms"] = percentile(shade, 0.5);
@@ -131,9 +160,13 @@ void BM_Live(benchmark::State& state) {
   state.counters["lift_p50_ms"] = percentile(lift, 0.5);
   state.counters["lift_p99_ms"] = percentile(lift, 0.99);
   state.counters["lift_max_ms"] = percentile(lift, 1.0);
+  state.counters["edit_p50_ms"] = percentile(edit, 0.5);
+  state.counters["edit_p99_ms"] = percentile(edit, 0.99);
+  state.counters["edit_max_ms"] = percentile(edit, 1.0);
   state.counters["shade_samples"] = static_cast<double>(shade.size());
   state.counters["outline_samples"] = static_cast<double>(outline.size());
   state.counters["lifts"] = static_cast<double>(lift.size());
+  state.counters["edits"] = static_cast<double>(edit.size());
 }
 
 }  // namespace

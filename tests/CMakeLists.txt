@@ -28,6 +28,7 @@ sketch_test(libsketch_tests
   libsketch/inflate_general_test.cpp
   libsketch/drawings_test.cpp
   libsketch/live_test.cpp
+  libsketch/huge_pages_test.cpp
   libsketch/trimesh_test.cpp)
 
 sketch_test(shading_tests

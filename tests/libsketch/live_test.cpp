@@ -88,3 +88,47 @@ TEST(LiveModel, ShadingParameterChangeEqualsRebuild) {
   live.set_session(s);
   expect_same(live.model(), build_model(s, p), "after the light, sweeps and depth changed");
 }
+
+// The boxes the live model keeps (where the canvas is inked, where the depth differs from
+// blank paper's) and its start from blank paper's solve: an eraser across earlier ink
+// (the field's peak falls: a renormalization), ink again, then all ink undone and a first
+// stroke on blank paper again — each equal to build_model of the same session.
+TEST(LiveModel, EraserAndInkOnBlankPaperAgainEqualRebuild) {
+  const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/almond.jsonl");
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 3;
+  std::vector<const Stroke*> ink;
+  std::uint64_t last_id = 0;
+  for (const Stroke& st : s.strokes) {
+    if (st.phase == Phase::shading) ink.push_back(&st);
+    last_id = std::max<std::uint64_t>(last_id, st.id);
+  }
+  ASSERT_GE(ink.size(), 3u);
+  Session e = prefix(s, 2);
+  Stroke eraser = *ink[0];
+  eraser.tool = Tool::eraser, eraser.id = static_cast<decltype(eraser.id)>(last_id + 1);
+  for (Sample& smp : eraser.samples) smp.stroke = eraser.id;
+  e.strokes.push_back(eraser);
+  e.strokes.push_back(*ink[2]);
+
+  LiveModel live(p);
+  live.set_session(prefix(e, 0));
+  const auto strokes = shading_strokes(e, p.canvas);
+  ASSERT_EQ(strokes.size(), 4u);
+  ASSERT_TRUE(strokes[2].eraser);
+  for (std::size_t k = 0; k < strokes.size(); ++k) {
+    const InkStroke& st = strokes[k];
+    live.begin_ink(st.eraser, st.points[0], st.pressure[0]);
+    for (std::size_t i = 1; i < st.points.size(); ++i) live.extend_ink(st.points[i], st.pressure[i]);
+    live.end_ink();
+    expect_same(live.model(), build_model(prefix(e, k + 1), p), "after stroke " + std::to_string(k + 1));
+    if (::testing::Test::HasFatalFailure()) return;
+  }
+  live.set_session(prefix(e, 0));
+  expect_same(live.model(), build_model(prefix(e, 0), p), "all ink undone");
+  const InkStroke& first = strokes[0];
+  live.begin_ink(false, first.points[0], first.pressure[0]);
+  for (std::size_t i = 1; i < first.points.size(); ++i) live.extend_ink(first.points[i], first.pressure[i]);
+  live.end_ink();
+  expect_same(live.model(), build_model(prefix(e, 1), p), "a first stroke on blank paper again");
+}
