@@ -120,7 +120,11 @@ void BM_Live(benchmark::State& state) {
           live.set_session(so_far);
           busy_until = start + ms(a, Clock::now());
           lift.push_back(busy_until - t);
-          if (std::getenv("BENCH_LIVE_VERBOSE")) std::fprintf(stderr, "%s lift %.1f ms (waited %.1f)\n", ex.name.c_str(), busy_until - t, start - t);
+          if (std::getenv("BENCH_LIVE_VERBOSE")) {
+            std::fprintf(stderr, "%s lift %.1f ms (waited %.1f):", ex.name.c_str(), busy_until - t, start - t);
+            for (const StageTime& st : live.last().outline) std::fprintf(stderr, " %s %.1f", st.stage.c_str(), st.ms);
+            std::fprintf(stderr, "\n");
+          }
         }
       }
       // The edits, each timed alone.

@@ -98,6 +98,9 @@ void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
 void keep_freed_memory() noexcept {
   ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
   ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // One heap for every thread: a build's helper threads are new each time, and with an
+  // arena of their own they would find none of the blocks the last build freed.
+  ::mallopt(M_ARENA_MAX, 1);
   keeping.store(true, std::memory_order_relaxed);
 }
 

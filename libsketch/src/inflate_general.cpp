@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -419,21 +420,9 @@ class Multigrid {
   }
   Level& fine() { return *levels_.front(); }
 
-  // z ≈ A⁻¹ r by one V-cycle from zero (r and z in the finest level's layout).
-  void precondition(const double* r, double* z) {
-    Level& L = fine();
-    auto to_float = [&](int half) {
-      const auto [k0, k1] = half_of(L.size(), half);
-      for (std::size_t k = k0; k < k1; ++k) L.b[k] = static_cast<float>(r[k]);
-    };
-    both(team_, L.size(), to_float);
-    cycle(0, true);
-    auto to_double = [&](int half) {
-      const auto [k0, k1] = half_of(L.size(), half);
-      for (std::size_t k = k0; k < k1; ++k) z[k] = L.x[k];
-    };
-    both(team_, L.size(), to_double);
-  }
+  // z ≈ A⁻¹ r by one V-cycle from zero: r in the finest level's b (in single precision),
+  // z in its x.
+  void precondition() { cycle(0, true); }
 
   // Full multigrid for −Δu = 4: each level's own equation, solved on the coarsest, its
   // solution interpolated to the next finer level as the start of one V-cycle there.
@@ -609,53 +598,79 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
   const std::size_t n = L.size();
   const std::vector<double>& diag = L.exact_diag;
   const double rhs = 4.0 * g.h * g.h;
-  std::vector<double> x(n, 0.0), r(n, 0.0), z(n, 0.0), p(n, 0.0), ap(n, 0.0);
+  // The CG's vectors in double; the preconditioned residual z is the multigrid's own x
+  // (single precision), and r goes to its b in the same pass that updates r.
+  std::vector<double> x(n, 0.0), r(n, 0.0), p(n, 0.0), ap(n, 0.0);
+  const float* z = L.x.data();
+  float* r_single = L.b.data();
   double sums[2][2];  // per half: two sums of products
-  // ap = A·v, and per half the sums v·ap.
-  auto apply = [&](const std::vector<double>& v) {
+  auto apply = [&](const std::vector<double>& v) {  // ap = A·v
     auto job = [&](int half) {
       const auto [j0, j1] = half_of(L.ny, half);
       stencil<double, double>(L, diag.data(), nullptr, v.data(), ap.data(), j0, j1);
     };
     both(team, n, job);
   };
-  auto dots = [&](const std::vector<double>& a, const std::vector<double>& b, const std::vector<double>* c,
-                  const std::vector<double>* d) {
-    auto job = [&](int half) {
-      const auto [k0, k1] = half_of(n, half);
-      sums[half][0] = dot_range(a.data(), b.data(), k0, k1);
-      sums[half][1] = c ? dot_range(c->data(), d->data(), k0, k1) : 0.0;
-    };
-    both(team, n, job);
-    return std::pair(sums[0][0] + sums[1][0], sums[0][1] + sums[1][1]);
-  };
-  auto dot = [&](const std::vector<double>& a, const std::vector<double>& b) { return dots(a, b, nullptr, nullptr).first; };
+  auto total = [&](int which) { return sums[0][which] + sums[1][which]; };
   mg.first_guess(x.data());
   apply(x);
-  for (std::size_t k = 0; k < n; ++k) r[k] = L.mask[k] * rhs - ap[k];
+  auto start = [&](int half) {
+    const auto [k0, k1] = half_of(n, half);
+    for (std::size_t k = k0; k < k1; ++k) r[k] = L.mask[k] * rhs - ap[k], r_single[k] = static_cast<float>(r[k]);
+    sums[half][0] = dot_range(r.data(), r.data(), k0, k1);
+  };
+  both(team, n, start);
   const double b2 = rhs * rhs * double(L.unknowns);
   const double stop = tolerance * tolerance * b2;
-  double rr = dot(r, r);
+  double rr = total(0);
   if (rr > stop) {
-    mg.precondition(r.data(), z.data());
-    p = z;
-    double rz = dot(r, z);
+    mg.precondition();
+    auto first = [&](int half) {  // p = z, and r·z
+      const auto [k0, k1] = half_of(n, half);
+      double s[4] = {0, 0, 0, 0};
+      std::size_t k = k0;
+      for (; k + 4 <= k1; k += 4)
+        for (int q = 0; q < 4; ++q) p[k + q] = z[k + q], s[q] += r[k + q] * double(z[k + q]);
+      for (; k < k1; ++k) p[k] = z[k], s[0] += r[k] * double(z[k]);
+      sums[half][0] = (s[0] + s[1]) + (s[2] + s[3]);
+    };
+    both(team, n, first);
+    double rz = total(0);
     for (std::size_t it = 0; it < 500; ++it) {
       apply(p);
-      const double pap = dot(p, ap);
+      auto curvature = [&](int half) {
+        const auto [k0, k1] = half_of(n, half);
+        sums[half][0] = dot_range(p.data(), ap.data(), k0, k1);
+      };
+      both(team, n, curvature);
+      const double pap = total(0);
       if (!(pap > 0) || !(rz > 0)) break;
       const double alpha = rz / pap;
-      auto step = [&](int half) {  // and r·r, as dot_range sums it
+      auto step = [&](int half) {  // x, r, r·r, and r for the preconditioner
         const auto [k0, k1] = half_of(n, half);
-        for (std::size_t k = k0; k < k1; ++k) x[k] += alpha * p[k], r[k] -= alpha * ap[k];
+        for (std::size_t k = k0; k < k1; ++k) {
+          x[k] += alpha * p[k], r[k] -= alpha * ap[k];
+          r_single[k] = static_cast<float>(r[k]);
+        }
         sums[half][0] = dot_range(r.data(), r.data(), k0, k1);
       };
       both(team, n, step);
       ++iterations;
-      rr = sums[0][0] + sums[1][0];
+      rr = total(0);
       if (rr <= stop) break;
-      mg.precondition(r.data(), z.data());
-      const auto [rz_new, apz] = dots(r, z, &ap, &z);
+      mg.precondition();
+      auto products = [&](int half) {  // r·z and Ap·z
+        const auto [k0, k1] = half_of(n, half);
+        double s[4] = {0, 0, 0, 0}, t[4] = {0, 0, 0, 0};
+        std::size_t k = k0;
+        for (; k + 4 <= k1; k += 4)
+          for (int q = 0; q < 4; ++q) s[q] += r[k + q] * double(z[k + q]), t[q] += ap[k + q] * double(z[k + q]);
+        for (; k < k1; ++k) s[0] += r[k] * double(z[k]), t[0] += ap[k] * double(z[k]);
+        sums[half][0] = (s[0] + s[1]) + (s[2] + s[3]);
+        sums[half][1] = (t[0] + t[1]) + (t[2] + t[3]);
+      };
+      both(team, n, products);
+      const double rz_new = total(0), apz = total(1);
       // Polak–Ribière: β = z'·(r' − r) / (z·r), and r' − r = −α·Ap.
       const double beta = -alpha * apz / rz;
       rz = rz_new;
@@ -720,7 +735,12 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   }
   if (domain.add.empty()) throw ModelError("the silhouette is only holes");
 
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
+  auto t0 = Clock::now();
   const Grid g(domain, p.sls_px);
+  const double grid_ms = since(t0);
+  t0 = Clock::now();
   const std::size_t N = g.inside.size();
   std::size_t iterations = 0;
   double residual = 0;
@@ -831,6 +851,8 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     }
   }
 
+  const double solve_ms = since(t0);
+  t0 = Clock::now();
   IndexedMesh mesh;
   const double r_slab = 0.5 * p.thickness_px;
   auto height = [&](double uu) {
@@ -945,7 +967,10 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
       }
       fan(poly);
     }
-  if (report) report->solver_iterations = iterations, report->relative_residual = residual;
+  if (report) {
+    report->solver_iterations = iterations, report->relative_residual = residual;
+    report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->mesh_ms = since(t0);
+  }
   return mesh;
 }
 

@@ -1,6 +1,7 @@
 #include "sketch/live.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <future>
 #include <system_error>
@@ -113,6 +114,8 @@ void LiveModel::rebuild_outline(const Session& session) {
   // The canvas mask and each pixel's distance to the rim depend on the outline alone: on
   // the other core while the outline is inflated.
   std::future<std::pair<Image, Image>> masks;
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
   Model m = build_model(session, p, [&](const Silhouette& sil) {
     masks = beside([parts = sil.parts, c] {
       Image mask = silhouette_mask(parts, c);
@@ -120,6 +123,8 @@ void LiveModel::rebuild_outline(const Session& session) {
       return std::pair(std::move(mask), std::move(distance));
     });
   });  // throws ModelError: the last model stays
+  stats_.outline = m.timings;
+  auto t = Clock::now();
   model_ = std::move(m);
   has_model_ = true;
   const IndexedMesh& mesh = model_.mesh;
@@ -156,8 +161,13 @@ void LiveModel::rebuild_outline(const Session& session) {
   normals_ = vertex_normals(mesh);
   if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
   undisplaced_ = true;
+  stats_.outline.push_back({"normals", since(t)});
+  t = Clock::now();
   index.get();
+  stats_.outline.push_back({"index (waited)", since(t)});
+  t = Clock::now();
   std::tie(mask_, rim_distance_) = masks.get();
+  stats_.outline.push_back({"masks (waited)", since(t)});
   // (The blank paper's depth follows in reapply_all_ink, which set_session always calls
   // next.)
   changes_.all = true;

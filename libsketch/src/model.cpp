@@ -80,7 +80,11 @@ Model build_model(const Session& session, const ModelParams& params,
     model.mesh = inflate_sweep(sil.loops, model.axis, params.inflate);
   } else {
     model.method_used = InflateMethod::general;
-    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate);
+    GeneralReport report;
+    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report);
+    model.timings.push_back({"grid", report.grid_ms});
+    model.timings.push_back({"solve", report.solve_ms});
+    model.timings.push_back({"mesh", report.mesh_ms});
   }
   model.timings.push_back({"inflate", ms_since(t0)});
   model.loops = std::move(sil.loops);

@@ -58,6 +58,7 @@ class LiveModel {
   struct Stats {
     std::size_t pixels = 0, vertices = 0;  // recomputed by the last sample
     bool renormalized = false;              // the height field's scale moved: every inked vertex redone
+    std::vector<StageTime> outline;         // the last outline rebuild's stages (build_model's, then ours)
   };
   const Stats& last() const { return stats_; }
 
