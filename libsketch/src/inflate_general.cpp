@@ -19,6 +19,12 @@ namespace sketch {
 
 namespace {
 
+// The grid's and the solver's arrays are megabytes each and written once per build: huge
+// pages (one fault per 2 MiB instead of 512, sketch/huge_pages.hpp), kept for the next
+// build in the viewer.
+template <class T>
+using SolverVector = std::vector<T, HugePageAllocator<T>>;
+
 constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 constexpr double kSnap = 0.2;  // nodes closer to the outline than this many spacings snap onto it
 
@@ -28,12 +34,12 @@ struct Grid {
   double x0 = 0, y0 = 0, h = 1;
   int nx = 0, ny = 0;
   std::vector<std::uint8_t> inside;  // nx*ny
-  std::vector<double> cross_h;       // edge (i,j)-(i+1,j): x of the crossing, NaN if none
-  std::vector<double> cross_v;       // edge (i,j)-(i,j+1): y of the crossing
+  SolverVector<double> cross_h;      // edge (i,j)-(i+1,j): x of the crossing, NaN if none
+  SolverVector<double> cross_v;      // edge (i,j)-(i,j+1): y of the crossing
   // Nodes within kSnap·h of the outline, snapped onto it: outside, with one rim vertex at
   // `snap` (the nearest crossing on their edges, a point of the outline) standing for
   // every crossing on their edges. NaN x when the node is not snapped.
-  std::vector<Vec2> snap;
+  SolverVector<Vec2> snap;
 
   std::size_t id(int i, int j) const { return std::size_t(j) * nx + i; }
   double x(int i) const { return x0 + i * h; }
@@ -183,7 +189,7 @@ struct Grid {
   bool snap_to_outline(const Domain& loops, bool strict) {
     const double lim = kSnap * h;
     const std::size_t n = inside.size();
-    std::vector<Vec2> nearest(n, Vec2{kNone, kNone});
+    SolverVector<Vec2> nearest(n, Vec2{kNone, kNone});
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         double best = lim;
@@ -301,9 +307,9 @@ struct Level {
   std::size_t S = 0;   // one colour's padded size, w · (ny + 2)
   double h = 1;
   std::size_t unknowns = 0;
-  std::vector<float> diag, inv_diag, mask;  // 0 outside
-  std::vector<float> x, b, r;               // the V-cycle's solution, right-hand side, residual
-  std::vector<double> exact_diag;           // the finest level's, for the CG
+  SolverVector<float> diag, inv_diag, mask;  // 0 outside
+  SolverVector<float> x, b, r;               // the V-cycle's solution, right-hand side, residual
+  SolverVector<double> exact_diag;           // the finest level's, for the CG
 
   explicit Level(const Grid& grid, bool finest = false)
       : g(&grid), nx(grid.nx), ny(grid.ny), w((grid.nx + 1) / 2 + 2),
@@ -596,15 +602,15 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
   Multigrid mg(loops, g, team);
   Level& L = mg.fine();
   const std::size_t n = L.size();
-  const std::vector<double>& diag = L.exact_diag;
+  const SolverVector<double>& diag = L.exact_diag;
   const double rhs = 4.0 * g.h * g.h;
   // The CG's vectors in double; the preconditioned residual z is the multigrid's own x
   // (single precision), and r goes to its b in the same pass that updates r.
-  std::vector<double> x(n, 0.0), r(n, 0.0), p(n, 0.0), ap(n, 0.0);
+  SolverVector<double> x(n, 0.0), r(n, 0.0), p(n, 0.0), ap(n, 0.0);
   const float* z = L.x.data();
   float* r_single = L.b.data();
   double sums[2][2];  // per half: two sums of products
-  auto apply = [&](const std::vector<double>& v) {  // ap = A·v
+  auto apply = [&](const SolverVector<double>& v) {  // ap = A·v
     auto job = [&](int half) {
       const auto [j0, j1] = half_of(L.ny, half);
       stencil<double, double>(L, diag.data(), nullptr, v.data(), ap.data(), j0, j1);
