@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <nlohmann/json.hpp>
 
@@ -56,6 +57,7 @@ double percentile(std::vector<double> v, double p) {
 void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
   bool warm = false;
+  std::unique_ptr<LiveModel> kept;
   std::vector<double> shade, outline, lift, edit;
   for (auto _ : state) {
     shade.clear(), outline.clear(), lift.clear(), edit.clear();
@@ -69,7 +71,10 @@ void BM_Live(benchmark::State& state) {
       preview.close_last = true;
       preview.shading.enabled = false;
       if (!warm) LiveModel::warm_up(full), warm = true;  // as the viewer does at start
-      LiveModel live(full);
+      // One live model for every drawing, as the viewer keeps it (its buffers stay).
+      if (!kept) kept = std::make_unique<LiveModel>(full);
+      LiveModel& live = *kept;
+      live.set_params(full);
       Session so_far = s;
       so_far.strokes.clear();
       double busy_until = -1e300;  // virtual ms

@@ -539,6 +539,9 @@ class App {
         if (b.strokes != doc_.strokes().size()) rebuild_ = true;  // the drawing moved on meanwhile
       } else {
         error_ = b.error;
+        // The drawing cannot be modelled: the last model stays (set_session leaves it as
+        // it was when the outline fails).
+        if (b.live && b.live->has_model()) live_ = std::move(b.live);
       }
     }
     if (rebuild_ && !full_.valid() && !doc_.drawing()) launch_full();
@@ -592,12 +595,17 @@ class App {
       ink_dirty_ = true;
       return;
     }
-    full_ = std::async(std::launch::async, [s, p = params_, n]() -> FullBuild {
+    // The model on screen goes with the build (the renderer keeps drawing what it was
+    // given): its buffers are warm, and what did not change is kept — the outline's mesh
+    // when only ink, undo of ink or a shading parameter changed.
+    std::unique_ptr<LiveModel> reuse = std::move(live_);
+    full_ = std::async(std::launch::async, [s, p = params_, n, reuse = std::move(reuse)]() mutable -> FullBuild {
       FullBuild b;
       b.strokes = n;
       const auto t0 = Clock::now();
       try {
-        b.live = std::make_unique<LiveModel>(p);
+        b.live = reuse ? std::move(reuse) : std::make_unique<LiveModel>(p);
+        b.live->set_params(p);
         b.live->set_session(s);
       } catch (const std::exception& e) {
         b.error = e.what();

@@ -313,9 +313,8 @@ void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
     hraw_.assign(canvas_.pixels.size(), 0.0f);
     row_peak_.assign(std::size_t(c.height), 0.0);
     signed_sum_ = 0, sign_ = 1, peak_ = 0;
-    // Blank paper's solve goes on where the ink falls (a copy of its state, not a solve
-    // of the whole canvas).
-    sfs_ = *blank_solver(c, params_.shading.sfs);
+    // Blank paper's solve goes on where the ink falls (not a solve of the whole canvas).
+    sfs_.continue_from(*z_blank_, params_.shading.sfs);
     ink_box_ = depth_box_ = Rect{};
   }
   before_ = dark_;

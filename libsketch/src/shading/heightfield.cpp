@@ -108,28 +108,21 @@ Image distance_to_outside(const Image& mask) {
   return out;
 }
 
-std::shared_ptr<const SfsSolver> blank_solver(CanvasSize c, const SfsParams& sfs) {
+std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
   struct Entry {
     CanvasSize c;
     SfsParams sfs;
-    std::shared_ptr<const SfsSolver> solver;
+    std::shared_ptr<const Image> z;
   };
   static std::mutex mutex;
   static std::vector<Entry> cache;  // the last few, newest last
   const std::lock_guard<std::mutex> lock(mutex);
   for (const Entry& e : cache)
-    if (e.c.width == c.width && e.c.height == c.height && e.sfs == sfs) return e.solver;
-  auto solver = std::make_shared<SfsSolver>();
-  solver->solve(Image(c.width, c.height, 1.0f), sfs);
-  if (cache.size() >= 2) cache.erase(cache.begin());
-  cache.push_back({c, sfs, solver});
-  return solver;
-}
-
-std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
-  auto solver = blank_solver(c, sfs);
-  const Image* depth = &solver->depth();
-  return std::shared_ptr<const Image>(std::move(solver), depth);  // shares the solver's ownership
+    if (e.c.width == c.width && e.c.height == c.height && e.sfs == sfs) return e.z;
+  auto z = std::make_shared<const Image>(SfsSolver{}.solve(Image(c.width, c.height, 1.0f), sfs));
+  if (cache.size() >= 4) cache.erase(cache.begin());
+  cache.push_back({c, sfs, z});
+  return z;
 }
 
 Image height_field(const Image& canvas, const SfsParams& sfs) {

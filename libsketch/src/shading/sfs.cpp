@@ -185,6 +185,12 @@ const Image& SfsSolver::solve_window(const Image& E, const SfsParams& p, Rect d,
   return out_;
 }
 
+void SfsSolver::continue_from(const Image& depth, const SfsParams& p) {
+  out_ = depth;
+  last_ = p;
+  solved_ = true;
+}
+
 const Image& SfsSolver::solve(const Image& E, const SfsParams& p) {
   if (E.width <= 0 || E.height <= 0 || E.pixels.size() != std::size_t(E.width) * E.height)
     throw SfsError("shape from shading needs a non-empty image");

@@ -30,11 +30,9 @@ Image distance_to_outside(const Image& mask);
 Image height_field(const Image& shading_canvas, const SfsParams& sfs);
 
 // The depth of blank paper that height_field subtracts: it depends on the canvas size and
-// the SFS parameters only, so it is computed once per process for each (the last two
-// kept) — the viewer builds a model for every stroke. blank_solver is the solver that
-// computed it, with its state: a copy continues with solve_window where ink is first laid
-// on blank paper, instead of solving the whole canvas again.
-std::shared_ptr<const SfsSolver> blank_solver(CanvasSize canvas, const SfsParams& sfs);
+// the SFS parameters only, so it is computed once per process for each (the last four
+// kept) — the viewer builds a model for every stroke. (A solver continues from it where
+// ink is first laid on blank paper: SfsSolver::continue_from.)
 std::shared_ptr<const Image> blank_depth(CanvasSize canvas, const SfsParams& sfs);
 
 enum class Displace { z, normal };

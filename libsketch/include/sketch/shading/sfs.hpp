@@ -58,7 +58,10 @@ class SfsSolver {
     int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
   };
   const Image& solve_window(const Image& brightness, const SfsParams& params, Rect changed, Rect* rewritten = nullptr);
-  const Image& depth() const { return out_; }  // the last solve's
+  // The depth a solve gave for some brightness with these parameters (blank paper's, from
+  // blank_depth): solve_window continues from it as if this solver had computed it (it
+  // needs the last depth only; the sweeps' buffers are scratch).
+  void continue_from(const Image& depth, const SfsParams& params);
 
  private:
   template <class T>
