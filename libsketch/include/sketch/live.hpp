@@ -22,10 +22,11 @@ class LiveModel {
  public:
   explicit LiveModel(ModelParams params);
 
-  // Before the first drawing: one throwaway full build and stroke of ink (a disk), so the
-  // process's heap (with keep_freed_memory, sketch/huge_pages.hpp) and the blank paper's
-  // depth for these parameters are there when the first outline is finished — a
-  // process's first build otherwise pays first-touch page faults, 3× a later one here.
+  // Before the first drawing: one throwaway full build and stroke of ink (a disk across
+  // 0.9 of the canvas's shorter side, as large as most drawings), so the process's heap
+  // (with keep_freed_memory, sketch/huge_pages.hpp) and the blank paper's depth for these
+  // parameters are there when the first outline is finished — a process's first build
+  // otherwise pays first-touch page faults, 3× a later one here.
   static void warm_up(const ModelParams& params);
 
   // The whole drawing (load, undo, redo, a parameter or brush change, an outline
