@@ -7,12 +7,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <tuple>
 
 #include "sketch/inflate.hpp"
+#include "elapsed.hpp"
 #include "halves.hpp"
 
 namespace sketch {
@@ -346,9 +347,9 @@ struct Level {
 // Rows [j0, j1) of a level's work, or entries [k0, k1) of a vector, for one half. Levels
 // smaller than this are not worth a hand-over: both halves run here, in order.
 constexpr std::size_t kSplitEntries = 1 << 15;
-std::pair<int, int> half_of(int n, int half) { return half == 0 ? std::pair(0, n / 2) : std::pair(n / 2, n); }
-std::pair<std::size_t, std::size_t> half_of(std::size_t n, int half) {
-  return half == 0 ? std::pair(std::size_t(0), n / 2) : std::pair(n / 2, n);
+template <class T>
+std::pair<T, T> half_of(T n, int half) {
+  return half == 0 ? std::pair(T(0), n / 2) : std::pair(n / 2, n);
 }
 
 // job(half) for both halves: on the two threads when the level is large enough.
@@ -443,11 +444,7 @@ class Multigrid {
         std::fill(L.x.begin() + std::ptrdiff_t(k0), L.x.begin() + std::ptrdiff_t(k1), 0.0f);
       };
       both(team_, L.size(), start);
-      if (coarsest) {
-        cycle(l, false);
-        continue;
-      }
-      prolong(l, levels_[l + 1]->x.data(), L.x.data());
+      if (!coarsest) prolong(l, levels_[l + 1]->x.data(), L.x.data());
       cycle(l, false);
     }
     const Level& L = fine();
@@ -575,15 +572,27 @@ class Multigrid {
   std::vector<float> natural_;
 };
 
-// Deterministic sums of products: each half in four lanes, always added in the same
-// order, whether the halves ran on one thread or two.
-double dot_range(const double* a, const double* b, std::size_t k0, std::size_t k1) {
-  double s[4] = {0, 0, 0, 0};
+// Deterministic sums of products over entries [k0, k1): in four lanes, always added in
+// the same order, whether the halves ran on one thread or two. b in double or in single
+// precision (the multigrid's z); a second vector c against the same b in the same pass.
+template <class B>
+std::pair<double, double> dot_range(const double* a, const double* c, const B* b, std::size_t k0, std::size_t k1) {
+  double s[4] = {0, 0, 0, 0}, t[4] = {0, 0, 0, 0};
   std::size_t k = k0;
   for (; k + 4 <= k1; k += 4)
-    for (int q = 0; q < 4; ++q) s[q] += a[k + q] * b[k + q];
-  for (; k < k1; ++k) s[0] += a[k] * b[k];
-  return (s[0] + s[1]) + (s[2] + s[3]);
+    for (int q = 0; q < 4; ++q) {
+      s[q] += a[k + q] * double(b[k + q]);
+      if (c) t[q] += c[k + q] * double(b[k + q]);
+    }
+  for (; k < k1; ++k) {
+    s[0] += a[k] * double(b[k]);
+    if (c) t[0] += c[k] * double(b[k]);
+  }
+  return {(s[0] + s[1]) + (s[2] + s[3]), (t[0] + t[1]) + (t[2] + t[3])};
+}
+template <class B>
+double dot_range(const double* a, const B* b, std::size_t k0, std::size_t k1) {
+  return dot_range<B>(a, nullptr, b, k0, k1).first;
 }
 
 // −Δu = 4 by multigrid-preconditioned conjugate gradients (flexible: the single-precision
@@ -633,12 +642,8 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
     mg.precondition();
     auto first = [&](int half) {  // p = z, and r·z
       const auto [k0, k1] = half_of(n, half);
-      double s[4] = {0, 0, 0, 0};
-      std::size_t k = k0;
-      for (; k + 4 <= k1; k += 4)
-        for (int q = 0; q < 4; ++q) p[k + q] = z[k + q], s[q] += r[k + q] * double(z[k + q]);
-      for (; k < k1; ++k) p[k] = z[k], s[0] += r[k] * double(z[k]);
-      sums[half][0] = (s[0] + s[1]) + (s[2] + s[3]);
+      std::copy(z + k0, z + k1, p.begin() + std::ptrdiff_t(k0));
+      sums[half][0] = dot_range(r.data(), z, k0, k1);
     };
     both(team, n, first);
     double rz = total(0);
@@ -667,13 +672,7 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
       mg.precondition();
       auto products = [&](int half) {  // r·z and Ap·z
         const auto [k0, k1] = half_of(n, half);
-        double s[4] = {0, 0, 0, 0}, t[4] = {0, 0, 0, 0};
-        std::size_t k = k0;
-        for (; k + 4 <= k1; k += 4)
-          for (int q = 0; q < 4; ++q) s[q] += r[k + q] * double(z[k + q]), t[q] += ap[k + q] * double(z[k + q]);
-        for (; k < k1; ++k) s[0] += r[k] * double(z[k]), t[0] += ap[k] * double(z[k]);
-        sums[half][0] = (s[0] + s[1]) + (s[2] + s[3]);
-        sums[half][1] = (t[0] + t[1]) + (t[2] + t[3]);
+        std::tie(sums[half][0], sums[half][1]) = dot_range(r.data(), ap.data(), z, k0, k1);
       };
       both(team, n, products);
       const double rz_new = total(0), apz = total(1);
@@ -741,12 +740,10 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   }
   if (domain.add.empty()) throw ModelError("the silhouette is only holes");
 
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
-  auto t0 = Clock::now();
+  auto t0 = StageClock::now();
   const Grid g(domain, p.sls_px);
-  const double grid_ms = since(t0);
-  t0 = Clock::now();
+  const double grid_ms = ms_since(t0);
+  t0 = StageClock::now();
   const std::size_t N = g.inside.size();
   std::size_t iterations = 0;
   double residual = 0;
@@ -857,8 +854,8 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     }
   }
 
-  const double solve_ms = since(t0);
-  t0 = Clock::now();
+  const double solve_ms = ms_since(t0);
+  t0 = StageClock::now();
   IndexedMesh mesh;
   const double r_slab = 0.5 * p.thickness_px;
   auto height = [&](double uu) {
@@ -975,7 +972,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     }
   if (report) {
     report->solver_iterations = iterations, report->relative_residual = residual;
-    report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->mesh_ms = since(t0);
+    report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->mesh_ms = ms_since(t0);
   }
   return mesh;
 }

@@ -1,12 +1,12 @@
 #include "sketch/live.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <future>
 #include <system_error>
 #include <tuple>
 
+#include "elapsed.hpp"
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
 
@@ -47,6 +47,19 @@ std::vector<std::vector<Vec2>> outline_key(const Session& s) {
     key.push_back(std::move(pts));
   }
   return key;
+}
+
+// Items 0 … n − 1 grouped by key, each key's in order (a counting sort): key k's items
+// are ids[start[k]] … ids[start[k + 1] − 1]. keys_of(i, key) calls key(k) for each key of i.
+template <class KeysOf>
+void group_by(std::size_t items, std::size_t keys, KeysOf keys_of, std::vector<std::uint32_t>& start,
+              std::vector<std::uint32_t>& ids) {
+  start.assign(keys + 1, 0);
+  for (std::size_t i = 0; i < items; ++i) keys_of(i, [&](std::size_t k) { ++start[k + 1]; });
+  for (std::size_t k = 0; k < keys; ++k) start[k + 1] += start[k];
+  ids.resize(start[keys]);
+  std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < items; ++i) keys_of(i, [&](std::size_t k) { ids[next[k]++] = static_cast<std::uint32_t>(i); });
 }
 
 using Rect = SfsSolver::Rect;
@@ -114,8 +127,6 @@ void LiveModel::rebuild_outline(const Session& session) {
   // The canvas mask and each pixel's distance to the rim depend on the outline alone: on
   // the other core while the outline is inflated.
   std::future<std::pair<Image, Image>> masks;
-  using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); };
   Model m = build_model(session, p, [&](const Silhouette& sil) {
     masks = beside([parts = sil.parts, c] {
       Image mask = silhouette_mask(parts, c);
@@ -124,7 +135,7 @@ void LiveModel::rebuild_outline(const Session& session) {
     });
   });  // throws ModelError: the last model stays
   stats_.outline = m.timings;
-  auto t = Clock::now();
+  auto t = StageClock::now();
   model_ = std::move(m);
   has_model_ = true;
   const IndexedMesh& mesh = model_.mesh;
@@ -132,42 +143,31 @@ void LiveModel::rebuild_outline(const Session& session) {
   // Beside: each vertex's triangles, its canvas pixel, the vertices by tile. Here: the
   // normals.
   auto index = beside([this, &mesh, nv, c] {
-    tri_start_.assign(nv + 1, 0);
-    for (const Triangle& t : mesh.triangles)
-      for (auto v : t) ++tri_start_[v + 1];
-    for (std::size_t i = 0; i < nv; ++i) tri_start_[i + 1] += tri_start_[i];
-    tri_ids_.resize(tri_start_[nv]);
-    std::vector<std::uint32_t> fill(tri_start_.begin(), tri_start_.end() - 1);
-    for (std::size_t f = 0; f < mesh.triangles.size(); ++f)
-      for (auto v : mesh.triangles[f]) tri_ids_[fill[v]++] = static_cast<std::uint32_t>(f);
+    group_by(mesh.triangles.size(), nv, [&](std::size_t f, auto key) {
+      for (auto v : mesh.triangles[f]) key(v);
+    }, tri_start_, tri_ids_);
     vx_.resize(nv), vy_.resize(nv);
-    tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
-    const std::size_t tiles = std::size_t(tiles_x_) * std::size_t(tiles_y_);
-    std::vector<std::uint32_t> tile_of(nv);
-    tile_start_.assign(tiles + 1, 0);
     for (std::size_t i = 0; i < nv; ++i) {
       vx_[i] = static_cast<int>(std::floor(mesh.vertices[i][0]));
       vy_[i] = static_cast<int>(std::floor(c.height - mesh.vertices[i][1]));
-      const int tx = std::clamp(vx_[i] / kTile + 1, 0, tiles_x_ - 1), ty = std::clamp(vy_[i] / kTile + 1, 0, tiles_y_ - 1);
-      tile_of[i] = static_cast<std::uint32_t>(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx));
-      ++tile_start_[tile_of[i] + 1];
     }
-    for (std::size_t t = 0; t < tiles; ++t) tile_start_[t + 1] += tile_start_[t];
-    tile_ids_.resize(nv);
-    std::vector<std::uint32_t> next(tile_start_.begin(), tile_start_.end() - 1);
-    for (std::size_t i = 0; i < nv; ++i) tile_ids_[next[tile_of[i]]++] = static_cast<std::uint32_t>(i);
+    tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
+    group_by(nv, std::size_t(tiles_x_) * std::size_t(tiles_y_), [&](std::size_t i, auto key) {
+      const int tx = std::clamp(vx_[i] / kTile + 1, 0, tiles_x_ - 1), ty = std::clamp(vy_[i] / kTile + 1, 0, tiles_y_ - 1);
+      key(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx));
+    }, tile_start_, tile_ids_);
   });
   base_ready_ = false;  // copied when the first ink needs it (prepare_displacement)
   normals_ = vertex_normals(mesh);
   if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
   undisplaced_ = true;
-  stats_.outline.push_back({"normals", since(t)});
-  t = Clock::now();
+  stats_.outline.push_back({"normals", ms_since(t)});
+  t = StageClock::now();
   index.get();
-  stats_.outline.push_back({"index (waited)", since(t)});
-  t = Clock::now();
+  stats_.outline.push_back({"index (waited)", ms_since(t)});
+  t = StageClock::now();
   std::tie(mask_, rim_distance_) = masks.get();
-  stats_.outline.push_back({"masks (waited)", since(t)});
+  stats_.outline.push_back({"masks (waited)", ms_since(t)});
   // (The blank paper's depth follows in reapply_all_ink, which set_session always calls
   // next.)
   changes_.all = true;
@@ -439,14 +439,13 @@ void LiveModel::update_window(Rect changed) {
     // The field's scale or sign moved: every vertex that is displaced or may now be, all of
     // them over the depth box (the field is 0 outside it, and so are their offsets).
     ids = vertices_over({d.x0 - 1, d.y0 - 1, d.x1 + 1, d.y1 + 1});
-    std::sort(ids.begin(), ids.end());
-    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   } else {
     ids = vertices_over({t.x0 - 1, t.y0 - 1, t.x1 + 1, t.y1 + 1});
   }
   apply_vertices(ids);
 }
 
+// The vertices whose pixel lies in r, sorted (each is in one tile: no repeats).
 std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
   std::vector<std::uint32_t> out;
   const int tx0 = std::clamp(r.x0 / kTile + 1 - 1, 0, tiles_x_ - 1), tx1 = std::clamp(r.x1 / kTile + 1 + 1, 0, tiles_x_ - 1);

@@ -2,16 +2,11 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <stdexcept>
 
-namespace sketch {
+#include "elapsed.hpp"
 
-namespace {
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-}  // namespace
+namespace sketch {
 
 InflateMethod parse_inflate_method(const std::string& name) {
   if (name == "auto") return InflateMethod::automatic;
@@ -61,7 +56,7 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
 Model build_model(const Session& session, const ModelParams& params,
                   const std::function<void(const Silhouette&)>& on_silhouette) {
   Model model;
-  auto t0 = std::chrono::steady_clock::now();
+  auto t0 = StageClock::now();
   SilhouetteOptions so;
   so.irc_px = params.irc_px;
   so.inner_holes = params.inner_holes;
@@ -72,7 +67,7 @@ Model build_model(const Session& session, const ModelParams& params,
   model.timings.push_back({"silhouette", ms_since(t0)});
   if (on_silhouette) on_silhouette(sil);
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = StageClock::now();
   model.axis = choose_sweep_axis(sil.loops);
   if (params.method == InflateMethod::sweep) {
     if (auto why = sweep_refusal(sil, model.axis, params.inflate)) throw ModelError(*why);
@@ -97,7 +92,7 @@ Model build_model(const Session& session, const ModelParams& params,
   model.shading_strokes = strokes.size();
   if (strokes.empty()) return model;
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = StageClock::now();
   model.canvas = shading_canvas(strokes, params.canvas, params.shading.brush);
   // Ink outside the silhouette is not part of the object: blank it before the SFS so it
   // cannot leak in through the sweeps.
@@ -106,11 +101,11 @@ Model build_model(const Session& session, const ModelParams& params,
     if (mask.pixels[i] < 0.5f) model.canvas.pixels[i] = 1.0f;
   model.timings.push_back({"canvas", ms_since(t0)});
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = StageClock::now();
   model.height_field = height_field(model.canvas, params.shading.sfs);
   model.timings.push_back({"sfs", ms_since(t0)});
 
-  t0 = std::chrono::steady_clock::now();
+  t0 = StageClock::now();
   const Image rim_distance = distance_to_outside(mask);
   model.shading = apply_height_field(model.mesh, model.height_field, rim_distance, params.canvas, params.shading.apply);
   model.timings.push_back({"apply", ms_since(t0)});
