@@ -430,14 +430,14 @@ class App {
   // The kiosk soak (--kiosk-soak N, tests) -------------------------------------------------
   // The kiosk's life in this window, N times over: a visitor's drawing (the session opened
   // by a touch, its model built), the visitor walks away (the idle reset clears it and the
-  // attract loop plays for a few frames), the next visitor's touch. After a tenth as
-  // warm-up and at the end: resident memory, open file descriptors and the GL objects
+  // attract loop plays for a few frames), the next visitor's touch. With the model of the
+  // tenth visitor (the warm-up) and of the last on screen: resident memory, open file descriptors and the GL objects
   // alive (every buffer, texture, vertex array, framebuffer, renderbuffer, shader and
   // program name the context knows).
   struct KioskSoak {
     int target = 0, done = 0, resets = 0, phase = 0, frames = 0, result = 0;
-    long rss0 = 0;
-    int fds0 = 0, gl0 = 0;
+    long rss0 = 0, rss1 = 0;  // after the warm-up's last visitor's model, and the last one's
+    int fds0 = 0, gl0 = 0, fds1 = 0, gl1 = 0;
     Session visitor;
   };
 
@@ -471,6 +471,11 @@ class App {
           doc_.load(s.visitor);
           rebuild_ = true;
         } else if (ready) {
+          // Measured here, with the visitor's model on screen and no build in flight (in
+          // the attract loop a build of its drawing may be half done, its memory in use).
+          const int visitor = s.done + 1;
+          if (visitor == std::max(1, s.target / 10)) s.rss0 = soak_rss_kb(), s.fds0 = soak_fds(), s.gl0 = gl_objects();
+          if (visitor == s.target) s.rss1 = soak_rss_kb(), s.fds1 = soak_fds(), s.gl1 = gl_objects();
           s.phase = 1, s.frames = 0;
           last_input_ = Clock::now() - std::chrono::milliseconds(static_cast<long>(o_.idle_reset * 1000) + 1000);
         }
@@ -481,15 +486,12 @@ class App {
       default:  // the attract loop, a few frames of it
         if (++s.frames < 3) break;
         s.phase = 0, s.frames = 0;
-        if (++s.done == std::max(1, s.target / 10)) s.rss0 = soak_rss_kb(), s.fds0 = soak_fds(), s.gl0 = gl_objects();
-        if (s.done == s.target) {
-          const long rss1 = soak_rss_kb();
-          const int fds1 = soak_fds(), gl1 = gl_objects();
+        if (++s.done == s.target) {
           fmt::print("kiosk soak: {} visitors, {} idle resets with the attract loop; resident {} kB after warm-up, "
                      "{} kB at the end ({:+} kB); open fds {} -> {}; GL objects {} -> {}\n",
-                     s.done, s.resets, s.rss0, rss1, rss1 - s.rss0, s.fds0, fds1, s.gl0, gl1);
+                     s.done, s.resets, s.rss0, s.rss1, s.rss1 - s.rss0, s.fds0, s.fds1, s.gl0, s.gl1);
           std::fflush(stdout);
-          s.result = (rss1 - s.rss0 > 16 * 1024 || fds1 > s.fds0 || gl1 > s.gl0 || s.resets != s.done) ? 1 : 0;
+          s.result = (s.rss1 - s.rss0 > 16 * 1024 || s.fds1 > s.fds0 || s.gl1 > s.gl0 || s.resets != s.done) ? 1 : 0;
           glfwSetWindowShouldClose(win_, GLFW_TRUE);
         }
     }
