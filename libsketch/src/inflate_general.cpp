@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <tuple>
@@ -37,16 +38,23 @@ struct Grid {
   std::vector<std::uint8_t> inside;  // nx*ny
   SolverVector<double> cross_h;      // edge (i,j)-(i+1,j): x of the crossing, NaN if none
   SolverVector<double> cross_v;      // edge (i,j)-(i,j+1): y of the crossing
+  // The edges (i,j)-(i+1,j) and (i,j)-(i,j+1) with a crossing, by their first node, in order.
+  std::vector<std::size_t> h_edges, v_edges;
   // Nodes within kSnap·h of the outline, snapped onto it: outside, with one rim vertex at
-  // `snap` (the nearest crossing on their edges, a point of the outline) standing for
-  // every crossing on their edges. NaN x when the node is not snapped.
-  SolverVector<Vec2> snap;
+  // the nearest crossing on their edges (a point of the outline) standing for every
+  // crossing on their edges. By node, in order.
+  std::vector<std::uint8_t> is_snapped;
+  std::vector<std::pair<std::size_t, Vec2>> snaps;
 
   std::size_t id(int i, int j) const { return std::size_t(j) * nx + i; }
   double x(int i) const { return x0 + i * h; }
   double y(int j) const { return y0 + j * h; }
   bool in(int i, int j) const { return i >= 0 && j >= 0 && i < nx && j < ny && inside[id(i, j)]; }
-  bool snapped(std::size_t k) const { return !std::isnan(snap[k].x); }
+  bool snapped(std::size_t k) const { return is_snapped[k]; }
+  Vec2 snap(std::size_t k) const {
+    return std::lower_bound(snaps.begin(), snaps.end(), k, [](const auto& s, std::size_t key) { return s.first < key; })
+        ->second;
+  }
 
   Grid(const Domain& loops, double spacing) : h(spacing) {
     double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
@@ -92,45 +100,60 @@ struct Grid {
   }
 
   void scan_raw(const Domain& loops) {
-    inside.assign(std::size_t(nx) * ny, 0);
-    cross_h.assign(std::size_t(nx) * ny, kNone);
-    cross_v.assign(std::size_t(nx) * ny, kNone);
+    const std::size_t n = std::size_t(nx) * ny;
+    inside.assign(n, 0);
+    cross_h.assign(n, kNone);
+    cross_v.assign(n, kNone);
+    h_edges.clear(), v_edges.clear();
     std::vector<double> xs;
     for (int j = 0; j < ny; ++j) {  // rows: crossings with y = y(j)
       loops.crossings(y(j), false, xs);
+      std::uint8_t* row = &inside[id(0, j)];
       std::size_t c = 0;
       for (int i = 0; i < nx; ++i) {
         while (c < xs.size() && xs[c] < x(i)) ++c;
-        inside[id(i, j)] = c % 2;
+        row[i] = c % 2;
       }
-      // Edge crossings: nodes differ ⇒ an odd number of crossings in between.
+      // Edge crossings: nodes differ ⇒ an odd number of crossings in between (none: the
+      // row scan and the column scan disagree at a vertex — split the edge).
       c = 0;
       for (int i = 0; i + 1 < nx; ++i) {
         while (c < xs.size() && xs[c] < x(i)) ++c;
+        if (row[i] == row[i + 1]) continue;
         std::size_t e = c;
         while (e < xs.size() && xs[e] < x(i + 1)) ++e;
-        if (inside[id(i, j)] != inside[id(i + 1, j)] && e > c)
-          cross_h[id(i, j)] = inside[id(i, j)] ? xs[c] : xs[e - 1];
+        cross_h[id(i, j)] = e > c ? (row[i] ? xs[c] : xs[e - 1]) : 0.5 * (x(i) + x(i + 1));
+        h_edges.push_back(id(i, j));
       }
     }
-    std::vector<double> ys;
-    for (int i = 0; i < nx; ++i) {  // columns: crossings with x = x(i)
+    // Columns: every column's crossings with x = x(i) (sorted), then the vertical edges
+    // row by row, where the two rows' nodes differ.
+    std::vector<std::size_t> start(std::size_t(nx) + 1, 0);
+    std::vector<double> ys, all;
+    for (int i = 0; i < nx; ++i) {
       loops.crossings(x(i), true, ys);
-      std::size_t c = 0;
-      for (int j = 0; j + 1 < ny; ++j) {
-        while (c < ys.size() && ys[c] < y(j)) ++c;
-        std::size_t e = c;
-        while (e < ys.size() && ys[e] < y(j + 1)) ++e;
-        if (inside[id(i, j)] != inside[id(i, j + 1)] && e > c)
-          cross_v[id(i, j)] = inside[id(i, j)] ? ys[c] : ys[e - 1];
-        else if (inside[id(i, j)] != inside[id(i, j + 1)])
-          cross_v[id(i, j)] = 0.5 * (y(j) + y(j + 1));  // the row scan and column scan disagree at a vertex: split
+      all.insert(all.end(), ys.begin(), ys.end());
+      start[std::size_t(i) + 1] = all.size();
+    }
+    for (int j = 0; j + 1 < ny; ++j) {
+      const std::uint8_t *lo = &inside[id(0, j)], *hi = lo + nx;
+      for (int i = 0; i < nx; ++i) {
+        if (i + 8 <= nx) {  // eight equal pairs at once: most of the grid
+          std::uint64_t a, b;
+          std::memcpy(&a, lo + i, 8), std::memcpy(&b, hi + i, 8);
+          if (a == b) {
+            i += 7;
+            continue;
+          }
+        }
+        if (lo[i] == hi[i]) continue;
+        const double *b = all.data() + start[std::size_t(i)], *end = all.data() + start[std::size_t(i) + 1];
+        const double* c = std::lower_bound(b, end, y(j));
+        const double* e = std::lower_bound(c, end, y(j + 1));
+        cross_v[id(i, j)] = e > c ? (lo[i] ? *c : *(e - 1)) : 0.5 * (y(j) + y(j + 1));
+        v_edges.push_back(id(i, j));
       }
     }
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i + 1 < nx; ++i)
-        if (inside[id(i, j)] != inside[id(i + 1, j)] && std::isnan(cross_h[id(i, j)]))
-          cross_h[id(i, j)] = 0.5 * (x(i) + x(i + 1));
   }
 
   // Pieces of the inside nodes (4-connected, and diagonally through a saddle cell whose
@@ -190,20 +213,30 @@ struct Grid {
   bool snap_to_outline(const Domain& loops, bool strict) {
     const double lim = kSnap * h;
     const std::size_t n = inside.size();
-    SolverVector<Vec2> nearest(n, Vec2{kNone, kNone});
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        double best = lim;
-        auto consider = [&](double c, bool horizontal) {
-          if (std::isnan(c)) return;
-          const double d = std::abs(c - (horizontal ? x(i) : y(j)));
-          if (d < best) best = d, nearest[id(i, j)] = horizontal ? Vec2{c, y(j)} : Vec2{x(i), c};
-        };
-        consider(cross_h[id(i, j)], true);
-        if (i > 0) consider(cross_h[id(i - 1, j)], true);
-        consider(cross_v[id(i, j)], false);
-        if (j > 0) consider(cross_v[id(i, j - 1)], false);
-      }
+    // The nodes at an edge with a crossing (the only ones that can snap), in order, and
+    // the nearest crossing on their edges when it is within the limit.
+    std::vector<std::size_t> near;
+    near.reserve(2 * (h_edges.size() + v_edges.size()));
+    for (std::size_t k : h_edges) near.push_back(k), near.push_back(k + 1);
+    for (std::size_t k : v_edges) near.push_back(k), near.push_back(k + std::size_t(nx));
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+    std::vector<std::pair<std::size_t, Vec2>> nearest;
+    for (std::size_t k : near) {
+      const int i = static_cast<int>(k % std::size_t(nx)), j = static_cast<int>(k / std::size_t(nx));
+      double best = lim;
+      Vec2 at{kNone, kNone};
+      auto consider = [&](double c, bool horizontal) {
+        if (std::isnan(c)) return;
+        const double d = std::abs(c - (horizontal ? x(i) : y(j)));
+        if (d < best) best = d, at = horizontal ? Vec2{c, y(j)} : Vec2{x(i), c};
+      };
+      consider(cross_h[k], true);
+      if (i > 0) consider(cross_h[k - 1], true);
+      consider(cross_v[k], false);
+      if (j > 0) consider(cross_v[k - std::size_t(nx)], false);
+      if (!std::isnan(at.x)) nearest.push_back({k, at});
+    }
     // A snapped node's inside neighbours (E, N, W, S) must be none or one contiguous arc of
     // one to three, and a cell between two of them whose far corner is outside (a saddle
     // once the node is out) must have its centre inside, so the mesher makes it one polygon.
@@ -233,47 +266,58 @@ struct Grid {
         }
       return true;
     };
-    snap.assign(n, Vec2{kNone, kNone});
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t k = id(i, j);
-        if (std::isnan(nearest[k].x)) continue;
-        const std::uint8_t was = inside[k];
-        inside[k] = 0, snap[k] = nearest[k];
-        strict_hit = false;
-        bool good = one_arc(i, j);  // and the snapped nodes around still have one arc each
-        for (int b = -1; b <= 1 && good; ++b)
-          for (int a = -1; a <= 1 && good; ++a)
-            if ((a || b) && i + a >= 0 && j + b >= 0 && i + a < nx && j + b < ny && snapped(id(i + a, j + b)))
-              good = one_arc(i + a, j + b);
-        // Two snapped neighbours make their edge a rim edge of both cells beside it: when
-        // both cells have an inside corner (the outline is a slit there, retraced by the
-        // pen), that edge would join four triangles. Keep the crossings then.
-        static constexpr int ei[4] = {1, 0, -1, 0}, ej[4] = {0, 1, 0, -1};
-        for (int q = 0; q < 4 && good; ++q) {
-          const int m_i = i + ei[q], m_j = j + ej[q];
-          if (m_i < 0 || m_j < 0 || m_i >= nx || m_j >= ny || !snapped(id(m_i, m_j))) continue;
-          const int si = ej[q] != 0 ? 1 : 0, sj = ei[q] != 0 ? 1 : 0;  // across the edge
-          const bool side_a = in(i + si, j + sj) || in(m_i + si, m_j + sj);
-          const bool side_b = in(i - si, j - sj) || in(m_i - si, m_j - sj);
-          good = !(side_a && side_b);
-        }
-        if (!good) inside[k] = was, snap[k] = Vec2{kNone, kNone};
-        differs = differs || (good && strict_hit);
+    is_snapped.assign(n, 0);
+    snaps.clear();
+    for (const auto& [k, at] : nearest) {
+      const int i = static_cast<int>(k % std::size_t(nx)), j = static_cast<int>(k / std::size_t(nx));
+      const std::uint8_t was = inside[k];
+      inside[k] = 0, is_snapped[k] = 1;
+      strict_hit = false;
+      bool good = one_arc(i, j);  // and the snapped nodes around still have one arc each
+      for (int b = -1; b <= 1 && good; ++b)
+        for (int a = -1; a <= 1 && good; ++a)
+          if ((a || b) && i + a >= 0 && j + b >= 0 && i + a < nx && j + b < ny && snapped(id(i + a, j + b)))
+            good = one_arc(i + a, j + b);
+      // Two snapped neighbours make their edge a rim edge of both cells beside it: when
+      // both cells have an inside corner (the outline is a slit there, retraced by the
+      // pen), that edge would join four triangles. Keep the crossings then.
+      static constexpr int ei[4] = {1, 0, -1, 0}, ej[4] = {0, 1, 0, -1};
+      for (int q = 0; q < 4 && good; ++q) {
+        const int m_i = i + ei[q], m_j = j + ej[q];
+        if (m_i < 0 || m_j < 0 || m_i >= nx || m_j >= ny || !snapped(id(m_i, m_j))) continue;
+        const int si = ej[q] != 0 ? 1 : 0, sj = ei[q] != 0 ? 1 : 0;  // across the edge
+        const bool side_a = in(i + si, j + sj) || in(m_i + si, m_j + sj);
+        const bool side_b = in(i - si, j - sj) || in(m_i - si, m_j - sj);
+        good = !(side_a && side_b);
       }
+      if (good)
+        snaps.push_back({k, at});
+      else
+        inside[k] = was, is_snapped[k] = 0;
+      differs = differs || (good && strict_hit);
+    }
     // Edges at a snapped node: a crossing at the node if the other end is inside, else none.
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t a = id(i, j);
-        if (i + 1 < nx && (snapped(a) || snapped(id(i + 1, j)))) {
-          const std::size_t b = id(i + 1, j);
-          cross_h[a] = inside[a] == inside[b] ? kNone : inside[a] ? x(i + 1) : x(i);
-        }
-        if (j + 1 < ny && (snapped(a) || snapped(id(i, j + 1)))) {
-          const std::size_t b = id(i, j + 1);
-          cross_v[a] = inside[a] == inside[b] ? kNone : inside[a] ? y(j + 1) : y(j);
-        }
+    const std::size_t row = std::size_t(nx);
+    for (const auto& [s, at] : snaps) {
+      const int i = static_cast<int>(s % row), j = static_cast<int>(s / row);
+      if (i + 1 < nx) cross_h[s] = inside[s] == inside[s + 1] ? kNone : inside[s] ? x(i + 1) : x(i);
+      if (i > 0) cross_h[s - 1] = inside[s - 1] == inside[s] ? kNone : inside[s - 1] ? x(i) : x(i - 1);
+      if (j + 1 < ny) cross_v[s] = inside[s] == inside[s + row] ? kNone : inside[s] ? y(j + 1) : y(j);
+      if (j > 0) cross_v[s - row] = inside[s - row] == inside[s] ? kNone : inside[s - row] ? y(j) : y(j - 1);
+    }
+    // The edge lists as they now are (the snapped nodes' edges changed).
+    auto refresh = [&](std::vector<std::size_t>& edges, const SolverVector<double>& cross, std::size_t step) {
+      for (const auto& [s, at] : snaps) {
+        edges.push_back(s);
+        if (s >= step) edges.push_back(s - step);
       }
+      std::sort(edges.begin(), edges.end());
+      edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+      edges.erase(std::remove_if(edges.begin(), edges.end(), [&](std::size_t k) { return std::isnan(cross[k]); }),
+                  edges.end());
+    };
+    refresh(h_edges, cross_h, 1);
+    refresh(v_edges, cross_v, row);
     return differs;
   }
 
@@ -869,9 +913,9 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   // Vertices: front and back (the next one) per inside node, one rim vertex per crossing.
   // Reserved for the most a mesh of this grid can have (a partial cell has two crossings
   // or more and at most two fans of eight triangles a side), so the buffers never move.
-  std::size_t inside_nodes = 0, crossings = 0;
-  for (std::size_t k = 0; k < N; ++k)
-    inside_nodes += g.inside[k], crossings += !std::isnan(g.cross_h[k]) + !std::isnan(g.cross_v[k]);
+  const std::size_t crossings = g.h_edges.size() + g.v_edges.size();
+  std::size_t inside_nodes = 0;
+  for (std::size_t k = 0; k < N; ++k) inside_nodes += g.inside[k];
   mesh.reserve(2 * inside_nodes + 5 * crossings, 4 * inside_nodes + 16 * crossings);
   std::vector<std::uint32_t> front(N, UINT32_MAX), rim_h(N, UINT32_MAX), rim_v(N, UINT32_MAX);
   for (int j = 0; j < g.ny; ++j)
@@ -886,19 +930,24 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   // when first used: a snapped node with no inside neighbour has none).
   std::vector<std::uint32_t> snap_v(N, UINT32_MAX);
   auto snap_vertex = [&](std::size_t k) {
-    if (snap_v[k] == UINT32_MAX) snap_v[k] = mesh.add_vertex(Vec3(g.snap[k].x, g.snap[k].y, 0), 0, true);
+    if (snap_v[k] == UINT32_MAX) {
+      const Vec2 at = g.snap(k);
+      snap_v[k] = mesh.add_vertex(Vec3(at.x, at.y, 0), 0, true);
+    }
     return snap_v[k];
   };
   auto make_rim = [&](std::size_t k, std::size_t other, Vec2 crossing, std::uint32_t& vertex) {
     const std::size_t s = g.snapped(k) ? k : g.snapped(other) ? other : N;
     vertex = s < N ? snap_vertex(s) : mesh.add_vertex(Vec3(crossing.x, crossing.y, 0), 0, true);
   };
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) {
-      const std::size_t k = g.id(i, j);
-      if (!std::isnan(g.cross_h[k])) make_rim(k, g.id(i + 1, j), {g.cross_h[k], g.y(j)}, rim_h[k]);
-      if (!std::isnan(g.cross_v[k])) make_rim(k, g.id(i, j + 1), {g.x(i), g.cross_v[k]}, rim_v[k]);
-    }
+  // The edges with a crossing in order, the horizontal one of a node before its vertical.
+  const std::size_t H = g.h_edges.size(), V = g.v_edges.size(), row = std::size_t(g.nx);
+  for (std::size_t a = 0, b = 0; a < H || b < V;) {
+    const std::size_t k = std::min(a < H ? g.h_edges[a] : SIZE_MAX, b < V ? g.v_edges[b] : SIZE_MAX);
+    const int i = static_cast<int>(k % row), j = static_cast<int>(k / row);
+    if (a < H && g.h_edges[a] == k) make_rim(k, k + 1, {g.cross_h[k], g.y(j)}, rim_h[k]), ++a;
+    if (b < V && g.v_edges[b] == k) make_rim(k, k + row, {g.x(i), g.cross_v[k]}, rim_v[k]), ++b;
+  }
 
   struct Item {
     std::uint32_t f, b;  // front and back vertex (equal for rim vertices)
