@@ -8,7 +8,8 @@
 //               rebuilt from everything drawn so far, samples that arrive meanwhile shown
 //               by the next build (as the viewer coalesces them per frame);
 //   lift_*    — an outline stroke's pen lift: the full-resolution model (SLS 1) with the
-//               ink already drawn (LiveModel::set_session);
+//               ink already drawn (LiveModel::set_session); what it leaves running for
+//               the ink (LiveModel::settle) delays the next ink sample or lift instead;
 //   edit_*    — after the whole session: undo of the last stroke, redo, and a change of
 //               the brush, the carving depth, the light and IC, each the model of the
 //               whole drawing again (set_params, set_session on the same LiveModel).
@@ -78,6 +79,10 @@ void BM_Live(benchmark::State& state) {
       Session so_far = s;
       so_far.strokes.clear();
       double busy_until = -1e300;  // virtual ms
+      // The work a lift leaves running for the ink on the other threads (the vertex index
+      // and the masks, LiveModel::settle), in virtual time: the next ink sample or lift
+      // waits for it.
+      double settled_at = -1e300;
       for (const Stroke& st : s.strokes) {
         so_far.strokes.push_back(st);
         so_far.strokes.back().samples.clear();
@@ -91,7 +96,7 @@ void BM_Live(benchmark::State& state) {
           cur.samples.push_back(smp);
           if (ink) {
             if (!live.has_model()) continue;
-            const double start = std::max(t, busy_until);
+            const double start = std::max({t, busy_until, settled_at});
             const auto a = Clock::now();
             const Vec2 p = map(smp.x, smp.y);
             if (k == 0) live.begin_ink(st.tool == Tool::eraser, p, smp.pressure);
@@ -120,20 +125,24 @@ void BM_Live(benchmark::State& state) {
           // Pen lift: the full model, with the ink drawn so far.
           const double t = st.samples.empty() ? 0 : st.samples.back().t_us / 1000.0;
           for (double w : waiting) outline.push_back(std::max(busy_until, t) - w);
-          const double start = std::max(t, busy_until);
+          const double start = std::max({t, busy_until, settled_at});
           const auto a = Clock::now();
           live.set_session(so_far);
-          busy_until = start + ms(a, Clock::now());
+          const auto b = Clock::now();
+          busy_until = start + ms(a, b);
           lift.push_back(busy_until - t);
+          live.settle();
+          settled_at = busy_until + ms(b, Clock::now());
           if (std::getenv("BENCH_LIVE_VERBOSE")) {
             std::fprintf(stderr, "%s lift %.1f ms (waited %.1f):", ex.name.c_str(), busy_until - t, start - t);
             for (const StageTime& st : live.last().outline) std::fprintf(stderr, " %s %.1f", st.stage.c_str(), st.ms);
-            std::fprintf(stderr, "\n");
+            std::fprintf(stderr, "; the ink's index and masks %.1f ms later\n", settled_at - busy_until);
           }
         }
       }
       // The edits, each timed alone.
       auto timed = [&](const char* what, const ModelParams& p, const Session& session) {
+        live.settle();  // the last edit's leftover work, before this one's clock starts
         const auto a = Clock::now();
         live.set_params(p);
         try {

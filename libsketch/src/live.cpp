@@ -111,6 +111,7 @@ void LiveModel::set_params(const ModelParams& params) {
 }
 
 void LiveModel::set_session(const Session& session) {
+  settle();
   auto key = outline_key(session);
   if (!has_model_ || !same_outline(key, outline_key_)) {
     rebuild_outline(session);
@@ -124,25 +125,24 @@ void LiveModel::rebuild_outline(const Session& session) {
   ModelParams p = params_;
   p.shading.enabled = false;
   const CanvasSize c = params_.canvas;
-  // The canvas mask and each pixel's distance to the rim depend on the outline alone: on
-  // the other core while the outline is inflated.
-  std::future<std::pair<Image, Image>> masks;
-  Model m = build_model(session, p, [&](const Silhouette& sil) {
-    masks = beside([parts = sil.parts, c] {
-      Image mask = silhouette_mask(parts, c);
-      Image distance = distance_to_outside(mask);
-      return std::pair(std::move(mask), std::move(distance));
-    });
-  });  // throws ModelError: the last model stays
+  std::vector<DrawingPart> parts;
+  Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; });  // throws ModelError: the last
+                                                                                          // model stays
   stats_.outline = m.timings;
   auto t = StageClock::now();
   model_ = std::move(m);
   has_model_ = true;
   const IndexedMesh& mesh = model_.mesh;
   const std::size_t nv = mesh.vertices.size();
-  // Beside: each vertex's triangles, its canvas pixel, the vertices by tile. Here: the
-  // normals.
-  auto index = beside([this, &mesh, nv, c] {
+  base_ready_ = false;  // copied when the first ink needs it (prepare_displacement)
+  normals_ = vertex_normals(mesh);
+  if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
+  undisplaced_ = true;
+  stats_.outline.push_back({"normals", ms_since(t)});
+  // What only ink needs, made on other threads after the model is ready (settle() waits
+  // for them): each vertex's triangles, its canvas pixel and the vertices by tile; the
+  // canvas mask and each pixel's distance to the rim.
+  index_ = beside([this, &mesh, nv, c] {
     group_by(mesh.triangles.size(), nv, [&](std::size_t f, auto key) {
       for (auto v : mesh.triangles[f]) key(v);
     }, tri_start_, tri_ids_);
@@ -157,20 +157,26 @@ void LiveModel::rebuild_outline(const Session& session) {
       key(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx));
     }, tile_start_, tile_ids_);
   });
-  base_ready_ = false;  // copied when the first ink needs it (prepare_displacement)
-  normals_ = vertex_normals(mesh);
-  if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
-  undisplaced_ = true;
-  stats_.outline.push_back({"normals", ms_since(t)});
-  t = StageClock::now();
-  index.get();
-  stats_.outline.push_back({"index (waited)", ms_since(t)});
-  t = StageClock::now();
-  std::tie(mask_, rim_distance_) = masks.get();
-  stats_.outline.push_back({"masks (waited)", ms_since(t)});
+  masks_ = beside([this, parts = std::move(parts), c] {
+    mask_ = silhouette_mask(parts, c);
+    rim_distance_ = distance_to_outside(mask_);
+  });
   // (The blank paper's depth follows in reapply_all_ink, which set_session always calls
   // next.)
   changes_.all = true;
+}
+
+void LiveModel::settle() {
+  // Both waited for before either may throw: neither thread outlives this call.
+  if (index_.valid()) index_.wait();
+  if (masks_.valid()) masks_.wait();
+  if (index_.valid()) index_.get();
+  if (masks_.valid()) masks_.get();
+}
+
+LiveModel::~LiveModel() {
+  if (index_.valid()) index_.wait();
+  if (masks_.valid()) masks_.wait();
 }
 
 void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
@@ -189,6 +195,7 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
     dark_ = Image(c.width, c.height, 0.0f);
   for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
   inked_ = !strokes.empty();
+  if (inked_) settle();  // the ink needs the outline's masks and vertex index
   model_.shading_strokes = strokes.size();
   model_.shading = ApplyReport{};
   if (!inked_) {
@@ -304,6 +311,7 @@ void LiveModel::rescale_field() {
 
 void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
   if (!has_model_ || !params_.shading.enabled) return;
+  settle();
   const CanvasSize c = params_.canvas;
   if (dark_.pixels.empty()) dark_ = Image(c.width, c.height, 0.0f);
   if (canvas_.pixels.empty()) {  // the first ink: the canvas, the depth and the field start blank

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -21,6 +22,9 @@ namespace sketch {
 class LiveModel {
  public:
   explicit LiveModel(ModelParams params);
+  ~LiveModel();
+  LiveModel(const LiveModel&) = delete;  // its helper threads hold `this`
+  LiveModel& operator=(const LiveModel&) = delete;
 
   // Before the first drawing: one throwaway full build and stroke of ink (a disk across
   // 0.9 of the canvas's shorter side, as large as most drawings), so the process's heap
@@ -36,6 +40,12 @@ class LiveModel {
   void set_session(const Session& session);
   void set_params(const ModelParams& params);  // followed by set_session
   const ModelParams& params() const { return params_; }
+
+  // After an outline's rebuild the model is ready, and what only ink needs (the vertex
+  // index, the canvas mask and the distance to the rim) is still being made on two other
+  // threads. The first ink and the next set_session wait for it themselves; this waits
+  // now (benchmarks: how long that work ran on past the model). Rethrows its exception.
+  void settle();
 
   // One shading stroke, sample by sample (canvas pixels, pressure in [0, 1]). Needs a
   // model (set_session with an outline first); ink off the silhouette is dropped as
@@ -105,6 +115,7 @@ class LiveModel {
   std::optional<InkStroke> current_;
   Changes changes_;
   Stats stats_;
+  std::future<void> index_, masks_;  // the last outline rebuild's work for the ink (settle)
 };
 
 }  // namespace sketch
