@@ -10,9 +10,10 @@
 //   lift_*    — an outline stroke's pen lift: the full-resolution model (SLS 1) with the
 //               ink already drawn (LiveModel::set_session); what it leaves running for
 //               the ink (LiveModel::settle) delays the next ink sample or lift instead;
-//   edit_*    — after the whole session: undo of the last stroke, redo, and a change of
-//               the brush, the carving depth, the light and IC, each the model of the
-//               whole drawing again (set_params, set_session on the same LiveModel).
+//   edit_*    — after the whole session: undo of the last stroke, redo, then a change of
+//               the brush, the carving depth, the light and IC, one after another (each
+//               kept), each the model of the whole drawing again (set_params, set_session
+//               on the same LiveModel).
 // Counters: p50, p99 and max per kind, over every sample of every gallery example.
 #include <benchmark/benchmark.h>
 
@@ -151,22 +152,27 @@ void BM_Live(benchmark::State& state) {
           return;  // nothing left to model (the undo took the only outline): the viewer clears
         }
         edit.push_back(ms(a, Clock::now()));
-        if (std::getenv("BENCH_LIVE_VERBOSE")) std::fprintf(stderr, "%s %s %.1f ms\n", ex.name.c_str(), what, edit.back());
+        if (std::getenv("BENCH_LIVE_VERBOSE")) {
+          std::fprintf(stderr, "%s %s %.1f ms:", ex.name.c_str(), what, edit.back());
+          for (const StageTime& st : live.last().outline) std::fprintf(stderr, " %s %.1f", st.stage.c_str(), st.ms);
+          std::fprintf(stderr, "%s\n", live.last().ink_kept ? " (the ink's depth and field kept)" : "");
+        }
       };
       Session undone = s;
       if (!undone.strokes.empty()) undone.strokes.pop_back();
       timed("undo", full, undone);
       timed("redo", full, s);
-      ModelParams brush = full, depth = full, light = full, ic = full;
-      brush.shading.brush.radius_px *= 1.5;
-      depth.shading.apply.depth_px *= 1.5;
-      light.shading.sfs.light.x += 0.2;
-      ic.inflate.ic = ex.ic > 0 ? ex.ic + 0.1 : 0.0;
-      if (ex.ic == 0) ic.inflate.thickness_px = 1.5 * full.inflate.thickness_px;
-      timed("brush", brush, s);
-      timed("depth", depth, s);
-      timed("light", light, s);
-      timed("ic", ic, s);
+      // One control at a time, each change kept, as a person turns them.
+      ModelParams p = full;
+      p.shading.brush.radius_px *= 1.5;
+      timed("brush", p, s);
+      p.shading.apply.depth_px *= 1.5;
+      timed("depth", p, s);
+      p.shading.sfs.light.x += 0.2;
+      timed("light", p, s);
+      p.inflate.ic = ex.ic > 0 ? ex.ic + 0.1 : 0.0;
+      if (ex.ic == 0) p.inflate.thickness_px = 1.5 * full.inflate.thickness_px;
+      timed("ic", p, s);
     }
   }
   state.counters["shade_p50_ms"] = percentile(shade, 0.5);

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "elapsed.hpp"
+#include "halves.hpp"
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
 
@@ -25,6 +26,17 @@ auto beside(F f) -> std::future<decltype(f())> {
   } catch (const std::system_error&) {
     return std::async(std::launch::deferred, f);
   }
+}
+
+bool same_ink(const std::vector<InkStroke>& a, const std::vector<InkStroke>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k].eraser != b[k].eraser || a[k].points.size() != b[k].points.size() || a[k].pressure != b[k].pressure)
+      return false;
+    for (std::size_t i = 0; i < a[k].points.size(); ++i)
+      if (a[k].points[i].x != b[k].points[i].x || a[k].points[i].y != b[k].points[i].y) return false;
+  }
+  return true;
 }
 
 bool same_outline(const std::vector<std::vector<Vec2>>& a, const std::vector<std::vector<Vec2>>& b) {
@@ -92,6 +104,18 @@ void LiveModel::warm_up(const ModelParams& params) {
     live.begin_ink(false, {0.5 * c.width, 0.5 * c.height}, 1.0);
     for (int k = 1; k <= 8; ++k) live.extend_ink({0.5 * c.width + 4.0 * k, 0.5 * c.height}, 1.0);
     live.end_ink();
+    // And the whole ink again (as an undo does: painted, solved and applied from scratch),
+    // with a stroke the one drawn above is not.
+    Stroke ink;
+    ink.device = 1, ink.id = 2, ink.phase = Phase::shading, ink.ended = true;
+    for (int k = 0; k < 12; ++k) {
+      Sample smp;
+      smp.device = 1, smp.stroke = 2, smp.seq = std::uint64_t(k) + 1, smp.t_us = 1000000 + k * 5000, smp.pressure = 1;
+      smp.x = (0.5 * c.width + 3.0 * k) / c.width, smp.y = (0.5 * c.height + 2.0 * k) / c.height;
+      ink.samples.push_back(smp);
+    }
+    s.strokes.push_back(std::move(ink));
+    live.set_session(s);
   } catch (const std::exception&) {
     // Parameters no model can be built with: the real build will say so.
   }
@@ -112,11 +136,13 @@ void LiveModel::set_params(const ModelParams& params) {
 
 void LiveModel::set_session(const Session& session) {
   settle();
+  stats_.outline.clear();
   auto key = outline_key(session);
   if (!has_model_ || !same_outline(key, outline_key_)) {
     rebuild_outline(session);
     outline_key_ = std::move(key);
   }
+  if (current_) ink_state_ = false;  // a stroke cut short: the state has ink no stroke list has
   current_.reset();
   reapply_all_ink(params_.shading.enabled ? shading_strokes(session, params_.canvas) : std::vector<InkStroke>{});
 }
@@ -129,44 +155,62 @@ void LiveModel::rebuild_outline(const Session& session) {
   Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; });  // throws ModelError: the last
                                                                                           // model stays
   stats_.outline = m.timings;
-  auto t = StageClock::now();
+  // The ink's canvas and height field stay (reapply_all_ink keeps them when the outline's
+  // mask and the ink are as they were: a change of IC, thickness or SLS alone).
+  Image canvas = std::move(model_.canvas), field = std::move(model_.height_field);
   model_ = std::move(m);
+  model_.canvas = std::move(canvas), model_.height_field = std::move(field);
   has_model_ = true;
   const IndexedMesh& mesh = model_.mesh;
   const std::size_t nv = mesh.vertices.size();
   base_ready_ = false;  // copied when the first ink needs it (prepare_displacement)
-  normals_ = vertex_normals(mesh);
-  if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
+  normals_ready_ = false;  // made by reapply_all_ink, for the mesh with its ink (or without)
   undisplaced_ = true;
-  stats_.outline.push_back({"normals", ms_since(t)});
-  // What only ink needs, made on other threads after the model is ready (settle() waits
-  // for them): each vertex's triangles, its canvas pixel and the vertices by tile; the
-  // canvas mask and each pixel's distance to the rim.
-  index_ = beside([this, &mesh, nv, c] {
+  // What only ink needs: each vertex's canvas pixel here (from the undisplaced vertices,
+  // which ink applied next may move); the rest on other threads once the model is ready
+  // (start_ink_work).
+  vx_.resize(nv), vy_.resize(nv);
+  for (std::size_t i = 0; i < nv; ++i) {
+    vx_[i] = static_cast<int>(std::floor(mesh.vertices[i][0]));
+    vy_[i] = static_cast<int>(std::floor(c.height - mesh.vertices[i][1]));
+  }
+  tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
+  mask_parts_ = std::move(parts);
+  ink_work_due_ = true;
+  // (The normals, the blank paper's depth and the ink follow in reapply_all_ink, which
+  // set_session always calls next.)
+  changes_.all = true;
+}
+
+// On two other threads: each vertex's triangles and the vertices by tile (from the
+// triangles, which stay, and the pixels), and the canvas mask and each pixel's distance to
+// the rim. Started after the normals of a mesh without ink (they use both cores), before
+// the ink of one with it (which needs the mask at once).
+void LiveModel::start_ink_work() {
+  if (!ink_work_due_) return;
+  ink_work_due_ = false;
+  const IndexedMesh& mesh = model_.mesh;
+  const std::size_t nv = mesh.vertices.size();
+  index_ = beside([this, &mesh, nv] {
     group_by(mesh.triangles.size(), nv, [&](std::size_t f, auto key) {
       for (auto v : mesh.triangles[f]) key(v);
     }, tri_start_, tri_ids_);
-    vx_.resize(nv), vy_.resize(nv);
-    for (std::size_t i = 0; i < nv; ++i) {
-      vx_[i] = static_cast<int>(std::floor(mesh.vertices[i][0]));
-      vy_[i] = static_cast<int>(std::floor(c.height - mesh.vertices[i][1]));
-    }
-    tiles_x_ = (c.width + kTile - 1) / kTile + 2, tiles_y_ = (c.height + kTile - 1) / kTile + 2;
     group_by(nv, std::size_t(tiles_x_) * std::size_t(tiles_y_), [&](std::size_t i, auto key) {
       const int tx = std::clamp(vx_[i] / kTile + 1, 0, tiles_x_ - 1), ty = std::clamp(vy_[i] / kTile + 1, 0, tiles_y_ - 1);
       key(std::size_t(ty) * std::size_t(tiles_x_) + std::size_t(tx));
     }, tile_start_, tile_ids_);
   });
-  masks_ = beside([this, parts = std::move(parts), c] {
-    mask_ = silhouette_mask(parts, c);
+  masks_ = beside([this, c = params_.canvas] {
+    Image mask = silhouette_mask(mask_parts_, c);
+    mask_same_ = mask.width == mask_.width && mask.height == mask_.height && mask.pixels == mask_.pixels;
+    if (mask_same_) return;  // and so is the distance to the rim
+    mask_ = std::move(mask);
     rim_distance_ = distance_to_outside(mask_);
   });
-  // (The blank paper's depth follows in reapply_all_ink, which set_session always calls
-  // next.)
-  changes_.all = true;
 }
 
 void LiveModel::settle() {
+  start_ink_work();
   // Both waited for before either may throw: neither thread outlives this call.
   if (index_.valid()) index_.wait();
   if (masks_.valid()) masks_.wait();
@@ -184,24 +228,59 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   const CanvasSize c = params_.canvas;
   z_blank_ = blank_depth(c, params_.shading.sfs);  // the SFS parameters may have changed alone
   IndexedMesh& mesh = model_.mesh;
+  // The ink needs the outline's masks (the vertex index only the next stroke does: its
+  // thread reads the triangles, which stay, and the vertices' pixels, made before it).
+  if (!strokes.empty()) start_ink_work();
+  if (!strokes.empty() && masks_.valid()) {
+    const auto t = StageClock::now();
+    masks_.get();
+    stats_.outline.push_back({"masks (waited)", ms_since(t)});
+  }
+  stats_.ink_kept = false;
   if (!undisplaced_) {
     mesh.vertices = base_mesh_.vertices;
     offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));
     limited_.assign(base_mesh_.vertices.size(), 0);
   }
+  // The same ink with the same brush and light on the same mask (a change of IC, the
+  // thickness, the SLS or the carving alone): the canvas, its depth and the height field
+  // are what they were; only the displacement is new.
+  if (!strokes.empty() && ink_state_ && mask_same_ && params_.shading.brush.radius_px == applied_brush_.radius_px &&
+      params_.shading.sfs == applied_sfs_ && same_ink(strokes, applied_ink_) && dark_.width == c.width &&
+      dark_.height == c.height) {
+    inked_ = true;
+    stats_.ink_kept = true;
+    model_.shading_strokes = strokes.size();
+    model_.shading = ApplyReport{};
+    prepare_displacement();
+    undisplaced_ = false;
+    apply_all();
+    changes_.all = true;
+    return;
+  }
+  const auto t = StageClock::now();
+  applied_ink_ = strokes, applied_brush_ = params_.shading.brush, applied_sfs_ = params_.shading.sfs;
+  ink_state_ = true;
+  mask_same_ = true;  // the state is now this mask's
   if (dark_.width == c.width && dark_.height == c.height)
     std::fill(dark_.pixels.begin(), dark_.pixels.end(), 0.0f);
   else
     dark_ = Image(c.width, c.height, 0.0f);
   for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
   inked_ = !strokes.empty();
-  if (inked_) settle();  // the ink needs the outline's masks and vertex index
   model_.shading_strokes = strokes.size();
   model_.shading = ApplyReport{};
   if (!inked_) {
     model_.canvas = Image{}, model_.height_field = Image{};
     canvas_ = Image{};
-    if (!undisplaced_) normals_ = vertex_normals(mesh);
+    if (!undisplaced_ || !normals_ready_) {
+      const auto t = StageClock::now();
+      normals_ = vertex_normals(mesh);
+      if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
+      normals_ready_ = true;
+      stats_.outline.push_back({"normals", ms_since(t)});
+    }
+    start_ink_work();
     undisplaced_ = true;
     changes_.all = true;
     return;
@@ -209,6 +288,7 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   canvas_ = Image(c.width, c.height, 1.0f);
   for (std::size_t i = 0; i < canvas_.pixels.size(); ++i)
     canvas_.pixels[i] = mask_.pixels[i] < 0.5f ? 1.0f : 1.0f - dark_.pixels[i];
+  stats_.outline.push_back({"ink", ms_since(t)});
   full_height_and_apply();
   changes_.all = true;
 }
@@ -228,10 +308,10 @@ void LiveModel::prepare_displacement() {
 
 // The height field and the displacement from scratch, exactly as build_model makes them.
 void LiveModel::full_height_and_apply() {
+  const auto t = StageClock::now();
   prepare_displacement();
   undisplaced_ = false;
   const CanvasSize c = params_.canvas;
-  IndexedMesh& mesh = model_.mesh;
   bool any = false;
   for (float v : canvas_.pixels) any = any || v < 1.0f;
   const std::size_t n = canvas_.pixels.size();
@@ -241,10 +321,22 @@ void LiveModel::full_height_and_apply() {
   model_.height_field = Image(c.width, c.height, 0.0f);
   ink_box_ = depth_box_ = Rect{};
   if (any && params_.shading.sfs.iterations > 0) {
-    const Image& z = sfs_.solve(canvas_, params_.shading.sfs);
-    signed_sum_ = 0;
+    // The depth differs from blank paper's only where the canvas is inked and within the
+    // sweeps' reach of it: solved from blank paper's depth in that window alone (as the
+    // strokes drawn one by one are), equal to a solve of the whole canvas.
+    Rect inked;
     for (int y = 0; y < c.height; ++y)
       for (int x = 0; x < c.width; ++x) {
+        const float v = canvas_.pixels[std::size_t(y) * std::size_t(c.width) + std::size_t(x)];
+        if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
+        if (v < 1.0f) grow(inked, {x, y, x, y});
+      }
+    sfs_.continue_from(*z_blank_, params_.shading.sfs);
+    Rect t;
+    const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, inked, &t);
+    signed_sum_ = 0;
+    for (int y = t.y0; y <= t.y1; ++y)
+      for (int x = t.x0; x <= t.x1; ++x) {
         const std::size_t i = std::size_t(y) * std::size_t(c.width) + std::size_t(x);
         if (canvas_.pixels[i] < 1.0f) signed_sum_ += double(z.pixels[i]) - z_blank_->pixels[i], grow(ink_box_, {x, y, x, y});
         if (z.pixels[i] != z_blank_->pixels[i]) grow(depth_box_, {x, y, x, y});
@@ -254,25 +346,61 @@ void LiveModel::full_height_and_apply() {
     sfs_ = SfsSolver{};
     signed_sum_ = 0, sign_ = 1, peak_ = 0;
   }
-  // Eq. 3.4 on every vertex, then the limiting (apply_height_field's own steps).
-  std::vector<Vec3> offset(mesh.vertices.size(), Vec3(0, 0, 0));
+  stats_.outline.push_back({"depth", ms_since(t)});
+  apply_all();
+}
+
+// Eq. 3.4 on every vertex of the undisplaced mesh, then the limiting (apply_height_field's
+// own steps) and the normals.
+void LiveModel::apply_all() {
+  const auto t = StageClock::now();
+  const CanvasSize c = params_.canvas;
+  IndexedMesh& mesh = model_.mesh;
+  // The mesh is undisplaced here (reapply_all_ink put it back): its normals when the
+  // displacement follows them and a new outline has none yet.
+  if (params_.shading.apply.displace == Displace::normal && !normals_ready_) undisplaced_normals_ = vertex_normals(mesh);
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<Vec3> offset(nv);
   const std::vector<Vec3>* nn = params_.shading.apply.displace == Displace::normal ? &undisplaced_normals_ : nullptr;
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    offset[i] = height_offset(base_mesh_, i, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
-  std::vector<std::uint32_t> candidates, moved;
-  for (std::size_t f = 0; f < mesh.triangles.size(); ++f) {
-    const Triangle& t = mesh.triangles[f];
-    if (offset[t[0]] != Vec3(0, 0, 0) || offset[t[1]] != Vec3(0, 0, 0) || offset[t[2]] != Vec3(0, 0, 0))
-      candidates.push_back(static_cast<std::uint32_t>(f));
-  }
-  for (std::size_t i = 0; i < offset.size(); ++i)
-    if (offset[i] != Vec3(0, 0, 0)) moved.push_back(static_cast<std::uint32_t>(i));
-  const std::vector<Vec3> unlimited = offset;
+  // By halves on two threads: the offsets and which vertices moved (by halves of the
+  // vertices), the triangles with a moved corner (by halves of the triangles, half 0's
+  // first: in order).
+  const std::size_t nt = mesh.triangles.size();
+  std::vector<std::uint8_t> moves(nv);
+  std::vector<std::uint32_t> moved_half[2], candidates_half[2];
+  Halves team(nv >= (std::size_t(1) << 16));
+  auto offsets = [&](int half) {
+    for (std::size_t i = half == 0 ? 0 : nv / 2, end = half == 0 ? nv / 2 : nv; i < end; ++i) {
+      offset[i] = height_offset(base_mesh_, i, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
+      moves[i] = offset[i] != Vec3(0, 0, 0);
+      if (moves[i]) moved_half[half].push_back(static_cast<std::uint32_t>(i));
+    }
+  };
+  team.run(offsets);
+  auto faces = [&](int half) {
+    for (std::size_t f = half == 0 ? 0 : nt / 2, end = half == 0 ? nt / 2 : nt; f < end; ++f) {
+      const Triangle& t = mesh.triangles[f];
+      if (moves[t[0]] | moves[t[1]] | moves[t[2]]) candidates_half[half].push_back(static_cast<std::uint32_t>(f));
+    }
+  };
+  team.run(faces);
+  auto joined = [](std::vector<std::uint32_t>* h) {
+    h[0].insert(h[0].end(), h[1].begin(), h[1].end());
+    return std::move(h[0]);
+  };
+  const std::vector<std::uint32_t> moved = joined(moved_half), candidates = joined(candidates_half);
+  // The limiting changes only moved vertices' offsets (a still vertex's is 0, and stays).
+  std::vector<Vec3> unlimited(moved.size());
+  for (std::size_t k = 0; k < moved.size(); ++k) unlimited[k] = offset[moved[k]];
   model_.shading.limited = limit_turning(mesh.vertices, base_mesh_.vertices, offset, mesh.triangles, candidates, moved);
-  limited_.assign(offset.size(), 0);
-  for (std::size_t i = 0; i < offset.size(); ++i) limited_[i] = offset[i] != unlimited[i];
+  limited_.assign(nv, 0);
+  for (std::size_t k = 0; k < moved.size(); ++k) limited_[moved[k]] = offset[moved[k]] != unlimited[k];
   offset_ = std::move(offset);
+  stats_.outline.push_back({"displacement", ms_since(t)});
+  const auto tn = StageClock::now();
   normals_ = vertex_normals(mesh);
+  normals_ready_ = true;
+  stats_.outline.push_back({"normals", ms_since(tn)});
 }
 
 // sign, hraw_, the row peaks, the peak and the whole height field from the depth.
@@ -324,7 +452,11 @@ void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
     // Blank paper's solve goes on where the ink falls (not a solve of the whole canvas).
     sfs_.continue_from(*z_blank_, params_.shading.sfs);
     ink_box_ = depth_box_ = Rect{};
+    applied_ink_.clear(), applied_brush_ = params_.shading.brush, applied_sfs_ = params_.shading.sfs;
   }
+  // Ink with other parameters than the state's: no longer the state of one stroke list.
+  if (params_.shading.brush.radius_px != applied_brush_.radius_px || !(params_.shading.sfs == applied_sfs_))
+    ink_state_ = false;
   before_ = dark_;
   stroke_ink_ = Image(c.width, c.height, 0.0f);
   current_ = InkStroke{{at}, {pressure}, eraser};
@@ -343,7 +475,10 @@ void LiveModel::extend_ink(Vec2 at, double pressure) {
   ink_segment(a, at, pa, pressure);
 }
 
-void LiveModel::end_ink() { current_.reset(); }
+void LiveModel::end_ink() {
+  if (current_) applied_ink_.push_back(std::move(*current_));
+  current_.reset();
+}
 
 // One capsule of the current stroke, as paint_stroke lays it: the stroke's own ink is the
 // largest over its segments, then composited over the canvas as it was before the stroke.

@@ -89,6 +89,41 @@ TEST(LiveModel, ShadingParameterChangeEqualsRebuild) {
   expect_same(live.model(), build_model(s, p), "after the light, sweeps and depth changed");
 }
 
+// A change of the mesh alone (IC, then the thickness at IC = 0, then the carving depth)
+// keeps the canvas, its depth and the height field of the ink drawn stroke by stroke (the
+// strokes the viewer fed are the session's own), and the model still equals build_model
+// with the new parameters; a new brush paints everything again.
+TEST(LiveModel, MeshOnlyChangesKeepTheInkAndEqualRebuild) {
+  const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/fish.jsonl");
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 3;
+  LiveModel live(p);
+  live.set_session(prefix(s, 0));
+  for (const InkStroke& ink : shading_strokes(s, p.canvas)) {
+    live.begin_ink(ink.eraser, ink.points[0], ink.pressure[0]);
+    for (std::size_t i = 1; i < ink.points.size(); ++i) live.extend_ink(ink.points[i], ink.pressure[i]);
+    live.end_ink();
+  }
+  auto change = [&](const char* what, bool kept) {
+    live.set_params(p);
+    live.set_session(s);
+    EXPECT_EQ(live.last().ink_kept, kept) << what;
+    expect_same(live.model(), build_model(s, p), what);
+  };
+  p.inflate.ic = 0.9;
+  change("IC 0.9", true);
+  p.inflate.ic = 0, p.inflate.thickness_px = 20;
+  change("IC 0, thickness 20", true);
+  p.inflate.thickness_px = 30;
+  change("thickness 30", true);
+  p.shading.apply.depth_px = 10;
+  change("carving depth 10", true);
+  p.shading.brush.radius_px = 5;
+  change("brush 5 px", false);
+  p.inflate.ic = 0.6, p.inflate.thickness_px = 0;
+  change("IC 0.6 after the brush", true);
+}
+
 // The boxes the live model keeps (where the canvas is inked, where the depth differs from
 // blank paper's) and its start from blank paper's solve: an eraser across earlier ink
 // (the field's peak falls: a renormalization), ink again, then all ink undone and a first

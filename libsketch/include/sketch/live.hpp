@@ -26,8 +26,9 @@ class LiveModel {
   LiveModel(const LiveModel&) = delete;  // its helper threads hold `this`
   LiveModel& operator=(const LiveModel&) = delete;
 
-  // Before the first drawing: one throwaway full build and stroke of ink (a disk across
-  // 0.9 of the canvas's shorter side, as large as most drawings), so the process's heap
+  // Before the first drawing: one throwaway full build, a stroke of ink and the whole ink
+  // again (a disk across 0.9 of the canvas's shorter side, as large as most drawings), so
+  // the process's heap
   // (with keep_freed_memory, sketch/huge_pages.hpp) and the blank paper's depth for these
   // parameters are there when the first outline is finished — a process's first build
   // otherwise pays first-touch page faults, 3× a later one here.
@@ -69,6 +70,7 @@ class LiveModel {
   struct Stats {
     std::size_t pixels = 0, vertices = 0;  // recomputed by the last sample
     bool renormalized = false;              // the height field's scale moved: every inked vertex redone
+    bool ink_kept = false;                  // the last set_session kept the canvas, depth and field
     std::vector<StageTime> outline;         // the last outline rebuild's stages (build_model's, then ours)
   };
   const Stats& last() const { return stats_; }
@@ -80,7 +82,9 @@ class LiveModel {
   void ink_segment(Vec2 a, Vec2 b, double pa, double pb);
   void update_window(Rect changed);  // canvas → depth → height field → vertices, in a window
   void prepare_displacement();
+  void start_ink_work();             // the vertex index and the masks, on other threads
   void full_height_and_apply();
+  void apply_all();                  // the displacement of every vertex from the height field
   void renormalize();                // sign and peak of the height field from hraw_
   void rescale_field();              // the field over the depth box from hraw_ and the peak
   void apply_vertices(const std::vector<std::uint32_t>& ids);
@@ -95,6 +99,7 @@ class LiveModel {
   std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced
   std::vector<Vec3> normals_;
   bool undisplaced_ = false;       // the mesh is base_mesh_, offset_ and limited_ zero, normals_ its own
+  bool normals_ready_ = false;     // normals_ are this mesh's (an outline rebuild leaves them to the ink's step)
   bool base_ready_ = false;        // base_mesh_, offset_ and limited_ are this mesh's
   std::vector<std::uint32_t> tri_start_, tri_ids_;  // vertex → incident triangles (CSR)
   std::vector<int> vx_, vy_;       // each vertex's canvas pixel (⌊x⌋, ⌊y⌋)
@@ -115,6 +120,15 @@ class LiveModel {
   std::optional<InkStroke> current_;
   Changes changes_;
   Stats stats_;
+  // The ink the canvas, the depth and the height field were made from, with the brush and
+  // the light; ink_state_ false when they are no one stroke list's (a stroke cut short).
+  std::vector<InkStroke> applied_ink_;
+  Brush applied_brush_;
+  SfsParams applied_sfs_;
+  bool ink_state_ = false;
+  bool mask_same_ = false;  // the mask is the one the ink state was made on
+  std::vector<DrawingPart> mask_parts_;  // the outline's parts, for its mask
+  bool ink_work_due_ = false;             // an outline rebuild's index and masks not started yet
   std::future<void> index_, masks_;  // the last outline rebuild's work for the ink (settle)
 };
 

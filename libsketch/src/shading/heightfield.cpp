@@ -5,6 +5,8 @@
 #include <limits>
 #include <mutex>
 
+#include "../halves.hpp"
+
 namespace sketch {
 
 namespace {
@@ -119,7 +121,17 @@ std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
   const std::lock_guard<std::mutex> lock(mutex);
   for (const Entry& e : cache)
     if (e.c.width == c.width && e.c.height == c.height && e.sfs == sfs) return e.z;
-  auto z = std::make_shared<const Image>(SfsSolver{}.solve(Image(c.width, c.height, 1.0f), sfs));
+  // Blank paper is uniform, and so is every sweep of it: row 0 and column 0 are their own
+  // neighbours (p = q = 0) and every other pixel's neighbours have its own value, so p and
+  // q stay exactly 0 and each pixel runs the same recurrence. One row of it, long enough
+  // for the vectorized loop and its remainder, gives the canvas's value (checked: every
+  // pixel of the row the same, or the whole canvas is solved).
+  std::shared_ptr<const Image> z;
+  const Image row = SfsSolver{}.solve(Image(67, 1, 1.0f), sfs);
+  if (std::all_of(row.pixels.begin(), row.pixels.end(), [&](float v) { return v == row.pixels[0]; }))
+    z = std::make_shared<const Image>(c.width, c.height, row.pixels[0]);
+  else
+    z = std::make_shared<const Image>(SfsSolver{}.solve(Image(c.width, c.height, 1.0f), sfs));
   if (cache.size() >= 4) cache.erase(cache.begin());
   cache.push_back({c, sfs, z});
   return z;
@@ -147,16 +159,29 @@ Image height_field(const Image& canvas, const SfsParams& sfs) {
 }
 
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
-  std::vector<Vec3> n(mesh.vertices.size(), Vec3(0, 0, 0));
-  for (const auto& t : mesh.triangles) {
-    const Vec3& a = mesh.vertices[t[0]];
-    const Vec3 fn = OpenMesh::cross(mesh.vertices[t[1]] - a, mesh.vertices[t[2]] - a);  // 2 × area
-    for (auto v : t) n[v] += fn;
-  }
-  for (Vec3& v : n) {
-    const double len = v.norm();
-    if (len > 0) v /= len;
-  }
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<Vec3> n(nv);
+  // By halves of the vertices on two threads: each half reads every triangle and adds the
+  // face normals of those at its own vertices, in the triangles' order — each vertex's sum
+  // is the one a single pass makes, bit for bit.
+  Halves team(mesh.triangles.size() >= (std::size_t(1) << 16));
+  auto job = [&](int half) {
+    const std::size_t v0 = half == 0 ? 0 : nv / 2, v1 = half == 0 ? nv / 2 : nv;
+    std::fill(n.begin() + static_cast<std::ptrdiff_t>(v0), n.begin() + static_cast<std::ptrdiff_t>(v1), Vec3(0, 0, 0));
+    auto mine = [&](std::uint32_t v) { return v >= v0 && v < v1; };
+    for (const auto& t : mesh.triangles) {
+      if (!mine(t[0]) && !mine(t[1]) && !mine(t[2])) continue;
+      const Vec3& a = mesh.vertices[t[0]];
+      const Vec3 fn = OpenMesh::cross(mesh.vertices[t[1]] - a, mesh.vertices[t[2]] - a);  // 2 × area
+      for (auto v : t)
+        if (mine(v)) n[v] += fn;
+    }
+    for (std::size_t i = v0; i < v1; ++i) {
+      const double len = n[i].norm();
+      if (len > 0) n[i] /= len;
+    }
+  };
+  team.run(job);
   return n;
 }
 
@@ -220,24 +245,49 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
                           const std::vector<std::uint32_t>& moved) {
   // Never turn a triangle over: where one would, halve the offsets of its corners and try
   // again; after a few rounds put the remaining culprits back where they were (the
-  // undisplaced mesh has no turned triangle, so this ends).
+  // undisplaced mesh has no turned triangle, so this ends). After the first round only the
+  // triangles at a corner that moved again can have turned (or stopped being turned).
   std::vector<Vec3> before;
   before.reserve(candidates.size());
   for (std::uint32_t f : candidates) before.push_back(face_normal(original, triangles[f]));
-  std::size_t limited = 0;
+  for (std::uint32_t v : moved) vertices[v] = original[v] + offset[v];
   std::vector<std::uint32_t> culprits;
-  for (int round = 0;; ++round) {
-    for (std::uint32_t v : moved) vertices[v] = original[v] + offset[v];
-    culprits.clear();
-    for (std::size_t c = 0; c < candidates.size(); ++c) {
-      const Triangle& t = triangles[candidates[c]];
-      if (turned_over(before[c], face_normal(vertices, t)))
-        for (auto v : t) culprits.push_back(v);
-    }
-    if (culprits.empty()) break;
+  auto check = [&](std::size_t c) {
+    const Triangle& t = triangles[candidates[c]];
+    if (turned_over(before[c], face_normal(vertices, t)))
+      for (auto v : t) culprits.push_back(v);
+  };
+  for (std::size_t c = 0; c < candidates.size(); ++c) check(c);
+  if (culprits.empty()) return 0;
+  // Each moved vertex's candidate triangles (by its place in `moved`).
+  constexpr std::uint32_t kNo = UINT32_MAX;
+  std::vector<std::uint32_t> slot(vertices.size(), kNo), start(moved.size() + 1, 0), around;
+  for (std::size_t k = 0; k < moved.size(); ++k) slot[moved[k]] = static_cast<std::uint32_t>(k);
+  for (std::uint32_t f : candidates)
+    for (auto v : triangles[f])
+      if (slot[v] != kNo) ++start[slot[v] + 1];
+  for (std::size_t k = 0; k < moved.size(); ++k) start[k + 1] += start[k];
+  around.resize(start.back());
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t c = 0; c < candidates.size(); ++c)
+    for (auto v : triangles[candidates[c]])
+      if (slot[v] != kNo) around[fill[slot[v]]++] = static_cast<std::uint32_t>(c);
+  std::vector<std::uint32_t> seen(candidates.size(), 0), changed, stamp_of(moved.size(), 0);
+  std::size_t limited = 0;
+  for (std::uint32_t round = 0;; ++round) {
     const double scale = round < 6 ? 0.5 : 0.0;
     for (auto v : culprits) offset[v] *= scale;
     limited += culprits.size();
+    // The moved ones among them take their new places; their triangles are looked at again.
+    changed.clear();
+    for (auto v : culprits)
+      if (slot[v] != kNo && stamp_of[slot[v]] != round + 1) stamp_of[slot[v]] = round + 1, changed.push_back(v);
+    for (auto v : changed) vertices[v] = original[v] + offset[v];
+    culprits.clear();
+    for (auto v : changed)
+      for (std::uint32_t q = start[slot[v]]; q < start[slot[v] + 1]; ++q)
+        if (seen[around[q]] != round + 1) seen[around[q]] = round + 1, check(around[q]);
+    if (culprits.empty()) break;
   }
   return limited;
 }

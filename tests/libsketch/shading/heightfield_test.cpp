@@ -7,6 +7,7 @@
 #include <random>
 
 #include "sketch/model.hpp"
+#include "sketch/shading/sfs.hpp"
 #include "sketch/trimesh.hpp"
 #include "support/shapes.hpp"
 
@@ -42,6 +43,26 @@ TEST(HeightField, BlankPaperIsZeroInkIsOne) {
   EXPECT_EQ(hi, 1.0f);
   EXPECT_GT(h.at(100, 50), 0.5f);   // the ink responds
   EXPECT_LT(h.at(100, 10), 0.05f);  // paper far from it does not
+}
+
+// Blank paper's depth, made from one row (every sweep of a uniform image is uniform), is
+// the solve of the whole canvas, bit for bit: both precisions, lights oblique and frontal
+// (the nudged one), one to many sweeps, odd canvas sizes.
+TEST(HeightField, BlankPaperDepthIsTheWholeCanvasSolve) {
+  for (Precision precision : {Precision::f32, Precision::f64})
+    for (const Light light : {Light{0, 0, 1}, Light{0.3, -0.2, 0.93}, Light{-0.6, 0.5, 0.4}})
+      for (int iterations : {1, 2, 7, 40}) {
+        SfsParams sfs;
+        sfs.precision = precision, sfs.light = light, sfs.iterations = iterations;
+        const CanvasSize c{131, 45};
+        const Image full = SfsSolver{}.solve(Image(c.width, c.height, 1.0f), sfs);
+        const auto blank = blank_depth(c, sfs);
+        ASSERT_EQ(blank->width, c.width);
+        ASSERT_EQ(blank->height, c.height);
+        EXPECT_EQ(blank->pixels, full.pixels) << "precision " << int(precision) << ", light " << light.x << ","
+                                              << light.y << "," << light.z << ", " << iterations << " sweeps";
+        EXPECT_NE(full.pixels[0], 0.0f);  // the sweeps moved it
+      }
 }
 
 TEST(HeightField, DistanceTransformIsEuclidean) {
