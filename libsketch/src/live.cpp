@@ -105,17 +105,26 @@ void LiveModel::warm_up(const ModelParams& params) {
     for (int k = 1; k <= 8; ++k) live.extend_ink({0.5 * c.width + 4.0 * k, 0.5 * c.height}, 1.0);
     live.end_ink();
     // And the whole ink again (as an undo does: painted, solved and applied from scratch),
-    // with a stroke the one drawn above is not.
+    // with a stroke the one drawn above is not: a zigzag over most of the disk, so the
+    // displacement's buffers are as large as a well-shaded drawing's. Then a change of
+    // IC with that ink (the outline rebuilt beside the kept ink).
     Stroke ink;
     ink.device = 1, ink.id = 2, ink.phase = Phase::shading, ink.ended = true;
-    for (int k = 0; k < 12; ++k) {
+    for (int k = 0; k <= 16; ++k) {
       Sample smp;
       smp.device = 1, smp.stroke = 2, smp.seq = std::uint64_t(k) + 1, smp.t_us = 1000000 + k * 5000, smp.pressure = 1;
-      smp.x = (0.5 * c.width + 3.0 * k) / c.width, smp.y = (0.5 * c.height + 2.0 * k) / c.height;
+      smp.x = (0.5 * c.width + 0.6 * r * (k / 8.0 - 1)) / c.width;
+      smp.y = (0.5 * c.height + 0.6 * r * (k % 2 ? 1 : -1)) / c.height;
       ink.samples.push_back(smp);
     }
     s.strokes.push_back(std::move(ink));
     live.set_session(s);
+    ModelParams other = params;
+    other.inflate.ic = params.inflate.ic > 0 ? params.inflate.ic + 0.1 : 0.0;
+    if (params.inflate.ic == 0) other.inflate.thickness_px = 1.5 * params.inflate.thickness_px;
+    live.set_params(other);
+    live.set_session(s);
+    live.settle();
   } catch (const std::exception&) {
     // Parameters no model can be built with: the real build will say so.
   }
@@ -275,7 +284,7 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
     canvas_ = Image{};
     if (!undisplaced_ || !normals_ready_) {
       const auto t = StageClock::now();
-      normals_ = vertex_normals(mesh);
+      vertex_normals(mesh, normals_);
       if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
       normals_ready_ = true;
       stats_.outline.push_back({"normals", ms_since(t)});
@@ -358,7 +367,7 @@ void LiveModel::apply_all() {
   IndexedMesh& mesh = model_.mesh;
   // The mesh is undisplaced here (reapply_all_ink put it back): its normals when the
   // displacement follows them and a new outline has none yet.
-  if (params_.shading.apply.displace == Displace::normal && !normals_ready_) undisplaced_normals_ = vertex_normals(mesh);
+  if (params_.shading.apply.displace == Displace::normal && !normals_ready_) vertex_normals(mesh, undisplaced_normals_);
   const std::size_t nv = mesh.vertices.size();
   std::vector<Vec3> offset(nv);
   const std::vector<Vec3>* nn = params_.shading.apply.displace == Displace::normal ? &undisplaced_normals_ : nullptr;
@@ -398,7 +407,7 @@ void LiveModel::apply_all() {
   offset_ = std::move(offset);
   stats_.outline.push_back({"displacement", ms_since(t)});
   const auto tn = StageClock::now();
-  normals_ = vertex_normals(mesh);
+  vertex_normals(mesh, normals_);
   normals_ready_ = true;
   stats_.outline.push_back({"normals", ms_since(tn)});
 }

@@ -26,9 +26,9 @@ class LiveModel {
   LiveModel(const LiveModel&) = delete;  // its helper threads hold `this`
   LiveModel& operator=(const LiveModel&) = delete;
 
-  // Before the first drawing: one throwaway full build, a stroke of ink and the whole ink
-  // again (a disk across 0.9 of the canvas's shorter side, as large as most drawings), so
-  // the process's heap
+  // Before the first drawing: one throwaway full build, a stroke of ink, the whole ink
+  // again and a change of IC (a disk across 0.9 of the canvas's shorter side, as large as
+  // most drawings, shaded over most of it), so the process's heap
   // (with keep_freed_memory, sketch/huge_pages.hpp) and the blank paper's depth for these
   // parameters are there when the first outline is finished — a process's first build
   // otherwise pays first-touch page faults, 3× a later one here.

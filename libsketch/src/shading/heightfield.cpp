@@ -159,8 +159,14 @@ Image height_field(const Image& canvas, const SfsParams& sfs) {
 }
 
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
+  std::vector<Vec3> n;
+  vertex_normals(mesh, n);
+  return n;
+}
+
+void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& n) {
   const std::size_t nv = mesh.vertices.size();
-  std::vector<Vec3> n(nv);
+  n.resize(nv);
   // By halves of the vertices on two threads: each half reads every triangle and adds the
   // face normals of those at its own vertices, in the triangles' order — each vertex's sum
   // is the one a single pass makes, bit for bit.
@@ -182,7 +188,6 @@ std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
     }
   };
   team.run(job);
-  return n;
 }
 
 namespace {

@@ -74,5 +74,6 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
 
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh);
+void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into);  // into's buffer reused
 
 }  // namespace sketch
