@@ -40,6 +40,8 @@ struct Grid {
   SolverVector<double> cross_v;      // edge (i,j)-(i,j+1): y of the crossing
   // The edges (i,j)-(i+1,j) and (i,j)-(i,j+1) with a crossing, by their first node, in order.
   std::vector<std::size_t> h_edges, v_edges;
+  bool find_slits = false;
+  std::vector<std::pair<std::size_t, std::size_t>> slits;  // inside neighbours with the outline between
   // Nodes within kSnap·h of the outline, snapped onto it: outside, with one rim vertex at
   // the nearest crossing on their edges (a point of the outline) standing for every
   // crossing on their edges. By node, in order.
@@ -75,9 +77,31 @@ struct Grid {
   // A grid with a given origin and size: the coarser levels of the multigrid (every other
   // node of the finer one) and a part's own grid (its bounding box on the drawing's grid).
   // Only solved on, never meshed: its snapping need not keep the topology.
-  Grid(const Domain& loops, double spacing, double ox, double oy, int cols, int rows)
-      : x0(ox), y0(oy), h(spacing), nx(cols), ny(rows) {
+  // `coarse`: a multigrid level, whose thin slits are cut (cut_slits).
+  Grid(const Domain& loops, double spacing, double ox, double oy, int cols, int rows, bool coarse = false)
+      : x0(ox), y0(oy), h(spacing), nx(cols), ny(rows), find_slits(coarse) {
     scan(loops, false);
+    if (coarse) cut_slits();
+  }
+
+  // A slit of the outline thinner than the spacing (between a hand's fingers, on a coarse
+  // level) passes between two inside nodes with no node in it: the grid would join what
+  // it separates, and the coarse correction would carry one side's error to the other.
+  // Both nodes leave the domain instead, each edge from them to an inside node ending at
+  // them (θ = 1).
+  void cut_slits() {
+    std::vector<std::size_t> out;
+    for (const auto& [a, b] : slits)
+      for (std::size_t k : {a, b})
+        if (inside[k]) inside[k] = 0, out.push_back(k);
+    const std::size_t row = std::size_t(nx);
+    for (std::size_t k : out) {
+      const int i = static_cast<int>(k % row), j = static_cast<int>(k / row);
+      if (i + 1 < nx) cross_h[k] = inside[k + 1] ? x(i) : kNone;
+      if (i > 0) cross_h[k - 1] = inside[k - 1] ? x(i) : kNone;
+      if (j + 1 < ny) cross_v[k] = inside[k + row] ? y(j) : kNone;
+      if (j > 0) cross_v[k - row] = inside[k - row] ? y(j) : kNone;
+    }
   }
 
   void scan(const Domain& loops, bool keep_topology = true) {
@@ -104,7 +128,7 @@ struct Grid {
     inside.assign(n, 0);
     cross_h.assign(n, kNone);
     cross_v.assign(n, kNone);
-    h_edges.clear(), v_edges.clear();
+    h_edges.clear(), v_edges.clear(), slits.clear();
     std::vector<double> xs;
     for (int j = 0; j < ny; ++j) {  // rows: crossings with y = y(j)
       loops.crossings(y(j), false, xs);
@@ -119,7 +143,10 @@ struct Grid {
       c = 0;
       for (int i = 0; i + 1 < nx; ++i) {
         while (c < xs.size() && xs[c] < x(i)) ++c;
-        if (row[i] == row[i + 1]) continue;
+        if (row[i] == row[i + 1]) {
+          if (find_slits && row[i] && c < xs.size() && xs[c] < x(i + 1)) slits.push_back({id(i, j), id(i + 1, j)});
+          continue;
+        }
         std::size_t e = c;
         while (e < xs.size() && xs[e] < x(i + 1)) ++e;
         cross_h[id(i, j)] = e > c ? (row[i] ? xs[c] : xs[e - 1]) : 0.5 * (x(i) + x(i + 1));
@@ -134,6 +161,11 @@ struct Grid {
       loops.crossings(x(i), true, ys);
       all.insert(all.end(), ys.begin(), ys.end());
       start[std::size_t(i) + 1] = all.size();
+      if (find_slits)
+        for (double cy : ys) {
+          const int j = static_cast<int>(std::floor((cy - y0) / h));
+          if (j >= 0 && j + 1 < ny && inside[id(i, j)] && inside[id(i, j + 1)]) slits.push_back({id(i, j), id(i, j + 1)});
+        }
     }
     for (int j = 0; j + 1 < ny; ++j) {
       const std::uint8_t *lo = &inside[id(0, j)], *hi = lo + nx;
@@ -457,7 +489,7 @@ class Multigrid {
     levels_.push_back(std::make_unique<Level>(fine, true));
     const Grid* f = &fine;
     while (levels_.back()->unknowns > 256 && f->nx > 8 && f->ny > 8) {
-      auto c = std::make_unique<Grid>(loops, 2 * f->h, f->x0, f->y0, f->nx / 2 + 2, f->ny / 2 + 2);
+      auto c = std::make_unique<Grid>(loops, 2 * f->h, f->x0, f->y0, f->nx / 2 + 2, f->ny / 2 + 2, true);
       auto level = std::make_unique<Level>(*c);
       if (level->unknowns == 0) break;
       f = c.get();

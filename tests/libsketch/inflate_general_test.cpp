@@ -133,6 +133,24 @@ TEST(InflateGeneral, SolverConvergesInAFewIterations) {
 // 1e-4 px of the one a solve to 1e-12 gives — twice the largest difference measured
 // (4.3e-5 px, the disk at SLS 2), and below float32's resolution across the canvas. The
 // hand's slits between the fingers are where a coarse grid sees them least.
+// The slits between the hand's fingers are thinner than the coarse levels' spacing: those
+// levels cut them (the nodes on both sides out) rather than join the fingers, and the
+// solve needs 8 iterations at SLS 1 and 7 at SLS 2, not the 11 and 9 of joined fingers
+// (a disk: 4 and 3 either way).
+TEST(InflateGeneral, ThinSlitsDoNotSlowTheSolve) {
+  const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/hand.jsonl");
+  const Silhouette sil = extract_silhouette(s, {}, 10.0);
+  for (auto [sls, most] : {std::pair{1.0, 8u}, std::pair{2.0, 7u}}) {
+    InflateParams p;
+    p.ic = 0.6;
+    p.sls_px = p.tec_px = sls;
+    GeneralReport rep;
+    inflate_general(sil.loops, p, &rep);
+    EXPECT_LE(rep.solver_iterations, most) << "SLS " << sls;
+    EXPECT_LE(rep.relative_residual, p.solver_tolerance) << "SLS " << sls;
+  }
+}
+
 TEST(InflateGeneral, TheFastSolveIsTheConvergedOne) {
   for (const char* name : {"almond", "fish", "wall", "disk", "hand", "complex"}) {
     const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + name + ".jsonl");
