@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <system_error>
 #include <thread>
+#include <utility>
 
 namespace sketch {
 
@@ -84,5 +85,11 @@ class Halves {
   void (*call_)(void*, int) = nullptr;
   void* job_ = nullptr;
 };
+
+// Entries [k0, k1) of n for one half (half 0 the first n / 2).
+template <class T>
+std::pair<T, T> half_of(T n, int half) {
+  return half == 0 ? std::pair(T(0), n / 2) : std::pair(n / 2, n);
+}
 
 }  // namespace sketch

@@ -94,14 +94,18 @@ struct Grid {
     for (const auto& [a, b] : slits)
       for (std::size_t k : {a, b})
         if (inside[k]) inside[k] = 0, out.push_back(k);
+    for (std::size_t k : out) end_edges_at(k);
+  }
+
+  // The four edges at node s, now outside: a crossing at s where the other end is inside,
+  // else none.
+  void end_edges_at(std::size_t s) {
     const std::size_t row = std::size_t(nx);
-    for (std::size_t k : out) {
-      const int i = static_cast<int>(k % row), j = static_cast<int>(k / row);
-      if (i + 1 < nx) cross_h[k] = inside[k + 1] ? x(i) : kNone;
-      if (i > 0) cross_h[k - 1] = inside[k - 1] ? x(i) : kNone;
-      if (j + 1 < ny) cross_v[k] = inside[k + row] ? y(j) : kNone;
-      if (j > 0) cross_v[k - row] = inside[k - row] ? y(j) : kNone;
-    }
+    const int i = static_cast<int>(s % row), j = static_cast<int>(s / row);
+    if (i + 1 < nx) cross_h[s] = inside[s + 1] ? x(i) : kNone;
+    if (i > 0) cross_h[s - 1] = inside[s - 1] ? x(i) : kNone;
+    if (j + 1 < ny) cross_v[s] = inside[s + row] ? y(j) : kNone;
+    if (j > 0) cross_v[s - row] = inside[s - row] ? y(j) : kNone;
   }
 
   void scan(const Domain& loops, bool keep_topology = true) {
@@ -328,15 +332,10 @@ struct Grid {
         inside[k] = was, is_snapped[k] = 0;
       differs = differs || (good && strict_hit);
     }
-    // Edges at a snapped node: a crossing at the node if the other end is inside, else none.
+    // Edges at a snapped node (outside now): a crossing at the node if the other end is
+    // inside, else none.
     const std::size_t row = std::size_t(nx);
-    for (const auto& [s, at] : snaps) {
-      const int i = static_cast<int>(s % row), j = static_cast<int>(s / row);
-      if (i + 1 < nx) cross_h[s] = inside[s] == inside[s + 1] ? kNone : inside[s] ? x(i + 1) : x(i);
-      if (i > 0) cross_h[s - 1] = inside[s - 1] == inside[s] ? kNone : inside[s - 1] ? x(i) : x(i - 1);
-      if (j + 1 < ny) cross_v[s] = inside[s] == inside[s + row] ? kNone : inside[s] ? y(j + 1) : y(j);
-      if (j > 0) cross_v[s - row] = inside[s - row] == inside[s] ? kNone : inside[s - row] ? y(j) : y(j - 1);
-    }
+    for (const auto& [s, at] : snaps) end_edges_at(s);
     // The edge lists as they now are (the snapped nodes' edges changed).
     auto refresh = [&](std::vector<std::size_t>& edges, const SolverVector<double>& cross, std::size_t step) {
       for (const auto& [s, at] : snaps) {
@@ -420,13 +419,10 @@ struct Level {
   }
 };
 
-// Rows [j0, j1) of a level's work, or entries [k0, k1) of a vector, for one half. Levels
-// smaller than this are not worth a hand-over: both halves run here, in order.
+// Rows [j0, j1) of a level's work, or entries [k0, k1) of a vector, for one half
+// (half_of). Levels smaller than this are not worth a hand-over: both halves run here,
+// in order.
 constexpr std::size_t kSplitEntries = 1 << 15;
-template <class T>
-std::pair<T, T> half_of(T n, int half) {
-  return half == 0 ? std::pair(T(0), n / 2) : std::pair(n / 2, n);
-}
 
 // job(half) for both halves: on the two threads when the level is large enough.
 template <class F>
@@ -948,8 +944,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   // ids: front and back (the next one) per inside node in order, then one rim vertex per
   // crossing (or per snapped node), then the cells' own.
   const std::size_t row = std::size_t(g.nx);
-  const int mid = g.ny / 2;
-  auto node_rows = [&](int half) { return half == 0 ? std::pair(0, mid) : std::pair(mid, g.ny); };
+  auto node_rows = [&](int half) { return half_of(g.ny, half); };
   auto cell_rows = [&](int half) {
     const auto [j0, j1] = node_rows(half);
     return std::pair(j0, std::min(j1, g.ny - 1));

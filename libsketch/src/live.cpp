@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "elapsed.hpp"
+#include "group_by.hpp"
 #include "halves.hpp"
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
@@ -28,24 +29,25 @@ auto beside(F f) -> std::future<decltype(f())> {
   }
 }
 
+bool same_points(const std::vector<Vec2>& a, const std::vector<Vec2>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].x != b[i].x || a[i].y != b[i].y) return false;
+  return true;
+}
+
 bool same_ink(const std::vector<InkStroke>& a, const std::vector<InkStroke>& b) {
   if (a.size() != b.size()) return false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k].eraser != b[k].eraser || a[k].points.size() != b[k].points.size() || a[k].pressure != b[k].pressure)
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (a[k].eraser != b[k].eraser || a[k].pressure != b[k].pressure || !same_points(a[k].points, b[k].points))
       return false;
-    for (std::size_t i = 0; i < a[k].points.size(); ++i)
-      if (a[k].points[i].x != b[k].points[i].x || a[k].points[i].y != b[k].points[i].y) return false;
-  }
   return true;
 }
 
 bool same_outline(const std::vector<std::vector<Vec2>>& a, const std::vector<std::vector<Vec2>>& b) {
   if (a.size() != b.size()) return false;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    if (a[k].size() != b[k].size()) return false;
-    for (std::size_t i = 0; i < a[k].size(); ++i)
-      if (a[k][i].x != b[k][i].x || a[k][i].y != b[k][i].y) return false;
-  }
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (!same_points(a[k], b[k])) return false;
   return true;
 }
 
@@ -59,19 +61,6 @@ std::vector<std::vector<Vec2>> outline_key(const Session& s) {
     key.push_back(std::move(pts));
   }
   return key;
-}
-
-// Items 0 … n − 1 grouped by key, each key's in order (a counting sort): key k's items
-// are ids[start[k]] … ids[start[k + 1] − 1]. keys_of(i, key) calls key(k) for each key of i.
-template <class KeysOf>
-void group_by(std::size_t items, std::size_t keys, KeysOf keys_of, std::vector<std::uint32_t>& start,
-              std::vector<std::uint32_t>& ids) {
-  start.assign(keys + 1, 0);
-  for (std::size_t i = 0; i < items; ++i) keys_of(i, [&](std::size_t k) { ++start[k + 1]; });
-  for (std::size_t k = 0; k < keys; ++k) start[k + 1] += start[k];
-  ids.resize(start[keys]);
-  std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-  for (std::size_t i = 0; i < items; ++i) keys_of(i, [&](std::size_t k) { ids[next[k]++] = static_cast<std::uint32_t>(i); });
 }
 
 using Rect = SfsSolver::Rect;
@@ -321,25 +310,26 @@ void LiveModel::full_height_and_apply() {
   prepare_displacement();
   undisplaced_ = false;
   const CanvasSize c = params_.canvas;
-  bool any = false;
-  for (float v : canvas_.pixels) any = any || v < 1.0f;
+  // Where the canvas is inked (and whether every pixel is a brightness).
+  Rect inked;
+  bool valid = true;
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x) {
+      const float v = canvas_.pixels[std::size_t(y) * std::size_t(c.width) + std::size_t(x)];
+      valid = valid && v >= 0.0f && v <= 1.0f;
+      if (v < 1.0f) grow(inked, {x, y, x, y});
+    }
   const std::size_t n = canvas_.pixels.size();
   hraw_.assign(n, 0.0f);
   row_peak_.assign(std::size_t(c.height), 0.0);
   model_.canvas = canvas_;
   model_.height_field = Image(c.width, c.height, 0.0f);
   ink_box_ = depth_box_ = Rect{};
-  if (any && params_.shading.sfs.iterations > 0) {
+  if (!empty(inked) && params_.shading.sfs.iterations > 0) {
     // The depth differs from blank paper's only where the canvas is inked and within the
     // sweeps' reach of it: solved from blank paper's depth in that window alone (as the
     // strokes drawn one by one are), equal to a solve of the whole canvas.
-    Rect inked;
-    for (int y = 0; y < c.height; ++y)
-      for (int x = 0; x < c.width; ++x) {
-        const float v = canvas_.pixels[std::size_t(y) * std::size_t(c.width) + std::size_t(x)];
-        if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
-        if (v < 1.0f) grow(inked, {x, y, x, y});
-      }
+    if (!valid) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
     sfs_.continue_from(*z_blank_, params_.shading.sfs);
     Rect t;
     const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, inked, &t);
@@ -379,7 +369,8 @@ void LiveModel::apply_all() {
   std::vector<std::uint32_t> moved_half[2], candidates_half[2];
   Halves team(nv >= (std::size_t(1) << 16));
   auto offsets = [&](int half) {
-    for (std::size_t i = half == 0 ? 0 : nv / 2, end = half == 0 ? nv / 2 : nv; i < end; ++i) {
+    const auto [v0, v1] = half_of(nv, half);
+    for (std::size_t i = v0; i < v1; ++i) {
       offset[i] = height_offset(base_mesh_, i, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
       moves[i] = offset[i] != Vec3(0, 0, 0);
       if (moves[i]) moved_half[half].push_back(static_cast<std::uint32_t>(i));
@@ -387,7 +378,8 @@ void LiveModel::apply_all() {
   };
   team.run(offsets);
   auto faces = [&](int half) {
-    for (std::size_t f = half == 0 ? 0 : nt / 2, end = half == 0 ? nt / 2 : nt; f < end; ++f) {
+    const auto [f0, f1] = half_of(nt, half);
+    for (std::size_t f = f0; f < f1; ++f) {
       const Triangle& t = mesh.triangles[f];
       if (moves[t[0]] | moves[t[1]] | moves[t[2]]) candidates_half[half].push_back(static_cast<std::uint32_t>(f));
     }

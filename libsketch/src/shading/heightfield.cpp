@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <tuple>
 
+#include "../group_by.hpp"
 #include "../halves.hpp"
 
 namespace sketch {
@@ -172,7 +174,8 @@ void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& n) {
   // is the one a single pass makes, bit for bit.
   Halves team(mesh.triangles.size() >= (std::size_t(1) << 16));
   auto job = [&](int half) {
-    const std::size_t v0 = half == 0 ? 0 : nv / 2, v1 = half == 0 ? nv / 2 : nv;
+    std::size_t v0 = 0, v1 = 0;  // (not a structured binding: the lambda below captures them)
+    std::tie(v0, v1) = half_of(nv, half);
     std::fill(n.begin() + static_cast<std::ptrdiff_t>(v0), n.begin() + static_cast<std::ptrdiff_t>(v1), Vec3(0, 0, 0));
     auto mine = [&](std::uint32_t v) { return v >= v0 && v < v1; };
     for (const auto& t : mesh.triangles) {
@@ -266,17 +269,12 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
   if (culprits.empty()) return 0;
   // Each moved vertex's candidate triangles (by its place in `moved`).
   constexpr std::uint32_t kNo = UINT32_MAX;
-  std::vector<std::uint32_t> slot(vertices.size(), kNo), start(moved.size() + 1, 0), around;
+  std::vector<std::uint32_t> slot(vertices.size(), kNo), start, around;
   for (std::size_t k = 0; k < moved.size(); ++k) slot[moved[k]] = static_cast<std::uint32_t>(k);
-  for (std::uint32_t f : candidates)
-    for (auto v : triangles[f])
-      if (slot[v] != kNo) ++start[slot[v] + 1];
-  for (std::size_t k = 0; k < moved.size(); ++k) start[k + 1] += start[k];
-  around.resize(start.back());
-  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-  for (std::size_t c = 0; c < candidates.size(); ++c)
+  group_by(candidates.size(), moved.size(), [&](std::size_t c, auto key) {
     for (auto v : triangles[candidates[c]])
-      if (slot[v] != kNo) around[fill[slot[v]]++] = static_cast<std::uint32_t>(c);
+      if (slot[v] != kNo) key(slot[v]);
+  }, start, around);
   std::vector<std::uint32_t> seen(candidates.size(), 0), changed, stamp_of(moved.size(), 0);
   std::size_t limited = 0;
   for (std::uint32_t round = 0;; ++round) {
