@@ -779,6 +779,28 @@ double distance_to_polyline(const std::vector<Vec2>& line, Vec2 p) {
 
 }  // namespace
 
+double general_height(double u, const InflateParams& p) {
+  if (p.ic > 0) return std::max(p.ic * std::sqrt(std::max(u, 0.0)), 1e-3 * p.sls_px);
+  // IC = 0: a slab of the given thickness, its rim rounded with radius thickness/2; the
+  // distance to the outline is ≈ u/(2·R) near it — use the exact-for-a-strip √u/√2 bound.
+  const double r_slab = 0.5 * p.thickness_px;
+  const double d = std::sqrt(std::max(u, 0.0) / 2.0);
+  const double inset = std::max(0.0, r_slab - d);
+  return std::max(std::sqrt(std::max(0.0, r_slab * r_slab - inset * inset)), 1e-3 * p.sls_px);
+}
+
+bool reheight(IndexedMesh& mesh, const std::vector<double>& vertex_u, const InflateParams& from,
+              const InflateParams& to) {
+  if (vertex_u.size() != mesh.vertices.size() || (from.ic > 0) != (to.ic > 0) || from.sls_px != to.sls_px ||
+      from.raised != to.raised || from.solver_tolerance != to.solver_tolerance)
+    return false;
+  if (!std::isfinite(to.ic) || to.ic < 0) throw ModelError("IC must be a number >= 0");
+  if (to.ic == 0 && !(to.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
+  for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+    if (!mesh.on_rim[v]) mesh.vertices[v][2] = mesh.side[v] * general_height(vertex_u[v], to);
+  return true;
+}
+
 IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflateParams& p, GeneralReport* report) {
   if (loops.empty()) throw ModelError("no silhouette to inflate");
   PartShape all;
@@ -828,7 +850,9 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     uf = solve_poisson(domain, g, p.solver_tolerance, team, iterations, residual);
     ub = uf;
   } else {
-    auto height_of = [&](double u) { return p.ic > 0 ? p.ic * std::sqrt(std::max(u, 0.0)) : std::max(u, 0.0); };
+    // Heights here are for IC = 1 (z/IC): the parts' u, and so each vertex's, do not
+    // depend on the IC, which scales every height alike (reheight).
+    auto height_of = [&](double u) { return p.ic > 0 ? std::sqrt(std::max(u, 0.0)) : std::max(u, 0.0); };
     // T_p: a part's height with its raised parts stacked on it (children first: deeper
     // parts later in `order`, processed from the back).
     std::vector<int> depth(parts.size(), 0);
@@ -918,8 +942,8 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     uf.resize(N), ub.resize(N);
     for (std::size_t k = 0; k < N; ++k) {
       if (p.ic > 0) {
-        uf[k] = (zf[k] / p.ic) * (zf[k] / p.ic);
-        ub[k] = (z[k] / p.ic) * (z[k] / p.ic);
+        uf[k] = zf[k] * zf[k];
+        ub[k] = z[k] * z[k];
       } else {
         uf[k] = ub[k] = z[k];  // IC = 0: the slab's u, the largest of the parts'
       }
@@ -929,15 +953,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   const double solve_ms = ms_since(t0);
   t0 = StageClock::now();
   IndexedMesh mesh;
-  const double r_slab = 0.5 * p.thickness_px;
-  auto height = [&](double uu) {
-    if (p.ic > 0) return std::max(p.ic * std::sqrt(std::max(uu, 0.0)), 1e-3 * p.sls_px);
-    // IC = 0: a slab of the given thickness, its rim rounded with radius thickness/2; the
-    // distance to the outline is ≈ u/(2·R) near it — use the exact-for-a-strip √u/√2 bound.
-    const double d = std::sqrt(std::max(uu, 0.0) / 2.0);
-    const double inset = std::max(0.0, r_slab - d);
-    return std::max(std::sqrt(std::max(0.0, r_slab * r_slab - inset * inset)), 1e-3 * p.sls_px);
-  };
+  auto height = [&p](double uu) { return general_height(uu, p); };
   // The mesh, made by halves of the rows on the two threads: a first pass counts each
   // cell row's triangles and new vertices, a second writes them where the counts put them,
   // so the vertex ids and the triangles' order are those of one pass in row order. Vertex
@@ -1042,8 +1058,8 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
       for (std::size_t q = 0; q < n; ++q) c.x += pg[q].x, c.y += pg[q].y, c.uf += pg[q].uf, c.ub += pg[q].ub;
       const double dn = double(n);
       c.x /= dn, c.y /= dn, c.uf /= dn, c.ub /= dn;
-      c.f = out.vertex(Vec3(c.x, c.y, height(c.uf)), +1);
-      c.b = out.vertex(Vec3(c.x, c.y, -height(c.ub)), -1);
+      c.f = out.vertex(Vec3(c.x, c.y, height(c.uf)), +1, c.uf);
+      c.b = out.vertex(Vec3(c.x, c.y, -height(c.ub)), -1, c.ub);
       for (std::size_t q = 0; q < n; ++q) add_tri(c, pg[q], pg[(q + 1) % n]);
     };
     const bool saddle = n_in == 2 && g.inside[corner[0]] == g.inside[corner[2]];
@@ -1068,10 +1084,14 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   // Pass 1: each cell row's triangles and new vertices. Beside it, the inside nodes'
   // vertices (their ids known from the halves' counts).
   mesh.vertices.resize(cell_base), mesh.side.resize(cell_base), mesh.on_rim.resize(cell_base);
+  // Each vertex's u (0 on the rim), for reheight: asked for with a report.
+  std::vector<double> u_of;
+  if (report) u_of.reserve(2 * inside_nodes + 5 * crossings), u_of.resize(cell_base, 0.0);
+  double* const vertex_u = report ? u_of.data() : nullptr;
   std::vector<std::size_t> row_tris(std::size_t(g.ny) + 1, 0), row_verts(std::size_t(g.ny) + 1, 0);
   struct Count {
     std::size_t triangles = 0, vertices = 0;
-    std::uint32_t vertex(const Vec3&, std::int8_t) { return static_cast<std::uint32_t>(vertices++); }
+    std::uint32_t vertex(const Vec3&, std::int8_t, double) { return static_cast<std::uint32_t>(vertices++); }
     void triangle(const Triangle&) { ++triangles; }
   };
   auto first_pass = [&](int half) {
@@ -1087,6 +1107,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
         front[k] = id;
         mesh.vertices[id] = Vec3(g.x(i), g.y(j), height(uf[k])), mesh.side[id] = +1, mesh.on_rim[id] = 0;
         mesh.vertices[id + 1] = Vec3(g.x(i), g.y(j), -height(ub[k])), mesh.side[id + 1] = -1, mesh.on_rim[id + 1] = 0;
+        if (vertex_u) vertex_u[id] = uf[k], vertex_u[id + 1] = ub[k];
         id += 2;
       }
     const auto [c0, c1] = cell_rows(half);
@@ -1105,6 +1126,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   for (std::size_t j = 0; j < std::size_t(g.ny); ++j) row_tris[j + 1] += row_tris[j], row_verts[j + 1] += row_verts[j];
   const std::size_t total_vertices = cell_base + row_verts.back();
   mesh.vertices.resize(total_vertices), mesh.side.resize(total_vertices), mesh.on_rim.resize(total_vertices);
+  if (report) u_of.resize(total_vertices);
   mesh.triangles.resize(row_tris.back());
 
   // Pass 2: the cells, the rows split where half the triangles are.
@@ -1112,8 +1134,10 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     IndexedMesh& mesh;
     std::uint32_t next;  // vertex
     std::size_t at;      // triangle
-    std::uint32_t vertex(const Vec3& p, std::int8_t side) {
+    double* vertex_u;
+    std::uint32_t vertex(const Vec3& p, std::int8_t side, double u) {
       mesh.vertices[next] = p, mesh.side[next] = side, mesh.on_rim[next] = 0;
+      if (vertex_u) vertex_u[next] = u;
       return next++;
     }
     void triangle(const Triangle& t) { mesh.triangles[at++] = t; }
@@ -1121,7 +1145,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   const int split = static_cast<int>(std::lower_bound(row_tris.begin(), row_tris.end(), row_tris.back() / 2) - row_tris.begin());
   auto second_pass = [&](int half) {
     const int j0 = half == 0 ? 0 : std::min(split, g.ny - 1), j1 = half == 0 ? std::min(split, g.ny - 1) : g.ny - 1;
-    Write out{mesh, static_cast<std::uint32_t>(cell_base + row_verts[std::size_t(j0)]), row_tris[std::size_t(j0)]};
+    Write out{mesh, static_cast<std::uint32_t>(cell_base + row_verts[std::size_t(j0)]), row_tris[std::size_t(j0)], vertex_u};
     std::vector<Item> poly;
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i + 1 < g.nx; ++i) cell(i, j, out, poly);
@@ -1130,6 +1154,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   if (report) {
     report->solver_iterations = iterations, report->relative_residual = residual;
     report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->mesh_ms = ms_since(t0);
+    report->vertex_u = std::move(u_of);
   }
   return mesh;
 }

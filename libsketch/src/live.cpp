@@ -125,18 +125,17 @@ void LiveModel::set_params(const ModelParams& params) {
   const bool outline = params.canvas.width != params_.canvas.width || params.canvas.height != params_.canvas.height ||
                        params.irc_px != params_.irc_px || params.inner_holes != params_.inner_holes ||
                        params.method != params_.method || params.inflate.sls_px != params_.inflate.sls_px ||
-                       params.inflate.tec_px != params_.inflate.tec_px || params.inflate.ic != params_.inflate.ic ||
-                       params.inflate.thickness_px != params_.inflate.thickness_px ||
+                       params.inflate.tec_px != params_.inflate.tec_px ||
                        params.inflate.raised != params_.inflate.raised;
   params_ = params;
-  if (outline) outline_key_.clear();  // the next set_session rebuilds it
+  if (outline) outline_key_.clear();  // the next set_session rebuilds it (an IC or thickness change may not)
 }
 
 void LiveModel::set_session(const Session& session) {
   settle();
   stats_.outline.clear();
   auto key = outline_key(session);
-  if (!has_model_ || !same_outline(key, outline_key_)) {
+  if (!has_model_ || !same_outline(key, outline_key_) || !reheight_mesh()) {
     rebuild_outline(session);
     outline_key_ = std::move(key);
   }
@@ -153,6 +152,7 @@ void LiveModel::rebuild_outline(const Session& session) {
   Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; });  // throws ModelError: the last
                                                                                           // model stays
   stats_.outline = m.timings;
+  built_inflate_ = params_.inflate;
   // The ink's canvas and height field stay (reapply_all_ink keeps them when the outline's
   // mask and the ink are as they were: a change of IC, thickness or SLS alone).
   Image canvas = std::move(model_.canvas), field = std::move(model_.height_field);
@@ -178,6 +178,32 @@ void LiveModel::rebuild_outline(const Session& session) {
   // (The normals, the blank paper's depth and the ink follow in reapply_all_ink, which
   // set_session always calls next.)
   changes_.all = true;
+}
+
+// The outline's mesh for params_.inflate, when it differs from the one the mesh was made
+// with in the IC or the thickness alone: each vertex's z from its u (reheight), the
+// triangles, the vertices' pixels, the index and the masks kept. False: rebuild it.
+bool LiveModel::reheight_mesh() {
+  if (params_.inflate == built_inflate_) return true;
+  if (model_.method_used != InflateMethod::general) return false;
+  const auto t = StageClock::now();
+  // The undisplaced mesh (base_mesh_ when the ink has moved the model's). reheight throws
+  // before it changes anything: the last model stays.
+  IndexedMesh& under = undisplaced_ ? model_.mesh : base_mesh_;
+  if (!reheight(under, model_.vertex_u, built_inflate_, params_.inflate)) return false;
+  if (!undisplaced_) {
+    model_.mesh.vertices = base_mesh_.vertices;
+    offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));
+    limited_.assign(base_mesh_.vertices.size(), 0);
+    undisplaced_ = true;
+  } else {
+    base_ready_ = false;  // copied again when ink needs it
+  }
+  built_inflate_ = params_.inflate;
+  normals_ready_ = false;  // made by reapply_all_ink, as after a rebuild
+  changes_.all = true;
+  stats_.outline.push_back({"heights", ms_since(t)});
+  return true;
 }
 
 // On two other threads: each vertex's triangles and the vertices by tile (from the
@@ -454,6 +480,7 @@ void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
     sfs_.continue_from(*z_blank_, params_.shading.sfs);
     ink_box_ = depth_box_ = Rect{};
     applied_ink_.clear(), applied_brush_ = params_.shading.brush, applied_sfs_ = params_.shading.sfs;
+    ink_state_ = true, mask_same_ = true;  // a state of no ink so far, on this mask (settled above)
   }
   // Ink with other parameters than the state's: no longer the state of one stroke list.
   if (params_.shading.brush.radius_px != applied_brush_.radius_px || !(params_.shading.sfs == applied_sfs_))

@@ -80,6 +80,7 @@ Model build_model(const Session& session, const ModelParams& params,
     model.timings.push_back({"grid", report.grid_ms});
     model.timings.push_back({"solve", report.solve_ms});
     model.timings.push_back({"mesh", report.mesh_ms});
+    model.vertex_u = std::move(report.vertex_u);
   }
   model.timings.push_back({"inflate", ms_since(t0)});
   model.loops = std::move(sil.loops);

@@ -246,6 +246,60 @@ TEST(Drawings, CatFaceWithEarsEyesAndMouth) {
   EXPECT_GT(front_height(m, {400, 170}), 0.0);                          // an ear's tip is there
 }
 
+// A change of IC (keeping its sign) or of the thickness at IC = 0 moves the heights alone
+// (reheight, what the live model does): each vertex's u does not depend on them, so the
+// mesh is the one inflating again gives, bit for bit — on a drawing of overlapping
+// outlines, raised parts and a groove, whose heights are combined from its parts', and on
+// the hand. IC to or from 0, or another SLS, leaves the mesh as it was.
+TEST(Drawings, IcAndThicknessChangesMoveTheHeightsAlone) {
+  const auto ear = [](double x) { return test::polyline({{x - 70, 300}, {x, 150}, {x + 70, 300}}); };
+  const Drawn cat = Drawn{}
+                        .add(test::circle({512, 420}, 200))
+                        .add(ear(400))
+                        .add(ear(624))
+                        .add(test::circle({440, 380}, 28))
+                        .add(test::circle({584, 380}, 28))
+                        .add(line({{450, 500}, {512, 530}, {574, 500}}));
+  const Drawn hand = Drawn{}.add(test::polyline({{380, 700}, {640, 700}, {660, 420}, {760, 330}, {730, 300},
+                                                 {640, 370}, {640, 150}, {600, 150}, {590, 350}, {570, 110},
+                                                 {530, 110}, {520, 340}, {500, 120}, {460, 120}, {460, 350},
+                                                 {430, 170}, {390, 170}, {400, 420}}));
+  for (const Drawn* d : {&cat, &hand}) {
+    const char* name = d == &cat ? "cat" : "hand";
+    ModelParams p = params();
+    Model m = model_of(*d, p);
+    ASSERT_EQ(m.vertex_u.size(), m.mesh.vertices.size()) << name;
+    InflateParams from = p.inflate;
+    auto to = [&](double ic, double thickness) {
+      InflateParams q = from;
+      q.ic = ic, q.thickness_px = thickness;
+      return q;
+    };
+    for (const InflateParams& q : {to(0.2, 2), to(1.0, 2), to(0.6, 2), to(0, 10), to(0, 25)}) {
+      const std::string what = std::string(name) + " IC " + std::to_string(q.ic) + " thickness " + std::to_string(q.thickness_px);
+      ModelParams pq = p;
+      pq.inflate = q;
+      const Model full = model_of(*d, pq);
+      if ((q.ic > 0) != (from.ic > 0)) {
+        const auto before = m.mesh.vertices;
+        EXPECT_FALSE(reheight(m.mesh, m.vertex_u, from, q)) << what;
+        EXPECT_EQ(m.mesh.vertices, before) << what;
+        m = full, from = q;  // inflated again, as the live model does
+        continue;
+      }
+      ASSERT_TRUE(reheight(m.mesh, m.vertex_u, from, q)) << what;
+      from = q;
+      EXPECT_EQ(m.mesh.triangles, full.mesh.triangles) << what;
+      ASSERT_EQ(m.mesh.vertices.size(), full.mesh.vertices.size()) << what;
+      for (std::size_t i = 0; i < full.mesh.vertices.size(); ++i)
+        ASSERT_EQ(m.mesh.vertices[i], full.mesh.vertices[i]) << what << ": vertex " << i;
+    }
+    InflateParams coarser = from;
+    coarser.sls_px = 3;
+    EXPECT_FALSE(reheight(m.mesh, m.vertex_u, from, coarser)) << name;
+  }
+}
+
 // A snowman: two overlapping balls are one piece whose volume is less than the two balls'
 // (they share the overlap) and more than either alone.
 TEST(Drawings, SnowmanOfTwoOverlappingBalls) {

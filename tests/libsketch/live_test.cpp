@@ -92,7 +92,9 @@ TEST(LiveModel, ShadingParameterChangeEqualsRebuild) {
 // A change of the mesh alone (IC, then the thickness at IC = 0, then the carving depth)
 // keeps the canvas, its depth and the height field of the ink drawn stroke by stroke (the
 // strokes the viewer fed are the session's own), and the model still equals build_model
-// with the new parameters; a new brush paints everything again.
+// with the new parameters; a new brush paints everything again. A change of IC that keeps
+// its sign, or of the thickness at IC = 0, moves the outline mesh's heights alone (no
+// solve); IC to or from 0 inflates again.
 TEST(LiveModel, MeshOnlyChangesKeepTheInkAndEqualRebuild) {
   const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/fish.jsonl");
   ModelParams p;
@@ -104,24 +106,31 @@ TEST(LiveModel, MeshOnlyChangesKeepTheInkAndEqualRebuild) {
     for (std::size_t i = 1; i < ink.points.size(); ++i) live.extend_ink(ink.points[i], ink.pressure[i]);
     live.end_ink();
   }
-  auto change = [&](const char* what, bool kept) {
+  enum Outline { kept_mesh, heights, inflated };
+  auto change = [&](const char* what, bool kept, Outline outline) {
     live.set_params(p);
     live.set_session(s);
     EXPECT_EQ(live.last().ink_kept, kept) << what;
+    bool solved = false, reheighted = false;
+    for (const StageTime& st : live.last().outline) solved |= st.stage == "solve", reheighted |= st.stage == "heights";
+    EXPECT_EQ(solved, outline == inflated) << what;
+    EXPECT_EQ(reheighted, outline == heights) << what;
     expect_same(live.model(), build_model(s, p), what);
   };
   p.inflate.ic = 0.9;
-  change("IC 0.9", true);
+  change("IC 0.9", true, heights);
   p.inflate.ic = 0, p.inflate.thickness_px = 20;
-  change("IC 0, thickness 20", true);
+  change("IC 0, thickness 20", true, inflated);
   p.inflate.thickness_px = 30;
-  change("thickness 30", true);
+  change("thickness 30", true, heights);
   p.shading.apply.depth_px = 10;
-  change("carving depth 10", true);
+  change("carving depth 10", true, kept_mesh);
   p.shading.brush.radius_px = 5;
-  change("brush 5 px", false);
+  change("brush 5 px", false, kept_mesh);
   p.inflate.ic = 0.6, p.inflate.thickness_px = 0;
-  change("IC 0.6 after the brush", true);
+  change("IC 0.6 after the brush", true, inflated);
+  p.inflate.ic = 0.3;
+  change("IC 0.3", true, heights);
 }
 
 // The boxes the live model keeps (where the canvas is inked, where the depth differs from

@@ -29,6 +29,7 @@ struct InflateParams {
   // The general method's Poisson solve stops at this relative residual: its vertices then
   // lie within 10⁻⁴ px of the exact discrete solution's (tested on the gallery).
   double solver_tolerance = 1e-5;
+  bool operator==(const InflateParams&) const = default;
 };
 
 // Polygons are in the mesh frame (x right, y up). Lines perpendicular to the axis of
@@ -44,6 +45,7 @@ struct GeneralReport {
   std::size_t solver_iterations = 0;  // multigrid-preconditioned CG iterations after the full-multigrid guess
   double relative_residual = 0;       // the largest of the solves' (one per part)
   double grid_ms = 0, solve_ms = 0, mesh_ms = 0;  // where the time went
+  std::vector<double> vertex_u;  // each vertex's u (0 on the rim): what reheight needs
 };
 
 // Any silhouette (issue 8): the loops by the even-odd rule (an outline inside another is a
@@ -80,6 +82,18 @@ struct GrooveLine {
 // ModelError for bad parameters or parts.
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
                           const InflateParams& params, GeneralReport* report = nullptr);
+
+// The general method's height of a vertex from its u: IC·√u, or the rounded slab of
+// `thickness_px` at IC = 0; never below 10⁻³ SLS.
+double general_height(double u, const InflateParams& params);
+
+// A change of IC (both > 0) or of the thickness (at IC = 0) moves only the general
+// method's vertices' z: each part's u, and so each vertex's, does not depend on them.
+// Gives `mesh` (inflate_parts's with `from`) the heights inflate_parts makes with `to`,
+// from GeneralReport::vertex_u; false (the mesh untouched) when `to` changes more than
+// that. Throws ModelError for a bad IC or thickness.
+bool reheight(IndexedMesh& mesh, const std::vector<double>& vertex_u, const InflateParams& from,
+              const InflateParams& to);
 
 // Why the sweep method cannot mesh these loops with these parameters (a loop not monotone
 // along `axis`, a pinch, nested or overlapping loops, a bad parameter), or nullopt when

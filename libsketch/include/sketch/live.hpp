@@ -78,6 +78,7 @@ class LiveModel {
  private:
   using Rect = SfsSolver::Rect;
   void rebuild_outline(const Session& session);
+  bool reheight_mesh();
   void reapply_all_ink(const std::vector<InkStroke>& strokes);
   void ink_segment(Vec2 a, Vec2 b, double pa, double pb);
   void update_window(Rect changed);  // canvas → depth → height field → vertices, in a window
@@ -94,6 +95,7 @@ class LiveModel {
   ModelParams params_;
   bool has_model_ = false;
   Model model_;
+  InflateParams built_inflate_;    // what model_.mesh's heights were made with
   IndexedMesh base_mesh_;          // the undisplaced mesh (sides, rim)
   std::vector<Vec3> offset_;       // base_mesh_.vertices + offset_ = the displaced vertices
   std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced

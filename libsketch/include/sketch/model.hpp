@@ -47,6 +47,7 @@ struct StageTime {
 
 struct Model {
   IndexedMesh mesh;
+  std::vector<double> vertex_u;  // the general method's, per vertex (reheight); empty for the sweep's
   SweepAxis axis = SweepAxis::x;
   InflateMethod method_used = InflateMethod::sweep;
   SilhouetteReport silhouette;
