@@ -14,8 +14,10 @@
 //               the brush, the carving depth, the light and IC, one after another (each
 //               kept), each the model of the whole drawing again (set_params, set_session
 //               on the same LiveModel).
-// Counters: p50, p99 and max per kind, over every sample of every gallery example.
+// Counters: p50, p99 and max per kind, over every sample of every gallery example; the
+// page faults after the warm-up (each ~10 µs on a virtual machine, in the middle of an update).
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -36,6 +38,14 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// The process's first-touch page faults so far (every thread's): where a stage's time
+// goes on a virtual machine when it writes memory no build wrote before.
+long minor_faults() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_minflt;
+}
 
 struct Example {
   std::string name;
@@ -59,6 +69,7 @@ double percentile(std::vector<double> v, double p) {
 void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
   bool warm = false;
+  long warm_faults = 0;  // the page faults by the end of the warm-up
   std::unique_ptr<LiveModel> kept;
   std::vector<double> shade, outline, lift, edit;
   for (auto _ : state) {
@@ -72,7 +83,7 @@ void BM_Live(benchmark::State& state) {
       preview.inflate.sls_px = preview.inflate.tec_px = 4;
       preview.close_last = true;
       preview.shading.enabled = false;
-      if (!warm) LiveModel::warm_up(full), warm = true;  // as the viewer does at start
+      if (!warm) LiveModel::warm_up(full), warm = true, warm_faults = minor_faults();  // as the viewer does at start
       // One live model for every drawing, as the viewer keeps it (its buffers stay).
       if (!kept) kept = std::make_unique<LiveModel>(full);
       LiveModel& live = *kept;
@@ -127,9 +138,11 @@ void BM_Live(benchmark::State& state) {
           const double t = st.samples.empty() ? 0 : st.samples.back().t_us / 1000.0;
           for (double w : waiting) outline.push_back(std::max(busy_until, t) - w);
           const double start = std::max({t, busy_until, settled_at});
+          const long faults = minor_faults();
           const auto a = Clock::now();
           live.set_session(so_far);
           const auto b = Clock::now();
+          const long lift_faults = minor_faults() - faults;
           busy_until = start + ms(a, b);
           lift.push_back(busy_until - t);
           live.settle();
@@ -137,13 +150,15 @@ void BM_Live(benchmark::State& state) {
           if (std::getenv("BENCH_LIVE_VERBOSE")) {
             std::fprintf(stderr, "%s lift %.1f ms (waited %.1f):", ex.name.c_str(), busy_until - t, start - t);
             for (const StageTime& st : live.last().outline) std::fprintf(stderr, " %s %.1f", st.stage.c_str(), st.ms);
-            std::fprintf(stderr, "; the ink's index and masks %.1f ms later\n", settled_at - busy_until);
+            std::fprintf(stderr, "; the ink's index and masks %.1f ms later; %ld page faults\n", settled_at - busy_until,
+                         lift_faults);
           }
         }
       }
       // The edits, each timed alone.
       auto timed = [&](const char* what, const ModelParams& p, const Session& session) {
         live.settle();  // the last edit's leftover work, before this one's clock starts
+        const long faults = minor_faults();
         const auto a = Clock::now();
         live.set_params(p);
         try {
@@ -152,10 +167,12 @@ void BM_Live(benchmark::State& state) {
           return;  // nothing left to model (the undo took the only outline): the viewer clears
         }
         edit.push_back(ms(a, Clock::now()));
+        const long edit_faults = minor_faults() - faults;
         if (std::getenv("BENCH_LIVE_VERBOSE")) {
           std::fprintf(stderr, "%s %s %.1f ms:", ex.name.c_str(), what, edit.back());
           for (const StageTime& st : live.last().outline) std::fprintf(stderr, " %s %.1f", st.stage.c_str(), st.ms);
-          std::fprintf(stderr, "%s\n", live.last().ink_kept ? " (the ink's depth and field kept)" : "");
+          std::fprintf(stderr, "%s; %ld page faults\n", live.last().ink_kept ? " (the ink's depth and field kept)" : "",
+                       edit_faults);
         }
       };
       Session undone = s;
@@ -187,6 +204,7 @@ void BM_Live(benchmark::State& state) {
   state.counters["edit_p50_ms"] = percentile(edit, 0.5);
   state.counters["edit_p99_ms"] = percentile(edit, 0.99);
   state.counters["edit_max_ms"] = percentile(edit, 1.0);
+  state.counters["page_faults"] = static_cast<double>(minor_faults() - warm_faults);  // after the warm-up
   state.counters["shade_samples"] = static_cast<double>(shade.size());
   state.counters["outline_samples"] = static_cast<double>(outline.size());
   state.counters["lifts"] = static_cast<double>(lift.size());

@@ -4,6 +4,7 @@
 #include <sys/mman.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <mutex>
 #include <new>
 #include <vector>
@@ -102,6 +103,23 @@ void keep_freed_memory() noexcept {
   // arena of their own they would find none of the blocks the last build freed.
   ::mallopt(M_ARENA_MAX, 1);
   keeping.store(true, std::memory_order_relaxed);
+}
+
+void prefault_heap(std::size_t bytes) noexcept {
+  if (!keeping.load(std::memory_order_relaxed)) return;  // freed memory would go back at once
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  return;  // the sanitizer's allocator keeps freed blocks in a quarantine, not in this heap
+#endif
+  constexpr std::size_t kBlock = std::size_t(4) << 20, kPage = 4096;
+  std::vector<char*> blocks;
+  blocks.reserve(bytes / kBlock + 1);
+  for (std::size_t done = 0; done < bytes; done += kBlock) {
+    auto* b = static_cast<char*>(std::malloc(kBlock));
+    if (!b) break;
+    for (std::size_t i = 0; i < kBlock; i += kPage) static_cast<volatile char*>(b)[i] = 0;
+    blocks.push_back(b);
+  }
+  for (auto it = blocks.rbegin(); it != blocks.rend(); ++it) std::free(*it);
 }
 
 }  // namespace sketch

@@ -9,6 +9,7 @@
 #include "elapsed.hpp"
 #include "group_by.hpp"
 #include "halves.hpp"
+#include "sketch/huge_pages.hpp"
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
 
@@ -17,6 +18,10 @@ namespace sketch {
 namespace {
 
 constexpr int kTile = 16;
+// Free heap written once beyond what the warm-up left: the later drawings' buffers outgrow
+// the warm-up's by 40-55 MB over the gallery (bench_live's page faults), each page a
+// fault of ~10 µs in the middle of an update otherwise.
+constexpr std::size_t kPrefaultBytes = std::size_t(128) << 20;
 
 // f on another thread (the machine's other core), its result or exception in the future;
 // where no thread can be started, f runs when the result is asked for.
@@ -117,9 +122,39 @@ void LiveModel::warm_up(const ModelParams& params) {
   } catch (const std::exception&) {
     // Parameters no model can be built with: the real build will say so.
   }
+  prefault_heap(kPrefaultBytes);
 }
 
-LiveModel::LiveModel(ModelParams params) : params_(std::move(params)) {}
+// Marks on items 0 … n − 1 that the next round clears at once (a round's stamp per item).
+class Marks {
+ public:
+  void next_round(std::size_t n) {
+    if (stamp_.size() != n || ++round_ == 0) stamp_.assign(n, 0), round_ = 1;
+  }
+  bool operator[](std::size_t i) const { return stamp_[i] == round_; }
+  bool mark(std::size_t i) {  // true when i was not marked yet
+    if (stamp_[i] == round_) return false;
+    stamp_[i] = round_;
+    return true;
+  }
+
+ private:
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t round_ = 0;
+};
+
+// The displacement's working memory, kept for the life of the model: a fresh buffer of a
+// few MB is first-touch page faults, ~10 µs a page on this project's virtual machines —
+// more than the work (docs/performance.md). Only a larger mesh than any before grows them.
+struct LiveModel::Buffers {
+  std::vector<Vec3> offset, unlimited, saved;
+  std::vector<std::uint8_t> moves;
+  std::vector<std::uint32_t> moved[2], candidates[2], fresh, changed, ring;
+  Marks in_fresh, in_candidates, in_moved, in_ring;
+  TurningBuffers turning;
+};
+
+LiveModel::LiveModel(ModelParams params) : params_(std::move(params)), buf_(std::make_unique<Buffers>()) {}
 
 void LiveModel::set_params(const ModelParams& params) {
   const bool outline = params.canvas.width != params_.canvas.width || params.canvas.height != params_.canvas.height ||
@@ -381,25 +416,31 @@ void LiveModel::apply_all() {
   const auto t = StageClock::now();
   const CanvasSize c = params_.canvas;
   IndexedMesh& mesh = model_.mesh;
-  // The mesh is undisplaced here (reapply_all_ink put it back): its normals when the
-  // displacement follows them and a new outline has none yet.
+  // The mesh is undisplaced (reapply_all_ink put it back), or displaced by offset_ (a
+  // renormalization): its undisplaced normals when the displacement follows them and a
+  // new outline has none yet.
   if (params_.shading.apply.displace == Displace::normal && !normals_ready_) vertex_normals(mesh, undisplaced_normals_);
   const std::size_t nv = mesh.vertices.size();
-  std::vector<Vec3> offset(nv);
+  const bool displaced = !undisplaced_ && offset_.size() == nv;
+  Buffers& b = *buf_;
+  std::vector<Vec3>& offset = b.offset;  // every one written below; then offset_'s
+  offset.resize(nv);
   const std::vector<Vec3>* nn = params_.shading.apply.displace == Displace::normal ? &undisplaced_normals_ : nullptr;
   // By halves on two threads: the offsets and which vertices moved (by halves of the
   // vertices), the triangles with a moved corner (by halves of the triangles, half 0's
   // first: in order).
   const std::size_t nt = mesh.triangles.size();
-  std::vector<std::uint8_t> moves(nv);
-  std::vector<std::uint32_t> moved_half[2], candidates_half[2];
+  std::vector<std::uint8_t>& moves = b.moves;
+  moves.resize(nv);
+  for (int h = 0; h < 2; ++h) b.moved[h].clear(), b.candidates[h].clear();
   Halves team(nv >= (std::size_t(1) << 16));
   auto offsets = [&](int half) {
     const auto [v0, v1] = half_of(nv, half);
     for (std::size_t i = v0; i < v1; ++i) {
       offset[i] = height_offset(base_mesh_, i, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
       moves[i] = offset[i] != Vec3(0, 0, 0);
-      if (moves[i]) moved_half[half].push_back(static_cast<std::uint32_t>(i));
+      if (moves[i]) b.moved[half].push_back(static_cast<std::uint32_t>(i));
+      else if (displaced && offset_[i] != Vec3(0, 0, 0)) mesh.vertices[i] = base_mesh_.vertices[i];  // back in place
     }
   };
   team.run(offsets);
@@ -407,22 +448,24 @@ void LiveModel::apply_all() {
     const auto [f0, f1] = half_of(nt, half);
     for (std::size_t f = f0; f < f1; ++f) {
       const Triangle& t = mesh.triangles[f];
-      if (moves[t[0]] | moves[t[1]] | moves[t[2]]) candidates_half[half].push_back(static_cast<std::uint32_t>(f));
+      if (moves[t[0]] | moves[t[1]] | moves[t[2]]) b.candidates[half].push_back(static_cast<std::uint32_t>(f));
     }
   };
   team.run(faces);
-  auto joined = [](std::vector<std::uint32_t>* h) {
+  auto joined = [](std::vector<std::uint32_t>* h) -> const std::vector<std::uint32_t>& {
     h[0].insert(h[0].end(), h[1].begin(), h[1].end());
-    return std::move(h[0]);
+    return h[0];
   };
-  const std::vector<std::uint32_t> moved = joined(moved_half), candidates = joined(candidates_half);
+  const std::vector<std::uint32_t>& moved = joined(b.moved);
+  const std::vector<std::uint32_t>& candidates = joined(b.candidates);
   // The limiting changes only moved vertices' offsets (a still vertex's is 0, and stays).
-  std::vector<Vec3> unlimited(moved.size());
-  for (std::size_t k = 0; k < moved.size(); ++k) unlimited[k] = offset[moved[k]];
-  model_.shading.limited = limit_turning(mesh.vertices, base_mesh_.vertices, offset, mesh.triangles, candidates, moved);
+  b.unlimited.resize(moved.size());
+  for (std::size_t k = 0; k < moved.size(); ++k) b.unlimited[k] = offset[moved[k]];
+  model_.shading.limited =
+      limit_turning(mesh.vertices, base_mesh_.vertices, offset, mesh.triangles, candidates, moved, b.turning);
   limited_.assign(nv, 0);
-  for (std::size_t k = 0; k < moved.size(); ++k) limited_[moved[k]] = offset[moved[k]] != unlimited[k];
-  offset_ = std::move(offset);
+  for (std::size_t k = 0; k < moved.size(); ++k) limited_[moved[k]] = offset[moved[k]] != b.unlimited[k];
+  std::swap(offset_, offset);
   stats_.outline.push_back({"displacement", ms_since(t)});
   const auto tn = StageClock::now();
   vertex_normals(mesh, normals_);
@@ -608,8 +651,16 @@ void LiveModel::update_window(Rect changed) {
   }
   if (stats_.renormalized) {
     // The field's scale or sign moved: every vertex that is displaced or may now be, all of
-    // them over the depth box (the field is 0 outside it, and so are their offsets).
+    // them over the depth box (the field is 0 outside it, and so are their offsets). Many
+    // of the mesh's (a tenth or more): the whole displacement, on both cores, instead.
     ids = vertices_over({d.x0 - 1, d.y0 - 1, d.x1 + 1, d.y1 + 1});
+    if (ids.size() >= model_.mesh.vertices.size() / 10) {
+      stats_.vertices = ids.size();
+      undisplaced_ = false;
+      apply_all();
+      changes_.all = true;
+      return;
+    }
   } else {
     ids = vertices_over({t.x0 - 1, t.y0 - 1, t.x1 + 1, t.y1 + 1});
   }
@@ -647,61 +698,65 @@ void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
   // all its triangles among the candidates; grown, and everything redone, while the
   // limiting reaches a vertex outside them or one that an earlier update limited — so
   // the result is the one a full apply gives, whatever the order of the updates.
-  std::vector<std::uint8_t> mark(mesh.vertices.size(), 0);
-  std::vector<std::uint32_t> fresh;
+  Buffers& b = *buf_;
+  Marks& in_fresh = b.in_fresh;
+  std::vector<std::uint32_t>& fresh = b.fresh;
+  in_fresh.next_round(mesh.vertices.size());
+  fresh.clear();
   auto add_ring = [&](std::uint32_t v) {
-    if (!mark[v]) mark[v] = 1, fresh.push_back(v);
+    if (in_fresh.mark(v)) fresh.push_back(v);
     for (std::uint32_t q = tri_start_[v]; q < tri_start_[v + 1]; ++q)
       for (std::uint32_t w : mesh.triangles[tri_ids_[q]])
-        if (!mark[w]) mark[w] = 1, fresh.push_back(w);
+        if (in_fresh.mark(w)) fresh.push_back(w);
   };
   for (std::uint32_t v : ids) add_ring(v);
-  std::vector<std::uint32_t> candidates, moved;
-  std::vector<std::uint8_t> in_cand(mesh.triangles.size(), 0), in_moved(mesh.vertices.size(), 0);
-  std::vector<Vec3> saved;
+  std::vector<std::uint32_t>& candidates = b.candidates[0];
+  std::vector<std::uint32_t>& moved = b.moved[0];
+  std::vector<Vec3>& saved = b.saved;
   for (int pass = 0; pass < 64; ++pass) {
     for (std::uint32_t v : fresh) offset_[v] = height_offset(base_mesh_, v, model_.height_field, rim_distance_, c, params_.shading.apply, nn);
-    for (std::uint32_t f : candidates) in_cand[f] = 0;
-    for (std::uint32_t v : moved) in_moved[v] = 0;
+    b.in_candidates.next_round(mesh.triangles.size()), b.in_moved.next_round(mesh.vertices.size());
     candidates.clear(), moved.clear();
     for (std::uint32_t v : fresh)
       for (std::uint32_t q = tri_start_[v]; q < tri_start_[v + 1]; ++q) {
         const std::uint32_t f = tri_ids_[q];
-        if (in_cand[f]) continue;
+        if (b.in_candidates[f]) continue;
         const Triangle& t = mesh.triangles[f];
-        if (offset_[t[0]] != zero || offset_[t[1]] != zero || offset_[t[2]] != zero) in_cand[f] = 1, candidates.push_back(f);
+        if (offset_[t[0]] != zero || offset_[t[1]] != zero || offset_[t[2]] != zero)
+          b.in_candidates.mark(f), candidates.push_back(f);
       }
     for (std::uint32_t f : candidates)
       for (std::uint32_t v : mesh.triangles[f])
-        if (!in_moved[v] && offset_[v] != zero) in_moved[v] = 1, moved.push_back(v);
+        if (!b.in_moved[v] && offset_[v] != zero) b.in_moved.mark(v), moved.push_back(v);
     // A corner limited by an earlier update must be redone too.
     bool grew = false;
     for (std::uint32_t v : moved)
-      if (!mark[v] && limited_[v]) add_ring(v), grew = true;
+      if (!in_fresh[v] && limited_[v]) add_ring(v), grew = true;
     if (grew) continue;
     saved.resize(moved.size());
     for (std::size_t k = 0; k < moved.size(); ++k) saved[k] = offset_[moved[k]];
     for (std::uint32_t v : fresh)
-      if (!in_moved[v]) mesh.vertices[v] = base_mesh_.vertices[v] + offset_[v];
-    limit_turning(mesh.vertices, base_mesh_.vertices, offset_, mesh.triangles, candidates, moved);
+      if (!b.in_moved[v]) mesh.vertices[v] = base_mesh_.vertices[v] + offset_[v];
+    limit_turning(mesh.vertices, base_mesh_.vertices, offset_, mesh.triangles, candidates, moved, b.turning);
     // Limited outside the fresh vertices: grow and redo (their offsets back as they were).
     for (std::size_t k = 0; k < moved.size(); ++k) {
       const std::uint32_t v = moved[k];
-      if (offset_[v] != saved[k] && !mark[v]) add_ring(v), grew = true;
+      if (offset_[v] != saved[k] && !in_fresh[v]) add_ring(v), grew = true;
     }
     if (!grew) {
       for (std::size_t k = 0; k < moved.size(); ++k) limited_[moved[k]] = offset_[moved[k]] != saved[k];
       for (std::uint32_t v : fresh)
-        if (!in_moved[v]) limited_[v] = 0;
+        if (!b.in_moved[v]) limited_[v] = 0;
       break;
     }
     for (std::size_t k = 0; k < moved.size(); ++k) offset_[moved[k]] = saved[k];
     for (std::uint32_t v : moved) mesh.vertices[v] = base_mesh_.vertices[v] + offset_[v];
   }
   stats_.vertices = fresh.size();
-  std::vector<std::uint32_t> changed = fresh;
+  std::vector<std::uint32_t>& changed = b.changed;
+  changed.assign(fresh.begin(), fresh.end());
   for (std::uint32_t v : moved)
-    if (!mark[v]) changed.push_back(v);
+    if (!in_fresh[v]) changed.push_back(v);
   std::sort(changed.begin(), changed.end());
   changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
   update_normals(changed);
@@ -709,12 +764,14 @@ void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
 
 void LiveModel::update_normals(const std::vector<std::uint32_t>& moved) {
   const IndexedMesh& mesh = model_.mesh;
-  std::vector<std::uint32_t> ring;
-  std::vector<std::uint8_t> mark(mesh.vertices.size(), 0);
+  std::vector<std::uint32_t>& ring = buf_->ring;
+  Marks& in_ring = buf_->in_ring;
+  ring.clear();
+  in_ring.next_round(mesh.vertices.size());
   for (std::uint32_t v : moved)
     for (std::uint32_t q = tri_start_[v]; q < tri_start_[v + 1]; ++q)
       for (std::uint32_t w : mesh.triangles[tri_ids_[q]])
-        if (!mark[w]) mark[w] = 1, ring.push_back(w);
+        if (in_ring.mark(w)) ring.push_back(w);
   for (std::uint32_t w : ring) {
     Vec3 n(0, 0, 0);
     for (std::uint32_t q = tri_start_[w]; q < tri_start_[w + 1]; ++q) {

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <cstdlib>
 #include <cstring>
 
 using namespace sketch;
@@ -37,4 +40,29 @@ TEST(HugePages, KeptMappingsAreReusedWholeAndUnmappedWhole) {
   void* small = huge_page_allocate(1000);
   ASSERT_NE(small, nullptr);
   huge_page_deallocate(small, 1000);
+}
+
+// After prefault_heap, a buffer of the heap that outgrows everything the process freed
+// before takes pages already written: writing it all costs (almost) no first-touch page
+// fault, where a fresh one costs one per 4 KiB page (4 096 here). The sanitizers' own
+// allocator has no such heap: there prefault_heap does nothing.
+TEST(HugePages, PrefaultedHeapTakesNewBuffersWithoutPageFaults) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizer's allocator";
+#endif
+  keep_freed_memory();
+  auto faults = [] {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_minflt;
+  };
+  constexpr std::size_t kBuffer = std::size_t(16) << 20;  // below the heap's mapping threshold
+  prefault_heap(std::size_t(64) << 20);
+  auto* p = static_cast<char*>(std::malloc(kBuffer));
+  ASSERT_NE(p, nullptr);
+  const long before = faults();
+  for (std::size_t i = 0; i < kBuffer; i += 4096) static_cast<volatile char*>(p)[i] = 1;  // (a memset before free is elided)
+  const long taken = faults() - before;
+  std::free(p);
+  EXPECT_LT(taken, long(kBuffer / 4096 / 20)) << "page faults writing a 16 MiB buffer";
 }

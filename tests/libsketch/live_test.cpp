@@ -53,14 +53,25 @@ TEST_P(LiveEqualsRebuild, AfterEveryStrokeAndUndo) {
   live.set_session(prefix(s, 0));
   const auto strokes = shading_strokes(s, p.canvas);
   ASSERT_GT(strokes.size(), 3u);
-  std::size_t k = 0;
+  std::size_t k = 0, renormalized_whole = 0, renormalized_part = 0;
   for (const InkStroke& ink : strokes) {
     live.begin_ink(ink.eraser, ink.points[0], ink.pressure[0]);
-    for (std::size_t i = 1; i < ink.points.size(); ++i) live.extend_ink(ink.points[i], ink.pressure[i]);
+    for (std::size_t i = 1; i < ink.points.size(); ++i) {
+      live.extend_ink(ink.points[i], ink.pressure[i]);
+      if (live.last().renormalized)
+        ++(live.last().vertices >= live.model().mesh.vertices.size() / 10 ? renormalized_whole : renormalized_part);
+    }
     live.end_ink();
     ++k;
     expect_same(live.model(), build_model(prefix(s, k), p), GetParam() + " after stroke " + std::to_string(k));
     if (::testing::Test::HasFatalFailure()) return;
+  }
+  // Both ways a renormalization is redone were taken and checked above: over the vertices
+  // of the depth box, and over the whole mesh when they are a tenth of it or more (the
+  // leaf's all fall on less).
+  EXPECT_GT(renormalized_part, 0u);
+  if (GetParam() != "leaf") {
+    EXPECT_GT(renormalized_whole, 0u);
   }
   // Undo two strokes, then redo one: the whole drawing again, the outline's mesh kept.
   live.set_session(prefix(s, k - 2));

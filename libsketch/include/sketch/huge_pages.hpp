@@ -24,6 +24,13 @@ void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
 // of builds.
 void keep_freed_memory() noexcept;
 
+// After keep_freed_memory (else nothing): at least `bytes` of free heap written once and
+// kept, so the next buffers that outgrow what the process's builds have freed take
+// memory already in place instead of first-touch page faults in the middle of an update
+// — the heap prefaulting real-time Linux programs do at start. Written in 4 MiB blocks
+// (below the heap's mapping threshold), then freed back to the heap's top.
+void prefault_heap(std::size_t bytes) noexcept;
+
 template <class T>
 struct HugePageAllocator {
   using value_type = T;

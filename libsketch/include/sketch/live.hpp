@@ -132,6 +132,8 @@ class LiveModel {
   std::vector<DrawingPart> mask_parts_;  // the outline's parts, for its mask
   bool ink_work_due_ = false;             // an outline rebuild's index and masks not started yet
   std::future<void> index_, masks_;  // the last outline rebuild's work for the ink (settle)
+  struct Buffers;                    // working memory kept between updates (live.cpp)
+  std::unique_ptr<Buffers> buf_;
 };
 
 }  // namespace sketch

@@ -251,15 +251,23 @@ Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const
 std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
                           const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
                           const std::vector<std::uint32_t>& moved) {
+  TurningBuffers buffers;
+  return limit_turning(vertices, original, offset, triangles, candidates, moved, buffers);
+}
+
+std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
+                          const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
+                          const std::vector<std::uint32_t>& moved, TurningBuffers& buffers) {
   // Never turn a triangle over: where one would, halve the offsets of its corners and try
   // again; after a few rounds put the remaining culprits back where they were (the
   // undisplaced mesh has no turned triangle, so this ends). After the first round only the
   // triangles at a corner that moved again can have turned (or stopped being turned).
-  std::vector<Vec3> before;
-  before.reserve(candidates.size());
-  for (std::uint32_t f : candidates) before.push_back(face_normal(original, triangles[f]));
+  std::vector<Vec3>& before = buffers.before;
+  before.resize(candidates.size());
+  for (std::size_t c = 0; c < candidates.size(); ++c) before[c] = face_normal(original, triangles[candidates[c]]);
   for (std::uint32_t v : moved) vertices[v] = original[v] + offset[v];
-  std::vector<std::uint32_t> culprits;
+  std::vector<std::uint32_t>& culprits = buffers.culprits;
+  culprits.clear();
   auto check = [&](std::size_t c) {
     const Triangle& t = triangles[candidates[c]];
     if (turned_over(before[c], face_normal(vertices, t)))
@@ -269,13 +277,19 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
   if (culprits.empty()) return 0;
   // Each moved vertex's candidate triangles (by its place in `moved`).
   constexpr std::uint32_t kNo = UINT32_MAX;
-  std::vector<std::uint32_t> slot(vertices.size(), kNo), start, around;
+  auto& slot = buffers.slot;
+  auto& start = buffers.start;
+  auto& around = buffers.around;
+  slot.assign(vertices.size(), kNo);
   for (std::size_t k = 0; k < moved.size(); ++k) slot[moved[k]] = static_cast<std::uint32_t>(k);
   group_by(candidates.size(), moved.size(), [&](std::size_t c, auto key) {
     for (auto v : triangles[candidates[c]])
       if (slot[v] != kNo) key(slot[v]);
   }, start, around);
-  std::vector<std::uint32_t> seen(candidates.size(), 0), changed, stamp_of(moved.size(), 0);
+  auto& seen = buffers.seen;
+  auto& changed = buffers.changed;
+  auto& stamp_of = buffers.stamp_of;
+  seen.assign(candidates.size(), 0), stamp_of.assign(moved.size(), 0);
   std::size_t limited = 0;
   for (std::uint32_t round = 0;; ++round) {
     const double scale = round < 6 ? 0.5 : 0.0;

@@ -71,6 +71,16 @@ Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const Image& h, 
 std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
                           const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
                           const std::vector<std::uint32_t>& moved);
+// limit_turning's working memory, kept by a long-running caller between calls: a fresh
+// buffer of a few MB is first-touch page faults, which cost more than the check on
+// virtual machines (docs/performance.md).
+struct TurningBuffers {
+  std::vector<Vec3> before;
+  std::vector<std::uint32_t> culprits, slot, start, around, seen, changed, stamp_of;
+};
+std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
+                          const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
+                          const std::vector<std::uint32_t>& moved, TurningBuffers& buffers);
 
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh);
