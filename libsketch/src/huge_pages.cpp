@@ -3,6 +3,7 @@
 #include <malloc.h>
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <mutex>
@@ -15,6 +16,7 @@ namespace {
 
 constexpr std::size_t kHugePage = std::size_t(2) << 20;  // 2 MiB: one huge page
 constexpr std::size_t kKeepBytes = std::size_t(256) << 20, kKeepMappings = 32;
+constexpr int kTrimBytes = 256 << 20;  // glibc returns free heap beyond this to the system
 
 std::size_t rounded(std::size_t bytes) { return (bytes + kHugePage - 1) / kHugePage * kHugePage; }
 
@@ -98,7 +100,7 @@ void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
 
 void keep_freed_memory() noexcept {
   ::mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  ::mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, kTrimBytes);
   // One heap for every thread: a build's helper threads are new each time, and with an
   // arena of their own they would find none of the blocks the last build freed.
   ::mallopt(M_ARENA_MAX, 1);
@@ -111,6 +113,8 @@ void prefault_heap(std::size_t bytes) noexcept {
   return;  // the sanitizer's allocator keeps freed blocks in a quarantine, not in this heap
 #endif
   constexpr std::size_t kBlock = std::size_t(4) << 20, kPage = 4096;
+  // Well below the trim threshold: a free top of the heap beyond it goes back whole.
+  bytes = std::min(bytes, std::size_t(kTrimBytes) / 4 * 3);
   std::vector<char*> blocks;
   blocks.reserve(bytes / kBlock + 1);
   for (std::size_t done = 0; done < bytes; done += kBlock) {

@@ -18,10 +18,11 @@ namespace sketch {
 namespace {
 
 constexpr int kTile = 16;
-// Free heap written once beyond what the warm-up left: the later drawings' buffers outgrow
-// the warm-up's by 40-55 MB over the gallery (bench_live's page faults), each page a
-// fault of ~10 µs in the middle of an update otherwise.
-constexpr std::size_t kPrefaultBytes = std::size_t(128) << 20;
+// Free heap written once beyond what the warm-up left: the live model's kept buffers and
+// the later drawings' outgrow the warm-up's (bench_live: 25 000 page faults after the
+// warm-up without it, ~800 with 128 MiB, ~20 with 192), each ~10 µs in the middle of an
+// update otherwise.
+constexpr std::size_t kPrefaultBytes = std::size_t(192) << 20;
 
 // f on another thread (the machine's other core), its result or exception in the future;
 // where no thread can be started, f runs when the result is asked for.
@@ -87,8 +88,8 @@ void LiveModel::warm_up(const ModelParams& params) {
   for (int k = 0; k < 200; ++k) {
     Sample smp;
     smp.device = 1, smp.stroke = 1, smp.seq = std::uint64_t(k) + 1, smp.t_us = k * 5000, smp.pressure = 1;
-    smp.x = (0.5 * c.width + r * std::cos(2 * M_PI * k / 200)) / c.width;
-    smp.y = (0.5 * c.height + r * std::sin(2 * M_PI * k / 200)) / c.height;
+    smp.x = 0.5 + 0.475 * std::cos(2 * M_PI * k / 200);
+    smp.y = 0.5 + 0.475 * std::sin(2 * M_PI * k / 200);
     st.samples.push_back(smp);
   }
   s.strokes.push_back(std::move(st));
@@ -657,7 +658,9 @@ void LiveModel::update_window(Rect changed) {
     if (ids.size() >= model_.mesh.vertices.size() / 10) {
       stats_.vertices = ids.size();
       undisplaced_ = false;
+      const std::size_t stages = stats_.outline.size();  // (those of the last set_session)
       apply_all();
+      stats_.outline.resize(stages);
       changes_.all = true;
       return;
     }

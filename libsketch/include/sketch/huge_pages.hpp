@@ -28,7 +28,8 @@ void keep_freed_memory() noexcept;
 // kept, so the next buffers that outgrow what the process's builds have freed take
 // memory already in place instead of first-touch page faults in the middle of an update
 // — the heap prefaulting real-time Linux programs do at start. Written in 4 MiB blocks
-// (below the heap's mapping threshold), then freed back to the heap's top.
+// (below the heap's mapping threshold), then freed back to the heap's top; at most three
+// quarters of the 256 MiB of free heap glibc is told to keep.
 void prefault_heap(std::size_t bytes) noexcept;
 
 template <class T>

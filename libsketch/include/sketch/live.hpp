@@ -27,11 +27,13 @@ class LiveModel {
   LiveModel& operator=(const LiveModel&) = delete;
 
   // Before the first drawing: one throwaway full build, a stroke of ink, the whole ink
-  // again and a change of IC (a disk across 0.9 of the canvas's shorter side, as large as
-  // most drawings, shaded over most of it), so the process's heap
-  // (with keep_freed_memory, sketch/huge_pages.hpp) and the blank paper's depth for these
-  // parameters are there when the first outline is finished — a process's first build
-  // otherwise pays first-touch page faults, 3× a later one here.
+  // again and a change of IC (an ellipse across 0.95 of the canvas each way, larger than
+  // nearly every drawing, shaded over much of it), so the process's heap and kept
+  // mappings (with keep_freed_memory, sketch/huge_pages.hpp) are as large as a drawing's
+  // buffers, and the blank paper's depth for these parameters is there, when the first
+  // outline is finished; then 128 MiB of free heap written once (prefault_heap). A
+  // process's first build otherwise pays first-touch page faults, 3× a later one here,
+  // and any buffer larger than the warm-up's pays them in the middle of an update.
   static void warm_up(const ModelParams& params);
 
   // The whole drawing (load, undo, redo, a parameter or brush change, an outline
