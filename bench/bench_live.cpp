@@ -9,7 +9,12 @@
 //               by the next build (as the viewer coalesces them per frame);
 //   lift_*    — an outline stroke's pen lift: the full-resolution model (SLS 1) with the
 //               ink already drawn (LiveModel::set_session); what it leaves running for
-//               the ink (LiveModel::settle) delays the next ink sample or lift instead;
+//               the ink (LiveModel::settle) delays the next ink sample or lift instead.
+//               A preview still in flight is stopped, as the viewer stops it (its
+//               stop_token): the lift starts when it has ended, measured by running that
+//               preview again on another thread and stopping it as far into its run; its
+//               samples, and those no preview took, are shown by the full model (counted
+//               here, not as outline samples);
 //   edit_*    — after the whole session: undo of the last stroke, redo, then a change of
 //               the brush, the carving depth, the light and IC, one after another (each
 //               kept), each the model of the whole drawing again (set_params, set_session
@@ -20,11 +25,14 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <memory>
+#include <stop_token>
 #include <string>
 #include <nlohmann/json.hpp>
 
@@ -45,6 +53,33 @@ long minor_faults() {
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   return ru.ru_minflt;
+}
+
+// The viewer stops the outline preview in flight when the pen lifts: how long the preview
+// of `drawn` (its current stroke cut to `samples`) takes to end when stopped `into` ms into
+// its run, measured on another thread (this one waits, as the lift would).
+double stopped_preview(Session drawn, std::size_t samples, const ModelParams& preview, double into) {
+  drawn.strokes.back().samples.resize(samples);
+  std::stop_source stop;
+  std::atomic<bool> running{false};
+  auto run = std::async(std::launch::async, [&] {
+    running.store(true);
+    try {
+      benchmark::DoNotOptimize(build_model(drawn, preview, {}, stop.get_token()));
+    } catch (const ModelError&) {
+    }
+  });
+  while (!running.load()) {
+  }
+  // (From its start: the viewer's preview thread is running already, its start no part of
+  // the lift.)
+  const auto a = Clock::now();
+  while (ms(a, Clock::now()) < into && run.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
+  }
+  const auto b = Clock::now();
+  stop.request_stop();
+  run.wait();
+  return ms(b, Clock::now());
 }
 
 struct Example {
@@ -101,7 +136,10 @@ void BM_Live(benchmark::State& state) {
         Stroke& cur = so_far.strokes.back();
         const bool ink = st.phase == Phase::shading;
         const CanvasMapping map = canvas_mapping(s.device(st.device), full.canvas);
-        std::vector<double> waiting;  // outline samples not yet shown
+        std::vector<double> waiting;    // outline samples not yet shown
+        std::vector<double> in_flight;  // the latencies of the preview in flight's samples, once shown
+        double preview_started = 0;     // virtual ms
+        std::size_t preview_samples = 0;  // of the current stroke, in the preview in flight
         for (std::size_t k = 0; k < st.samples.size(); ++k) {
           const Sample& smp = st.samples[k];
           const double t = smp.t_us / 1000.0;
@@ -121,13 +159,16 @@ void BM_Live(benchmark::State& state) {
           } else {
             waiting.push_back(t);
             if (t < busy_until) continue;  // shown by the next build
+            outline.insert(outline.end(), in_flight.begin(), in_flight.end());  // the last preview was shown
             const auto a = Clock::now();
             try {
               benchmark::DoNotOptimize(build_model(so_far, preview));
             } catch (const ModelError&) {
             }
+            preview_started = t, preview_samples = cur.samples.size();
             busy_until = t + ms(a, Clock::now());
-            for (double w : waiting) outline.push_back(busy_until - w);
+            in_flight.clear();
+            for (double w : waiting) in_flight.push_back(busy_until - w);
             waiting.clear();
           }
         }
@@ -136,7 +177,12 @@ void BM_Live(benchmark::State& state) {
         } else {
           // Pen lift: the full model, with the ink drawn so far.
           const double t = st.samples.empty() ? 0 : st.samples.back().t_us / 1000.0;
-          for (double w : waiting) outline.push_back(std::max(busy_until, t) - w);
+          if (busy_until > t) {
+            busy_until = t + stopped_preview(so_far, preview_samples, preview, t - preview_started);
+          } else {
+            outline.insert(outline.end(), in_flight.begin(), in_flight.end());
+          }
+          in_flight.clear(), waiting.clear();
           const double start = std::max({t, busy_until, settled_at});
           const long faults = minor_faults();
           const auto a = Clock::now();

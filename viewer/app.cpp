@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stop_token>
 
 #include <unistd.h>
 
@@ -549,7 +550,7 @@ class App {
     if (rebuild_ && !full_.valid() && !doc_.drawing()) launch_full();
     if (preview_.valid() && preview_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
       auto m = preview_.get();
-      if (m) {
+      if (m && !preview_stop_.stop_requested()) {  // (not one the full build has overtaken)
         preview_model_ = std::move(*m);
         renderer_->set_mesh(preview_model_->mesh, !flat_);
         frame_if_needed(preview_model_->mesh);
@@ -577,17 +578,21 @@ class App {
     p.inflate.sls_px = p.inflate.tec_px = 4;
     p.close_last = true;
     p.shading.enabled = false;
-    preview_ = std::async(std::launch::async, [s = doc_.to_session(true), p]() -> std::optional<Model> {
-      try {
-        return build_model(s, p);
-      } catch (const std::exception&) {
-        return std::nullopt;
-      }
-    });
+    preview_stop_ = std::stop_source();
+    preview_ = std::async(std::launch::async,
+                          [s = doc_.to_session(true), p, stop = preview_stop_.get_token()]() -> std::optional<Model> {
+                            try {
+                              return build_model(s, p, {}, stop);
+                            } catch (const std::exception&) {
+                              return std::nullopt;
+                            }
+                          });
   }
 
   void launch_full() {
     rebuild_ = false;
+    // The preview in flight would show less than the full model and take a core from it.
+    preview_stop_.request_stop();
     const Session s = doc_.to_session();
     const std::size_t n = doc_.strokes().size();
     fed_strokes_ = n, feeding_ = SIZE_MAX, fed_samples_ = 0;
@@ -1020,6 +1025,7 @@ class App {
   std::future<FullBuild> full_;
   std::future<void> warm_;
   std::future<std::optional<Model>> preview_;
+  std::stop_source preview_stop_;  // the preview in flight's
   std::uint64_t preview_rev_ = 0;
   bool rebuild_ = true, ink_dirty_ = true;
   std::size_t fed_strokes_ = 0, feeding_ = SIZE_MAX, fed_samples_ = 0;

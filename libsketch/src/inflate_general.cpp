@@ -672,13 +672,14 @@ double dot_range(const double* a, const B* b, std::size_t k0, std::size_t k1) {
 // given relative residual. At the default 1e−5 the vertices lie within 5·10⁻⁵ px of the
 // exact discrete solution's (the gallery at SLS 1 and 2; 1e−8 before, at twice the cost).
 std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tolerance, Halves& team,
-                                  std::size_t& iterations, double& relative_residual) {
+                                  std::size_t& iterations, double& relative_residual, const std::stop_token& cancel) {
   iterations = 0;
   relative_residual = 0;
   std::vector<double> u(g.inside.size(), 0.0);
   std::size_t inside_nodes = 0;
   for (std::uint8_t v : g.inside) inside_nodes += v;
   if (inside_nodes == 0) return u;
+  if (cancel.stop_requested()) throw ModelCancelled();
   Multigrid mg(loops, g, team);
   Level& L = mg.fine();
   const std::size_t n = L.size();
@@ -719,6 +720,7 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
     both(team, n, first);
     double rz = total(0);
     for (std::size_t it = 0; it < 500; ++it) {
+      if (cancel.stop_requested()) throw ModelCancelled();
       apply(p);
       auto curvature = [&](int half) {
         const auto [k0, k1] = half_of(n, half);
@@ -810,7 +812,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
 }
 
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& p, GeneralReport* report) {
+                          const InflateParams& p, GeneralReport* report, std::stop_token stop) {
   if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
   if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
   if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
@@ -847,7 +849,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   // before drawings had parts) is solved on the whole grid, exactly as before.
   std::vector<double> uf, ub;  // per node, the front and back "u" the height comes from
   if (parts.size() == 1 && grooves.empty()) {
-    uf = solve_poisson(domain, g, p.solver_tolerance, team, iterations, residual);
+    uf = solve_poisson(domain, g, p.solver_tolerance, team, iterations, residual, stop);
     ub = uf;
   } else {
     // Heights here are for IC = 1 (z/IC): the parts' u, and so each vertex's, do not
@@ -889,7 +891,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
       const Grid pg(own, g.h, g.x(s.i0), g.y(s.j0), s.nx, s.ny);
       std::size_t its = 0;
       double res = 0;
-      const std::vector<double> u = solve_poisson(own, pg, p.solver_tolerance, team, its, res);
+      const std::vector<double> u = solve_poisson(own, pg, p.solver_tolerance, team, its, res, stop);
       iterations += its;
       residual = std::max(residual, res);
       s.t.resize(u.size());
@@ -951,6 +953,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   }
 
   const double solve_ms = ms_since(t0);
+  if (stop.stop_requested()) throw ModelCancelled();
   t0 = StageClock::now();
   IndexedMesh mesh;
   auto height = [&p](double uu) { return general_height(uu, p); };

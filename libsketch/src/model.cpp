@@ -54,7 +54,7 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
 }
 
 Model build_model(const Session& session, const ModelParams& params,
-                  const std::function<void(const Silhouette&)>& on_silhouette) {
+                  const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop) {
   Model model;
   auto t0 = StageClock::now();
   SilhouetteOptions so;
@@ -66,6 +66,7 @@ Model build_model(const Session& session, const ModelParams& params,
   model.interpretation = describe(sil);
   model.timings.push_back({"silhouette", ms_since(t0)});
   if (on_silhouette) on_silhouette(sil);
+  if (stop.stop_requested()) throw ModelCancelled();
 
   t0 = StageClock::now();
   model.axis = choose_sweep_axis(sil.loops);
@@ -76,7 +77,7 @@ Model build_model(const Session& session, const ModelParams& params,
   } else {
     model.method_used = InflateMethod::general;
     GeneralReport report;
-    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report);
+    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop);
     model.timings.push_back({"grid", report.grid_ms});
     model.timings.push_back({"solve", report.solve_ms});
     model.timings.push_back({"mesh", report.mesh_ms});
@@ -89,6 +90,7 @@ Model build_model(const Session& session, const ModelParams& params,
   model.strokes = std::move(sil.strokes);
 
   if (!params.shading.enabled) return model;
+  if (stop.stop_requested()) throw ModelCancelled();
   const std::vector<InkStroke> strokes = shading_strokes(session, params.canvas);
   model.shading_strokes = strokes.size();
   if (strokes.empty()) return model;

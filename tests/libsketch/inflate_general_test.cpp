@@ -224,3 +224,29 @@ TEST(InflateGeneral, IsDeterministic) {
   for (std::size_t i = 0; i < a.mesh.vertices.size(); ++i) ASSERT_EQ(a.mesh.vertices[i], b.mesh.vertices[i]);
 }
 
+
+// A build its caller stops (the viewer's outline preview when the pen lifts) ends with
+// ModelCancelled at its next look — one asked before the start, one asked once the
+// silhouette is known (before the inflation) — and a token never stopped changes nothing.
+TEST(InflateGeneral, AStoppedBuildEndsWithModelCancelled) {
+  test::SessionBuilder b;
+  b.stroke(kHand);
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 4;
+  std::stop_source before;
+  before.request_stop();
+  EXPECT_THROW(build_model(b.session, p, {}, before.get_token()), ModelCancelled);
+  std::stop_source during;
+  bool silhouette = false;
+  EXPECT_THROW(build_model(b.session, p, [&](const Silhouette&) { silhouette = true, during.request_stop(); },
+                           during.get_token()),
+               ModelCancelled);
+  EXPECT_TRUE(silhouette);
+  std::stop_source never;
+  const Model m = build_model(b.session, p, {}, never.get_token());
+  EXPECT_EQ(m.mesh.triangles, build_model(b.session, p).mesh.triangles);
+  // The inflation alone looks before its solve.
+  PartShape part;
+  part.region.loops = {Polygon(kHand.begin(), kHand.end())};
+  EXPECT_THROW(inflate_parts({part}, {}, p.inflate, nullptr, before.get_token()), ModelCancelled);
+}

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <stdexcept>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,12 @@ namespace sketch {
 class ModelError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// A build stopped by its caller (a stop_token): nothing to report to the user.
+class ModelCancelled : public ModelError {
+ public:
+  ModelCancelled() : ModelError("the build was cancelled") {}
 };
 
 enum class SweepAxis { x, y };  // the axis the sweep advances along
@@ -79,9 +86,10 @@ struct GrooveLine {
 // The parts as one closed, oriented 2-manifold (one connected piece per group of parts
 // that touch): one grid of spacing SLS over the domain (the union of the solid parts less
 // the holes), each part's −Δu = 4 on its own outline, heights combined as above. Throws
-// ModelError for bad parameters or parts.
+// ModelError for bad parameters or parts, ModelCancelled once `stop` is requested (looked
+// at before each solve, each of its iterations and the mesh).
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& params, GeneralReport* report = nullptr);
+                          const InflateParams& params, GeneralReport* report = nullptr, std::stop_token stop = {});
 
 // The general method's height of a vertex from its u: IC·√u, or the rounded slab of
 // `thickness_px` at IC = 0; never below 10⁻³ SLS.

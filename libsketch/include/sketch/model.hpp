@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <optional>
+#include <stop_token>
 #include <string>
 #include <vector>
 
@@ -66,9 +67,12 @@ struct Model {
 
 // Throws ModelError when the session cannot be modelled. `on_silhouette`, when given, is
 // called once the silhouette is known and before it is inflated (the live model starts
-// what depends only on the outline beside the inflation).
+// what depends only on the outline beside the inflation). Once `stop` is requested the
+// build ends at its next look (after the silhouette, in the inflation's solve, before the
+// mesh and the shading) with ModelCancelled: the viewer's preview of an outline, when the
+// pen lifts and the full model is built instead.
 Model build_model(const Session& session, const ModelParams& params,
-                  const std::function<void(const Silhouette&)>& on_silhouette = {});
+                  const std::function<void(const Silhouette&)>& on_silhouette = {}, std::stop_token stop = {});
 
 // Why the sweep method cannot model this silhouette (parts other than separate closed
 // outlines, loops that overlap, or what sweep_refusal says), or nullopt.
