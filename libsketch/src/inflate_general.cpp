@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <tuple>
 
 #include "sketch/inflate.hpp"
@@ -812,7 +813,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
 }
 
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& p, GeneralReport* report, std::stop_token stop) {
+                          const InflateParams& p, GeneralReport* report, std::stop_token stop, Halves* given) {
   if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
   if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
   if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
@@ -840,7 +841,8 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   const double grid_ms = ms_since(t0);
   t0 = StageClock::now();
   const std::size_t N = g.inside.size();
-  Halves team(N >= kSplitEntries);  // the solve's and the mesher's second thread
+  std::optional<Halves> own;  // the solve's and the mesher's second thread, unless given
+  Halves& team = given ? *given : own.emplace(N >= kSplitEntries);
   std::size_t iterations = 0;
   double residual = 0;
 

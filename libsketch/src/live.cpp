@@ -153,6 +153,10 @@ struct LiveModel::Buffers {
   std::vector<std::uint32_t> moved[2], candidates[2], fresh, changed, ring;
   Marks in_fresh, in_candidates, in_moved, in_ring;
   TurningBuffers turning;
+  // The second thread of the inflation, the normals and the displacement, kept: a thread
+  // started at a pen lift waits for the other core to wake (0.8-2 ms here after the
+  // outline's previews kept only one core busy); a kept one sleeping on a futex, ~0.1 ms.
+  Halves team{true};
 };
 
 LiveModel::LiveModel(ModelParams params) : params_(std::move(params)), buf_(std::make_unique<Buffers>()) {}
@@ -185,8 +189,8 @@ void LiveModel::rebuild_outline(const Session& session) {
   p.shading.enabled = false;
   const CanvasSize c = params_.canvas;
   std::vector<DrawingPart> parts;
-  Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; });  // throws ModelError: the last
-                                                                                          // model stays
+  // Throws ModelError: the last model stays.
+  Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; }, {}, &buf_->team);
   stats_.outline = m.timings;
   built_inflate_ = params_.inflate;
   // The ink's canvas and height field stay (reapply_all_ink keeps them when the outline's
@@ -335,7 +339,7 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
     canvas_ = Image{};
     if (!undisplaced_ || !normals_ready_) {
       const auto t = StageClock::now();
-      vertex_normals(mesh, normals_);
+      vertex_normals(mesh, normals_, &buf_->team);
       if (params_.shading.apply.displace == Displace::normal) undisplaced_normals_ = normals_;
       normals_ready_ = true;
       stats_.outline.push_back({"normals", ms_since(t)});
@@ -420,7 +424,8 @@ void LiveModel::apply_all() {
   // The mesh is undisplaced (reapply_all_ink put it back), or displaced by offset_ (a
   // renormalization): its undisplaced normals when the displacement follows them and a
   // new outline has none yet.
-  if (params_.shading.apply.displace == Displace::normal && !normals_ready_) vertex_normals(mesh, undisplaced_normals_);
+  if (params_.shading.apply.displace == Displace::normal && !normals_ready_)
+    vertex_normals(mesh, undisplaced_normals_, &buf_->team);
   const std::size_t nv = mesh.vertices.size();
   const bool displaced = !undisplaced_ && offset_.size() == nv;
   Buffers& b = *buf_;
@@ -434,7 +439,12 @@ void LiveModel::apply_all() {
   std::vector<std::uint8_t>& moves = b.moves;
   moves.resize(nv);
   for (int h = 0; h < 2; ++h) b.moved[h].clear(), b.candidates[h].clear();
-  Halves team(nv >= (std::size_t(1) << 16));
+  Halves& team = b.team;
+  const bool two = nv >= (std::size_t(1) << 16);
+  auto both = [&](auto& job) {
+    if (two) return team.run(job);
+    job(0), job(1);
+  };
   auto offsets = [&](int half) {
     const auto [v0, v1] = half_of(nv, half);
     for (std::size_t i = v0; i < v1; ++i) {
@@ -444,7 +454,7 @@ void LiveModel::apply_all() {
       else if (displaced && offset_[i] != Vec3(0, 0, 0)) mesh.vertices[i] = base_mesh_.vertices[i];  // back in place
     }
   };
-  team.run(offsets);
+  both(offsets);
   auto faces = [&](int half) {
     const auto [f0, f1] = half_of(nt, half);
     for (std::size_t f = f0; f < f1; ++f) {
@@ -452,7 +462,7 @@ void LiveModel::apply_all() {
       if (moves[t[0]] | moves[t[1]] | moves[t[2]]) b.candidates[half].push_back(static_cast<std::uint32_t>(f));
     }
   };
-  team.run(faces);
+  both(faces);
   auto joined = [](std::vector<std::uint32_t>* h) -> const std::vector<std::uint32_t>& {
     h[0].insert(h[0].end(), h[1].begin(), h[1].end());
     return h[0];
@@ -469,7 +479,7 @@ void LiveModel::apply_all() {
   std::swap(offset_, offset);
   stats_.outline.push_back({"displacement", ms_since(t)});
   const auto tn = StageClock::now();
-  vertex_normals(mesh, normals_);
+  vertex_normals(mesh, normals_, &team);
   normals_ready_ = true;
   stats_.outline.push_back({"normals", ms_since(tn)});
 }

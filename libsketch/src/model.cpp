@@ -54,7 +54,8 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
 }
 
 Model build_model(const Session& session, const ModelParams& params,
-                  const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop) {
+                  const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop,
+                  Halves* team) {
   Model model;
   auto t0 = StageClock::now();
   SilhouetteOptions so;
@@ -77,7 +78,7 @@ Model build_model(const Session& session, const ModelParams& params,
   } else {
     model.method_used = InflateMethod::general;
     GeneralReport report;
-    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop);
+    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop, team);
     model.timings.push_back({"grid", report.grid_ms});
     model.timings.push_back({"solve", report.solve_ms});
     model.timings.push_back({"mesh", report.mesh_ms});

@@ -13,6 +13,8 @@
 
 namespace sketch {
 
+class Halves;  // libsketch/src/halves.hpp
+
 // The silhouette cannot be modelled; the message says why in one line.
 class ModelError : public std::runtime_error {
  public:
@@ -87,9 +89,12 @@ struct GrooveLine {
 // that touch): one grid of spacing SLS over the domain (the union of the solid parts less
 // the holes), each part's −Δu = 4 on its own outline, heights combined as above. Throws
 // ModelError for bad parameters or parts, ModelCancelled once `stop` is requested (looked
-// at before each solve, each of its iterations and the mesh).
+// at before each solve, each of its iterations and the mesh). The solve and the mesher
+// run on `team`'s two threads (a long-running caller's kept helper: no thread started, on
+// a core that may have to wake first), or on a helper of their own for a large grid.
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& params, GeneralReport* report = nullptr, std::stop_token stop = {});
+                          const InflateParams& params, GeneralReport* report = nullptr, std::stop_token stop = {},
+                          Halves* team = nullptr);
 
 // The general method's height of a vertex from its u: IC·√u, or the rounded slab of
 // `thickness_px` at IC = 0; never below 10⁻³ SLS.

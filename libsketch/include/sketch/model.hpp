@@ -70,9 +70,11 @@ struct Model {
 // what depends only on the outline beside the inflation). Once `stop` is requested the
 // build ends at its next look (after the silhouette, in the inflation's solve, before the
 // mesh and the shading) with ModelCancelled: the viewer's preview of an outline, when the
-// pen lifts and the full model is built instead.
+// pen lifts and the full model is built instead. `team`: the inflation's two threads
+// (inflate_parts), the live model's kept ones.
 Model build_model(const Session& session, const ModelParams& params,
-                  const std::function<void(const Silhouette&)>& on_silhouette = {}, std::stop_token stop = {});
+                  const std::function<void(const Silhouette&)>& on_silhouette = {}, std::stop_token stop = {},
+                  Halves* team = nullptr);
 
 // Why the sweep method cannot model this silhouette (parts other than separate closed
 // outlines, loops that overlap, or what sweep_refusal says), or nullopt.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <tuple>
 
 #include "../group_by.hpp"
@@ -166,13 +167,15 @@ std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
   return n;
 }
 
-void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& n) {
+void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& n, Halves* given) {
   const std::size_t nv = mesh.vertices.size();
   n.resize(nv);
   // By halves of the vertices on two threads: each half reads every triangle and adds the
   // face normals of those at its own vertices, in the triangles' order — each vertex's sum
   // is the one a single pass makes, bit for bit.
-  Halves team(mesh.triangles.size() >= (std::size_t(1) << 16));
+  const bool large = mesh.triangles.size() >= (std::size_t(1) << 16);
+  std::optional<Halves> own;
+  Halves& team = given ? *given : own.emplace(large);
   auto job = [&](int half) {
     std::size_t v0 = 0, v1 = 0;  // (not a structured binding: the lambda below captures them)
     std::tie(v0, v1) = half_of(nv, half);
@@ -190,7 +193,12 @@ void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& n) {
       if (len > 0) n[i] /= len;
     }
   };
-  team.run(job);
+  if (large) {
+    team.run(job);
+  } else {
+    job(0);
+    job(1);
+  }
 }
 
 namespace {

@@ -13,6 +13,8 @@
 
 namespace sketch {
 
+class Halves;  // libsketch/src/halves.hpp
+
 // Inside mask of the silhouette loops (mesh frame) on the canvas: 1 where a pixel centre is
 // inside, 0 outside (even-odd, so holes work).
 Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas);
@@ -84,6 +86,8 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
 
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh);
-void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into);  // into's buffer reused
+// into's buffer reused; on `team`'s two threads (halves.hpp: a long-running caller's kept
+// helper), or on a helper of its own for a large mesh.
+void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into, Halves* team = nullptr);
 
 }  // namespace sketch
