@@ -177,6 +177,18 @@ std::vector<StrokeRole> roles(const Model& m) {
 // A polyline through points, open (a pen stroke from the first to the last).
 std::vector<Vec2> line(const std::vector<Vec2>& pts) { return test::polyline(pts, false); }
 
+// A cat's face: a head, two ears drawn over it, two eyes and a mouth inside.
+Drawn cat_face() {
+  const auto ear = [](double x) { return test::polyline({{x - 70, 300}, {x, 150}, {x + 70, 300}}); };
+  return Drawn{}
+      .add(test::circle({512, 420}, 200))
+      .add(ear(400))
+      .add(ear(624))
+      .add(test::circle({440, 380}, 28))
+      .add(test::circle({584, 380}, 28))
+      .add(line({{450, 500}, {512, 530}, {574, 500}}));
+}
+
 // An arc of the circle (centre c, radius r) from angle a0 to a1 (radians, y down).
 std::vector<Vec2> arc(Vec2 c, double r, double a0, double a1) {
   std::vector<Vec2> out;
@@ -227,17 +239,7 @@ TEST(Drawings, AppleWithAStem) {
 // (raised parts: the surface is higher there than beside them), a mouth inside (a groove:
 // lower there than beside it).
 TEST(Drawings, CatFaceWithEarsEyesAndMouth) {
-  const auto ear = [](double x) {
-    return test::polyline({{x - 70, 300}, {x, 150}, {x + 70, 300}});
-  };
-  const Drawn d = Drawn{}
-                      .add(test::circle({512, 420}, 200))
-                      .add(ear(400))
-                      .add(ear(624))
-                      .add(test::circle({440, 380}, 28))
-                      .add(test::circle({584, 380}, 28))
-                      .add(line({{450, 500}, {512, 530}, {574, 500}}));
-  const Model m = model_of(d);
+  const Model m = model_of(cat_face());
   EXPECT_THAT(roles(m), ElementsAre(StrokeRole::outline, StrokeRole::outline, StrokeRole::outline, StrokeRole::raised,
                                     StrokeRole::raised, StrokeRole::groove));
   test::expect_closed_manifold(m.mesh, 1, 0);
@@ -252,14 +254,7 @@ TEST(Drawings, CatFaceWithEarsEyesAndMouth) {
 // outlines, raised parts and a groove, whose heights are combined from its parts', and on
 // the hand. IC to or from 0, or another SLS, leaves the mesh as it was.
 TEST(Drawings, IcAndThicknessChangesMoveTheHeightsAlone) {
-  const auto ear = [](double x) { return test::polyline({{x - 70, 300}, {x, 150}, {x + 70, 300}}); };
-  const Drawn cat = Drawn{}
-                        .add(test::circle({512, 420}, 200))
-                        .add(ear(400))
-                        .add(ear(624))
-                        .add(test::circle({440, 380}, 28))
-                        .add(test::circle({584, 380}, 28))
-                        .add(line({{450, 500}, {512, 530}, {574, 500}}));
+  const Drawn cat = cat_face();
   const Drawn hand = Drawn{}.add(test::polyline({{380, 700}, {640, 700}, {660, 420}, {760, 330}, {730, 300},
                                                  {640, 370}, {640, 150}, {600, 150}, {590, 350}, {570, 110},
                                                  {530, 110}, {520, 340}, {500, 120}, {460, 120}, {460, 350},
