@@ -86,6 +86,18 @@ class Halves {
   void* job_ = nullptr;
 };
 
+// job(0) and job(1): on team's two threads when `split` (work worth a hand-over), else
+// here, in order.
+template <class F>
+void run_halves(Halves& team, bool split, F& job) {
+  if (split && team.two()) {
+    team.run(job);
+  } else {
+    job(0);
+    job(1);
+  }
+}
+
 // Entries [k0, k1) of n for one half (half 0 the first n / 2).
 template <class T>
 std::pair<T, T> half_of(T n, int half) {

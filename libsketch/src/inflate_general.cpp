@@ -428,12 +428,7 @@ constexpr std::size_t kSplitEntries = 1 << 15;
 // job(half) for both halves: on the two threads when the level is large enough.
 template <class F>
 void both(Halves& team, std::size_t entries, F&& job) {
-  if (entries >= kSplitEntries && team.two()) {
-    team.run(job);
-  } else {
-    job(0);
-    job(1);
-  }
+  run_halves(team, entries >= kSplitEntries, job);
 }
 
 // One colour of red-black Gauss–Seidel, rows [j0, j1).
@@ -767,6 +762,12 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
   return u;
 }
 
+// The IC and the thickness the heights are made with (inflate_parts, reheight).
+void check_heights(const InflateParams& p) {
+  if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
+  if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
+}
+
 // Distance from p to the polyline (segments between consecutive points).
 double distance_to_polyline(const std::vector<Vec2>& line, Vec2 p) {
   double best = std::numeric_limits<double>::max();
@@ -797,8 +798,7 @@ bool reheight(IndexedMesh& mesh, const std::vector<double>& vertex_u, const Infl
   if (vertex_u.size() != mesh.vertices.size() || (from.ic > 0) != (to.ic > 0) || from.sls_px != to.sls_px ||
       from.raised != to.raised || from.solver_tolerance != to.solver_tolerance)
     return false;
-  if (!std::isfinite(to.ic) || to.ic < 0) throw ModelError("IC must be a number >= 0");
-  if (to.ic == 0 && !(to.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
+  check_heights(to);
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
     if (!mesh.on_rim[v]) mesh.vertices[v][2] = mesh.side[v] * general_height(vertex_u[v], to);
   return true;
@@ -815,8 +815,7 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
                           const InflateParams& p, GeneralReport* report, std::stop_token stop, Halves* given) {
   if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
-  if (!std::isfinite(p.ic) || p.ic < 0) throw ModelError("IC must be a number >= 0");
-  if (p.ic == 0 && !(p.thickness_px > 0)) throw ModelError("IC = 0 needs a positive --thickness");
+  check_heights(p);
   if (!std::isfinite(p.raised) || p.raised < 0) throw ModelError("the raised parts' relief must be a number >= 0");
   if (!(p.solver_tolerance > 0 && p.solver_tolerance < 1)) throw ModelError("the solver tolerance must lie in (0, 1)");
   if (parts.empty()) throw ModelError("no silhouette to inflate");

@@ -227,18 +227,12 @@ bool LiveModel::reheight_mesh() {
   if (params_.inflate == built_inflate_) return true;
   if (model_.method_used != InflateMethod::general) return false;
   const auto t = StageClock::now();
-  // The undisplaced mesh (base_mesh_ when the ink has moved the model's). reheight throws
-  // before it changes anything: the last model stays.
+  // The undisplaced mesh: base_mesh_ when the ink has moved the model's (reapply_all_ink,
+  // which set_session calls next, puts the model's back from it). reheight throws before
+  // it changes anything: the last model stays.
   IndexedMesh& under = undisplaced_ ? model_.mesh : base_mesh_;
   if (!reheight(under, model_.vertex_u, built_inflate_, params_.inflate)) return false;
-  if (!undisplaced_) {
-    model_.mesh.vertices = base_mesh_.vertices;
-    offset_.assign(base_mesh_.vertices.size(), Vec3(0, 0, 0));
-    limited_.assign(base_mesh_.vertices.size(), 0);
-    undisplaced_ = true;
-  } else {
-    base_ready_ = false;  // copied again when ink needs it
-  }
+  if (undisplaced_) base_ready_ = false;  // copied again when ink needs it
   built_inflate_ = params_.inflate;
   normals_ready_ = false;  // made by reapply_all_ink, as after a rebuild
   changes_.all = true;
@@ -441,10 +435,6 @@ void LiveModel::apply_all() {
   for (int h = 0; h < 2; ++h) b.moved[h].clear(), b.candidates[h].clear();
   Halves& team = b.team;
   const bool two = nv >= (std::size_t(1) << 16);
-  auto both = [&](auto& job) {
-    if (two) return team.run(job);
-    job(0), job(1);
-  };
   auto offsets = [&](int half) {
     const auto [v0, v1] = half_of(nv, half);
     for (std::size_t i = v0; i < v1; ++i) {
@@ -454,7 +444,7 @@ void LiveModel::apply_all() {
       else if (displaced && offset_[i] != Vec3(0, 0, 0)) mesh.vertices[i] = base_mesh_.vertices[i];  // back in place
     }
   };
-  both(offsets);
+  run_halves(team, two, offsets);
   auto faces = [&](int half) {
     const auto [f0, f1] = half_of(nt, half);
     for (std::size_t f = f0; f < f1; ++f) {
@@ -462,7 +452,7 @@ void LiveModel::apply_all() {
       if (moves[t[0]] | moves[t[1]] | moves[t[2]]) b.candidates[half].push_back(static_cast<std::uint32_t>(f));
     }
   };
-  both(faces);
+  run_halves(team, two, faces);
   auto joined = [](std::vector<std::uint32_t>* h) -> const std::vector<std::uint32_t>& {
     h[0].insert(h[0].end(), h[1].begin(), h[1].end());
     return h[0];

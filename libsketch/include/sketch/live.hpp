@@ -31,7 +31,7 @@ class LiveModel {
   // nearly every drawing, shaded over much of it), so the process's heap and kept
   // mappings (with keep_freed_memory, sketch/huge_pages.hpp) are as large as a drawing's
   // buffers, and the blank paper's depth for these parameters is there, when the first
-  // outline is finished; then 128 MiB of free heap written once (prefault_heap). A
+  // outline is finished; then 192 MiB of free heap written once (prefault_heap). A
   // process's first build otherwise pays first-touch page faults, 3× a later one here,
   // and any buffer larger than the warm-up's pays them in the middle of an update.
   static void warm_up(const ModelParams& params);

@@ -193,12 +193,7 @@ void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& n, Halves* given
       if (len > 0) n[i] /= len;
     }
   };
-  if (large) {
-    team.run(job);
-  } else {
-    job(0);
-    job(1);
-  }
+  run_halves(team, large, job);
 }
 
 namespace {
