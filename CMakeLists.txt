@@ -21,7 +21,7 @@ set(CMAKE_INSTALL_LIBDIR_BASE lib)
 # Installed programs find libsketch.so beside them (prefix installs and /usr alike).
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 set(SKETCH_DEVICE_TABLE ${CMAKE_SOURCE_DIR}/hid/data/devices.json)
-set(SKETCH_UDEV_RULES ${CMAKE_BINARY_DIR}/udev/70-sketchd.rules)
+set(SKETCH_UDEV_RULES ${CMAKE_SOURCE_DIR}/udev/70-sketchd.rules)
 
 # Warnings apply to our targets only, through this interface library.
 add_library(sketch_warnings INTERFACE)

@@ -96,7 +96,12 @@ void send_osc(Sender& out, const Event& e) {
 class Tuio {
  public:
   void sample(Sender& out, const Sample& s) {
-    lo_bundle b = lo_bundle_new(LO_TT_IMMEDIATE);
+    // OSC's "immediately" time tag (0 s, 1 fraction), spelled out: liblo's LO_TT_IMMEDIATE is
+    // a C99 compound literal, which C++ compilers reject under -Wpedantic.
+    lo_timetag immediate;
+    immediate.sec = 0;
+    immediate.frac = 1;
+    lo_bundle b = lo_bundle_new(immediate);
     lo_message frm = lo_message_new();
     lo_message_add_int32(frm, static_cast<std::int32_t>(++frame_));
     lo_timetag tt;

@@ -12,6 +12,16 @@ jobs="$(nproc)"
 export SKETCH_REQUIRE_LIVE=1
 # So do the glTF validator and browser tests (npm packages from tests/npm, Chromium).
 export SKETCH_REQUIRE_NPM=1
+# The tests that read ../shared (real tablets' recordings) skip without it, saying so,
+# unless SKETCH_REQUIRE_SHARED=1 (.ci/run sets it): then its absence fails here, at once.
+shared="${SKETCH_SHARED_TRACES:-$(cd .. && pwd)/shared/traces}"
+if [[ ! -d "$shared/recordings" ]]; then
+  if [[ "${SKETCH_REQUIRE_SHARED:-0}" == 1 ]]; then
+    echo "test.sh: SKETCH_REQUIRE_SHARED=1 but the shared traces are not at $shared" >&2
+    exit 1
+  fi
+  echo "test.sh: no shared traces at $shared: the tests that replay real tablets' recordings will skip"
+fi
 for preset in release asan; do
   phase "$preset: configure and build"
   cmake --preset "$preset" -DSKETCH_BUILD_TESTS=ON >/dev/null

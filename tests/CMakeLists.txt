@@ -50,7 +50,7 @@ sketch_test(hid_tests
   hid/device_table_test.cpp
   hid/every_model_test.cpp
   hid/recordings_test.cpp)
-target_link_libraries(hid_tests PRIVATE sketch_hid)
+target_link_libraries(hid_tests PRIVATE sketch_hid nlohmann_json::nlohmann_json)
 
 sketch_test(sketchd_tests daemon/sketchd_test.cpp daemon/recorder_test.cpp)
 target_link_libraries(sketchd_tests PRIVATE sketch_hid sketchd_core)
@@ -66,10 +66,9 @@ gtest_discover_tests(daemon_soak_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 6
 add_dependencies(sketchd_tests sketchd)
 
 sketch_test(install_tests install/udev_rules_test.cpp)
-target_link_libraries(install_tests PRIVATE sketch_hid)
+target_link_libraries(install_tests PRIVATE sketch_hid nlohmann_json::nlohmann_json)
 target_compile_definitions(install_tests PRIVATE SKETCH_UDEV_RULES="${SKETCH_UDEV_RULES}"
                            SKETCH_SYSTEMD_DIR="${CMAKE_BINARY_DIR}/systemd")
-add_dependencies(install_tests udev_rules)
 if(NOT SKETCH_SANITIZE)  # the consumer is built without the sanitizers' runtime
   add_test(NAME install.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.sh
            ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
@@ -99,10 +98,11 @@ if(SKETCH_BUILD_VIEWER)
   set_tests_properties(viewer.window_driven_by_mouse_and_keys PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^SKIP:"
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   # The names a pen display's "monitor" setting takes, as GLFW (and xrandr) say them.
+  # Passes only when the viewer exits 0 and its first line names the screen.
   add_test(NAME viewer.monitors_by_name
-           COMMAND xvfb-run -a -s "-screen 0 1600x900x24" $<TARGET_FILE:sketch_viewer> --monitors)
-  set_tests_properties(viewer.monitors_by_name PROPERTIES PASS_REGULAR_EXPRESSION "^screen  1600x900 at 0,0  \\(primary\\)"
-                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+           COMMAND bash -c "set -o pipefail; xvfb-run -a -s '-screen 0 1600x900x24' \"$0\" --monitors | tee /dev/stderr | sed -n 1p | grep -qx 'screen  1600x900 at 0,0  (primary)'"
+                   $<TARGET_FILE:sketch_viewer>)
+  set_tests_properties(viewer.monitors_by_name PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
 sketch_test(e2e_tests tools/e2e_test.cpp)

@@ -1,9 +1,5 @@
-# udev rules, generated from the device table at build time by `sketch devices
-# --udev-rules` (hid::udev_rules): never maintained by hand.
-add_custom_command(
-  OUTPUT ${SKETCH_UDEV_RULES}
-  COMMAND $<TARGET_FILE:sketch_cli> devices --udev-rules -o ${SKETCH_UDEV_RULES}
-  DEPENDS sketch_cli ${SKETCH_DEVICE_TABLE}
-  COMMENT "Generating 70-sketchd.rules from the device table")
-add_custom_target(udev_rules ALL DEPENDS ${SKETCH_UDEV_RULES})
+# udev rules: udev/70-sketchd.rules is what `sketch devices --udev-rules` makes of the
+# device table, committed so a change of the table shows in review as the rules it
+# changes; tests/install/udev_rules_test.cpp fails when the two differ. Regenerate with
+#   build/release/tools/sketch devices --udev-rules -o udev/70-sketchd.rules
 install(FILES ${SKETCH_UDEV_RULES} DESTINATION ${CMAKE_INSTALL_LIBDIR_BASE}/udev/rules.d)

@@ -111,6 +111,15 @@ class BuildThread {
   std::thread thread_;  // last: started once the rest is there
 };
 
+// The kiosk soak's progress (--kiosk-soak): visitors drawn, and what the process held
+// after the warm-up and at the end.
+struct KioskSoak {
+  int target = 0, done = 0, resets = 0, phase = 0, frames = 0, result = 0;
+  long rss0 = 0, rss1 = 0;  // after the warm-up's last visitor's model, and the last one's
+  int fds0 = 0, gl0 = 0, fds1 = 0, gl1 = 0;
+  Session visitor;
+};
+
 class App {
  public:
   explicit App(const Options& o) : o_(o), params_(full_params(o)) {
@@ -491,13 +500,6 @@ class App {
   // tenth visitor (the warm-up) and of the last on screen: resident memory, open file descriptors and the GL objects
   // alive (every buffer, texture, vertex array, framebuffer, renderbuffer, shader and
   // program name the context knows).
-  struct KioskSoak {
-    int target = 0, done = 0, resets = 0, phase = 0, frames = 0, result = 0;
-    long rss0 = 0, rss1 = 0;  // after the warm-up's last visitor's model, and the last one's
-    int fds0 = 0, gl0 = 0, fds1 = 0, gl1 = 0;
-    Session visitor;
-  };
-
   static long soak_rss_kb() {
     std::ifstream in("/proc/self/statm");
     long pages = 0, resident = 0;

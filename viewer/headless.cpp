@@ -224,8 +224,8 @@ int soak(const Options& o) {
   const auto [w, h] = parse_size(o.size);
   Session session = read_session_file(o.attract.empty() ? o.open : o.attract);
   GLFWwindow* win = make_window(w, h, false, false, "sketch-viewer (soak)");
-  long rss0 = 0;
-  int fds0 = 0;
+  long rss0 = 0, rss1 = 0;
+  int fds0 = 0, fds1 = 0;
   {
     Renderer r;
     Offscreen target(w, h);
@@ -246,10 +246,11 @@ int soak(const Options& o) {
       doc.clear();
       if (i + 1 == warmup) rss0 = rss_kb(), fds0 = open_fds();
     }
+    // Measured with the renderer, the document and the window alive: what they hold on
+    // to is what a kiosk running for weeks would accumulate.
+    rss1 = rss_kb(), fds1 = open_fds();
   }
   glfwDestroyWindow(win);
-  const long rss1 = rss_kb();
-  const int fds1 = open_fds();
   fmt::print("soak: {} drawings; resident {} kB after warm-up, {} kB at the end ({:+} kB); open fds {} -> {}\n", o.soak,
              rss0, rss1, rss1 - rss0, fds0, fds1);
   return (rss1 - rss0 > 16 * 1024 || fds1 > fds0) ? 1 : 0;

@@ -1,11 +1,14 @@
-// Any text as a session file (JSON Lines): read or refused with an error, never a crash;
-// what reads is written again and reads back with the same strokes and samples.
+// Any text as a session file (JSON Lines): read, or refused with the readers' own error
+// (sketch::InputError naming the file, one line) — never a crash, never another
+// exception (a library's internal one would reach the user as a message they cannot act
+// on); what reads is written again and reads back with the same strokes and samples.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "sketch/errors.hpp"
 #include "sketch/session.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -13,8 +16,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   sketch::Session s;
   try {
     s = sketch::read_session(in, "fuzz");
-  } catch (const std::exception&) {
-    return 0;  // a clear error is the right answer to most inputs
+  } catch (const sketch::InputError& e) {
+    // A clear error is the right answer to most inputs: it names the file, on one line.
+    const std::string what = e.what();
+    if (e.file() != "fuzz" || e.reason().empty() || what.find('\n') != std::string::npos) __builtin_trap();
+    return 0;
   }
   std::ostringstream out;
   sketch::write_session(out, s);

@@ -186,7 +186,7 @@ TEST(DescriptorRecordings, Pth660Report16IsThePenAfterTheWacomMapping) {
 
 TEST(DescriptorRecordings, EveryDescriptorParses) {
   const auto dir = sketch::test::shared_traces() / "descriptors";
-  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << "no shared descriptors at " << dir;
+  if (!std::filesystem::is_directory(dir)) SKETCH_SKIP_WITHOUT_SHARED() << "no descriptors/";
   int n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     auto t = sketch::test::load_trace(e.path());

@@ -2,9 +2,15 @@
 // its protocol family's layout (written here again, from the same sources the parsers
 // cite) with the pen at three quarters of X, a third of Y and half pressure, decoded by
 // the parser the table chooses with the ranges it resolves, gives back those fractions.
+// The maxima the pen is placed against come from the entry's own source file, read here
+// as plain JSON: the OpenTabletDriver configuration it was imported from, or the
+// hand-written overlay (with its measured quirks) — not from the code under test.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
 
@@ -227,6 +233,57 @@ const std::map<std::string, std::function<std::vector<Report>(const Pen&)>>& enc
   return all;
 }
 
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+const std::filesystem::path kData = std::filesystem::path(SKETCH_SOURCE_DIR) / "hid" / "data";
+
+struct Maxima {
+  std::int64_t x = 0, y = 0, pressure = 0;
+};
+
+int hex_id(const nlohmann::json& v) { return std::stoi(v.get<std::string>(), nullptr, 16); }
+
+bool same_ids(const nlohmann::json& j, const DeviceEntry& e) {
+  return j.contains("vendor_id") && j.contains("product_id") && hex_id(j["vendor_id"]) == e.vendor_id &&
+         hex_id(j["product_id"]) == e.product_id;
+}
+
+void take(Maxima& m, const nlohmann::json& j) {
+  if (j.contains("x_max")) m.x = j["x_max"].get<std::int64_t>();
+  if (j.contains("y_max")) m.y = j["y_max"].get<std::int64_t>();
+  if (j.contains("pressure_max")) m.pressure = j["pressure_max"].get<std::int64_t>();
+}
+
+// What the entry's source says its ranges are: the OpenTabletDriver configuration named in
+// "source" ("opentabletdriver Vendor/Model.json (Parser)"), or the overlay entry of the
+// same ids and name; then the overlay's measured quirks for those ids (patches and the
+// entry's own), which win; then a parameter string's (the tablet says its own ranges).
+Maxima expected_maxima(const DeviceEntry& e, const Maxima& param_string) {
+  static const nlohmann::json overlay = read_json(kData / "overlay.json");
+  Maxima m;
+  const std::string otd = "opentabletdriver ";
+  if (e.source.rfind(otd, 0) == 0) {
+    const std::string file = e.source.substr(otd.size(), e.source.rfind(" (") - otd.size());
+    const nlohmann::json c = read_json(kData / "opentabletdriver" / file);
+    const auto& spec = c["Specifications"];
+    m.x = spec["Digitizer"]["MaxX"].get<std::int64_t>();
+    m.y = spec["Digitizer"]["MaxY"].get<std::int64_t>();
+    m.pressure = spec["Pen"]["MaxPressure"].get<std::int64_t>();
+  } else {
+    for (const auto& j : overlay["entries"])
+      if (same_ids(j, e) && j["name"].get<std::string>() == e.name) take(m, j);
+  }
+  if (e.param_string != ParamString::none) m = param_string;
+  for (const auto& p : overlay["patches"])
+    if (same_ids(p["match"], e) && p["set"].contains("quirks")) take(m, p["set"]["quirks"]);
+  for (const auto& j : overlay["entries"])
+    if (same_ids(j, e) && j["name"].get<std::string>() == e.name && j.contains("quirks")) take(m, j["quirks"]);
+  return m;
+}
+
 }  // namespace
 
 TEST(EveryModel, DecodesAReportInItsFamilysLayout) {
@@ -256,8 +313,14 @@ TEST(EveryModel, DecodesAReportInItsFamilysLayout) {
     if (e.param_string == ParamString::uclogic_v1) params = parse_param_string(e.param_string, v1);
     const PenRanges ranges = resolve_ranges(parser->native_ranges(), &e, params);
     ASSERT_TRUE(ranges.known()) << "no ranges for a vendor protocol";
-    const Pen pen{static_cast<std::uint32_t>(ranges.x_max * 3 / 4), static_cast<std::uint32_t>(ranges.y_max / 3),
-                  static_cast<std::uint32_t>(ranges.pressure_max / 2), static_cast<std::uint32_t>(ranges.pressure_max)};
+    // The parameter strings above say 40000 x 25000 and 8191 levels.
+    const Maxima want = expected_maxima(e, Maxima{40000, 25000, 8191});
+    ASSERT_GT(want.x, 0) << "the entry's source gives no ranges";
+    EXPECT_EQ(ranges.x_max, want.x);
+    EXPECT_EQ(ranges.y_max, want.y);
+    EXPECT_EQ(ranges.pressure_max, want.pressure);
+    const Pen pen{static_cast<std::uint32_t>(want.x * 3 / 4), static_cast<std::uint32_t>(want.y / 3),
+                  static_cast<std::uint32_t>(want.pressure / 2), static_cast<std::uint32_t>(want.pressure)};
     StrokeSegmenter seg(1, ranges);
     std::vector<TabletEvent> events;
     for (const Report& r : enc->second(pen)) {
@@ -272,10 +335,10 @@ TEST(EveryModel, DecodesAReportInItsFamilysLayout) {
       if (const auto* smp = std::get_if<Sample>(&ev)) s = smp;
     ASSERT_NE(s, nullptr);
     // Integer device units over their maxima: exact up to the division's rounding.
-    EXPECT_NEAR(s->x, double(pen.x) / double(ranges.x_max), 1e-12);
-    EXPECT_NEAR(s->y, double(pen.y) / double(ranges.y_max), 1e-12);
+    EXPECT_NEAR(s->x, double(pen.x) / double(want.x), 1e-12);
+    EXPECT_NEAR(s->y, double(pen.y) / double(want.y), 1e-12);
     // Pressure: the family's own resolution (Intuos below 2047 levels loses its low bit).
-    EXPECT_NEAR(s->pressure, double(pen.pressure) / double(ranges.pressure_max), 1.0 / double(ranges.pressure_max));
+    EXPECT_NEAR(s->pressure, double(pen.pressure) / double(want.pressure), 1.0 / double(want.pressure));
     ++checked;
   }
   EXPECT_GT(checked, 450u);

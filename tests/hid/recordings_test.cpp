@@ -474,7 +474,7 @@ TEST(PadTracker, ChangesOnly) {
 
 TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
   const std::vector<std::filesystem::path> files = test::all_recordings();
-  if (files.empty()) GTEST_SKIP() << "no recordings";
+  if (files.empty()) SKETCH_SKIP_WITHOUT_SHARED() << "no recordings";
   std::size_t compared = 0;
   const std::regex field(R"(([A-Za-z][A-Za-z ]*?):\s+(-?\d+))");
   for (const auto& path : files) {
@@ -531,7 +531,7 @@ TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
       if (want.count("Y Tilt")) { EXPECT_DOUBLE_EQ(f.tilt_y_deg, want["Y Tilt"]) << where; }
     }
   }
-  if (compared == 0) GTEST_SKIP() << "no recording with hid-tools decode comments (shared traces absent)";
+  if (compared == 0) SKETCH_SKIP_WITHOUT_SHARED() << "no recording with hid-tools decode comments";
   EXPECT_GT(compared, 5000u);
 }
 
@@ -598,3 +598,15 @@ INSTANTIATE_TEST_SUITE_P(Shared, EveryRecording, ::testing::ValuesIn(test::all_r
                            return n;
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryRecording);
+
+// EveryRecording and the replay test run once per recording found: where the shared
+// corpus must be there, its absence fails here rather than shrinking them quietly.
+TEST(SharedCorpus, IsThere) {
+  const auto dir = test::shared_traces() / "recordings";
+  if (!std::filesystem::is_directory(dir)) SKETCH_SKIP_WITHOUT_SHARED() << "no recordings/";
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) n += e.path().extension() == ".txt";
+  EXPECT_GE(n, 26u) << dir;
+  EXPECT_TRUE(std::filesystem::is_directory(test::shared_traces() / "descriptors"));
+  EXPECT_TRUE(std::filesystem::is_directory(test::shared_traces() / "pad"));
+}

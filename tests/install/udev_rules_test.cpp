@@ -1,7 +1,11 @@
-// The generated udev rules: every device of the table is matched (hidraw and USB device
-// nodes, lower-case hex), the file sorts before 73-seat-late.rules, nothing is 0666, and
-// every line parses as udev rule syntax (Debian 12's udevadm has no offline verify).
+// The committed udev rules (udev/70-sketchd.rules): every tablet of the sources the device
+// table is made from — each OpenTabletDriver configuration's digitizer and auxiliary ids
+// and each entry of our overlay, read here as plain JSON — is matched (hidraw and USB
+// device nodes, lower-case hex); the file sorts before 73-seat-late.rules, nothing is
+// 0666, every line parses as udev rule syntax (Debian 12's udevadm has no offline
+// verify); and it is what `sketch devices --udev-rules` makes of the table today.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -61,22 +65,50 @@ TEST(UdevRules, EveryTableDeviceIsMatchedAndTheRulesParse) {
     }
     if (std::regex_search(l, m, usbids)) usb.insert(m[1].str() + ":" + m[2].str());
   }
-  for (const auto& e : sketch::hid::device_table()) {
-    char id[16];
-    std::snprintf(id, sizeof id, "%04x:%04x", e.vendor_id, e.product_id);
-    EXPECT_TRUE(hidraw.count(id)) << e.name << " " << id << ": no hidraw rule";
-    EXPECT_TRUE(usb.count(id)) << e.name << " " << id << ": no USB device rule";
+  // Every tablet the sources name.
+  const std::filesystem::path data = std::filesystem::path(SKETCH_SOURCE_DIR) / "hid" / "data";
+  auto hex = [](int v) {
+    char id[8];
+    std::snprintf(id, sizeof id, "%04x", v);
+    return std::string(id);
+  };
+  std::size_t named = 0;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(data / "opentabletdriver")) {
+    if (f.path().extension() != ".json") continue;
+    std::ifstream in(f.path());
+    const auto c = nlohmann::json::parse(in);
+    for (const char* key : {"DigitizerIdentifiers", "AuxiliaryDeviceIdentifiers"}) {
+      if (!c.contains(key) || c[key].is_null()) continue;
+      for (const auto& d : c[key]) {
+        const std::string id = hex(d["VendorID"].get<int>()) + ":" + hex(d["ProductID"].get<int>());
+        EXPECT_TRUE(hidraw.count(id)) << f.path().filename() << " " << id << ": no hidraw rule";
+        EXPECT_TRUE(usb.count(id)) << f.path().filename() << " " << id << ": no USB device rule";
+        ++named;
+      }
+    }
   }
+  {
+    std::ifstream in(data / "overlay.json");
+    for (const auto& e : nlohmann::json::parse(in)["entries"]) {
+      const std::string id = e["vendor_id"].get<std::string>() + ":" + e["product_id"].get<std::string>();
+      EXPECT_TRUE(hidraw.count(id)) << e["name"] << " " << id << ": no hidraw rule";
+      EXPECT_TRUE(usb.count(id)) << e["name"] << " " << id << ": no USB device rule";
+      ++named;
+    }
+  }
+  EXPECT_GT(named, 350u);  // 320 configurations (some with several ids) and the overlay's entries
   // The vendors the rules once left out (UC-Logic, KYE, VEIKK, Waltop) are there.
   for (const char* vendor : {"5543:", "0458:", "2feb:", "172f:"}) {
     const bool any = std::any_of(hidraw.begin(), hidraw.end(), [&](const std::string& id) { return id.rfind(vendor, 0) == 0; });
     EXPECT_TRUE(any) << vendor;
   }
-  // The file is what `sketch devices --udev-rules` makes of the table.
+  // The committed file is what `sketch devices --udev-rules` makes of the table now.
   {
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_TRUE(text == sketch::hid::udev_rules(sketch::hid::device_table()));
+    EXPECT_TRUE(text == sketch::hid::udev_rules(sketch::hid::device_table()))
+        << path << " is not what the device table gives: regenerate it with "
+        << "`sketch devices --udev-rules -o udev/70-sketchd.rules` and review the difference";
   }
   // The commented kiosk variant is there, with group access and never 0666.
   bool kiosk = false;

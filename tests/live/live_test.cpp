@@ -238,6 +238,8 @@ TEST(Live, TabletsThroughARealKernel) {
   for (const auto& n : family_names)
     if (auto p = test::find_trace(n); !p.empty()) families.push_back(p);
   if (families.size() != family_names.size()) {
+    if (test::shared_required())
+      FAIL() << "SKETCH_REQUIRE_SHARED=1 and the stage 5 recordings are not at " << test::shared_traces();
     std::printf("stage 5 (KYE, UC-Logic v1, XP-Pen v2 recordings) skipped: shared traces not at %s\n",
                 test::shared_traces().c_str());
     families.clear();

@@ -1,6 +1,6 @@
 // Validates glTF/GLB files with the Khronos glTF validator (npm gltf-validator); prints one
 // line per file (errors, warnings, and the first messages) and exits 1 when any file has
-// an error. Usage: node validate-gltf.mjs FILE...
+// an error or a warning. Usage: node validate-gltf.mjs FILE...
 import { readFile } from 'node:fs/promises';
 import validator from 'gltf-validator';
 
@@ -15,6 +15,6 @@ for (const file of process.argv.slice(2)) {
   console.log(`${file}: ${numErrors} errors, ${numWarnings} warnings, ${numInfos} infos`);
   for (const m of messages.filter((m) => m.severity <= 1).slice(0, 10))
     console.log(`  ${m.severity === 0 ? 'error' : 'warning'} ${m.code}: ${m.message} (${m.pointer ?? ''})`);
-  if (numErrors > 0) failed = 1;
+  if (numErrors > 0 || numWarnings > 0) failed = 1;
 }
 process.exit(failed);

@@ -1,11 +1,14 @@
 // Where the tests find HID recordings: the bundled copies in tests/data/traces (licences
-// in tests/data/SOURCES.md) and the shared corpus at SKETCH_SHARED_TRACES, which a test
-// skips with a message when it is absent.
+// in tests/data/SOURCES.md) and the shared corpus at SKETCH_SHARED_TRACES. A test that
+// needs the shared corpus skips with a message when it is absent — and fails instead when
+// SKETCH_REQUIRE_SHARED=1 (scripts/test.sh sets it: CI always has the corpus).
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -30,11 +33,31 @@ inline std::filesystem::path find_trace(const std::string& name) {
   return {};
 }
 
-#define SKETCH_REQUIRE_TRACE(var, name)                                                      \
-  const std::filesystem::path var = ::sketch::test::find_trace(name);                        \
-  if (var.empty())                                                                           \
-    GTEST_SKIP() << "recording " << (name) << " not found (shared traces expected at "       \
-                 << ::sketch::test::shared_traces() << ")"
+inline bool shared_required() {
+  const char* v = std::getenv("SKETCH_REQUIRE_SHARED");
+  return v && std::strcmp(v, "1") == 0;
+}
+
+// Why a test cannot run without the shared corpus, for the message.
+inline const char* shared_missing() {
+  static const std::string m = (shared_required() ? "SKETCH_REQUIRE_SHARED=1 and the shared traces are not at "
+                                                  : "shared traces not at ") +
+                               shared_traces().string();
+  return m.c_str();
+}
+
+// Skips the test for want of the shared corpus, or fails it where the corpus is required;
+// one statement (GTEST_SKIP's own form), so it can follow an `if` and take `<<`.
+#define SKETCH_SKIP_WITHOUT_SHARED()                                                                   \
+  return ::testing::internal::AssertHelper(::sketch::test::shared_required()                          \
+                                               ? ::testing::TestPartResult::kFatalFailure              \
+                                               : ::testing::TestPartResult::kSkip,                     \
+                                           __FILE__, __LINE__, ::sketch::test::shared_missing()) =     \
+             ::testing::Message()
+
+#define SKETCH_REQUIRE_TRACE(var, name)                               \
+  const std::filesystem::path var = ::sketch::test::find_trace(name); \
+  if (var.empty()) SKETCH_SKIP_WITHOUT_SHARED() << "recording " << (name) << " not found"
 
 inline hid::Trace load_trace(const std::filesystem::path& p, bool allow_missing_descriptor = false) {
   hid::TraceReadOptions o;

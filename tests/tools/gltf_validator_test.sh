@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Every glTF/GLB `sketch mesh` writes passes the Khronos glTF validator (npm gltf-validator,
-# installed by scripts/test.sh into tests/npm/node_modules) with no errors: plain GLB,
+# installed by scripts/test.sh into tests/npm/node_modules) with no errors and no warnings: plain GLB,
 # glTF with its buffer inline, quantized GLB with the canvas as a texture, a simplified
 # one, and a drawing of several parts.
 #   gltf_validator_test.sh SKETCH_BINARY SOURCE_DIR OUT_DIR

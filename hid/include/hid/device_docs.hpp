@@ -1,6 +1,7 @@
 // The device table for people and for the system: `sketch devices` prints it as text,
 // JSON or Markdown (docs/devices.md is this Markdown, checked by a test), and writes the
-// udev rules (udev/70-sketchd.rules is generated with it at build time).
+// udev rules (udev/70-sketchd.rules is its output, committed and checked against it by
+// tests/install/udev_rules_test.cpp).
 #pragma once
 
 #include <string>
