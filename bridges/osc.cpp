@@ -11,6 +11,7 @@
 #include <string>
 
 #include "sketch/client.hpp"
+#include "sketch/cli/socket_option.hpp"
 
 using namespace sketch;
 
@@ -179,7 +180,7 @@ int run(const Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"sketch-osc: sketchd's pen events as OSC or TUIO 2.0 over UDP (Sketchform)"};
   Options o;
-  app.add_option("--socket", o.socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  cli::add_socket_option(app, o.socket);
   app.add_option("--to", o.to, "Where to send: HOST:PORT")->capture_default_str();
   app.add_flag("--tuio", o.tuio, "TUIO 2.0 pointer profile instead of /sketch/... messages");
   app.add_flag("-v,--verbose", o.verbose, "Say more");

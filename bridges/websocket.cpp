@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "proto/socket_path.hpp"
+#include "sketch/cli/socket_option.hpp"
 
 namespace {
 
@@ -277,7 +278,7 @@ int run(Options o) {
 int main(int argc, char** argv) {
   CLI::App app{"sketch-ws: sketchd's JSON event stream over WebSocket, for browser front-ends (Sketchform)"};
   Options o;
-  app.add_option("--socket", o.socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  sketch::cli::add_socket_option(app, o.socket);
   app.add_option("--listen", o.listen, "ADDRESS:PORT to listen on (localhost unless told)")->capture_default_str();
   app.add_option("--allow-origin", o.origins, "Also take pages from this origin (repeat; * for any)");
   app.add_option("--queue", o.queue, "Records queued per client before its motion samples are dropped")

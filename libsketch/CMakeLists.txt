@@ -2,6 +2,7 @@
 add_library(sketch_model
   src/huge_pages.cpp
   src/polygon.cpp
+  src/quickdraw.cpp
   src/silhouette.cpp
   src/inflate.cpp
   src/inflate_general.cpp
@@ -28,7 +29,8 @@ target_compile_definitions(sketch_model PUBLIC _USE_MATH_DEFINES)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED)
 target_link_libraries(sketch_model PUBLIC sketch_proto OpenMeshCore
-                      PRIVATE PkgConfig::STB PkgConfig::PNG TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer sketch_warnings)
+                      PRIVATE PkgConfig::STB PkgConfig::PNG TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer
+                      nlohmann_json::nlohmann_json sketch_warnings)
 
 # The programs' global allocation functions: large blocks through the same huge-page
 # allocator as the mesh buffers (sketch/huge_pages.hpp). Linked into executables only,
@@ -61,9 +63,3 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libsketchConfig.cmake ${CMAKE_CURRENT_
 file(RELATIVE_PATH SKETCH_PC_TO_PREFIX "${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig" "${CMAKE_INSTALL_PREFIX}")
 configure_file(libsketch.pc.in ${CMAKE_CURRENT_BINARY_DIR}/libsketch.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/libsketch.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-
-# The model's command-line options, declared once for every front-end (sketch, the
-# viewer). Header-only; not installed.
-add_library(sketch_model_cli INTERFACE)
-target_include_directories(sketch_model_cli INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(sketch_model_cli INTERFACE sketch_model CLI11::CLI11)

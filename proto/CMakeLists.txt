@@ -4,7 +4,6 @@
 add_library(sketch_proto
   src/events.cpp
   src/session.cpp
-  src/quickdraw.cpp
   src/wire.cpp
   src/socket_path.cpp
   src/client.cpp)

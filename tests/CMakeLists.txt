@@ -39,6 +39,9 @@ sketch_test(shading_tests
 pkg_check_modules(STB_TEST REQUIRED IMPORTED_TARGET stb)
 target_link_libraries(shading_tests PRIVATE PkgConfig::STB_TEST)
 
+sketch_test(cli_tests cli/parse_test.cpp)
+target_link_libraries(cli_tests PRIVATE sketch_cli_options)
+
 sketch_test(hid_tests
   hid/trace_test.cpp
   hid/descriptor_test.cpp

@@ -5,7 +5,7 @@ if(NOT SKETCH_SANITIZE)
   target_sources(sketch_cli PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
 endif()
 set_target_properties(sketch_cli PROPERTIES OUTPUT_NAME sketch)
-target_link_libraries(sketch_cli PRIVATE sketch_model sketch_model_cli sketch_hid CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(sketch_cli PRIVATE sketch_model sketch_cli_options sketch_hid CLI11::CLI11 nlohmann_json::nlohmann_json
                       sketch_warnings)
 target_compile_definitions(sketch_cli PRIVATE SKETCH_VERSION="${PROJECT_VERSION}" SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                            SKETCH_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/sketchform")

@@ -23,7 +23,7 @@
 #include "commands.hpp"
 #include "hid/decode.hpp"
 #include "sketch/export.hpp"
-#include "sketch/model_cli.hpp"
+#include "sketch/cli/model_options.hpp"
 #include "sketch/session.hpp"
 
 namespace fs = std::filesystem;

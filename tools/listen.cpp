@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "sketch/client.hpp"
+#include "sketch/cli/socket_option.hpp"
 #include "sketch/session.hpp"
 
 namespace sketch::tools {
@@ -90,7 +91,7 @@ int run_listen(const ListenOptions& o) {
 Command add_listen(CLI::App& app) {
   auto o = std::make_shared<ListenOptions>();
   auto* cmd = app.add_subcommand("listen", "Print the stream of a running sketchd");
-  cmd->add_option("--socket", o->socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  cli::add_socket_option(*cmd, o->socket);
   cmd->add_flag("--json", o->json, "Print session-format JSON Lines (a capture is a session file)");
   cmd->add_option("--count", o->count, "Stop after this many samples");
   return {cmd, [o] { return run_listen(*o); }};

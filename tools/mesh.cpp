@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "sketch/image.hpp"
-#include "sketch/model_cli.hpp"
+#include "sketch/cli/model_options.hpp"
 #include "sketch/export.hpp"
 #include "sketch/trimesh.hpp"
 

@@ -10,7 +10,8 @@
 
 #include "commands.hpp"
 #include "sketch/client.hpp"
-#include "sketch/model_cli.hpp"
+#include "sketch/cli/model_options.hpp"
+#include "sketch/cli/socket_option.hpp"
 #include "sketch/session.hpp"
 #include "sketch/export.hpp"
 #include "sketch/trimesh.hpp"
@@ -90,7 +91,7 @@ int run_run(const RunOptions& o) {
 Command add_run(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   auto* cmd = app.add_subcommand("run", "Receive a drawing from sketchd and model it (the main job's client)");
-  cmd->add_option("--socket", o->socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  cli::add_socket_option(*cmd, o->socket);
   cmd->add_option("--out", o->out, "Folder for session.jsonl, model.obj, model.stl")->capture_default_str();
   cmd->add_option("--until-idle", o->until_idle,
                   "Live: stop when the pen rested this many seconds (0: until sketchd closes)");

@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "sketch/image.hpp"
-#include "sketch/model_cli.hpp"
+#include "sketch/cli/parse.hpp"
 #include "sketch/shading/sfs.hpp"
 
 namespace sketch::tools {
@@ -22,7 +22,7 @@ struct SfsOptions {
 
 int run_sfs(const SfsOptions& o) {
   SfsParams p;
-  p.light = parse_light(o.light);
+  p.light = cli::parse_light(o.light);
   p.iterations = o.iterations;
   p.precision = cli::parse_precision(o.precision);
   auto t0 = Clock::now();

@@ -20,7 +20,7 @@ set_target_properties(sketch_viewer PROPERTIES OUTPUT_NAME sketch-viewer)
 if(NOT SKETCH_SANITIZE)
   target_sources(sketch_viewer PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
 endif()
-target_link_libraries(sketch_viewer PRIVATE viewer_core sketch_model_cli PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY
+target_link_libraries(sketch_viewer PRIVATE viewer_core sketch_cli_options PkgConfig::IMGUI PkgConfig::GLFW PkgConfig::EPOXY
                       PkgConfig::STB_VIEWER CLI11::CLI11 Threads::Threads sketch_warnings)
 target_compile_definitions(sketch_viewer PRIVATE GLFW_INCLUDE_NONE)  # GL comes from libepoxy
 install(TARGETS sketch_viewer RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

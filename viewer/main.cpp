@@ -9,6 +9,7 @@
 
 #include "render/renderer.hpp"
 #include "sketch/huge_pages.hpp"
+#include "sketch/cli/socket_option.hpp"
 #include "window.hpp"
 
 using namespace sketch::viewer;
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   app.add_option("session", o.open, "Open a session file");
   app.add_option("--replay", o.replay, "Play a session back with its original timing");
   app.add_option("--speed", o.speed, "Replay speed factor")->capture_default_str();
-  app.add_option("--socket", o.socket, "sketchd's socket (default: $XDG_RUNTIME_DIR/sketchd/samples.sock)");
+  sketch::cli::add_socket_option(app, o.socket);
   app.add_flag("--no-pen", o.no_pen, "Do not connect to sketchd (mouse only)");
   app.add_flag("--kiosk", o.kiosk, "Fullscreen, on-screen buttons only, idle reset");
   app.add_option("--idle-reset", o.idle_reset, "Kiosk: start over after this many idle seconds")->capture_default_str();

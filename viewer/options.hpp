@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "sketch/model_cli.hpp"
+#include "sketch/cli/model_options.hpp"
 
 namespace sketch::viewer {
 

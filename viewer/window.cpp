@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sketch/cli/parse.hpp"
+
 namespace sketch::viewer {
 
 ModelParams full_params(const Options& o) { return cli::model_params(o.model); }
@@ -24,7 +26,7 @@ View parse_view(const std::string& v) {
 }
 
 std::pair<int, int> parse_size(const std::string& s) {
-  CanvasSize c = parse_canvas_size(s);
+  CanvasSize c = cli::parse_canvas_size(s);
   return {c.width, c.height};
 }
 

@@ -16,6 +16,7 @@
 
 #include "sketch/inflate.hpp"
 #include "elapsed.hpp"
+#include "internal.hpp"
 #include "halves.hpp"
 
 namespace sketch {
@@ -810,6 +811,11 @@ IndexedMesh inflate_general(const std::vector<Polygon>& loops, const InflatePara
   all.region.loops = loops;
   all.region.even_odd = true;  // an outline inside another is a hole, one inside that an island
   return inflate_parts({all}, {}, p, report);
+}
+
+IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
+                          const InflateParams& p, GeneralReport* report, std::stop_token stop) {
+  return inflate_parts(parts, grooves, p, report, std::move(stop), nullptr);
 }
 
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,

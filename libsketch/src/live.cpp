@@ -3,15 +3,18 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <optional>
 #include <system_error>
 #include <tuple>
 
 #include "elapsed.hpp"
+#include "internal.hpp"
 #include "group_by.hpp"
 #include "halves.hpp"
 #include "sketch/huge_pages.hpp"
 #include "sketch/shading/canvas.hpp"
 #include "sketch/shading/heightfield.hpp"
+#include "sketch/shading/sfs.hpp"
 
 namespace sketch {
 
@@ -126,6 +129,81 @@ void LiveModel::warm_up(const ModelParams& params) {
   prefault_heap(kPrefaultBytes);
 }
 
+// What the live model keeps and how it updates it (LiveModel's calls are these).
+struct LiveModel::Impl {
+  explicit Impl(ModelParams params);
+  ~Impl();
+  Impl(const Impl&) = delete;  // its helper threads hold `this`
+  Impl& operator=(const Impl&) = delete;
+
+  void set_session(const Session& session);
+  void set_params(const ModelParams& params);
+  void settle();
+  void begin_ink(bool eraser, Vec2 at, double pressure);
+  void extend_ink(Vec2 at, double pressure);
+  void end_ink();
+  Changes take_changes();
+
+  using Rect = SfsSolver::Rect;
+  void rebuild_outline(const Session& session);
+  bool reheight_mesh();
+  void reapply_all_ink(const std::vector<InkStroke>& strokes);
+  void ink_segment(Vec2 a, Vec2 b, double pa, double pb);
+  void update_window(Rect changed);  // canvas → depth → height field → vertices, in a window
+  void prepare_displacement();
+  void start_ink_work();             // the vertex index and the masks, on other threads
+  void full_height_and_apply();
+  void apply_all();                  // the displacement of every vertex from the height field
+  void renormalize();                // sign and peak of the height field from hraw_
+  void rescale_field();              // the field over the depth box from hraw_ and the peak
+  void apply_vertices(const std::vector<std::uint32_t>& ids);
+  void update_normals(const std::vector<std::uint32_t>& moved);
+  std::vector<std::uint32_t> vertices_over(Rect r) const;
+
+  ModelParams params_;
+  bool has_model_ = false;
+  Model model_;
+  InflateParams built_inflate_;    // what model_.mesh's heights were made with
+  IndexedMesh base_mesh_;          // the undisplaced mesh (sides, rim)
+  std::vector<Vec3> offset_;       // base_mesh_.vertices + offset_ = the displaced vertices
+  std::vector<std::uint8_t> limited_;  // offsets the turning limit reduced
+  std::vector<Vec3> normals_;
+  bool undisplaced_ = false;       // the mesh is base_mesh_, offset_ and limited_ zero, normals_ its own
+  bool normals_ready_ = false;     // normals_ are this mesh's (an outline rebuild leaves them to the ink's step)
+  bool base_ready_ = false;        // base_mesh_, offset_ and limited_ are this mesh's
+  std::vector<std::uint32_t> tri_start_, tri_ids_;  // vertex → incident triangles (CSR)
+  std::vector<int> vx_, vy_;       // each vertex's canvas pixel (⌊x⌋, ⌊y⌋)
+  std::vector<std::uint32_t> tile_start_, tile_ids_;  // vertices by 16-px tile of their pixel (CSR)
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<Vec3> undisplaced_normals_;  // Displace::normal only
+  std::vector<std::vector<Vec2>> outline_key_;     // the silhouette strokes the mesh was built from
+  Image mask_, rim_distance_;
+  Image dark_, before_, stroke_ink_;  // darkness; before the current stroke; the stroke's own ink
+  Image canvas_;                      // brightness, 1 outside the silhouette: the SFS input
+  SfsSolver sfs_;
+  std::shared_ptr<const Image> z_blank_;  // the depth of blank paper (shared by the process)
+  std::vector<float> hraw_;           // sign · (Z − Z_blank) per pixel, as height_field makes it
+  std::vector<double> row_peak_;      // the largest finite hraw_ of each row
+  double signed_sum_ = 0, sign_ = 1, peak_ = 0;
+  Rect ink_box_, depth_box_;          // where the canvas is inked; where the depth is not blank paper's
+  bool inked_ = false;
+  std::optional<InkStroke> current_;
+  Changes changes_;
+  Stats stats_;
+  // The ink the canvas, the depth and the height field were made from, with the brush and
+  // the light; ink_state_ false when they are no one stroke list's (a stroke cut short).
+  std::vector<InkStroke> applied_ink_;
+  Brush applied_brush_;
+  SfsParams applied_sfs_;
+  bool ink_state_ = false;
+  bool mask_same_ = false;  // the mask is the one the ink state was made on
+  std::vector<DrawingPart> mask_parts_;  // the outline's parts, for its mask
+  bool ink_work_due_ = false;             // an outline rebuild's index and masks not started yet
+  std::future<void> index_, masks_;  // the last outline rebuild's work for the ink (settle)
+  struct Buffers;                    // working memory kept between updates
+  std::unique_ptr<Buffers> buf_;
+};
+
 // Marks on items 0 … n − 1 that the next round clears at once (a round's stamp per item).
 class Marks {
  public:
@@ -147,7 +225,7 @@ class Marks {
 // The displacement's working memory, kept for the life of the model: a fresh buffer of a
 // few MB is first-touch page faults, ~10 µs a page on this project's virtual machines —
 // more than the work (docs/performance.md). Only a larger mesh than any before grows them.
-struct LiveModel::Buffers {
+struct LiveModel::Impl::Buffers {
   std::vector<Vec3> offset, unlimited, saved;
   std::vector<std::uint8_t> moves;
   std::vector<std::uint32_t> moved[2], candidates[2], fresh, changed, ring;
@@ -159,9 +237,9 @@ struct LiveModel::Buffers {
   Halves team{true};
 };
 
-LiveModel::LiveModel(ModelParams params) : params_(std::move(params)), buf_(std::make_unique<Buffers>()) {}
+LiveModel::Impl::Impl(ModelParams params) : params_(std::move(params)), buf_(std::make_unique<Buffers>()) {}
 
-void LiveModel::set_params(const ModelParams& params) {
+void LiveModel::Impl::set_params(const ModelParams& params) {
   const bool outline = params.canvas.width != params_.canvas.width || params.canvas.height != params_.canvas.height ||
                        params.irc_px != params_.irc_px || params.inner_holes != params_.inner_holes ||
                        params.method != params_.method || params.inflate.sls_px != params_.inflate.sls_px ||
@@ -171,7 +249,7 @@ void LiveModel::set_params(const ModelParams& params) {
   if (outline) outline_key_.clear();  // the next set_session rebuilds it (an IC or thickness change may not)
 }
 
-void LiveModel::set_session(const Session& session) {
+void LiveModel::Impl::set_session(const Session& session) {
   settle();
   stats_.outline.clear();
   auto key = outline_key(session);
@@ -184,7 +262,7 @@ void LiveModel::set_session(const Session& session) {
   reapply_all_ink(params_.shading.enabled ? shading_strokes(session, params_.canvas) : std::vector<InkStroke>{});
 }
 
-void LiveModel::rebuild_outline(const Session& session) {
+void LiveModel::Impl::rebuild_outline(const Session& session) {
   ModelParams p = params_;
   p.shading.enabled = false;
   const CanvasSize c = params_.canvas;
@@ -223,7 +301,7 @@ void LiveModel::rebuild_outline(const Session& session) {
 // The outline's mesh for params_.inflate, when it differs from the one the mesh was made
 // with in the IC or the thickness alone: each vertex's z from its u (reheight), the
 // triangles, the vertices' pixels, the index and the masks kept. False: rebuild it.
-bool LiveModel::reheight_mesh() {
+bool LiveModel::Impl::reheight_mesh() {
   if (params_.inflate == built_inflate_) return true;
   if (model_.method_used != InflateMethod::general) return false;
   const auto t = StageClock::now();
@@ -244,7 +322,7 @@ bool LiveModel::reheight_mesh() {
 // triangles, which stay, and the pixels), and the canvas mask and each pixel's distance to
 // the rim. Started after the normals of a mesh without ink (they use both cores), before
 // the ink of one with it (which needs the mask at once).
-void LiveModel::start_ink_work() {
+void LiveModel::Impl::start_ink_work() {
   if (!ink_work_due_) return;
   ink_work_due_ = false;
   const IndexedMesh& mesh = model_.mesh;
@@ -267,7 +345,7 @@ void LiveModel::start_ink_work() {
   });
 }
 
-void LiveModel::settle() {
+void LiveModel::Impl::settle() {
   start_ink_work();
   // Both waited for before either may throw: neither thread outlives this call.
   if (index_.valid()) index_.wait();
@@ -276,12 +354,12 @@ void LiveModel::settle() {
   if (masks_.valid()) masks_.get();
 }
 
-LiveModel::~LiveModel() {
+LiveModel::Impl::~Impl() {
   if (index_.valid()) index_.wait();
   if (masks_.valid()) masks_.wait();
 }
 
-void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
+void LiveModel::Impl::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   if (!has_model_) return;
   const CanvasSize c = params_.canvas;
   z_blank_ = blank_depth(c, params_.shading.sfs);  // the SFS parameters may have changed alone
@@ -353,7 +431,7 @@ void LiveModel::reapply_all_ink(const std::vector<InkStroke>& strokes) {
 
 // The undisplaced vertices (Eq. 3.4 reads them: their height bounds the carving) and zero
 // offsets, before the first displacement of a new outline's mesh (not at its pen lift).
-void LiveModel::prepare_displacement() {
+void LiveModel::Impl::prepare_displacement() {
   if (base_ready_) return;
   const IndexedMesh& mesh = model_.mesh;
   base_mesh_.vertices = mesh.vertices;
@@ -365,7 +443,7 @@ void LiveModel::prepare_displacement() {
 }
 
 // The height field and the displacement from scratch, exactly as build_model makes them.
-void LiveModel::full_height_and_apply() {
+void LiveModel::Impl::full_height_and_apply() {
   const auto t = StageClock::now();
   prepare_displacement();
   undisplaced_ = false;
@@ -411,7 +489,7 @@ void LiveModel::full_height_and_apply() {
 
 // Eq. 3.4 on every vertex of the undisplaced mesh, then the limiting (apply_height_field's
 // own steps) and the normals.
-void LiveModel::apply_all() {
+void LiveModel::Impl::apply_all() {
   const auto t = StageClock::now();
   const CanvasSize c = params_.canvas;
   IndexedMesh& mesh = model_.mesh;
@@ -475,7 +553,7 @@ void LiveModel::apply_all() {
 }
 
 // sign, hraw_, the row peaks, the peak and the whole height field from the depth.
-void LiveModel::renormalize() {
+void LiveModel::Impl::renormalize() {
   const CanvasSize c = params_.canvas;
   const Image& z = sfs_.solve_window(canvas_, params_.shading.sfs, Rect{0, 0, -1, -1});  // the cached depth
   sign_ = signed_sum_ < 0 ? -1.0 : 1.0;
@@ -496,7 +574,7 @@ void LiveModel::renormalize() {
 }
 
 // The height field over the depth box from hraw_ and the peak.
-void LiveModel::rescale_field() {
+void LiveModel::Impl::rescale_field() {
   const CanvasSize c = params_.canvas;
   const Rect& d = depth_box_;
   for (int y = d.y0; y <= d.y1; ++y)
@@ -508,7 +586,7 @@ void LiveModel::rescale_field() {
     }
 }
 
-void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
+void LiveModel::Impl::begin_ink(bool eraser, Vec2 at, double pressure) {
   if (!has_model_ || !params_.shading.enabled) return;
   settle();
   const CanvasSize c = params_.canvas;
@@ -536,7 +614,7 @@ void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) {
   ink_segment(at, at, pressure, pressure);
 }
 
-void LiveModel::extend_ink(Vec2 at, double pressure) {
+void LiveModel::Impl::extend_ink(Vec2 at, double pressure) {
   if (!current_) return;
   const Vec2 a = current_->points.back();
   const double pa = current_->pressure.back();
@@ -547,14 +625,14 @@ void LiveModel::extend_ink(Vec2 at, double pressure) {
   ink_segment(a, at, pa, pressure);
 }
 
-void LiveModel::end_ink() {
+void LiveModel::Impl::end_ink() {
   if (current_) applied_ink_.push_back(std::move(*current_));
   current_.reset();
 }
 
 // One capsule of the current stroke, as paint_stroke lays it: the stroke's own ink is the
 // largest over its segments, then composited over the canvas as it was before the stroke.
-void LiveModel::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
+void LiveModel::Impl::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
   const Brush& brush = params_.shading.brush;
   const double r = current_->eraser ? 2 * brush.radius_px : brush.radius_px;
   const double r2 = r * r;
@@ -593,7 +671,7 @@ void LiveModel::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
   update_window(changed);
 }
 
-void LiveModel::update_window(Rect changed) {
+void LiveModel::Impl::update_window(Rect changed) {
   prepare_displacement();
   const CanvasSize c = params_.canvas;
   const int W = c.width;
@@ -671,7 +749,7 @@ void LiveModel::update_window(Rect changed) {
 }
 
 // The vertices whose pixel lies in r, sorted (each is in one tile: no repeats).
-std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
+std::vector<std::uint32_t> LiveModel::Impl::vertices_over(Rect r) const {
   std::vector<std::uint32_t> out;
   const int tx0 = std::clamp(r.x0 / kTile + 1 - 1, 0, tiles_x_ - 1), tx1 = std::clamp(r.x1 / kTile + 1 + 1, 0, tiles_x_ - 1);
   const int ty0 = std::clamp(r.y0 / kTile + 1 - 1, 0, tiles_y_ - 1), ty1 = std::clamp(r.y1 / kTile + 1 + 1, 0, tiles_y_ - 1);
@@ -689,7 +767,7 @@ std::vector<std::uint32_t> LiveModel::vertices_over(Rect r) const {
 // New offsets for `ids` (Eq. 3.4), then apply_height_field's limiting over the triangles
 // around them: every vertex of those triangles takes part, the others with the offsets
 // they have.
-void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
+void LiveModel::Impl::apply_vertices(const std::vector<std::uint32_t>& ids) {
   prepare_displacement();
   undisplaced_ = false;
   IndexedMesh& mesh = model_.mesh;
@@ -765,7 +843,7 @@ void LiveModel::apply_vertices(const std::vector<std::uint32_t>& ids) {
   update_normals(changed);
 }
 
-void LiveModel::update_normals(const std::vector<std::uint32_t>& moved) {
+void LiveModel::Impl::update_normals(const std::vector<std::uint32_t>& moved) {
   const IndexedMesh& mesh = model_.mesh;
   std::vector<std::uint32_t>& ring = buf_->ring;
   Marks& in_ring = buf_->in_ring;
@@ -788,7 +866,7 @@ void LiveModel::update_normals(const std::vector<std::uint32_t>& moved) {
   if (!changes_.all) changes_.vertices.insert(changes_.vertices.end(), ring.begin(), ring.end());
 }
 
-LiveModel::Changes LiveModel::take_changes() {
+LiveModel::Changes LiveModel::Impl::take_changes() {
   Changes c = std::move(changes_);
   changes_ = Changes{};
   if (!c.all) {
@@ -797,5 +875,20 @@ LiveModel::Changes LiveModel::take_changes() {
   }
   return c;
 }
+
+LiveModel::LiveModel(ModelParams params) : impl_(std::make_unique<Impl>(std::move(params))) {}
+LiveModel::~LiveModel() = default;
+void LiveModel::set_session(const Session& session) { impl_->set_session(session); }
+void LiveModel::set_params(const ModelParams& params) { impl_->set_params(params); }
+const ModelParams& LiveModel::params() const { return impl_->params_; }
+void LiveModel::settle() { impl_->settle(); }
+void LiveModel::begin_ink(bool eraser, Vec2 at, double pressure) { impl_->begin_ink(eraser, at, pressure); }
+void LiveModel::extend_ink(Vec2 at, double pressure) { impl_->extend_ink(at, pressure); }
+void LiveModel::end_ink() { impl_->end_ink(); }
+bool LiveModel::has_model() const { return impl_->has_model_; }
+const Model& LiveModel::model() const { return impl_->model_; }
+const std::vector<Vec3>& LiveModel::normals() const { return impl_->normals_; }
+LiveModel::Changes LiveModel::take_changes() { return impl_->take_changes(); }
+const LiveModel::Stats& LiveModel::last() const { return impl_->stats_; }
 
 }  // namespace sketch

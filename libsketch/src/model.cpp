@@ -5,15 +5,9 @@
 #include <stdexcept>
 
 #include "elapsed.hpp"
+#include "internal.hpp"
 
 namespace sketch {
-
-InflateMethod parse_inflate_method(const std::string& name) {
-  if (name == "auto") return InflateMethod::automatic;
-  if (name == "sweep") return InflateMethod::sweep;
-  if (name == "general") return InflateMethod::general;
-  throw std::invalid_argument("--inflate must be auto, sweep or general");
-}
 
 std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, const InflateParams& params) {
   std::size_t other = 0;
@@ -51,6 +45,11 @@ std::optional<std::string> sweep_refusal(const Silhouette& sil, SweepAxis axis, 
             return fmt::format("outlines of strokes {} and {} overlap; the sweep cannot join parts: use --inflate auto",
                                sil.parts[i].strokes.front(), sil.parts[j].strokes.front());
   return sweep_refusal(sil.loops, axis, params);
+}
+
+Model build_model(const Session& session, const ModelParams& params,
+                  const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop) {
+  return build_model(session, params, on_silhouette, std::move(stop), nullptr);
 }
 
 Model build_model(const Session& session, const ModelParams& params,

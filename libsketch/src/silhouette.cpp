@@ -15,21 +15,6 @@
 
 namespace sketch {
 
-CanvasSize parse_canvas_size(const std::string& text) {
-  auto x = text.find_first_of("xX");
-  if (x == std::string::npos) throw std::invalid_argument("canvas size must look like 1024x768");
-  CanvasSize c;
-  auto parse = [&](std::string_view s, int& out) {
-    auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    if (ec != std::errc() || ptr != s.data() + s.size() || out < 8 || out > 16384)
-      throw std::invalid_argument("canvas width and height must be integers in [8, 16384]");
-  };
-  std::string_view v(text);
-  parse(v.substr(0, x), c.width);
-  parse(v.substr(x + 1), c.height);
-  return c;
-}
-
 CanvasMapping canvas_mapping(const DeviceInfo* device, CanvasSize canvas) {
   CanvasMapping m;
   const double W = canvas.width, H = canvas.height;

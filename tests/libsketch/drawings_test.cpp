@@ -1,7 +1,7 @@
 // Drawings as people make them (issue 19): what each silhouette stroke becomes, and that
 // every drawing gives one closed, oriented 2-manifold per group of touching parts with no
 // accidental hole. Real drawings: tests/data/human-drawings (Quick, Draw!, CC BY 4.0;
-// timing and pressure synthesized by sketch/quickdraw.hpp).
+// timing and pressure synthesized by sketch/quickdraw.hpp, libsketch).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

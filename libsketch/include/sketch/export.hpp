@@ -12,6 +12,7 @@
 
 #include "sketch/image.hpp"
 #include "sketch/indexed_mesh.hpp"
+#include "sketch/model_errors.hpp"
 
 namespace sketch {
 
@@ -38,7 +39,7 @@ struct ExportOptions {
   std::map<std::string, std::string> extras;
 };
 
-// Writes `mesh` by the path's extension. Throws MeshIOError (trimesh.hpp) with the path
+// Writes `mesh` by the path's extension. Throws MeshIOError (model_errors.hpp) with the path
 // and the reason (unknown extension, cannot create, disk full).
 void export_mesh(const IndexedMesh& mesh, const std::string& path, const ExportOptions& options = {});
 

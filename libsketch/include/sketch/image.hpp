@@ -2,9 +2,10 @@
 #pragma once
 
 #include <cstdint>
-#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "sketch/model_errors.hpp"
 
 namespace sketch {
 
@@ -16,11 +17,6 @@ struct Image {
   Image(int w, int h, float fill) : width(w), height(h), pixels(std::size_t(w) * h, fill) {}
   float& at(int x, int y) { return pixels[std::size_t(y) * width + x]; }
   float at(int x, int y) const { return pixels[std::size_t(y) * width + x]; }
-};
-
-class ImageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
 };
 
 constexpr int kMaxImageSide = 16384;

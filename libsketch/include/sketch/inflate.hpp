@@ -9,23 +9,10 @@
 #include <vector>
 
 #include "sketch/indexed_mesh.hpp"
+#include "sketch/model_errors.hpp"
 #include "sketch/polygon.hpp"
 
 namespace sketch {
-
-class Halves;  // libsketch/src/halves.hpp
-
-// The silhouette cannot be modelled; the message says why in one line.
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// A build stopped by its caller (a stop_token): nothing to report to the user.
-class ModelCancelled : public ModelError {
- public:
-  ModelCancelled() : ModelError("the build was cancelled") {}
-};
 
 enum class SweepAxis { x, y };  // the axis the sweep advances along
 
@@ -90,11 +77,9 @@ struct GrooveLine {
 // the holes), each part's −Δu = 4 on its own outline, heights combined as above. Throws
 // ModelError for bad parameters or parts, ModelCancelled once `stop` is requested (looked
 // at before each solve, each of its iterations and the mesh). The solve and the mesher
-// run on `team`'s two threads (a long-running caller's kept helper: no thread started, on
-// a core that may have to wake first), or on a helper of their own for a large grid.
+// run on two threads for a large grid.
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& params, GeneralReport* report = nullptr, std::stop_token stop = {},
-                          Halves* team = nullptr);
+                          const InflateParams& params, GeneralReport* report = nullptr, std::stop_token stop = {});
 
 // The general method's height of a vertex from its u: IC·√u, or the rounded slab of
 // `thickness_px` at IC = 0; never below 10⁻³ SLS.

@@ -29,7 +29,6 @@ struct ShadingParams {
 // whichever way the drawing is turned, every kind of part); the thesis's sweep by name,
 // for the separate closed outlines it can mesh.
 enum class InflateMethod { automatic, sweep, general };
-InflateMethod parse_inflate_method(const std::string& name);  // auto | sweep | general
 
 struct ModelParams {
   InflateMethod method = InflateMethod::automatic;
@@ -70,11 +69,9 @@ struct Model {
 // what depends only on the outline beside the inflation). Once `stop` is requested the
 // build ends at its next look (after the silhouette, in the inflation's solve, before the
 // mesh and the shading) with ModelCancelled: the viewer's preview of an outline, when the
-// pen lifts and the full model is built instead. `team`: the inflation's two threads
-// (inflate_parts), the live model's kept ones.
+// pen lifts and the full model is built instead.
 Model build_model(const Session& session, const ModelParams& params,
-                  const std::function<void(const Silhouette&)>& on_silhouette = {}, std::stop_token stop = {},
-                  Halves* team = nullptr);
+                  const std::function<void(const Silhouette&)>& on_silhouette = {}, std::stop_token stop = {});
 
 // Why the sweep method cannot model this silhouette (parts other than separate closed
 // outlines, loops that overlap, or what sweep_refusal says), or nullopt.

@@ -16,8 +16,6 @@ struct CanvasSize {
   int width = 1024, height = 768;
 };
 
-// Parses "WxH"; throws std::invalid_argument with a one-line reason.
-CanvasSize parse_canvas_size(const std::string& text);
 
 // Normalized tablet coordinates → canvas pixels (y down). With the device's physical size
 // the tablet area is fitted inside the canvas with its aspect kept and centred; without

@@ -7,15 +7,11 @@
 #include <string>
 
 #include "sketch/indexed_mesh.hpp"
+#include "sketch/model_errors.hpp"
 
 namespace sketch {
 
 using TriMesh = OpenMesh::TriMesh_ArrayKernelT<OpenMesh::DefaultTraitsDouble>;
-
-class MeshIOError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // Builds the OpenMesh structure with vertex and face normals. OpenMesh refuses
 // non-manifold faces quietly; any refusal throws (it would be a sketchd bug).

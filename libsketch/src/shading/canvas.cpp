@@ -7,17 +7,6 @@
 
 namespace sketch {
 
-Brush parse_brush(const std::string& t) {
-  if (t == "small") return {kBrushSmall};
-  if (t == "medium") return {kBrushMedium};
-  if (t == "large") return {kBrushLarge};
-  double r = 0;
-  auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), r);
-  if (ec != std::errc() || ptr != t.data() + t.size() || !(r > 0) || r > 512)
-    throw std::invalid_argument("brush must be small, medium, large or a radius in px (0, 512]");
-  return {r};
-}
-
 void paint_stroke(Image& dark, const InkStroke& s, const Brush& brush) {
   if (s.points.empty() || dark.pixels.empty()) return;
   const double r = s.eraser ? 2 * brush.radius_px : brush.radius_px;

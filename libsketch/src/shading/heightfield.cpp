@@ -9,6 +9,7 @@
 
 #include "../group_by.hpp"
 #include "../halves.hpp"
+#include "../internal.hpp"
 
 namespace sketch {
 

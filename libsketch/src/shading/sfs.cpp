@@ -9,19 +9,6 @@
 
 namespace sketch {
 
-Light parse_light(const std::string& text) {
-  Light l;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  in >> l.x >> c1 >> l.y >> c2 >> l.z;
-  std::string rest;
-  if (!in || c1 != ',' || c2 != ',' || (in >> rest))
-    throw std::invalid_argument("light must be X,Y,Z (three numbers)");
-  if (!std::isfinite(l.x) || !std::isfinite(l.y) || !std::isfinite(l.z) || l.z <= 0)
-    throw std::invalid_argument("light must be finite with Z > 0 (toward the viewer)");
-  return l;
-}
-
 namespace {
 
 struct Consts {

@@ -69,11 +69,3 @@ TEST(ShadingCanvas, OffCanvasAndSinglePoints) {
   dot.pressure = {1.0};
   EXPECT_NEAR(static_cast<double>(inked(shading_canvas({dot}, {64, 48}, {4}))), M_PI * 16, 8);
 }
-
-TEST(ShadingCanvas, BrushNames) {
-  EXPECT_DOUBLE_EQ(parse_brush("small").radius_px, kBrushSmall);
-  EXPECT_DOUBLE_EQ(parse_brush("large").radius_px, kBrushLarge);
-  EXPECT_DOUBLE_EQ(parse_brush("2.5").radius_px, 2.5);
-  EXPECT_THROW(parse_brush("huge"), std::invalid_argument);
-  EXPECT_THROW(parse_brush("-1"), std::invalid_argument);
-}

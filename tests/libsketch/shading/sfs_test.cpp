@@ -158,10 +158,6 @@ TEST(Sfs, RejectsBadInput) {
   EXPECT_THROW(tsai_shah(e, p), SfsError);
   p.light.z = 0;
   EXPECT_THROW(tsai_shah(Image(4, 4, 0.5f), p), SfsError);
-  EXPECT_THROW(parse_light("1,2"), std::invalid_argument);
-  EXPECT_THROW(parse_light("1,2,-1"), std::invalid_argument);
-  EXPECT_THROW(parse_light("1,2,3,4"), std::invalid_argument);
-  EXPECT_DOUBLE_EQ(parse_light("0.5,-1,2").y, -1);
 }
 
 TEST(Sfs, SolverReuseGivesTheSameResult) {

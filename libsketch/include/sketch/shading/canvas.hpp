@@ -17,8 +17,6 @@ struct Brush {
   double radius_px = 3.0;
 };
 constexpr double kBrushSmall = 1.5, kBrushMedium = 3.0, kBrushLarge = 6.0;
-// "small", "medium", "large" or a radius in px; throws std::invalid_argument.
-Brush parse_brush(const std::string& text);
 
 // One stroke on the canvas: points in canvas pixels with their pen pressure.
 struct InkStroke {

@@ -13,8 +13,6 @@
 
 namespace sketch {
 
-class Halves;  // libsketch/src/halves.hpp
-
 // Inside mask of the silhouette loops (mesh frame) on the canvas: 1 where a pixel centre is
 // inside, 0 outside (even-odd, so holes work).
 Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas);
@@ -63,31 +61,7 @@ struct ApplyReport {
 ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
                                const ApplyParams& params);
 
-// The pieces of apply_height_field, for the live model (sketch/live.hpp), which applies
-// them to the vertices a new stamp reaches: one vertex's offset (before limiting;
-// `normals` only for Displace::normal), and the limiting of the offsets of `moved` so
-// that none of the `candidates` triangles turns over (halving culprits' offsets, six
-// rounds, then zero). `original` are the undisplaced positions. Returns the offsets limited.
-Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const Image& h, const Image& rim_distance,
-                   CanvasSize canvas, const ApplyParams& params, const std::vector<Vec3>* normals);
-std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
-                          const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
-                          const std::vector<std::uint32_t>& moved);
-// limit_turning's working memory, kept by a long-running caller between calls: a fresh
-// buffer of a few MB is first-touch page faults, which cost more than the check on
-// virtual machines (docs/performance.md).
-struct TurningBuffers {
-  std::vector<Vec3> before;
-  std::vector<std::uint32_t> culprits, slot, start, around, seen, changed, stamp_of;
-};
-std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
-                          const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
-                          const std::vector<std::uint32_t>& moved, TurningBuffers& buffers);
-
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh);
-// into's buffer reused; on `team`'s two threads (halves.hpp: a long-running caller's kept
-// helper), or on a helper of its own for a large mesh.
-void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into, Halves* team = nullptr);
 
 }  // namespace sketch

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sketch/image.hpp"
+#include "sketch/model_errors.hpp"
 
 namespace sketch {
 
@@ -16,8 +17,6 @@ struct Light {
   double x = 0, y = 0, z = 1;  // direction toward the light; z > 0
   bool operator==(const Light&) const = default;
 };
-// "X,Y,Z"; throws std::invalid_argument.
-Light parse_light(const std::string& text);
 
 struct SfsParams {
   Light light;
@@ -28,11 +27,6 @@ struct SfsParams {
   Precision precision = Precision::f64;
   double wn = 1e-8;  // the reference's noise variance W_n
   bool operator==(const SfsParams&) const = default;
-};
-
-class SfsError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
 };
 
 // Depth Z (Z⁰ = 0) after `iterations` Jacobi sweeps over brightness E ∈ [0,1].

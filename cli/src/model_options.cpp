@@ -1,38 +1,13 @@
-// The model's options as every front-end spells them (`sketch mesh`, `sketch run`, the
-// viewer): declared once, with one set of defaults — the library's own (ModelParams) —
-// and one validation. Header-only, for the project's programs (CLI11); not installed.
-#pragma once
+#include "sketch/cli/model_options.hpp"
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
-#include "sketch/model.hpp"
+#include "sketch/cli/parse.hpp"
 
 namespace sketch::cli {
 
-// Text as typed; model_params() validates it.
-struct ModelOptions {
-  ModelParams defaults;
-  std::string canvas = "1024x768";
-  double irc = defaults.irc_px, sls = defaults.inflate.sls_px, ic = defaults.inflate.ic;
-  double tec = 0;  // 0: as SLS
-  double thickness = defaults.inflate.thickness_px;
-  std::string inflate = "auto";
-  double depth = defaults.shading.apply.depth_px;
-  std::string light = "0,0,1";
-  int iterations = defaults.shading.sfs.iterations;
-  std::string precision = "f64";
-  std::string brush = "medium";
-  bool no_shading = false, emboss = false, both_sides = false;
-  std::string displace = "z";
-  std::string inner = "raised";
-  double raised = defaults.inflate.raised;
-};
-
-// Adds the model options to a command.
-inline void add_model_options(CLI::App& app, ModelOptions& o) {
+void add_model_options(CLI::App& app, ModelOptions& o) {
   app.add_option("--canvas", o.canvas, "Canvas size WxH in pixels")->capture_default_str();
   app.add_option("--irc", o.irc, "Input Point Resampling Constant, px")->capture_default_str();
   app.add_option("--sls", o.sls, "Sweep Line Spacing, px")->capture_default_str();
@@ -55,14 +30,7 @@ inline void add_model_options(CLI::App& app, ModelOptions& o) {
   app.add_option("--displace", o.displace, "Move vertices along z or the normal")->capture_default_str();
 }
 
-inline Precision parse_precision(const std::string& p) {
-  if (p == "f64") return Precision::f64;
-  if (p == "f32") return Precision::f32;
-  throw std::invalid_argument("--precision must be f32 or f64");
-}
-
-// The parameters, or std::invalid_argument naming the option.
-inline ModelParams model_params(const ModelOptions& o) {
+ModelParams model_params(const ModelOptions& o) {
   ModelParams p;
   p.canvas = parse_canvas_size(o.canvas);
   p.irc_px = o.irc;
@@ -85,8 +53,7 @@ inline ModelParams model_params(const ModelOptions& o) {
   return p;
 }
 
-// The options as one line ("IC 0.6, SLS 1, ..."), for files that carry them (glTF extras).
-inline std::string describe(const ModelOptions& o) {
+std::string describe(const ModelOptions& o) {
   auto num = [](double v) {
     std::string t = std::to_string(v);
     while (t.find('.') != std::string::npos && (t.back() == '0' || t.back() == '.')) {

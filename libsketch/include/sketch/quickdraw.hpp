@@ -1,5 +1,5 @@
 // Quick, Draw! drawings (Google's dataset, its simplified ndjson form) as sessions, for
-// the tests and `sketch import`: every stroke a silhouette stroke, densified to about one
+// the tests and the viewer's --sheet: every stroke a silhouette stroke, densified to about one
 // sample per dataset unit, with synthesized timing (5 ms per sample, 120 ms between
 // strokes) and pressure (0.6) — the data has neither. The device is a 320 × 240 mm tablet
 // on which the drawing (0–255 units, aligned top-left) fills a centred 200 mm square.
