@@ -5,6 +5,9 @@ add_library(sketch_model
   src/quickdraw.cpp
   src/silhouette.cpp
   src/inflate.cpp
+  src/general/grid.cpp
+  src/general/poisson.cpp
+  src/general/mesher.cpp
   src/inflate_general.cpp
   src/indexed_mesh.cpp
   src/trimesh.cpp

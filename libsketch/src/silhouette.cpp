@@ -367,18 +367,26 @@ void fill_small_holes(Silhouette& s, double irc, double D) {
   }
 }
 
-}  // namespace
+// What the stages of extract_silhouette share: the options, the drawing's size, the
+// result so far and what each stroke became.
+struct Reading {
+  const SilhouetteOptions& opt;
+  double irc = 0;
+  double D = 1;  // the drawing's size (its bounding box's diagonal), px
+  Silhouette& out;
+  std::vector<StrokeMeaning> meaning;
+  std::map<int, std::size_t> slot;  // stroke id → index in `meaning`
+};
 
-Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const SilhouetteOptions& opt) {
-  const double irc = opt.irc_px;
-  if (!std::isfinite(irc) || irc <= 0) throw ModelError("IRC must be a positive number of pixels");
-  Silhouette out;
-  // The silhouette strokes, mesh frame.
-  struct Raw {
-    int id;
-    bool eraser;
-    std::vector<Vec2> pts;
-  };
+// A silhouette stroke in the mesh frame.
+struct Raw {
+  int id;
+  bool eraser;
+  std::vector<Vec2> pts;
+};
+
+// The silhouette strokes, mesh frame, and the drawing's size D.
+std::vector<Raw> silhouette_strokes(const Session& session, CanvasSize canvas, SilhouetteReport& report, double& D) {
   std::vector<Raw> raws;
   double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
   for (const Stroke& st : session.strokes) {
@@ -393,18 +401,23 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
       r.pts.push_back(m);
       lx = std::min(lx, m.x), ly = std::min(ly, m.y), hx = std::max(hx, m.x), hy = std::max(hy, m.y);
     }
-    out.report.raw_points += r.pts.size();
+    report.raw_points += r.pts.size();
     raws.push_back(std::move(r));
   }
-  out.report.strokes = raws.size();
+  report.strokes = raws.size();
   if (raws.empty()) throw ModelError("session has no silhouette stroke");
-  const double D = std::max(1.0, std::hypot(hx - lx, hy - ly));  // the drawing's size
+  D = std::max(1.0, std::hypot(hx - lx, hy - ly));
 
-  std::vector<StrokeMeaning> meaning(raws.size());
-  std::map<int, std::size_t> slot;  // stroke id → index in `meaning`
-  for (std::size_t k = 0; k < raws.size(); ++k) meaning[k].stroke = raws[k].id, slot[raws[k].id] = k;
+  return raws;
+}
 
-  // Dots and taps: smaller than IRC or 1.5 % of the drawing.
+// Dots and taps: smaller than IRC or 1.5 % of the drawing.
+std::vector<Piece> drop_dots(const std::vector<Raw>& raws, Reading& rd) {
+  const double irc = rd.irc, D = rd.D;
+  const SilhouetteOptions& opt = rd.opt;
+  Silhouette& out = rd.out;
+  auto& meaning = rd.meaning;
+  auto& slot = rd.slot;
   std::vector<Piece> pieces;
   for (const Raw& r : raws) {
     double bx = std::numeric_limits<double>::max(), by = bx, tx = -bx, ty = -bx;
@@ -426,7 +439,13 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     pieces.push_back(std::move(p));
   }
 
-  // Open strokes whose ends meet are one outline drawn in several strokes: join the
+  return pieces;
+}
+
+// Open strokes whose ends meet are one outline drawn in several strokes: join the
+// closest ends first, up to max(2·IRC, min(8 % of the drawing, 30 % of the shorter));
+// ends that cross each other (overshoots) join at the crossing, their tails trimmed.
+void join_ends(std::vector<Piece>& pieces, double irc, double D) {
   // closest ends first, up to max(2·IRC, min(8 % of the drawing, 30 % of the shorter));
   // ends that cross each other (overshoots) join at the crossing, their tails trimmed.
   while (true) {
@@ -488,9 +507,10 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
   for (Piece& p : pieces)
     if (!p.closed) try_close(p, irc, true);
 
-  // Closed pieces → regions: split at self-crossings into simple loops, the union of
-  // which is the part (a curl or a loop at a crossing fills, never punches a hole);
-  // slivers below max(IRC², 1 % of the largest loop) dropped.
+}
+
+// The closed pieces as regions, and the open ones.
+struct Shapes {
   struct Closed {
     std::size_t piece;
     Region region;
@@ -499,6 +519,20 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
   std::vector<Closed> closed;
   std::vector<std::size_t> open;
   std::map<std::size_t, std::size_t> outline_loops_of;  // piece → loops before the bridges
+};
+
+// Closed pieces → regions: split at self-crossings into simple loops, the union of
+// which is the part (a curl or a loop at a crossing fills, never punches a hole);
+// slivers below max(IRC², 1 % of the largest loop) dropped.
+Shapes closed_regions(std::vector<Piece>& pieces, Reading& rd) {
+  const double irc = rd.irc, D = rd.D;
+  Silhouette& out = rd.out;
+  // which is the part (a curl or a loop at a crossing fills, never punches a hole);
+  // slivers below max(IRC², 1 % of the largest loop) dropped.
+  Shapes shapes;
+  auto& closed = shapes.closed;
+  auto& open = shapes.open;
+  auto& outline_loops_of = shapes.outline_loops_of;
   for (std::size_t k = 0; k < pieces.size(); ++k) {
     Piece& p = pieces[k];
     if (!p.closed) {
@@ -546,7 +580,20 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     closed.push_back({k, std::move(r), area});
   }
 
-  // Closed outlines by containment: the smallest larger outline holding 90 % of one's
+  return shapes;
+}
+
+// Closed outlines by containment: the smallest larger outline holding 90 % of one's
+// points is the part it is in (a raised part, or a hole when drawn with the eraser or
+// with --inner holes — unless smaller than a brush: then raised).
+void parts_by_containment(std::vector<Piece>& pieces, Shapes& shapes, Reading& rd) {
+  const double irc = rd.irc, D = rd.D;
+  const SilhouetteOptions& opt = rd.opt;
+  Silhouette& out = rd.out;
+  auto& meaning = rd.meaning;
+  auto& slot = rd.slot;
+  auto& closed = shapes.closed;
+  auto& outline_loops_of = shapes.outline_loops_of;
   // points is the part it is in (a raised part, or a hole when drawn with the eraser or
   // with --inner holes — unless smaller than a brush: then raised).
   std::vector<std::size_t> by_area(closed.size());
@@ -556,7 +603,7 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
   const double brush = std::max(3 * irc, 0.03 * D);
   for (std::size_t rank = 0; rank < by_area.size(); ++rank) {
     const std::size_t c = by_area[rank];
-    const Closed& C = closed[c];
+    const Shapes::Closed& C = closed[c];
     int container = -1;
     for (std::size_t r2 = 0; r2 < rank; ++r2) {
       const std::size_t o = by_area[r2];
@@ -624,8 +671,15 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
     }
     out.parts.push_back(std::move(part));
   }
+}
 
-  // Open strokes: inside a part (80 % of the points) a groove; with both ends on a part,
+// Open strokes: inside a part (80 % of the points) a groove; with both ends on a part,
+// an attached part closed against it; with one end or none, a tube.
+void open_strokes(std::vector<Piece>& pieces, const std::vector<std::size_t>& open, Reading& rd) {
+  const double irc = rd.irc, D = rd.D;
+  Silhouette& out = rd.out;
+  auto& meaning = rd.meaning;
+  auto& slot = rd.slot;
   // an attached part closed against it; with one end or none, a tube.
   const std::size_t solid_parts = out.parts.size();
   const double touch = std::max(2 * irc, 0.04 * D);
@@ -717,9 +771,28 @@ Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const S
                               : fmt::format("{:.0f} px thick", 2 * r));
     out.parts.push_back(std::move(part));
   }
+}
+
+}  // namespace
+
+Silhouette extract_silhouette(const Session& session, CanvasSize canvas, const SilhouetteOptions& opt) {
+  const double irc = opt.irc_px;
+  if (!std::isfinite(irc) || irc <= 0) throw ModelError("IRC must be a positive number of pixels");
+  Silhouette out;
+  double D = 1;
+  const std::vector<Raw> raws = silhouette_strokes(session, canvas, out.report, D);
+  Reading rd{opt, irc, D, out, {}, {}};
+  rd.meaning.resize(raws.size());
+  for (std::size_t k = 0; k < raws.size(); ++k) rd.meaning[k].stroke = raws[k].id, rd.slot[raws[k].id] = k;
+
+  std::vector<Piece> pieces = drop_dots(raws, rd);
+  join_ends(pieces, irc, D);
+  Shapes shapes = closed_regions(pieces, rd);
+  parts_by_containment(pieces, shapes, rd);
+  open_strokes(pieces, shapes.open, rd);
 
   fill_small_holes(out, irc, D);
-  out.strokes = std::move(meaning);
+  out.strokes = std::move(rd.meaning);
   if (out.parts.empty()) {
     std::size_t dots = 0;
     for (const auto& m : out.strokes) dots += m.role == StrokeRole::dot;
