@@ -36,6 +36,9 @@ if(SKETCH_SANITIZE)
   endif()
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  # What the code and the tests ask where the sanitizers' allocator replaces glibc's (one
+  # name for GCC's __SANITIZE_ADDRESS__ and clang's __has_feature(address_sanitizer)).
+  add_compile_definitions(SKETCH_SANITIZED)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

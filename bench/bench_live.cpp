@@ -114,10 +114,7 @@ void BM_Live(benchmark::State& state) {
       ModelParams full;
       full.inflate.ic = ex.ic;
       if (ex.thickness > 0) full.inflate.thickness_px = ex.thickness;
-      ModelParams preview = full;
-      preview.inflate.sls_px = preview.inflate.tec_px = 4;
-      preview.close_last = true;
-      preview.shading.enabled = false;
+      const ModelParams preview = outline_preview(full);
       if (!warm) LiveModel::warm_up(full), warm = true, warm_faults = minor_faults();  // as the viewer does at start
       // One live model for every drawing, as the viewer keeps it (its buffers stay).
       if (!kept) kept = std::make_unique<LiveModel>(full);

@@ -5,8 +5,7 @@ add_library(sketch_test_support INTERFACE)
 target_include_directories(sketch_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sketch_test_support INTERFACE
   SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}"
-  $<$<BOOL:${SKETCH_SANITIZE}>:SKETCH_SANITIZED>)
+  SKETCH_SHARED_TRACES="${SKETCH_SHARED_TRACES}")
 
 # One executable per layer; the folders mirror the code they test (proto, hid, daemon,
 # libsketch, tools, viewer, live, fuzz).
@@ -79,7 +78,7 @@ if(NOT SKETCH_SANITIZE)  # the consumer is built without the sanitizers' runtime
 endif()
 
 if(SKETCH_BUILD_VIEWER)
-  sketch_test(viewer_tests viewer/core_test.cpp)
+  sketch_test(viewer_tests viewer/core_test.cpp viewer/scheduler_test.cpp)
   target_link_libraries(viewer_tests PRIVATE viewer_core)
   add_executable(viewer_render_tests viewer/render_test.cpp)
   target_link_libraries(viewer_render_tests PRIVATE sketch_test_support GTest::gtest_main sketch_warnings)

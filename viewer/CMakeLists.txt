@@ -8,9 +8,9 @@ pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 # core/: the window-free part (document, pen input, replay, camera, layout), unit-tested
 # directly. render/ draws; the app ties them to a window.
 add_library(viewer_core core/document.cpp core/pen_input.cpp core/replay.cpp core/camera.cpp core/layout.cpp
-            core/guide.cpp core/gizmo.cpp core/files.cpp)
+            core/guide.cpp core/gizmo.cpp core/files.cpp core/scheduler.cpp)
 target_include_directories(viewer_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(viewer_core PUBLIC sketch_model PRIVATE sketch_hid sketch_warnings)
+target_link_libraries(viewer_core PUBLIC sketch_model Threads::Threads PRIVATE sketch_hid sketch_warnings)
 
 add_executable(sketch_viewer main.cpp app.cpp headless.cpp window.cpp render/renderer.cpp)
 if(SKETCH_SANITIZE)

@@ -34,6 +34,7 @@
 #include "core/layout.hpp"
 #include "core/pen_input.hpp"
 #include "core/replay.hpp"
+#include "core/scheduler.hpp"
 #include "render/renderer.hpp"
 #include "sketch/client.hpp"
 #include "sketch/export.hpp"
@@ -52,65 +53,6 @@ using Clock = std::chrono::steady_clock;
 
 // The full model of a drawing, built off the UI thread: a LiveModel of its own, handed
 // over when ready.
-struct FullBuild {
-  std::unique_ptr<LiveModel> live;
-  std::size_t strokes = 0;  // the drawing's strokes it was built from
-  std::string error;
-  double ms = 0;
-};
-
-// The thread the full builds run on, kept for the window's life: a thread started at each
-// pen lift would first wait for the other core to wake (0.8–2 ms on this project's
-// machines once the previews have kept one core busy; a kept thread sleeping on its
-// condition variable wakes in ~0.1 ms), as the live model keeps its own helper.
-class BuildThread {
- public:
-  BuildThread() : thread_([this] { loop(); }) {}
-  ~BuildThread() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_one();
-    thread_.join();
-  }
-  BuildThread(const BuildThread&) = delete;
-  BuildThread& operator=(const BuildThread&) = delete;
-
-  template <class F>
-  std::future<FullBuild> run(F&& job) {
-    std::packaged_task<FullBuild()> task(std::forward<F>(job));
-    std::future<FullBuild> done = task.get_future();
-    {
-      std::lock_guard lock(mutex_);
-      queue_.push_back(std::move(task));
-    }
-    wake_.notify_one();
-    return done;
-  }
-
- private:
-  void loop() {
-    for (;;) {
-      std::packaged_task<FullBuild()> task;
-      {
-        std::unique_lock lock(mutex_);
-        wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-        if (queue_.empty()) return;  // stopped, nothing left
-        task = std::move(queue_.front());
-        queue_.pop_front();
-      }
-      task();
-    }
-  }
-
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<std::packaged_task<FullBuild()>> queue_;
-  bool stop_ = false;
-  std::thread thread_;  // last: started once the rest is there
-};
-
 // The kiosk soak's progress (--kiosk-soak): visitors drawn, and what the process held
 // after the warm-up and at the end.
 struct KioskSoak {
@@ -122,7 +64,7 @@ struct KioskSoak {
 
 class App {
  public:
-  explicit App(const Options& o) : o_(o), params_(full_params(o)) {
+  explicit App(const Options& o) : o_(o), params_(full_params(o)), model_(params_) {
     const auto [w, h] = parse_size(o.size);
     win_ = make_window(w, h, true, o.kiosk, "Sketchform");
     flat_ = o.flat;
@@ -137,9 +79,6 @@ class App {
     init_imgui();
     install_callbacks();
     pen_input_.set_screen_mapping([this](const std::string& name, double x, double y) { return on_monitor(name, x, y); });
-    // While the welcome screen shows: one throwaway full build, so the first outline's
-    // model comes as fast as every later one (sketch/live.hpp).
-    warm_ = std::async(std::launch::async, [p = params_] { LiveModel::warm_up(p); });
     if (!o.open.empty()) open_file(o.open);
     if (!o.replay.empty()) start_replay(o.replay);
     if (!o.attract.empty()) attract_ = read_session_file(o.attract);
@@ -152,9 +91,6 @@ class App {
     last_input_ = Clock::now();
   }
   ~App() {
-    if (warm_.valid()) warm_.wait();
-    if (full_.valid()) full_.wait();
-    if (preview_.valid()) preview_.wait();
     pen_.reset();
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
@@ -171,7 +107,7 @@ class App {
       run_pad_actions();
       tick_soak();
       tick_kiosk();
-      update_model();
+      model_.tick(doc_, screen_);
       draw();
       glfwSwapBuffers(win_);
     }
@@ -229,8 +165,8 @@ class App {
       s += fmt::format("{}\"{}\": [{}, {}, {}, {}]", s.size() > 1 ? ", " : "", k, r.x, r.y, r.w, r.h);
     s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}}}\n",
                      s.size() > 1 ? ", " : "", doc_.phase() == Phase::silhouette ? "outline" : "shade",
-                     doc_.strokes().size(), live_ && live_->has_model() ? live_->model().mesh.triangles.size() : 0,
-                     params_.inflate.ic, full_.valid() || rebuild_ ? "true" : "false");
+                     doc_.strokes().size(), model_.model() ? model_.model()->model().mesh.triangles.size() : 0,
+                     params_.inflate.ic, model_.due() ? "true" : "false");
     if (s == last_ui_map_) return;
     last_ui_map_ = s;
     const std::string tmp = o_.ui_map + ".tmp";
@@ -365,18 +301,18 @@ class App {
   }
 
   // Actions ------------------------------------------------------------------------------
-  void undo() { doc_.undo(), rebuild_ = true; }
-  void redo() { doc_.redo(), rebuild_ = true; }
+  void undo() { doc_.undo(), model_.rebuild(); }
+  void redo() { doc_.redo(), model_.rebuild(); }
   void new_drawing() {
     doc_.clear();
-    rebuild_ = true;
+    model_.rebuild();
     camera_framed_ = false;
   }
   void set_brush(double r) {
     if (r == brush_) return;
     brush_ = r;
     params_.shading.brush.radius_px = r;
-    rebuild_ = true;  // one brush paints every stroke of the drawing (thesis Fig. 3.13)
+    model_.set_params(params_);  // one brush paints every stroke of the drawing (thesis Fig. 3.13)
   }
   void cycle_layout() {
     layout_ = layout_ == Layout::side_by_side ? Layout::model_only
@@ -391,13 +327,14 @@ class App {
     }
   }
   void export_model(const fs::path& path) {
-    if (!live_ || !live_->has_model()) return void(status_ = "nothing to export yet: draw an outline");
+    const LiveModel* live = model_.model();
+    if (!live) return void(status_ = "nothing to export yet: draw an outline");
     try {
       ExportOptions eo;
       eo.canvas_width = params_.canvas.width, eo.canvas_height = params_.canvas.height;
-      if (!live_->model().canvas.pixels.empty()) eo.canvas_texture = &live_->model().canvas;
-      eo.extras = {{"generator", "sketch-viewer"}, {"drawing", live_->model().interpretation}};
-      export_mesh(live_->model().mesh, path.string(), eo);
+      if (!live->model().canvas.pixels.empty()) eo.canvas_texture = &live->model().canvas;
+      eo.extras = {{"generator", "sketch-viewer"}, {"drawing", live->model().interpretation}};
+      export_mesh(live->model().mesh, path.string(), eo);
       status_ = "exported " + path.string();
     } catch (const std::exception& e) {
       status_ = e.what();
@@ -416,7 +353,7 @@ class App {
   void open_file(const std::string& path) {
     try {
       doc_.load(open_drawing(path));
-      rebuild_ = true;
+      model_.rebuild();
       camera_framed_ = false;
       status_ = "opened " + path;
     } catch (const std::exception& e) {
@@ -522,13 +459,13 @@ class App {
   void tick_soak() {
     if (!soak_) return;
     KioskSoak& s = *soak_;
-    const bool ready = !rebuild_ && !full_.valid() && live_ && live_->has_model();
+    const bool ready = model_.ready();
     switch (s.phase) {
       case 0:  // a visitor: a touch (the attract loop gives way), the drawing, its model
         if (s.frames++ == 0) {
           touched();
           doc_.load(s.visitor);
-          rebuild_ = true;
+          model_.rebuild();
         } else if (ready) {
           // Measured here, with the visitor's model on screen and no build in flight (in
           // the attract loop a build of its drawing may be half done, its memory in use).
@@ -556,136 +493,29 @@ class App {
     }
   }
 
-  // The model follows the drawing ---------------------------------------------------------
-  // Shading samples go into the live model as they come (its mesh changes in place); an
-  // outline stroke shows a coarse preview while drawn; any other change (an outline
-  // finished, undo, redo, a new drawing, a parameter) builds the full model off the UI
-  // thread, the last one staying on screen meanwhile.
-  void update_model() {
-    const auto& strokes = doc_.strokes();
-    // A stroke that ended since last frame: the ink one is the live model's already.
-    if (strokes.size() > fed_strokes_) {
-      for (std::size_t k = fed_strokes_; k < strokes.size(); ++k) {
-        const Stroke& st = strokes[k];
-        if (st.phase == Phase::shading && live_ && live_->has_model() && !full_.valid() && feeding_ == k) {
-          feed_ink(st);
-          live_->end_ink();
-        } else {
-          rebuild_ = true;  // an outline, or ink the live model could not take
-        }
-      }
-      fed_strokes_ = strokes.size();
-      feeding_ = SIZE_MAX, fed_samples_ = 0;
-    } else if (strokes.size() < fed_strokes_) {
-      fed_strokes_ = strokes.size(), rebuild_ = true;
+  // The model follows the drawing (core/scheduler.hpp); what it says changed goes to the
+  // renderer.
+  struct ToRenderer final : Screen {
+    App& app;
+    explicit ToRenderer(App& a) : app(a) {}
+    void show_model(const LiveModel& live) override {
+      app.renderer_->set_mesh(live.model().mesh, live.normals(), !app.flat_);
+      app.frame_if_needed(live.model().mesh);
     }
-    // The stroke in progress.
-    if (const auto& cur = doc_.current()) {
-      if (cur->phase == Phase::shading && live_ && live_->has_model() && !full_.valid()) {
-        if (feeding_ != strokes.size()) feeding_ = strokes.size(), fed_samples_ = 0;
-        feed_ink(*cur);
-      } else if (cur->phase == Phase::silhouette) {
-        launch_preview();
-      }
+    void show_vertices(const LiveModel& live, const std::vector<std::uint32_t>& moved) override {
+      app.renderer_->update_vertices(live.model().mesh, live.normals(), moved);
     }
-    // The full model.
-    if (full_.valid() && full_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      FullBuild b = full_.get();
-      if (b.error.empty()) {
-        live_ = std::move(b.live);
-        preview_model_.reset();
-        error_.clear();
-        last_build_ms_ = b.ms;
-        upload_all();
-        if (b.strokes != doc_.strokes().size()) rebuild_ = true;  // the drawing moved on meanwhile
-      } else {
-        error_ = b.error;
-        // The drawing cannot be modelled: the last model stays (set_session leaves it as
-        // it was when the outline fails).
-        if (b.live && b.live->has_model()) live_ = std::move(b.live);
-      }
+    void show_preview(const Model& preview) override {
+      app.renderer_->set_mesh(preview.mesh, !app.flat_);
+      app.frame_if_needed(preview.mesh);
     }
-    if (rebuild_ && !full_.valid() && !doc_.drawing()) launch_full();
-    if (preview_.valid() && preview_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
-      auto m = preview_.get();
-      if (m && !preview_stop_.stop_requested()) {  // (not one the full build has overtaken)
-        preview_model_ = std::move(*m);
-        renderer_->set_mesh(preview_model_->mesh, !flat_);
-        frame_if_needed(preview_model_->mesh);
-      }
-    }
-  }
+    void show_nothing() override { app.renderer_->set_mesh(IndexedMesh{}, !app.flat_); }
+    void ink_changed() override { app.ink_dirty_ = true; }
+  };
 
-  void feed_ink(const Stroke& st) {
-    for (; fed_samples_ < st.samples.size(); ++fed_samples_) {
-      const Sample& s = st.samples[fed_samples_];
-      const Vec2 p = doc_.canvas_point(s);
-      if (fed_samples_ == 0) live_->begin_ink(st.tool == Tool::eraser, p, s.pressure);
-      else live_->extend_ink(p, s.pressure);
-    }
-    auto ch = live_->take_changes();
-    if (ch.all) upload_all();
-    else if (!ch.vertices.empty()) renderer_->update_vertices(live_->model().mesh, live_->normals(), ch.vertices);
-    ink_dirty_ = true;
-  }
-
-  void launch_preview() {
-    if (preview_.valid() || doc_.revision() == preview_rev_) return;
-    preview_rev_ = doc_.revision();
-    ModelParams p = params_;
-    p.inflate.sls_px = p.inflate.tec_px = 4;
-    p.close_last = true;
-    p.shading.enabled = false;
-    preview_stop_ = std::stop_source();
-    preview_ = std::async(std::launch::async,
-                          [s = doc_.to_session(true), p, stop = preview_stop_.get_token()]() -> std::optional<Model> {
-                            try {
-                              return build_model(s, p, {}, stop);
-                            } catch (const std::exception&) {
-                              return std::nullopt;
-                            }
-                          });
-  }
-
-  void launch_full() {
-    rebuild_ = false;
-    // The preview in flight would show less than the full model and take a core from it.
-    preview_stop_.request_stop();
-    const Session s = doc_.to_session();
-    const std::size_t n = doc_.strokes().size();
-    fed_strokes_ = n, feeding_ = SIZE_MAX, fed_samples_ = 0;
-    if (doc_.silhouette_strokes() == 0) {
-      live_.reset(), preview_model_.reset(), error_.clear();
-      renderer_->set_mesh(IndexedMesh{}, !flat_);
-      ink_dirty_ = true;
-      return;
-    }
-    // The model on screen goes with the build (the renderer keeps drawing what it was
-    // given): its buffers are warm, and what did not change is kept — the outline's mesh
-    // when only ink, undo of ink or a shading parameter changed.
-    std::unique_ptr<LiveModel> reuse = std::move(live_);
-    full_ = build_thread_.run([s, p = params_, n, reuse = std::move(reuse)]() mutable -> FullBuild {
-      FullBuild b;
-      b.strokes = n;
-      const auto t0 = Clock::now();
-      try {
-        b.live = reuse ? std::move(reuse) : std::make_unique<LiveModel>(p);
-        b.live->set_params(p);
-        b.live->set_session(s);
-      } catch (const std::exception& e) {
-        b.error = e.what();
-      }
-      b.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-      return b;
-    });
-  }
-
+  // The model on screen again (flat or smooth shading changed).
   void upload_all() {
-    if (!live_ || !live_->has_model()) return;
-    renderer_->set_mesh(live_->model().mesh, live_->normals(), !flat_);
-    live_->take_changes();
-    frame_if_needed(live_->model().mesh);
-    ink_dirty_ = true;
+    if (const LiveModel* live = model_.model()) screen_.show_model(*live), screen_.ink_changed();
   }
 
   // Frames the model once, and again while it grows out of the frame (an outline being
@@ -725,8 +555,9 @@ class App {
     // The pad and the model, then the UI over them.
     if (ink_dirty_) {
       const CanvasSize c = doc_.canvas();
-      renderer_->set_canvas(live_ && !live_->model().canvas.pixels.empty() ? live_->model().canvas
-                                                                          : Image(c.width, c.height, 1.0f));
+      const LiveModel* live = model_.model();
+      renderer_->set_canvas(live && !live->model().canvas.pixels.empty() ? live->model().canvas
+                                                                         : Image(c.width, c.height, 1.0f));
       ink_dirty_ = false;
     }
     renderer_->begin_frame(w, h, {0.93f, 0.93f, 0.95f, 1});
@@ -877,21 +708,22 @@ class App {
       changed |= light_gizmo(p);
       if (changed) {
         params_ = p;
-        rebuild_ = true;
+        model_.set_params(params_);
       }
     }
     if (ImGui::CollapsingHeader("Last build", ImGuiTreeNodeFlags_DefaultOpen)) {
-      if (live_ && live_->has_model()) {
-        const Model& m = live_->model();
+      if (const LiveModel* live = model_.model()) {
+        const Model& m = live->model();
         const MeshReport r = analyze_cached(m);
         ImGui::Text("%zu triangles, %s", r.triangles, r.closed_manifold() ? "closed" : "NOT closed");
-        ImGui::Text("%s method, %.0f ms", m.method_used == InflateMethod::sweep ? "sweep" : "general", last_build_ms_);
+        ImGui::Text("%s method, %.0f ms", m.method_used == InflateMethod::sweep ? "sweep" : "general",
+                    model_.last_build_ms());
         for (const auto& t : m.timings) ImGui::BulletText("%s %.1f ms", t.stage.c_str(), t.ms);
         ImGui::TextWrapped("%s", m.interpretation.c_str());
-        if (live_->last().vertices) ImGui::Text("last stamp: %zu px, %zu vertices%s", live_->last().pixels,
-                                                live_->last().vertices, live_->last().renormalized ? " (rescaled)" : "");
+        if (live->last().vertices) ImGui::Text("last stamp: %zu px, %zu vertices%s", live->last().pixels,
+                                               live->last().vertices, live->last().renormalized ? " (rescaled)" : "");
       } else {
-        ImGui::TextDisabled(full_.valid() ? "building…" : "no model yet");
+        ImGui::TextDisabled(model_.building() ? "building…" : "no model yet");
       }
     }
     if (ImGui::CollapsingHeader("Tablet", ImGuiTreeNodeFlags_DefaultOpen)) {
@@ -978,11 +810,11 @@ class App {
     g.outline_strokes = doc_.silhouette_strokes();
     g.shading_strokes = doc_.strokes().size() - doc_.silhouette_strokes();
     g.drawing = doc_.drawing();
-    g.building = full_.valid();
-    g.has_model = live_ && live_->has_model();
+    g.building = model_.building();
+    g.has_model = model_.model() != nullptr;
     g.pen = pen_ && !pen_input_.devices().empty();
     g.kiosk = o_.kiosk;
-    g.model_error = error_;
+    g.model_error = model_.error();
     ImGui::TextUnformatted(guide(g).c_str());
     remember("status");
     if (!status_.empty() && !o_.kiosk) {
@@ -1078,18 +910,9 @@ class App {
   View view_ = View::iso;
   Areas areas_;
   // The model.
-  std::unique_ptr<LiveModel> live_;
-  std::optional<Model> preview_model_;
-  BuildThread build_thread_;
-  std::future<FullBuild> full_;
-  std::future<void> warm_;
-  std::future<std::optional<Model>> preview_;
-  std::stop_source preview_stop_;  // the preview in flight's
-  std::uint64_t preview_rev_ = 0;
-  bool rebuild_ = true, ink_dirty_ = true;
-  std::size_t fed_strokes_ = 0, feeding_ = SIZE_MAX, fed_samples_ = 0;
-  std::string error_;
-  double last_build_ms_ = 0;
+  ModelScheduler model_;
+  ToRenderer screen_{*this};
+  bool ink_dirty_ = true;
   MeshReport report_;
   const IndexedMesh* analyzed_ = nullptr;
   std::size_t analyzed_n_ = 0;

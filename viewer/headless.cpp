@@ -231,7 +231,7 @@ int soak(const Options& o) {
     Offscreen target(w, h);
     Document doc;
     Camera cam;
-    const ModelParams params = preview_params(o);
+    const ModelParams params = soak_params(o);
     const int warmup = std::max(1, o.soak / 10);
     for (int i = 0; i < o.soak; ++i) {
       doc.load(session);

@@ -22,9 +22,11 @@ struct Options {
   cli::ModelOptions model;
 };
 
-// The full model, and the live preview while the pen moves (the thesis's coarser SLS =
-// TEC = 4, §4.2.2).
+// The model's parameters from the command line.
 ModelParams full_params(const Options& o);
-ModelParams preview_params(const Options& o);
+// The soak's: the outline preview's grid (outline_preview, sketch/live.hpp: the thesis's
+// coarser SLS = TEC = 4, §4.2.2) with the shading on, so each of its thousands of drawings
+// goes through the whole pipeline quickly.
+ModelParams soak_params(const Options& o);
 
 }  // namespace sketch::viewer

@@ -7,14 +7,16 @@
 #include <stdexcept>
 
 #include "sketch/cli/parse.hpp"
+#include "sketch/live.hpp"
 
 namespace sketch::viewer {
 
 ModelParams full_params(const Options& o) { return cli::model_params(o.model); }
 
-ModelParams preview_params(const Options& o) {
+ModelParams soak_params(const Options& o) {
   ModelParams p = full_params(o);
-  p.inflate.sls_px = p.inflate.tec_px = 4;
+  const ModelParams preview = outline_preview(p);
+  p.inflate.sls_px = preview.inflate.sls_px, p.inflate.tec_px = preview.inflate.tec_px;
   return p;
 }
 

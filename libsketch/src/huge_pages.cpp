@@ -109,7 +109,7 @@ void keep_freed_memory() noexcept {
 
 void prefault_heap(std::size_t bytes) noexcept {
   if (!keeping.load(std::memory_order_relaxed)) return;  // freed memory would go back at once
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef SKETCH_SANITIZED
   return;  // the sanitizer's allocator keeps freed blocks in a quarantine, not in this heap
 #endif
   constexpr std::size_t kBlock = std::size_t(4) << 20, kPage = 4096;

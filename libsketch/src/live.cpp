@@ -82,6 +82,13 @@ void grow(Rect& r, const Rect& by) {
 
 }  // namespace
 
+ModelParams outline_preview(ModelParams p) {
+  p.inflate.sls_px = p.inflate.tec_px = 4;
+  p.close_last = true;
+  p.shading.enabled = false;
+  return p;
+}
+
 void LiveModel::warm_up(const ModelParams& params) {
   const CanvasSize c = params.canvas;
   Session s;

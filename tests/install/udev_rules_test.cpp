@@ -89,7 +89,8 @@ TEST(UdevRules, EveryTableDeviceIsMatchedAndTheRulesParse) {
   }
   {
     std::ifstream in(data / "overlay.json");
-    for (const auto& e : nlohmann::json::parse(in)["entries"]) {
+    const auto overlay = nlohmann::json::parse(in);
+    for (const auto& e : overlay["entries"]) {
       const std::string id = e["vendor_id"].get<std::string>() + ":" + e["product_id"].get<std::string>();
       EXPECT_TRUE(hidraw.count(id)) << e["name"] << " " << id << ": no hidraw rule";
       EXPECT_TRUE(usb.count(id)) << e["name"] << " " << id << ": no USB device rule";

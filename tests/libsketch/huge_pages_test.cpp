@@ -47,7 +47,7 @@ TEST(HugePages, KeptMappingsAreReusedWholeAndUnmappedWhole) {
 // fault, where a fresh one costs one per 4 KiB page (4 096 here). The sanitizers' own
 // allocator has no such heap: there prefault_heap does nothing.
 TEST(HugePages, PrefaultedHeapTakesNewBuffersWithoutPageFaults) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#ifdef SKETCH_SANITIZED
   GTEST_SKIP() << "the sanitizer's allocator";
 #endif
   keep_freed_memory();

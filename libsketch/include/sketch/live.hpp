@@ -1,4 +1,4 @@
-// The model that follows the pen (issue 15). A long-lived object the viewer keeps: the
+// The model that follows the pen. A long-lived object the viewer keeps: the
 // inflated mesh of the outline, the ink canvas, its shape-from-shading depth and height
 // field, and the displaced mesh — each shading sample updates only what its brush stamp
 // reaches (the canvas rectangle of the new capsule; the depth in that rectangle plus the
@@ -14,6 +14,10 @@
 #include "sketch/model.hpp"
 
 namespace sketch {
+
+// The outline's preview while it is drawn (the viewer, bench_live): the full model's
+// parameters on a grid of 4 px, the stroke being drawn counted as closed, no shading.
+ModelParams outline_preview(ModelParams full);
 
 class LiveModel {
  public:

@@ -1,0 +1,159 @@
+// The viewer's model scheduler (core/scheduler.hpp), driven as the window drives it: a
+// document changed stroke by stroke and tick() each "frame". What it shows must be what
+// build_model makes of the same drawing, whatever path it took there (a preview while the
+// outline is drawn, the full build on a kept thread, ink fed sample by sample).
+#include "core/scheduler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "core/document.hpp"
+#include "sketch/model.hpp"
+#include "support/shapes.hpp"
+
+using namespace sketch;
+using namespace sketch::viewer;
+
+namespace {
+
+// Records what the scheduler told the screen, in order.
+struct Recorder final : Screen {
+  int models = 0, vertex_updates = 0, previews = 0, nothing = 0, ink = 0;
+  std::size_t last_preview_triangles = 0;
+  void show_model(const LiveModel&) override { ++models; }
+  void show_vertices(const LiveModel&, const std::vector<std::uint32_t>& moved) override {
+    EXPECT_FALSE(moved.empty());
+    ++vertex_updates;
+  }
+  void show_preview(const Model& m) override { ++previews, last_preview_triangles = m.mesh.triangles.size(); }
+  void show_nothing() override { ++nothing; }
+  void ink_changed() override { ++ink; }
+};
+
+ModelParams small_params() {
+  ModelParams p;
+  p.canvas = {256, 192};
+  p.inflate.sls_px = p.inflate.tec_px = 2;
+  return p;
+}
+
+// Ticks until `done` (a frame every 2 ms), at most a minute: the builds run on other
+// threads, on a machine that may be busy.
+template <class F>
+bool tick_until(ModelScheduler& m, const Document& d, Recorder& r, F done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < until) {
+    m.tick(d, r);
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+void draw(Document& d, const std::vector<Vec2>& pts, Tool tool = Tool::pen) {
+  d.begin_stroke(tool, d.pad_sample(pts.front(), 1.0, 0));
+  for (std::size_t i = 1; i < pts.size(); ++i) d.extend_stroke(d.pad_sample(pts[i], 1.0, std::int64_t(i) * 1000));
+  d.end_stroke();
+}
+
+void expect_same_mesh(const IndexedMesh& a, const IndexedMesh& b) {
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  double worst = 0;
+  for (std::size_t k = 0; k < a.vertices.size(); ++k) worst = std::max(worst, (a.vertices[k] - b.vertices[k]).norm());
+  // The live model equals a rebuild to 1e-6 px (LiveModel's own tests); the scheduler adds
+  // nothing of its own to that.
+  EXPECT_LT(worst, 1e-6);
+}
+
+}  // namespace
+
+TEST(ModelScheduler, AnOutlineShowsItsPreviewThenTheFullModel) {
+  Document d({256, 192});
+  ModelScheduler m(small_params());
+  Recorder r;
+  // The outline, half drawn: the preview comes while the pen is still down.
+  const auto ring = test::circle({128, 96}, 70);
+  d.begin_stroke(Tool::pen, d.pad_sample(ring.front(), 1.0, 0));
+  for (std::size_t i = 1; i < ring.size(); ++i) {
+    d.extend_stroke(d.pad_sample(ring[i], 1.0, std::int64_t(i) * 1000));
+    m.tick(d, r);
+  }
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return r.previews > 0; })) << "no preview while drawing";
+  EXPECT_GT(r.last_preview_triangles, 0u);
+  EXPECT_EQ(r.models, 0);
+  EXPECT_EQ(m.model(), nullptr);
+  // The pen lifts: the full model, equal to build_model's of the drawing.
+  d.end_stroke();
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  EXPECT_EQ(r.models, 1);
+  EXPECT_EQ(m.preview(), nullptr);  // the preview gave way
+  EXPECT_TRUE(m.error().empty());
+  const Model want = build_model(d.to_session(), small_params());
+  expect_same_mesh(m.model()->model().mesh, want.mesh);
+}
+
+TEST(ModelScheduler, InkGoesIntoTheLiveModelSampleBySample) {
+  Document d({256, 192});
+  ModelScheduler m(small_params());
+  Recorder r;
+  draw(d, test::circle({128, 96}, 70));
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  const int models = r.models;
+  d.set_phase(Phase::shading);
+  const auto line = test::polyline({{90, 96}, {166, 100}}, false);
+  d.begin_stroke(Tool::pen, d.pad_sample(line.front(), 1.0, 0));
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    d.extend_stroke(d.pad_sample(line[i], 1.0, std::int64_t(i) * 1000));
+    m.tick(d, r);
+  }
+  d.end_stroke();
+  m.tick(d, r);
+  // The ink moved the model in place: no full build was due for it.
+  EXPECT_FALSE(m.due());
+  EXPECT_GT(r.vertex_updates + (r.models - models), 0);
+  EXPECT_GT(r.ink, 0);
+  const Model want = build_model(d.to_session(), small_params());
+  ASSERT_GT(want.shading.moved, 0u);
+  expect_same_mesh(m.model()->model().mesh, want.mesh);
+}
+
+TEST(ModelScheduler, UndoParametersAndErrorsRebuild) {
+  Document d({256, 192});
+  ModelScheduler m(small_params());
+  Recorder r;
+  draw(d, test::circle({128, 96}, 70));
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  const std::size_t triangles = m.model()->model().mesh.triangles.size();
+  // A second outline beside the first, then undone: the first model again.
+  draw(d, test::circle({40, 40}, 20));
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready() && m.model()->model().mesh.triangles.size() != triangles; }));
+  d.undo();
+  m.rebuild();
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  EXPECT_EQ(m.model()->model().mesh.triangles.size(), triangles);
+  // A new IC: rebuilt with it.
+  ModelParams flatter = small_params();
+  flatter.inflate.ic = 0.3;
+  m.set_params(flatter);
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), flatter).mesh);
+  // Parameters no model can be built with: the error, and the last model stays.
+  ModelParams bad = flatter;
+  bad.inflate.ic = -1;
+  m.set_params(bad);
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return !m.due(); }));
+  EXPECT_NE(m.error().find("IC"), std::string::npos) << m.error();
+  ASSERT_NE(m.model(), nullptr);
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), flatter).mesh);
+  // No outline left: nothing to show.
+  m.set_params(flatter);
+  d.clear();
+  m.rebuild();
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return r.nothing > 0; }));
+  EXPECT_EQ(m.model(), nullptr);
+  EXPECT_TRUE(m.error().empty());
+}

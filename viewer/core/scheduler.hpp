@@ -1,0 +1,93 @@
+// The model follows the drawing, off the UI thread. Shading samples go into the live model
+// as they come (its mesh changes in place); an outline stroke being drawn shows a coarse
+// preview (outline_preview, sketch/live.hpp); any other change — an outline finished,
+// undo, redo, a new drawing, a parameter — builds the full model on a thread kept for the
+// purpose, the last model staying on screen meanwhile. Window-free: the viewer calls
+// tick() once a frame and shows what the Screen is told.
+#pragma once
+
+#include <cstdint>
+#include <future>
+#include <memory>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/document.hpp"
+#include "sketch/live.hpp"
+#include "sketch/model.hpp"
+
+namespace sketch::viewer {
+
+// Where the scheduler's results go (the renderer, in the viewer), in the order they come.
+class Screen {
+ public:
+  virtual ~Screen() = default;
+  virtual void show_model(const LiveModel& live) = 0;  // every vertex of a new model
+  virtual void show_vertices(const LiveModel& live, const std::vector<std::uint32_t>& moved) = 0;
+  virtual void show_preview(const Model& preview) = 0;
+  virtual void show_nothing() = 0;  // the drawing has no outline
+  virtual void ink_changed() = 0;   // the ink canvas is not what was shown
+};
+
+class ModelScheduler {
+ public:
+  // Starts the process's warm-up (LiveModel::warm_up) for these parameters.
+  explicit ModelScheduler(ModelParams params);
+  ~ModelScheduler();  // waits for what is in flight
+  ModelScheduler(const ModelScheduler&) = delete;
+  ModelScheduler& operator=(const ModelScheduler&) = delete;
+
+  const ModelParams& params() const { return params_; }
+  void set_params(const ModelParams& params);  // and the drawing built again
+  void rebuild() { rebuild_ = true; }          // the drawing changed as a whole (undo, load, ...)
+
+  // Once a frame: follows `doc` (the ink being drawn, strokes ended, builds finished) and
+  // tells `screen` what changed.
+  void tick(const Document& doc, Screen& screen);
+
+  const LiveModel* model() const { return live_ && live_->has_model() ? live_.get() : nullptr; }
+  const Model* preview() const { return preview_ ? &*preview_ : nullptr; }
+  const std::string& error() const { return error_; }  // why the last build failed, or ""
+  double last_build_ms() const { return last_build_ms_; }
+  bool building() const { return full_.valid(); }  // a full build in flight
+  // A model on screen, nothing due and nothing in flight.
+  bool ready() const { return !rebuild_ && !full_.valid() && model(); }
+  bool due() const { return rebuild_ || full_.valid(); }
+  // Blocks until the full build in flight (if any) is done; the next tick takes it.
+  void wait() const;
+
+ private:
+  // What a full build hands back: the live model (the one on screen when it started, or a
+  // new one), the strokes it was built from, why it failed, how long it took.
+  struct FullBuild {
+    std::unique_ptr<LiveModel> live;
+    std::size_t strokes = 0;
+    std::string error;
+    double ms = 0;
+  };
+  class BuildThread;
+
+  void feed_ink(const Document& doc, const Stroke& st, Screen& screen);
+  void show_all(Screen& screen);
+  void launch_preview(const Document& doc);
+  void launch_full(const Document& doc, Screen& screen);
+
+  ModelParams params_;
+  std::unique_ptr<BuildThread> build_thread_;
+  std::future<void> warm_;
+  std::unique_ptr<LiveModel> live_;
+  std::optional<Model> preview_;
+  std::future<FullBuild> full_;
+  std::future<std::optional<Model>> preview_build_;
+  std::stop_source preview_stop_;  // the preview in flight's
+  std::pair<std::uint64_t, std::size_t> preview_key_{0, 0};  // the drawing the last preview was of
+  bool rebuild_ = true;
+  std::size_t fed_strokes_ = 0, feeding_ = SIZE_MAX, fed_samples_ = 0;
+  std::string error_;
+  double last_build_ms_ = 0;
+};
+
+}  // namespace sketch::viewer
