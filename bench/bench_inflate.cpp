@@ -31,7 +31,7 @@ void BM_Silhouette(benchmark::State& state) {
 void BM_InflateIndexed(benchmark::State& state) {
   const double step = static_cast<double>(state.range(0));
   const ModelParams p = params_for(step);
-  const Silhouette sil = extract_silhouette(disk_session(), p.canvas, p.irc_px);
+  const Silhouette sil = extract_silhouette(disk_session(), p.canvas, p.silhouette);
   const SweepAxis axis = choose_sweep_axis(sil.loops);
   std::size_t tris = 0;
   for (auto _ : state) {

@@ -39,6 +39,7 @@
 #include "sketch/huge_pages.hpp"
 #include "sketch/live.hpp"
 #include "sketch/shading/canvas.hpp"
+#include "stats.hpp"
 
 using namespace sketch;
 using Clock = std::chrono::steady_clock;
@@ -95,11 +96,7 @@ std::vector<Example> gallery() {
   return out;
 }
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * double(v.size() - 1) + 0.5))];
-}
+using bench::percentile;
 
 void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)

@@ -14,6 +14,7 @@
 
 #include "sketch/client.h"
 #include "support/process.hpp"
+#include "stats.hpp"
 
 using namespace sketch;
 
@@ -27,11 +28,7 @@ std::int64_t now_us() {
   return std::int64_t(ts.tv_sec) * 1'000'000 + ts.tv_nsec / 1000;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * (v.size() - 1))];
-}
+using bench::percentile;
 
 void report_latency(benchmark::State& state, const std::vector<double>& latencies_us) {
   state.counters["p50_us"] = percentile(latencies_us, 0.50);

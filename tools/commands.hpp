@@ -6,6 +6,8 @@
 #include <chrono>
 #include <functional>
 
+#include "proto/elapsed.hpp"
+
 namespace sketch::tools {
 
 struct Command {
@@ -22,9 +24,6 @@ Command add_devices(CLI::App& app);
 Command add_batch(CLI::App& app);
 Command add_gallery(CLI::App& app);
 
-using Clock = std::chrono::steady_clock;
-inline double ms_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
+using Clock = StageClock;
 
 }  // namespace sketch::tools

@@ -35,6 +35,7 @@
 #include "core/pen_input.hpp"
 #include "core/replay.hpp"
 #include "core/scheduler.hpp"
+#include "proto/elapsed.hpp"
 #include "render/renderer.hpp"
 #include "sketch/client.hpp"
 #include "sketch/export.hpp"
@@ -437,17 +438,6 @@ class App {
   // tenth visitor (the warm-up) and of the last on screen: resident memory, open file descriptors and the GL objects
   // alive (every buffer, texture, vertex array, framebuffer, renderbuffer, shader and
   // program name the context knows).
-  static long soak_rss_kb() {
-    std::ifstream in("/proc/self/statm");
-    long pages = 0, resident = 0;
-    in >> pages >> resident;
-    return resident * (sysconf(_SC_PAGESIZE) / 1024);
-  }
-  static int soak_fds() {
-    int n = 0;
-    for ([[maybe_unused]] const auto& e : fs::directory_iterator("/proc/self/fd")) ++n;
-    return n;
-  }
   static int gl_objects() {
     int n = 0;
     for (GLuint name = 1; name <= 8192; ++name)
@@ -470,8 +460,8 @@ class App {
           // Measured here, with the visitor's model on screen and no build in flight (in
           // the attract loop a build of its drawing may be half done, its memory in use).
           const int visitor = s.done + 1;
-          if (visitor == std::max(1, s.target / 10)) s.rss0 = soak_rss_kb(), s.fds0 = soak_fds(), s.gl0 = gl_objects();
-          if (visitor == s.target) s.rss1 = soak_rss_kb(), s.fds1 = soak_fds(), s.gl1 = gl_objects();
+          if (visitor == std::max(1, s.target / 10)) s.rss0 = resident_kb(), s.fds0 = open_fds(), s.gl0 = gl_objects();
+          if (visitor == s.target) s.rss1 = resident_kb(), s.fds1 = open_fds(), s.gl1 = gl_objects();
           s.phase = 1, s.frames = 0;
           last_input_ = Clock::now() - std::chrono::milliseconds(static_cast<long>(o_.idle_reset * 1000) + 1000);
         }
@@ -701,8 +691,8 @@ class App {
       int m = static_cast<int>(p.method);
       if (ImGui::Combo("Inflate", &m, methods, 3)) p.method = static_cast<InflateMethod>(m), changed = true;
       ImGui::PopItemWidth();
-      bool holes = p.inner_holes;
-      if (ImGui::Checkbox("Inner outlines are holes", &holes)) p.inner_holes = holes, changed = true;
+      bool holes = p.silhouette.inner_holes;
+      if (ImGui::Checkbox("Inner outlines are holes", &holes)) p.silhouette.inner_holes = holes, changed = true;
       bool emboss = p.shading.apply.emboss;
       if (ImGui::Checkbox("Ink raises (emboss)", &emboss)) p.shading.apply.emboss = emboss, changed = true;
       changed |= light_gizmo(p);

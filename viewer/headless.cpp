@@ -1,5 +1,4 @@
 // Headless work: one frame of a session (--render), and the soak (--soak).
-#include <dirent.h>
 #include <epoxy/gl.h>
 #include <unistd.h>
 
@@ -14,29 +13,11 @@
 #include "sketch/model.hpp"
 #include "sketch/shading/canvas.hpp"
 #include "sketch/quickdraw.hpp"
+#include "proto/elapsed.hpp"
 #include "window.hpp"
 
 namespace sketch::viewer {
 
-namespace {
-
-long rss_kb() {
-  std::ifstream in("/proc/self/statm");
-  long pages = 0, resident = 0;
-  in >> pages >> resident;
-  return resident * (sysconf(_SC_PAGESIZE) / 1024);
-}
-
-int open_fds() {
-  int n = 0;
-  if (DIR* d = opendir("/proc/self/fd")) {
-    while (readdir(d)) ++n;
-    closedir(d);
-  }
-  return n;
-}
-
-}  // namespace
 
 int render_headless(const Options& o) {
   const auto [w, h] = parse_size(o.size);
@@ -61,7 +42,7 @@ int render_headless(const Options& o) {
       r.set_canvas(model.canvas.pixels.empty() ? Image(c.width, c.height, 1.0f) : model.canvas);
       r.draw_canvas(pad, c.width, c.height);
       std::vector<std::vector<float>> outlines;
-      for (const auto& outline : silhouette_outlines(session, c, 3 * params.irc_px)) {
+      for (const auto& outline : silhouette_outlines(session, c, 3 * params.silhouette.irc_px)) {
         std::vector<float> v;
         for (const Vec2& p : outline) v.push_back(float(p.x)), v.push_back(float(p.y));
         outlines.push_back(std::move(v));
@@ -107,8 +88,8 @@ struct SheetItem {
 // .ndjson with many drawings each) as a tile — the strokes coloured by what they became,
 // and the model — in one PNG. For looking at hundreds of drawings at once.
 int bench_upload(const Options& o) {
-  using Clock = std::chrono::steady_clock;
-  auto ms = [](Clock::time_point a) { return std::chrono::duration<double, std::milli>(Clock::now() - a).count(); };
+  using Clock = StageClock;
+  auto ms = [](Clock::time_point a) { return ms_since(a); };
   const Session s = read_session_file(o.bench_upload);
   const ModelParams params = full_params(o);
   Session outline = s;
@@ -244,11 +225,11 @@ int soak(const Options& o) {
       r.draw_canvas({0, 0, w / 3, h / 3}, params.canvas.width, params.canvas.height);
       glFinish();
       doc.clear();
-      if (i + 1 == warmup) rss0 = rss_kb(), fds0 = open_fds();
+      if (i + 1 == warmup) rss0 = resident_kb(), fds0 = open_fds();
     }
     // Measured with the renderer, the document and the window alive: what they hold on
     // to is what a kiosk running for weeks would accumulate.
-    rss1 = rss_kb(), fds1 = open_fds();
+    rss1 = resident_kb(), fds1 = open_fds();
   }
   glfwDestroyWindow(win);
   fmt::print("soak: {} drawings; resident {} kB after warm-up, {} kB at the end ({:+} kB); open fds {} -> {}\n", o.soak,

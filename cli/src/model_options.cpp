@@ -33,10 +33,10 @@ void add_model_options(CLI::App& app, ModelOptions& o) {
 ModelParams model_params(const ModelOptions& o) {
   ModelParams p;
   p.canvas = parse_canvas_size(o.canvas);
-  p.irc_px = o.irc;
+  p.silhouette.irc_px = o.irc;
   p.inflate = {o.sls, o.tec > 0 ? o.tec : o.sls, o.ic, o.thickness, o.raised};
   if (o.inner != "raised" && o.inner != "holes") throw std::invalid_argument("--inner must be raised or holes");
-  p.inner_holes = o.inner == "holes";
+  p.silhouette.inner_holes = o.inner == "holes";
   if (!std::isfinite(o.raised) || o.raised < 0) throw std::invalid_argument("--raised must be >= 0");
   p.method = parse_inflate_method(o.inflate);
   p.shading.enabled = !o.no_shading;

@@ -15,7 +15,7 @@
 #include <tuple>
 
 #include "sketch/inflate.hpp"
-#include "elapsed.hpp"
+#include "proto/elapsed.hpp"
 #include "internal.hpp"
 #include "general/grid.hpp"
 #include "general/mesher.hpp"

@@ -7,7 +7,7 @@
 #include <system_error>
 #include <tuple>
 
-#include "elapsed.hpp"
+#include "proto/elapsed.hpp"
 #include "internal.hpp"
 #include "group_by.hpp"
 #include "halves.hpp"
@@ -84,7 +84,7 @@ void grow(Rect& r, const Rect& by) {
 
 ModelParams outline_preview(ModelParams p) {
   p.inflate.sls_px = p.inflate.tec_px = 4;
-  p.close_last = true;
+  p.silhouette.close_last = true;
   p.shading.enabled = false;
   return p;
 }
@@ -248,7 +248,8 @@ LiveModel::Impl::Impl(ModelParams params) : params_(std::move(params)), buf_(std
 
 void LiveModel::Impl::set_params(const ModelParams& params) {
   const bool outline = params.canvas.width != params_.canvas.width || params.canvas.height != params_.canvas.height ||
-                       params.irc_px != params_.irc_px || params.inner_holes != params_.inner_holes ||
+                       params.silhouette.irc_px != params_.silhouette.irc_px ||
+                       params.silhouette.inner_holes != params_.silhouette.inner_holes ||
                        params.method != params_.method || params.inflate.sls_px != params_.inflate.sls_px ||
                        params.inflate.tec_px != params_.inflate.tec_px ||
                        params.inflate.raised != params_.inflate.raised;

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "elapsed.hpp"
+#include "proto/elapsed.hpp"
 #include "internal.hpp"
 
 namespace sketch {
@@ -57,11 +57,7 @@ Model build_model(const Session& session, const ModelParams& params,
                   Halves* team) {
   Model model;
   auto t0 = StageClock::now();
-  SilhouetteOptions so;
-  so.irc_px = params.irc_px;
-  so.inner_holes = params.inner_holes;
-  so.close_last = params.close_last;
-  Silhouette sil = extract_silhouette(session, params.canvas, so);
+  Silhouette sil = extract_silhouette(session, params.canvas, params.silhouette);
   model.silhouette = sil.report;
   model.interpretation = describe(sil);
   model.timings.push_back({"silhouette", ms_since(t0)});

@@ -56,7 +56,8 @@ TEST(ModelOptions, DefaultsAreTheLibrarys) {
   const ModelParams p = model_params(ModelOptions{});
   EXPECT_EQ(p.canvas.width, lib.canvas.width);
   EXPECT_EQ(p.canvas.height, lib.canvas.height);
-  EXPECT_DOUBLE_EQ(p.irc_px, lib.irc_px);
+  EXPECT_DOUBLE_EQ(p.silhouette.irc_px, lib.silhouette.irc_px);
+  EXPECT_EQ(p.silhouette.inner_holes, lib.silhouette.inner_holes);
   EXPECT_EQ(p.inflate, lib.inflate);
   EXPECT_DOUBLE_EQ(p.shading.brush.radius_px, lib.shading.brush.radius_px);
   EXPECT_EQ(p.shading.sfs.light, lib.shading.sfs.light);

@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   ModelParams p;
   p.canvas = {256, 192};  // small grids: many inputs a second; the drawing still spans ~160 px
-  p.irc_px = 3;
+  p.silhouette.irc_px = 3;
   p.inflate.sls_px = p.inflate.tec_px = 1.5;
   p.shading.enabled = false;
   Model m;

@@ -377,7 +377,7 @@ TEST(Drawings, HolesOnlyOnPurpose) {
   EXPECT_THAT(roles(model_of(ring)), ElementsAre(StrokeRole::outline, StrokeRole::raised));
   test::expect_closed_manifold(model_of(ring).mesh, 1, 0);
   ModelParams holes = params();
-  holes.inner_holes = true;
+  holes.silhouette.inner_holes = true;
   const Model with = model_of(ring, holes);
   EXPECT_THAT(roles(with), ElementsAre(StrokeRole::outline, StrokeRole::hole));
   test::expect_closed_manifold(with.mesh, 1, 1);

@@ -19,7 +19,7 @@ Model model_of(const std::vector<std::vector<Vec2>>& strokes, double ic, double 
   for (const auto& s : strokes) b.stroke(s);
   ModelParams p;
   p.method = InflateMethod::sweep;  // these tests are about the thesis's sweep method
-  p.irc_px = irc;
+  p.silhouette.irc_px = irc;
   p.inflate.sls_px = sls;
   p.inflate.tec_px = tec;
   p.inflate.ic = ic;

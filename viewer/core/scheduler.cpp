@@ -7,6 +7,8 @@
 #include <mutex>
 #include <thread>
 
+#include "proto/elapsed.hpp"
+
 namespace sketch::viewer {
 
 // The thread the full builds run on, kept for the scheduler's life: a thread started at
@@ -203,7 +205,7 @@ void ModelScheduler::launch_full(const Document& doc, Screen& screen) {
   full_ = build_thread_->run([s, p = params_, n, reuse = std::move(reuse)]() mutable -> FullBuild {
     FullBuild b;
     b.strokes = n;
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = StageClock::now();
     try {
       b.live = reuse ? std::move(reuse) : std::make_unique<LiveModel>(p);
       b.live->set_params(p);
@@ -211,7 +213,7 @@ void ModelScheduler::launch_full(const Document& doc, Screen& screen) {
     } catch (const std::exception& e) {
       b.error = e.what();
     }
-    b.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    b.ms = ms_since(t0);
     return b;
   });
 }

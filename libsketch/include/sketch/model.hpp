@@ -33,9 +33,7 @@ enum class InflateMethod { automatic, sweep, general };
 struct ModelParams {
   InflateMethod method = InflateMethod::automatic;
   CanvasSize canvas;
-  double irc_px = 10.0;  // Input Point Resampling Constant (§3.2.1)
-  bool inner_holes = false;  // closed strokes inside a part are holes (default: raised parts)
-  bool close_last = false;   // the live preview: the stroke being drawn counts as closed
+  SilhouetteOptions silhouette;  // how the strokes are read: IRC, inner outlines, the preview's last stroke
   InflateParams inflate;
   ShadingParams shading;
 };

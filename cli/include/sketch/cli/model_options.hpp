@@ -15,7 +15,7 @@ namespace sketch::cli {
 struct ModelOptions {
   ModelParams defaults;
   std::string canvas = "1024x768";
-  double irc = defaults.irc_px, sls = defaults.inflate.sls_px, ic = defaults.inflate.ic;
+  double irc = defaults.silhouette.irc_px, sls = defaults.inflate.sls_px, ic = defaults.inflate.ic;
   double tec = 0;  // 0: as SLS
   double thickness = defaults.inflate.thickness_px;
   std::string inflate = "auto";
