@@ -1,5 +1,5 @@
 // Reports decoded per second through descriptor-driven or vendor parsing, stroke
-// segmentation and normalization, over the recordings (issue 4's target: ≥ 20 M/s).
+// segmentation and normalization, over the recordings (the target: ≥ 20 M/s).
 #include <benchmark/benchmark.h>
 
 #include <filesystem>

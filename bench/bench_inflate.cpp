@@ -1,4 +1,4 @@
-// Silhouette → mesh: a disk of radius 300 px on the 1024x768 canvas (issue 2's targets:
+// Silhouette → mesh: a disk of radius 300 px on the 1024x768 canvas (the targets:
 // ≤ 50 ms indexed mesh and ≤ 300 ms with OpenMesh at SLS = TEC = 1; ≤ 5 ms at 4).
 #include <benchmark/benchmark.h>
 
@@ -69,7 +69,7 @@ void BM_SilhouetteToTriMesh(benchmark::State& state) {
                                                benchmark::Counter::kIsRate);
 }
 
-// The general method (issue 8): a five-pointed star of radius 300 px on the 1024×768
+// The general method: a five-pointed star of radius 300 px on the 1024×768
 // canvas, not monotone; SLS = 1 (default), 2, 4 (live preview). Targets: ≤ 100 ms at the
 // default resolution, ≤ 16 ms at the preview setting.
 void BM_InflateGeneral(benchmark::State& state) {
@@ -93,7 +93,7 @@ void BM_InflateGeneral(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(tris);
 }
 
-// A drawing of several parts (issue 19): a cat's head, two ears over it, two eyes
+// A drawing of several parts: a cat's head, two ears over it, two eyes
 // (raised), a mouth (a groove) and four whiskers (tubes), at SLS 1 (default), 2 and 4:
 // interpretation and inflation of all parts. Target: within the single outline's times
 // above (the star).

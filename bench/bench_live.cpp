@@ -1,4 +1,4 @@
-// The model following the pen (issue 15), headless: each gallery session replayed sample
+// The model following the pen, headless: each gallery session replayed sample
 // by sample at its recorded timing through the viewer's model core (sketch/live.hpp), on
 // a virtual clock where a sample waits while the previous work runs. Latency is from a
 // sample's time to "mesh ready for upload":

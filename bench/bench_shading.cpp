@@ -1,4 +1,4 @@
-// Shading: SFS pixel-iterations per second on the 1024×768 canvas (issue 3 target:
+// Shading: SFS pixel-iterations per second on the 1024×768 canvas (the target:
 // ≥ 300 M/s; a straightforward C version of the reference does ~50 M/s), brush
 // rasterization, and the whole pipeline silhouette + shading → shaded mesh (≤ 0.5 s).
 #include <benchmark/benchmark.h>

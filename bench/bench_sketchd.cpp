@@ -1,6 +1,6 @@
 // sketchd end to end: latency from the read of a report to its arrival at a client (p50,
 // p99) with 1, 8 and 64 clients in replay mode; throughput to one client with
-// --as-fast-as-possible; CPU used by an idle daemon with no tablet. Targets (issue 5):
+// --as-fast-as-possible; CPU used by an idle daemon with no tablet. Targets:
 // p99 ≤ 100 µs with 8 clients, ≥ 1 M samples/s to one client, idle CPU ≈ 0.
 #include <benchmark/benchmark.h>
 
@@ -170,7 +170,7 @@ void BM_IdleCpu(benchmark::State& state) {
 
 }  // namespace
 
-// Five repetitions each, the floor beside the daemon: this VM's wake-up latency drifts by
+// Five repetitions each, the floor beside the daemon: a virtual machine's wake-up latency drifts by
 // tens of microseconds between minutes, so only figures taken together compare.
 BENCHMARK(BM_Latency)->Arg(1)->Arg(8)->Arg(64)->Iterations(1)->Repetitions(5)->UseManualTime()->Unit(benchmark::kSecond);
 BENCHMARK(BM_LatencyFloor)->Arg(1)->Arg(8)->Arg(64)->Iterations(1)->Repetitions(5)->UseManualTime()->Unit(benchmark::kSecond);

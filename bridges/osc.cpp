@@ -82,6 +82,7 @@ void send_osc(Sender& out, const Event& e) {
           out.send("/sketch/pad", m);
         } else if constexpr (std::is_same_v<T, Dropped>) {
           lo_message_add_int64(m, static_cast<std::int64_t>(x.count));
+          lo_message_add_int32(m, x.device);
           out.send("/sketch/dropped", m);
         } else {
           lo_message_free(m);
@@ -160,7 +161,9 @@ int run(const Options& o) {
   int r;
   std::uint64_t lost = 0;
   while ((r = client->next(e, -1)) == 1) {
-    if (const auto* d = std::get_if<Dropped>(&e)) {
+    if (const auto* d = std::get_if<Dropped>(&e); d && d->device) {
+      fmt::print(stderr, "sketch-osc: device {} may have lost reports (its kernel queue overflowed)\n", d->device);
+    } else if (d) {
       lost += d->count;
       fmt::print(stderr, "sketch-osc: read too slowly: sketchd dropped {} motion samples ({} in all)\n", d->count, lost);
     }

@@ -153,7 +153,23 @@ struct LiveDevices::Open {
   // without IDs), to tell once that the device sends longer ones.
   std::map<int, std::size_t> declared;
   bool told_longer = false;
+  // Reports read since the node last had none waiting: the kernel's queue of a reader
+  // (hidraw's) holds 63, and drops what comes while it is full, without a word. A reader
+  // that finds that many waiting has found the queue full.
+  std::size_t waiting_run = 0;
+  std::uint64_t overruns = 0;
 };
+
+namespace {
+
+// Reports read from one node before the loop turns to the others: a device that floods
+// (a hostile one, a firmware gone wrong) cannot keep the others' reports waiting longer
+// than this many of its own.
+constexpr int kReadBatch = 16;
+// hidraw's queue per reader (HIDRAW_BUFFER_SIZE 64, one slot kept empty).
+constexpr std::size_t kKernelQueue = 63;
+
+}  // namespace
 
 std::vector<Candidate> enumerate_tablets() {
   std::vector<Candidate> out;
@@ -241,7 +257,7 @@ LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id
           skipped_.erase(node), unopenable_.erase(node);
         }
         udev_device_unref(dev);
-        if (action && std::strcmp(action, "add") == 0) scan();
+        if (action && std::strcmp(action, "add") == 0) scan_off_loop();
       }
     });
   } else if (opt_.verbose) {
@@ -251,6 +267,7 @@ LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id
 
 LiveDevices::~LiveDevices() {
   for (auto& [path, p] : pending_) p.worker.join();  // the inits under way end by the kernel's timeout
+  if (scanner_.joinable()) scanner_.join();
   pending_.clear();
   if (wake_fd_ >= 0) loop_.remove(wake_fd_), ::close(wake_fd_);
   stop(StrokeEndReason::end_of_input);
@@ -262,8 +279,23 @@ LiveDevices::~LiveDevices() {
   hid_exit();
 }
 
-void LiveDevices::scan() {
-  for (Candidate& c : enumerate_tablets()) {
+void LiveDevices::scan() { open_candidates(enumerate_tablets()); }
+
+void LiveDevices::scan_off_loop() {
+  if (wake_fd_ < 0) return scan();  // no eventfd: on the loop, as a last resort
+  if (scanning_.valid()) return void(scan_again_ = true);
+  if (scanner_.joinable()) scanner_.join();  // the last one, past its result
+  std::promise<std::vector<Candidate>> result;
+  scanning_ = result.get_future();
+  scanner_ = std::thread([fd = wake_fd_, result = std::move(result)]() mutable {
+    result.set_value(enumerate_tablets());
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t n = ::write(fd, &one, sizeof one);
+  });
+}
+
+void LiveDevices::open_candidates(std::vector<Candidate> found) {
+  for (Candidate& c : found) {
     if (devices_.count(c.path)) continue;
     if (!c.pen.pen) {
       // A descriptor that does not parse is the device's fault, and always told (once per
@@ -312,6 +344,10 @@ void LiveDevices::scan() {
 void LiveDevices::on_init_done() {
   std::uint64_t n = 0;
   [[maybe_unused]] const ssize_t r = ::read(wake_fd_, &n, sizeof n);
+  if (scanning_.valid() && scanning_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
+    open_candidates(scanning_.get());
+    if (scan_again_) scan_again_ = false, scan_off_loop();
+  }
   for (auto it = pending_.begin(); it != pending_.end();) {
     if (it->second.done.wait_for(std::chrono::seconds(0)) != std::future_status::ready) {
       ++it;
@@ -368,24 +404,42 @@ void LiveDevices::finish_open(Candidate c, InitResult init) {
   const std::string path = c.path;
   loop_.add(dev->fd, EPOLLIN, [this, path](std::uint32_t ev) {
     // An unplugged node still hands out the reports it holds (EPOLLIN with EPOLLHUP):
-    // they are read first, so an unplug loses nothing that reached the node.
-    if (ev & EPOLLIN) on_readable(path);
+    // they are all read first, so an unplug loses nothing that reached the node.
+    if (ev & EPOLLIN) on_readable(path, (ev & (EPOLLERR | EPOLLHUP)) != 0);
     if ((ev & (EPOLLERR | EPOLLHUP)) && devices_.count(path)) close_device(path, StrokeEndReason::device_lost);
   });
   devices_[path] = std::move(dev);
 }
 
-void LiveDevices::on_readable(const std::string& path) {
+void LiveDevices::on_readable(const std::string& path, bool all) {
   auto it = devices_.find(path);
   if (it == devices_.end()) return;
   Open& d = *it->second;
   std::uint8_t buf[4096];
   std::vector<TabletEvent> events;
-  while (true) {
+  // A batch, then the other devices: epoll is level-triggered, so what is left comes back
+  // at the next turn of the loop. All of it when the node is going away.
+  for (int batch = 0; all || batch < kReadBatch; ++batch) {
     const ssize_t n = ::read(d.fd, buf, sizeof buf);
-    if (n < 0 && (errno == EAGAIN || errno == EINTR)) return;
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno == EAGAIN) {
+      d.waiting_run = 0;
+      return;
+    }
     if (n <= 0) return close_device(path, StrokeEndReason::device_lost);  // unplugged (ENODEV)
     const std::int64_t now = monotonic_us();  // the timestamp of the read
+    if (++d.waiting_run == kKernelQueue) {
+      // The queue was full: whatever came meanwhile is lost. Said to every client (a
+      // DROPPED record naming the tablet) and in the log, rate-limited.
+      d.waiting_run = 0;
+      ++d.overruns;
+      pub_.overrun(d.decoder->info().id);
+      overruns_.note(path,
+                     fmt::format("{} reports were waiting: the kernel's queue was full and may have dropped reports "
+                                 "(this machine is too busy to read the tablet in time; {} times so far)",
+                                 kKernelQueue, d.overruns),
+                     now);
+    }
     if (d.first_us < 0) d.first_us = now;
     if (d.record) d.record->report(now, {buf, static_cast<std::size_t>(n)});
     events.clear();
@@ -418,8 +472,13 @@ void LiveDevices::close_device(const std::string& path, StrokeEndReason why) {
   loop_.remove(d.fd);
   ::close(d.fd);
   if (d.record) d.record->close();  // the .part file gets its final name
-  log("{} removed", path);
+  if (d.overruns)
+    log("{} removed; its kernel queue overflowed {} times (reports were lost: DROPPED records said so)", path,
+        d.overruns);
+  else
+    log("{} removed", path);
   bugs_.forget(path);
+  overruns_.forget(path);
   devices_.erase(it);
 }
 

@@ -50,7 +50,7 @@ class LiveDevices {
  public:
   LiveDevices(Loop& loop, Publisher& publisher, LiveOptions options, int& next_device_id);
   ~LiveDevices();
-  void scan();  // opens every tablet not yet open
+  void scan();  // opens every tablet not yet open (on the loop: at start-up)
   // Ends open strokes and reports every device removed (shutdown).
   void stop(StrokeEndReason why);
   std::size_t open_devices() const { return devices_.size(); }
@@ -73,8 +73,13 @@ class LiveDevices {
   static bool needs_init(const Candidate& c);
   static InitResult vendor_init(const Candidate& c);
   void on_init_done();
+  // A hotplug's scan: the enumeration (sysfs, udev, libusb string descriptors, each node
+  // opened once) runs off the loop, as the vendor inits do — on a slow or loaded machine
+  // it takes long enough for the tablets already open to fill their kernel queues.
+  void scan_off_loop();
+  void open_candidates(std::vector<Candidate> found);
   void finish_open(Candidate c, InitResult init);
-  void on_readable(const std::string& path);
+  void on_readable(const std::string& path, bool all);
   void close_device(const std::string& path, StrokeEndReason why);
 
   Loop& loop_;
@@ -83,12 +88,16 @@ class LiveDevices {
   int& next_id_;
   std::map<std::string, std::unique_ptr<Open>> devices_;
   std::map<std::string, Pending> pending_;  // nodes whose vendor init runs off the loop
-  int wake_fd_ = -1;                         // eventfd: an init finished
+  std::future<std::vector<Candidate>> scanning_;  // a hotplug's enumeration under way
+  std::thread scanner_;
+  bool scan_again_ = false;                  // a hotplug came while it ran
+  int wake_fd_ = -1;                         // eventfd: an init or a scan finished
   struct udev* udev_ = nullptr;
   struct udev_monitor* monitor_ = nullptr;
   std::set<std::string> unopenable_;  // told once that they cannot be opened
   std::set<std::string> skipped_;     // nodes that are not the pen, told once (verbose)
   RateLimitedLog bugs_;                // device bugs, one message a minute per device
+  RateLimitedLog overruns_{10'000'000};  // a device's kernel queue overflowed, one message in 10 s
 };
 
 }  // namespace sketch::daemon

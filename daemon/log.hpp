@@ -31,6 +31,8 @@ class RateLimitedLog {
   // "sketchd: device bug: SUBJECT: WHAT" (plus "(N more since)"), unless this subject
   // had a message less than the interval ago. Returns whether it was printed.
   bool bug(Culprit culprit, const std::string& subject, std::string_view what, std::int64_t now_us);
+  // "sketchd: SUBJECT: WHAT", the same way, for what is nobody's bug.
+  bool note(const std::string& subject, std::string_view what, std::int64_t now_us);
   // Forget a subject (a device that went away).
   void forget(const std::string& subject) { last_.erase(subject); }
 
@@ -39,6 +41,7 @@ class RateLimitedLog {
     std::int64_t t_us = 0;
     std::size_t held = 0;
   };
+  bool held(const std::string& subject, std::int64_t now_us, std::size_t& before);
   std::int64_t interval_us_;
   std::map<std::string, Last> last_;
 };

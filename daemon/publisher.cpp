@@ -366,6 +366,20 @@ void Publisher::remove_device(int id) {
   }
 }
 
+void Publisher::overrun(int device) {
+  wire::Writer w;
+  w.dropped(Dropped{0, device});
+  auto p = std::make_shared<Packet>();
+  p->bytes = std::move(w.bytes());
+  const std::string line = record_json(Dropped{0, device}) + "\n";
+  for (auto it = clients_.begin(); it != clients_.end();) {
+    Client& c = (it++)->second;  // enqueue may close (and erase) the client
+    if (!c.ready) continue;
+    if (c.json) enqueue_json(c, line, 0, false);
+    else enqueue(c, p);
+  }
+}
+
 void Publisher::publish(const std::vector<TabletEvent>& events) {
   if (events.empty()) return;
   bool any_json = false, any_no_hover = false;

@@ -38,6 +38,9 @@ class Publisher {
 
   void add_device(const DeviceInfo& device);
   void remove_device(int id);
+  // A device's reports may have been lost before sketchd read them (its kernel queue
+  // overflowed): a DROPPED record naming it goes to every client, never itself dropped.
+  void overrun(int device);
   // One hardware frame's events → one packet per binary client and JSON lines.
   void publish(const std::vector<TabletEvent>& events);
 

@@ -71,7 +71,10 @@ int run_listen(const ListenOptions& o) {
   int r;
   while ((r = next()) == 1) {
     if (const auto* d = std::get_if<Dropped>(&ev)) {
-      fmt::print(stderr, "sketch listen: {} samples dropped (reading too slowly)\n", d->count);
+      if (d->device)
+        fmt::print(stderr, "sketch listen: device {} may have lost reports (its kernel queue overflowed)\n", d->device);
+      else
+        fmt::print(stderr, "sketch listen: {} samples dropped (reading too slowly)\n", d->count);
     } else if (o.json) {
       // A session file has no record for a device going away.
       if (!std::holds_alternative<DeviceRemoved>(ev)) fmt::print("{}\n", record_json(ev));

@@ -57,11 +57,12 @@ int run_run(const RunOptions& o) {
     recorder.add(ev);  // a stream that joins mid-stroke starts with that stroke's tail
   }
   client.reset();
-  const std::uint64_t dropped = recorder.dropped();
+  const std::uint64_t dropped = recorder.dropped(), overruns = recorder.overruns();
   Session session = recorder.finish();
   const double receive_ms = ms_since(t0);
-  fmt::print("received {} samples, {} strokes from sketchd over its socket{} ({:.0f} ms)\n", samples,
-             session.strokes.size(), dropped ? fmt::format(", {} dropped", dropped) : "", receive_ms);
+  fmt::print("received {} samples, {} strokes from sketchd over its socket{}{} ({:.0f} ms)\n", samples,
+             session.strokes.size(), dropped ? fmt::format(", {} dropped", dropped) : "",
+             overruns ? fmt::format(", reports lost by the tablet's kernel queue {} times", overruns) : "", receive_ms);
 
   Model model = build_model(session, params);
   std::filesystem::create_directories(o.out);

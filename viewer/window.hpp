@@ -24,7 +24,7 @@ GLFWwindow* make_window(int w, int h, bool visible, bool fullscreen, const char*
 int render_headless(const Options& o);
 int render_sheet(const Options& o, const std::vector<std::string>& files);
 int soak(const Options& o);
-// The GPU side of issue 15: the full model's upload and each shading sample's changed
+// The GPU side of the live model: the full model's upload and each shading sample's changed
 // vertices (glBufferSubData), timed to glFinish, on whatever renderer the context has.
 int bench_upload(const Options& o);
 int run_app(const Options& o);

@@ -1,4 +1,4 @@
-// The general inflation (issue 8): any silhouette — non-monotone, branching, with holes,
+// The general inflation: any silhouette — non-monotone, branching, with holes,
 // several objects. Height is the square root of a Poisson solution over the silhouette
 // domain, −Δu = 4 with u = 0 on the outline, z = IC·√u: exactly a sphere for a disk
 // (u = r² − ρ²), smooth everywhere (u is smooth, so no steps where sweep intervals would

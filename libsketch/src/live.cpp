@@ -230,7 +230,7 @@ class Marks {
 };
 
 // The displacement's working memory, kept for the life of the model: a fresh buffer of a
-// few MB is first-touch page faults, ~10 µs a page on this project's virtual machines —
+// few MB is first-touch page faults, ~10 µs a page on a virtual machine —
 // more than the work (docs/performance.md). Only a larger mesh than any before grows them.
 struct LiveModel::Impl::Buffers {
   std::vector<Vec3> offset, unlimited, saved;

@@ -183,6 +183,7 @@ sketch_event to_c(const sketch::Event& event) {
     void operator()(const sketch::Dropped& m) const {
       ev.type = SKETCH_EVENT_DROPPED;
       ev.u.dropped.count = m.count;
+      ev.u.dropped.device = static_cast<std::uint32_t>(m.device);
     }
   };
   std::visit(Visitor{ev}, event);

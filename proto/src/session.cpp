@@ -92,7 +92,8 @@ std::optional<std::string> SessionRecorder::add(const Event& event) {
       return std::nullopt;
     }
     std::optional<std::string> operator()(const Dropped& d) const {
-      r.dropped_ += d.count;
+      if (d.device) ++r.overruns_;
+      else r.dropped_ += d.count;
       return std::nullopt;
     }
   };
@@ -387,7 +388,10 @@ std::string record_json(const Event& event) {
     std::string operator()(const PhaseChange& p) const {
       return fmt::format(R"({{"type":"phase","phase":"{}"}})", to_string(p.phase));
     }
-    std::string operator()(const Dropped& d) const { return fmt::format(R"({{"type":"dropped","count":{}}})", d.count); }
+    std::string operator()(const Dropped& d) const {
+      return d.device ? fmt::format(R"({{"type":"dropped","count":{},"device":{}}})", d.count, d.device)
+                      : fmt::format(R"({{"type":"dropped","count":{}}})", d.count);
+    }
   };
   return std::visit(Visitor{}, event);
 }

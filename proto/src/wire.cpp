@@ -120,6 +120,7 @@ void Writer::pad(const PadEvent& m) {
 void Writer::dropped(const Dropped& m) {
   auto at = begin(Type::dropped);
   put(m.count);
+  put(static_cast<std::uint32_t>(m.device));  // 1.4
   end(at);
 }
 
@@ -285,6 +286,9 @@ std::optional<Event> read_event(const Record& r, bool& known) {
     case Type::dropped: {
       Dropped m;
       if (!in.get(m.count)) return std::nullopt;
+      std::uint32_t device = 0;
+      if (in.rest().size() >= sizeof device) in.get(device);  // 1.4: the tablet, when a device's queue overflowed
+      m.device = static_cast<int>(device);
       return m;
     }
     default: known = false; return std::nullopt;

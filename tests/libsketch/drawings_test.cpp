@@ -1,4 +1,4 @@
-// Drawings as people make them (issue 19): what each silhouette stroke becomes, and that
+// Drawings as people make them: what each silhouette stroke becomes, and that
 // every drawing gives one closed, oriented 2-manifold per group of touching parts with no
 // accidental hole. Real drawings: tests/data/human-drawings (Quick, Draw!, CC BY 4.0;
 // timing and pressure synthesized by sketch/quickdraw.hpp, libsketch).

@@ -1,4 +1,4 @@
-// The general inflation (issue 8): any simple outline, holes, several objects.
+// The general inflation: any simple outline, holes, several objects.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -110,7 +110,6 @@ TEST(InflateGeneral, DiskWithIcOneIsStillASphere) {
   EXPECT_NEAR(v, v_true, v_true * (6 * s / r + 0.005));
 }
 
-// IC keeps its meaning: 0 is a flat slab of the given thickness.
 // The multigrid-preconditioned solve converges in a handful of iterations whatever the
 // size (CG with a Jacobi preconditioner needed ~800 at h = 1 px, with MIC(0) ~90).
 TEST(InflateGeneral, SolverConvergesInAFewIterations) {
@@ -172,6 +171,7 @@ TEST(InflateGeneral, TheFastSolveIsTheConvergedOne) {
   }
 }
 
+// IC keeps its meaning: 0 is a flat slab of the given thickness.
 TEST(InflateGeneral, IcZeroIsASlab) {
   test::SessionBuilder b;
   b.stroke(kC);

@@ -20,6 +20,14 @@ wait_grep() { i=0; while ! grep -q "$1" "$2" 2>/dev/null && [ $i -lt 300 ]; do s
 S=/run/sketchd/samples.sock
 PEN=/data/Wacom_PenPartner__hidrecord.hid.txt
 
+# The daemon, its clients and the tablets (every uhid-replay and usbip-tablet) on the first
+# CPU, the flood of stage 6 alone on the second. A tablet is hardware: it never waits for
+# a CPU. Its stand-in here does, and on a loaded host one emulated CPU can stall for a
+# tenth of a second while the other runs on: a tablet's stand-in running while the reader
+# cannot would fill the kernel's queue (63 reports) faster than any tablet. On one CPU
+# they stall together, and the replay, paced as a tablet is, sends nothing in a burst.
+taskset -p -c 0 $$ >/tmp/affinity.txt 2>&1
+
 # 1. A tablet plugged in before the daemon starts: --list sees it, the daemon opens it at
 #    start-up (and records it), and its reports reach two clients (binary and JSON).
 uhid-replay --speed 2 --wait-file /tmp/go1 /data/almond.hid.txt >/tmp/replay1.log 2>&1 &
@@ -56,9 +64,10 @@ sleep 0.5
 
 # 4. A whole USB tablet through the kernel's USB stack (USB/IP): the device table's init
 #    reads its parameter string 200 with libusb, which switches it to vendor mode and
-#    gives the ranges; its last 64 reports come back to back and it is unplugged at once,
-#    so reports are still queued in the kernel when the device goes.
-usbip-tablet --speed 2 --after-string 200 --burst-end 64 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
+#    gives the ranges; its last 48 reports come back to back and it is unplugged at once,
+#    so reports are still queued in the kernel when the device goes (48: within the 63 a
+#    reader's kernel queue holds, which a reader on a busy machine may not empty in time).
+usbip-tablet --speed 2 --after-string 200 --burst-end 48 /data/huion-usb.hid.txt >/tmp/usbip.log 2>&1
 sleep 0.5
 
 # 5. One recording per vendor family read by its layout, not its descriptor (when the
@@ -95,8 +104,8 @@ i=0; while [ "$(grep -c " added: " /tmp/listen.txt)" -le "$n0" ] && [ $i -lt 300
 uhid-replay --id 056a:0015 --silent-init --unplug-after 50 --wait-added /tmp/listen.txt $PEN >/tmp/silent.log 2>&1 &
 S1=$!
 sleep 0.5
-uhid-replay --id 056a:0061 --flood-ms 2000 --flood-rate 10000 --wait-added /tmp/listen.txt /data/hostile-flood.hid.txt \
-  >/tmp/flood.log 2>&1
+taskset -c 1 uhid-replay --id 056a:0061 --flood-ms 2000 --flood-rate 10000 --wait-added /tmp/listen.txt \
+  /data/hostile-flood.hid.txt >/tmp/flood.log 2>&1
 uhid-replay --id 056a:0061 --speed 8 --unplug-after 200 --wait-added /tmp/listen.txt /data/hostile-4k.hid.txt \
   >/tmp/big.log 2>&1
 uhid-replay --id 056a:0061 --open-timeout-ms 1500 --wait-added /tmp/listen.txt /data/hostile-baddesc.hid.txt \
@@ -142,10 +151,36 @@ wait $D
 echo "sketchd exit $?" >/tmp/exit2.txt
 wait $L3
 ls /small >/tmp/small.txt
+
+# 9. A reader that cannot keep up: sketchd stopped (SIGSTOP, as a machine too busy to run
+#    it) while a tablet sends 200 reports back to back, then let go. The kernel's queue
+#    kept 63 of them and dropped the rest without a word; sketchd says so — a DROPPED
+#    record naming the tablet to every client, and a line in its log.
+S3=/run/sketchd3/samples.sock
+sketchd --socket $S3 >/tmp/sketchd3.log 2>&1 &
+D=$!
+wait_file $S3
+sketch listen --socket $S3 --json >/tmp/listen3.jsonl 2>/tmp/listen3.err &
+L4=$!
+uhid-replay --unplug-after 200 --burst-end 200 --hold-ms 3000 --wait-file /tmp/go3 $PEN \
+  >/tmp/replay-stopped.log 2>&1 &
+R3=$!
+wait_grep '"type":"device"' /tmp/listen3.jsonl
+sleep 0.3
+kill -STOP $D
+touch /tmp/go3
+sleep 1
+kill -CONT $D
+wait $R3
+sleep 0.3
+kill -TERM $D
+wait $D
+wait $L4
 echo
 for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log \
          replay-kye.log usbip-580.log replay-deco2.log exit.txt resources.txt replay-healthy.log flood.log big.log \
-         baddesc.log vanish.log silent.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt; do
+         baddesc.log vanish.log silent.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt \
+         sketchd3.log listen3.jsonl listen3.err replay-stopped.log affinity.txt; do
   [ -e /tmp/$f ] || continue
   echo "@@ FILE $f"
   cat /tmp/$f

@@ -362,11 +362,16 @@ TEST(Live, TabletsThroughARealKernel) {
   const auto want = decoded_samples(*almond);
   ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[1], want, context));
   // Timestamps are taken at read: the span follows the replay (recorded span / --speed 2),
-  // within what an emulated machine's scheduling adds or a late first read removes.
+  // within what an emulated machine's scheduling adds or a late first read removes, and
+  // the time the replay itself was stalled (it moves its later reports by as much).
   const double span = double(live[1].back().t_us - live[1].front().t_us);
   const double recorded = double(want.back().t_us - want.front().t_us) / 2;
+  std::smatch stalled;
+  const double stalled_us = std::regex_search(files["replay1.log"], stalled, std::regex(R"(, (\d+) ms in all)"))
+                                ? 1000.0 * std::stod(stalled[1].str())
+                                : 0.0;
   EXPECT_GT(span, 0.7 * recorded);
-  EXPECT_LT(span, 2.0 * recorded);
+  EXPECT_LT(span, 2.0 * recorded + stalled_us) << files["replay1.log"];
 
   // 2. Hotplug, then an unplug mid-stroke: the samples of the reports sent, the open
   //    stroke ended as "device lost", the device reported removed.
@@ -562,6 +567,19 @@ TEST(Live, TabletsThroughARealKernel) {
   }
   EXPECT_TRUE(checked) << files["small.txt"];
   EXPECT_EQ(files["exit2.txt"], "sketchd exit 0\n") << log2;
+
+  // 9. The reader stopped while 200 reports came: the kernel's queue kept 63, the rest were
+  //    lost before sketchd could read them, and sketchd said so to its client and in its
+  //    log — never silently.
+  EXPECT_NE(files["replay-stopped.log"].find("SENT 200"), std::string::npos) << files["replay-stopped.log"];
+  const std::string& log3 = files["sketchd3.log"];
+  EXPECT_NE(log3.find("the kernel's queue was full and may have dropped reports"), std::string::npos) << log3;
+  EXPECT_NE(files["listen3.err"].find("device 1 may have lost reports (its kernel queue overflowed)"), std::string::npos)
+      << files["listen3.err"];
+  //    What the kernel kept: the first 63 reports, exactly.
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(json_samples(files["listen3.jsonl"]),
+                                              decoded_samples(first_reports(*pen, 63)),
+                                              log3));
 
   // SIGTERM: a clean exit.
   EXPECT_EQ(files["exit.txt"], "sketchd exit 0\n") << context;

@@ -135,6 +135,9 @@ bool serve(int fd, bool& opened, std::int64_t until_us) {
   }
 }
 
+// Later than this, a report's time is moved: the replay was not running.
+constexpr std::int64_t kStallUs = 4000;
+
 struct Run {
   double speed = 1;
   long unplug_after = -1, hold_ms = 300, burst_end = 0, flood_ms = 0, flood_rate = 10000;
@@ -227,17 +230,31 @@ long run_once(const sketch::hid::TraceDevice& d, const Run& o) {
     destroy();
     return sent;
   }
-  const std::int64_t t0 = now_us();
+  // Paced as a tablet is: it makes each report when its pen is sampled, so a report this
+  // process could not send on time (its CPU was taken, as in a guest on a loaded host)
+  // goes out late and every later one as late — never the backlog at once, which no
+  // tablet sends and which would overflow the reader's kernel queue of 63 reports. (The
+  // deliberate bursts of --burst-end are that test's point.)
+  std::int64_t t0 = now_us();
   const std::int64_t first = d.events.empty() ? 0 : d.events.front().t_us;
   const long total = o.unplug_after >= 0 ? std::min<long>(o.unplug_after, long(d.events.size()))
                                          : long(d.events.size());
+  long stalls = 0;
+  std::int64_t longest_us = 0, stalled_us = 0;
   for (const auto& e : d.events) {
     const bool burst = sent + o.burst_end >= total;
-    if (!burst && !serve(fd, opened, t0 + static_cast<std::int64_t>((e.t_us - first) / o.speed)))
-      return destroy(), -1;
+    if (!burst) {
+      const std::int64_t due = t0 + static_cast<std::int64_t>((e.t_us - first) / o.speed);
+      if (!serve(fd, opened, due)) return destroy(), -1;
+      if (const std::int64_t late = now_us() - due; late > kStallUs)
+        t0 += late, ++stalls, stalled_us += late, longest_us = std::max(longest_us, late);
+    }
     if (!send(d.data(e))) return destroy(), -1;
     if (++sent == o.unplug_after) break;
   }
+  if (stalls)
+    std::printf("STALLED %ld times, the longest %lld ms, %lld ms in all (the later reports moved by as much)\n", stalls,
+                static_cast<long long>(longest_us / 1000), static_cast<long long>(stalled_us / 1000));
   if (sent != o.unplug_after) serve(fd, opened, now_us() + o.hold_ms * 1000);
   destroy();
   return sent;
@@ -265,6 +282,11 @@ int main(int argc, char** argv) {
   app.add_option("--open-timeout-ms", open_timeout_ms, "Give up when nobody opens the device in this long");
   app.add_option("--wait-added", o.wait_added, "Send only once this `sketch listen` output announces the device");
   CLI11_PARSE(app, argc, argv);
+  // Below the reader's priority: a tablet is hardware and takes no CPU from the daemon
+  // reading it; its stand-in here must not either (it loses time instead, and its later
+  // reports move by as much: run_once).
+  errno = 0;
+  if (::nice(10) == -1 && errno != 0) std::fprintf(stderr, "uhid-replay: nice: %s\n", std::strerror(errno));
   if (!id.empty()) {
     const auto usb = sketch::hid::parse_usb_id(id);
     if (!usb) return std::fprintf(stderr, "uhid-replay: --id VID:PID\n"), 2;

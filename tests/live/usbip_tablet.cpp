@@ -38,6 +38,9 @@ namespace {
 constexpr std::uint32_t kCmdSubmit = 1, kCmdUnlink = 2, kRetSubmit = 3, kRetUnlink = 4;
 constexpr int kStall = -EPIPE;
 
+// Later than this, a report's time is moved: the tablet was not running.
+constexpr std::int64_t kStallUs = 4000;
+
 std::int64_t now_us() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -100,6 +103,9 @@ int main(int argc, char** argv) {
   app.add_option("--after-string", after_string, "Start the reports once this string was read");
   app.add_option("--burst-end", burst_end, "Send the last N reports back to back");
   CLI11_PARSE(app, argc, argv);
+  // Below the reader's priority, as uhid-replay (uhid_replay.cpp says why).
+  errno = 0;
+  if (::nice(10) == -1 && errno != 0) std::fprintf(stderr, "usbip-tablet: nice: %s\n", std::strerror(errno));
   auto trace = sketch::hid::read_trace_file(path);
   if (!trace || trace->devices.empty() || !trace->devices[0].has_descriptor) {
     std::fprintf(stderr, "usbip-tablet: %s: no device with a report descriptor\n", path.c_str());
@@ -138,7 +144,8 @@ int main(int argc, char** argv) {
   std::size_t next = 0;
   std::int64_t t0 = -1;
   const std::int64_t first = d.events.empty() ? 0 : d.events.front().t_us;
-  long sent = 0;
+  long sent = 0, stalls = 0;
+  std::int64_t longest_us = 0, stalled_us = 0;
   const std::int64_t give_up = now_us() + 30'000'000;  // to start: a test fails, never hangs
   while (next < d.events.size()) {
     if (t0 < 0 && now_us() > give_up) {
@@ -156,6 +163,9 @@ int main(int argc, char** argv) {
           t0 + static_cast<std::int64_t>((d.events[next].t_us - first) / speed);
       const bool burst = next + burst_end >= d.events.size();
       const std::int64_t wait = burst ? 0 : due - now_us();
+      // Paced as a tablet is (uhid_replay.cpp says why): a report sent late moves the
+      // later ones by as much, never a backlog at once.
+      if (!burst && -wait > kStallUs) t0 += -wait, ++stalls, stalled_us += -wait, longest_us = std::max(longest_us, -wait);
       if (wait <= 0) {
         const auto data = d.data(d.events[next++]);
         if (!reply(fd, in_urbs.front(), 0, {data.begin(), data.end()})) break;
@@ -249,6 +259,9 @@ int main(int argc, char** argv) {
   }
   // Unplugged: vhci-hcd sees the socket close and disconnects the device.
   ::close(fd);
+  if (stalls)
+    std::printf("STALLED %ld times, the longest %lld ms, %lld ms in all (the later reports moved by as much)\n", stalls,
+                static_cast<long long>(longest_us / 1000), static_cast<long long>(stalled_us / 1000));
   std::printf("SENT %ld\n", sent);
   return sent == static_cast<long>(d.events.size()) ? 0 : 1;
 }

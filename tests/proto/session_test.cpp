@@ -201,6 +201,7 @@ TEST(Session, RecordsNameTheirReasonAndPadControl) {
   EXPECT_EQ(record_json(PadEvent{1, 5, PadControl::button, 3, 1, 0}),
             R"({"type":"pad","device":1,"t_us":5,"control":"button","index":3,"value":1,"max":0})");
   EXPECT_EQ(record_json(Dropped{12}), R"({"type":"dropped","count":12})");
+  EXPECT_EQ(record_json(Dropped{0, 3}), R"({"type":"dropped","count":0,"device":3})");
   EXPECT_EQ(error_line(R"({"type":"pad","device":1,"control":"knob"})"), 1);
 }
 
@@ -228,8 +229,10 @@ TEST(SessionRecorder, BuildsTheSessionFromEvents) {
   hover.stroke.reset();
   EXPECT_FALSE(r.add(hover));
   EXPECT_FALSE(r.add(Dropped{3}));
+  EXPECT_FALSE(r.add(Dropped{0, 1}));  // a tablet's kernel queue overflowed: counted apart
   EXPECT_EQ(r.samples(), 2u);
   EXPECT_EQ(r.dropped(), 3u);
+  EXPECT_EQ(r.overruns(), 1u);
   const Session done = r.finish();
   ASSERT_EQ(done.strokes.size(), 2u);
   EXPECT_EQ(done.strokes[0].phase, Phase::silhouette);

@@ -128,6 +128,25 @@ TEST(Wire, EveryEventRoundTrips) {
   EXPECT_EQ(pad.max, 13);
   EXPECT_EQ(std::get<DeviceRemoved>(round_trip(DeviceRemoved{2})).device, 2);
   EXPECT_EQ(std::get<Dropped>(round_trip(Dropped{77})).count, 77u);
+  EXPECT_EQ(std::get<Dropped>(round_trip(Dropped{77})).device, 0);
+  // 1.4: a tablet whose kernel queue overflowed.
+  const auto lost = std::get<Dropped>(round_trip(Dropped{0, 5}));
+  EXPECT_EQ(lost.count, 0u);
+  EXPECT_EQ(lost.device, 5);
+  // A 1.3 daemon's DROPPED (its 8-byte count only): this client's own.
+  Writer w;
+  w.dropped(Dropped{9, 5});
+  std::vector<std::uint8_t> b = w.bytes();
+  ASSERT_EQ(b.size(), 4u + 8u + 4u);  // header, u64 count, u32 device
+  b.resize(b.size() - 4);
+  b[2] = static_cast<std::uint8_t>(b.size() & 0xff), b[3] = static_cast<std::uint8_t>(b.size() >> 8);
+  std::vector<Record> recs;
+  bool known = false;
+  ASSERT_TRUE(records(b, recs));
+  const auto old = read_event(recs.at(0), known);
+  ASSERT_TRUE(old && std::holds_alternative<Dropped>(*old));
+  EXPECT_EQ(std::get<Dropped>(*old).count, 9u);
+  EXPECT_EQ(std::get<Dropped>(*old).device, 0);
 }
 
 TEST(Wire, ReadersSkipTheUnknownAndRefuseTheShort) {

@@ -190,7 +190,7 @@ TEST(ViewerRender, KioskSoakThousandVisitors) {
   std::printf("%s", text.c_str());
 }
 
-// The GPU upload benchmark (docs/performance.md, issue 15) runs on Xvfb's renderer: it
+// The GPU upload benchmark (docs/performance.md) runs on Xvfb's renderer: it
 // says which one, uploads the whole model, then one update per shading sample — every
 // sample of the session's shading strokes, and some vertices re-sent.
 TEST(ViewerRender, BenchUploadSaysItsRendererAndTimesEverySample) {

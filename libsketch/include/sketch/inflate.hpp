@@ -44,7 +44,7 @@ struct GeneralReport {
   std::vector<double> vertex_u;  // each vertex's u (0 on the rim): what reheight needs
 };
 
-// Any silhouette (issue 8): the loops by the even-odd rule (an outline inside another is a
+// Any silhouette: the loops by the even-odd rule (an outline inside another is a
 // hole, one inside a hole an island), several objects at once. Height z = IC·√u with
 // −Δu = 4, u = 0 on the outline (a sphere for a disk); grid spacing SLS, cut cells on the
 // outline (TEC is not used). docs/mesh.md explains the method and its choice.

@@ -33,7 +33,7 @@ enum sketch_event_type {
   SKETCH_EVENT_SAMPLE = 3,         /* sample */
   SKETCH_EVENT_STROKE_BEGIN = 4,   /* stroke */
   SKETCH_EVENT_STROKE_END = 5,     /* stroke */
-  SKETCH_EVENT_DROPPED = 6,        /* dropped: this client read too slowly */
+  SKETCH_EVENT_DROPPED = 6,        /* dropped: this client read too slowly, or a tablet overran its kernel queue */
   SKETCH_EVENT_PAD = 7,            /* pad: a button, ring, strip or dial of the tablet's pad */
   SKETCH_EVENT_PROXIMITY = 8       /* proximity: the pen entered or left proximity */
 };
@@ -111,7 +111,8 @@ typedef struct sketch_event {
       int in; /* 1 entered, 0 left */
     } proximity;
     struct {
-      uint64_t count;
+      uint64_t count;  /* device 0: motion samples this client lost, reading too slowly */
+      uint32_t device; /* not 0: this tablet's reports overran the kernel's queue; count 0: unknown */
     } dropped;
   } u;
 } sketch_event;

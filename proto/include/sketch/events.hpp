@@ -145,9 +145,14 @@ struct PhaseChange {
   Phase phase = Phase::silhouette;
 };
 
-// This client read too slowly and lost `count` motion samples.
+// Motion samples lost before a client got them. `device` 0: this client read too slowly
+// and lost `count` samples (its queue in sketchd was full). A tablet's id: the kernel's
+// queue of that tablet's reports (63 reports) filled up before sketchd read it, so some of
+// its reports may be lost (`count` 0: how many is not known). Never silent: the stream
+// says so at once.
 struct Dropped {
   std::uint64_t count = 0;
+  int device = 0;
 };
 
 // What a tablet says, report by report: trivially copyable, so the parsers and the

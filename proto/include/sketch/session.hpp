@@ -56,7 +56,8 @@ class SessionRecorder {
 
   std::size_t open_strokes() const { return open_.size(); }
   std::size_t samples() const { return samples_; }
-  std::uint64_t dropped() const { return dropped_; }
+  std::uint64_t dropped() const { return dropped_; }  // samples this client read too slowly for
+  std::uint64_t overruns() const { return overruns_; }  // times a tablet's kernel queue overflowed
 
  private:
   Stroke& stroke_for(int device, int id, std::int64_t t_us, Tool tool);
@@ -66,7 +67,7 @@ class SessionRecorder {
   Phase phase_ = Phase::silhouette;
   bool any_marker_ = false;
   std::size_t samples_ = 0;
-  std::uint64_t dropped_ = 0;
+  std::uint64_t dropped_ = 0, overruns_ = 0;
 };
 
 // Reads a session. Unknown record types and unknown fields are ignored; invalid JSON, a

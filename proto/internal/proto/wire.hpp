@@ -17,7 +17,7 @@
 
 namespace sketch::wire {
 
-constexpr std::uint16_t kMajor = 1, kMinor = 3;
+constexpr std::uint16_t kMajor = 1, kMinor = 4;
 constexpr std::size_t kMaxPacket = 65536;
 
 enum class Type : std::uint16_t {
