@@ -1,7 +1,6 @@
 // Writing a model of about 1 M triangles in every format, against writing the same number
 // of bytes with one write(2) to the same folder — the disk's own speed, measured in the
 // same run (the targets: binary formats within 3× of it, text formats within 12×).
-// Also the batch's throughput on this machine's cores.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <unistd.h>
