@@ -297,7 +297,7 @@ void LiveDevices::scan_off_loop() {
 void LiveDevices::open_candidates(std::vector<Candidate> found) {
   for (Candidate& c : found) {
     if (devices_.count(c.path)) continue;
-    if (!c.pen.pen) {
+    if (!c.pen.pen && !c.pen.pad) {
       // A descriptor that does not parse is the device's fault, and always told (once per
       // device); any other node that is not the pen (keyboards, mice, pads) only with -v.
       const bool broken = c.pen.why.rfind("report descriptor:", 0) == 0;

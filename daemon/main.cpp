@@ -38,7 +38,7 @@ int list_tablets(SettingsStore& settings) {
     fmt::print("{}  {:04x}:{:04x}  interface {}  {}\n", c.path, c.vendor_id, c.product_id, c.interface,
                c.name.empty() ? "(no name)" : c.name);
     fmt::print("  matched: {}\n", c.match);
-    fmt::print("  {}: {}\n", c.pen.pen ? "pen" : "not the pen", c.pen.why);
+    fmt::print("  {}: {}\n", c.pen.pen ? "pen" : c.pen.pad ? "pad" : "not the pen", c.pen.why);
     if (!c.pen.caveat.empty()) fmt::print("  caveat: {}\n", c.pen.caveat);
     fmt::print("  {}\n", c.openable ? "can be opened" : "cannot open: " + c.problem);
     if (c.pen.pen) fmt::print("  settings: {}\n", settings.describe(c.vendor_id, c.product_id));

@@ -62,11 +62,12 @@ void ReplaySource::begin_pass() {
     decoders_.push_back(std::move(dec));
   }
   pos_ = 0;
-  base_us_ = monotonic_us() - (order_.empty() ? 0 : static_cast<std::int64_t>(order_.front().t_us / opt_.speed));
+  pass_us_ = monotonic_us();
+  base_us_ = pass_us_ - (order_.empty() ? 0 : static_cast<std::int64_t>(order_.front().t_us / opt_.speed));
 }
 
 void ReplaySource::end_pass(StrokeEndReason why) {
-  const std::int64_t now = monotonic_us();
+  const std::int64_t now = std::max(monotonic_us(), last_fed_us_);
   for (auto& dec : decoders_) {
     if (!dec) continue;
     events_.clear();
@@ -115,9 +116,14 @@ bool ReplaySource::step(std::int64_t now, std::size_t budget) {
     if (!dec) continue;
     const hid::TraceDevice& d = trace_.devices[r.device];
     events_.clear();
-    // The report is "read" now: like a live device, its samples carry the monotonic time
-    // taken at this read (the timer wakes us at the recorded spacing, within its slack).
-    dec->feed(d.data(d.events[r.event]), opt_.as_fast_as_possible ? now : monotonic_us(), events_);
+    // Paced, the report is "read" now: like a live device, its samples carry the monotonic
+    // time taken at this read (the timer wakes us at the recorded spacing, within its
+    // slack). Unpaced, the read time says nothing, so the decoder gets the recorded time on
+    // the pass's own clock: what depends on time (a key tapped or held) comes out as the
+    // tablet made it, and as `sketch decode` reads it.
+    const std::int64_t t = opt_.as_fast_as_possible ? pass_us_ + (r.t_us - order_.front().t_us) : monotonic_us();
+    last_fed_us_ = std::max(last_fed_us_, t);
+    dec->feed(d.data(d.events[r.event]), t, events_);
     ++reports_;
     pub_.publish(events_);
   }

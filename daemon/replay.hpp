@@ -58,7 +58,9 @@ class ReplaySource {
   std::vector<Ref> order_;
   std::vector<std::unique_ptr<hid::DeviceDecoder>> decoders_;
   std::size_t pos_ = 0, reports_ = 0;
-  std::int64_t base_us_ = 0;  // monotonic time of the trace's first report
+  std::int64_t base_us_ = 0;      // monotonic time of the trace's first report
+  std::int64_t pass_us_ = 0;      // monotonic time the pass began
+  std::int64_t last_fed_us_ = 0;  // the latest time a decoder was given
   int timer_fd_ = -1;
   bool running_ = false, finished_ = false;
   std::vector<TabletEvent> events_;

@@ -20,6 +20,7 @@ add_library(sketch_hid
   ${CMAKE_CURRENT_BINARY_DIR}/device_table_data.cpp
   src/parsers/registry.cpp
   src/parsers/generic.cpp
+  src/parsers/frame.cpp
   src/parsers/wacom.cpp
   src/parsers/uclogic.cpp
   src/parsers/xppen.cpp

@@ -88,6 +88,11 @@ def protocol_of(ident, role):
         return "huion-v2", parser
     if parser not in PARSERS:
         sys.exit(f"import-devices: no protocol for OpenTabletDriver parser {parser}: add it to PARSERS")
+    # VEIKK's first tablets (A30, A15 Pro) under OpenTabletDriver's SkipByte parser send
+    # VEIKK's sub-reports (0x41 pen, 0x42 keys, 0x43 swipes) with 16-bit X/Y: read as the
+    # VEIKK family, or their pad reports would read as pen samples.
+    if parser == "SkipByteTabletReportParser" and ident.get("VendorID") == 0x2FEB:
+        return "veikk-v1", parser
     return PARSERS[parser], parser
 
 

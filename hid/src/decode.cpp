@@ -32,12 +32,37 @@ std::string id_list(const std::vector<std::uint8_t>& ids) {
   return s;
 }
 
-InterfaceVerdict yes(std::string why) { return {true, std::move(why), {}}; }
-InterfaceVerdict no(std::string why) { return {false, std::move(why), {}}; }
+InterfaceVerdict yes(std::string why) {
+  InterfaceVerdict v;
+  v.pen = true, v.why = std::move(why);
+  return v;
+}
+InterfaceVerdict no(std::string why) {
+  InterfaceVerdict v;
+  v.why = std::move(why);
+  return v;
+}
+
+}  // namespace
+
+namespace {
+
+InterfaceVerdict pen_verdict(const DeviceDescription& d, const DeviceEntry* entry);
 
 }  // namespace
 
 InterfaceVerdict pen_interface(const DeviceDescription& d, const DeviceEntry* entry) {
+  InterfaceVerdict v = pen_verdict(d, entry);
+  if (!v.pen && entry && make_frame_parser(entry, d.descriptor, d.has_descriptor, d.interface)) {
+    v.pad = true;
+    v.why += "; its pad's keys, buttons or wheel as the firmware emulates them: read as the pad";
+  }
+  return v;
+}
+
+namespace {
+
+InterfaceVerdict pen_verdict(const DeviceDescription& d, const DeviceEntry* entry) {
   const Protocol* vendor = nullptr;
   if (entry) {
     const std::string& name = !entry->vendor_protocol.empty() ? entry->vendor_protocol : entry->protocol;
@@ -59,9 +84,8 @@ InterfaceVerdict pen_interface(const DeviceDescription& d, const DeviceEntry* en
           std::find(vendor->report_ids.begin(), vendor->report_ids.end(), r.id) != vendor->report_ids.end())
         declared.push_back(r.id);
   if (!pen_ids.empty()) {
-    InterfaceVerdict v{true,
-                       fmt::format("declares digitizer pen report{} {}", pen_ids.size() > 1 ? "s" : "", id_list(pen_ids)),
-                       {}};
+    InterfaceVerdict v =
+        yes(fmt::format("declares digitizer pen report{} {}", pen_ids.size() > 1 ? "s" : "", id_list(pen_ids)));
     if (vendor && entry->quirks.prefer_protocol && desc->uses_report_ids && declared.empty() &&
         !vendor->report_ids.empty())
       v.caveat = fmt::format("the descriptor declares none of the {} layout's reports ({}): the kernel drops them "
@@ -90,6 +114,8 @@ InterfaceVerdict pen_interface(const DeviceDescription& d, const DeviceEntry* en
                         vendor->report_ids.empty() ? "any" : id_list(vendor->report_ids)));
 }
 
+}  // namespace
+
 std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& device, int device_id,
                                                      const DecodeOptions& o, std::string& why) {
   const std::uint16_t vid = o.vendor_id.value_or(static_cast<std::uint16_t>(device.vendor_id.value_or(0)));
@@ -104,15 +130,29 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
                    : "no report descriptor and no device ids (I: line): give --device VID:PID or --protocol NAME";
     return nullptr;
   }
-  auto parser = make_pen_parser(entry, device.descriptor, device.has_descriptor, o.protocol, why);
-  if (!parser) return nullptr;
+  auto parser = o.protocol == "frame" ? nullptr
+                                      : make_pen_parser(entry, device.descriptor, device.has_descriptor, o.protocol, why);
+  // The pad's emulated controls: beside the pen on the same interface, or the interface's
+  // whole purpose (a tablet's keyboard or button interface).
+  auto frame = make_frame_parser(entry, device.descriptor, device.has_descriptor, device.interface);
+  // An interface that is not the pen's (a tablet's keyboard interface, which a vendor
+  // protocol would otherwise take for opaque vendor reports) with pad controls: the pad.
+  if (parser && frame && o.protocol.empty() && !pen_verdict(device, entry).pen) parser.reset();
+  if (!parser) {
+    const bool pad_only = frame && (o.protocol == "frame" || entry || o.pads_of_unknown_tablets);
+    if (!pad_only) {
+      if (o.protocol == "frame") why = "the report descriptor describes no keys, buttons or wheel";
+      return nullptr;
+    }
+    parser = std::move(frame);
+  }
 
   // A v2 parameter string (200) describes vendor-mode coordinates only; a v1 string
   // (100) describes the firmware-mode report as well (Huion 580, XP-Pen Deco 01).
   std::optional<PenRanges> params = param_ranges(device, entry);
   const bool vendor_mode = std::string(parser->protocol()) != "generic";
   if (params && !vendor_mode && entry->param_string == ParamString::uclogic_v2) params.reset();
-  PenRanges ranges = resolve_ranges(parser->native_ranges(), entry, params);
+  PenRanges ranges = resolve_ranges(parser->native_ranges(), entry, params, parser->protocol());
 
   auto dec = std::unique_ptr<DeviceDecoder>(new DeviceDecoder);
   dec->info_.id = device_id;
@@ -148,6 +188,7 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
   dec->match_why_ = entry ? fmt::format("{} ({}): {}", entry->name, entry->source, match.why)
                           : "not in the device table";
   dec->parser_ = std::move(parser);
+  dec->frame_ = std::move(frame);
   dec->segmenter_ = std::make_unique<StrokeSegmenter>(device_id, ranges);
   dec->pad_.set_device(device_id);
   if (o.settings) dec->set_settings(*o.settings);
@@ -233,9 +274,13 @@ std::string summary_text(const Decoded& d) {
                        dev.reports, dev.error);
       continue;
     }
-    s << fmt::format("device {} ({}, {:04x}:{:04x}, {} {}): {} reports, {} samples, {} strokes; ranges from {}",
-                     dev.info.id, dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.family, dev.protocol,
-                     dev.reports, dev.stats.samples, dev.stats.strokes, dev.ranges_source);
+    if (dev.protocol == "frame")  // the pad alone: no pen, no ranges
+      s << fmt::format("device {} ({}, {:04x}:{:04x}, the pad's emulated controls): {} reports", dev.info.id,
+                       dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.reports);
+    else
+      s << fmt::format("device {} ({}, {:04x}:{:04x}, {} {}): {} reports, {} samples, {} strokes; ranges from {}",
+                       dev.info.id, dev.info.name, dev.info.vendor_id, dev.info.product_id, dev.family, dev.protocol,
+                       dev.reports, dev.stats.samples, dev.stats.strokes, dev.ranges_source);
     if (dev.pad_reports)
       s << fmt::format("; {} pad reports, {} pad events", dev.pad_reports, dev.pad_events);
     if (dev.stats.clamped) s << fmt::format("; {} values clamped to range", dev.stats.clamped);

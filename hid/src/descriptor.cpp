@@ -313,13 +313,21 @@ std::vector<PadFields> find_pad_reports(const ReportDescriptor& desc) {
     if (std::any_of(pens.begin(), pens.end(), [&](const PenFields& p) { return p.report_id == r.id; })) continue;
     PadFields p;
     p.report_id = r.id;
+    // Buttons as hid-wacom numbers them (wacom_wac_pad_usage_mapping): ExpressKeys
+    // (0910-091f) and the Home/Up/Down/Left/Right/Center buttons (0990-0995) in the
+    // descriptor's order, BTN_0 on; then the keys it gives a key code of their own (touch
+    // on/off, control panel, on-screen keyboard, button config: 0981-0983, 0986).
+    std::vector<const Field*> named;
     for (const Field& f : desc.fields) {
       if (f.report_id != r.id || f.type != ReportType::input || !f.variable || f.constant || f.bit_size == 0 ||
           f.bit_size > 32)
         continue;
       const std::uint32_t u = f.usage;
-      const bool wacom_key = (u >= 0xff0d0910 && u <= 0xff0d091f) || (u >= 0xff0d0990 && u <= 0xff0d099f);
-      if (f.bit_size == 1 && (wacom_key || ((u >> 16) == 0x09 && in_function_keys(f)))) {
+      const bool wacom_key = (u >= 0xff0d0910 && u <= 0xff0d091f) || (u >= 0xff0d0990 && u <= 0xff0d0995);
+      const bool wacom_named = (u >= 0xff0d0981 && u <= 0xff0d0983) || u == 0xff0d0986;
+      if (f.bit_size == 1 && wacom_named) {
+        named.push_back(&f);
+      } else if (f.bit_size == 1 && (wacom_key || ((u >> 16) == 0x09 && in_function_keys(f)))) {
         if (p.buttons.size() < 32) p.buttons.push_back(&f);
       } else if (u == 0xff0d0138 || (u == usage(0x01, 0x38) && in_function_keys(f))) {
         if (!p.ring) p.ring = &f;
@@ -329,6 +337,8 @@ std::vector<PadFields> find_pad_reports(const ReportDescriptor& desc) {
         if (!p.strip) p.strip = &f;
       }
     }
+    for (const Field* f : named)
+      if (p.buttons.size() < 32) p.buttons.push_back(f);
     if (!p.empty()) pads.push_back(std::move(p));
   }
   return pads;

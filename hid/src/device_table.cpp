@@ -141,6 +141,18 @@ std::vector<DeviceEntry> entries_of(const json& doc) {
       e.quirks.secondary_tip_is_button2 = q.value("secondary_tip_is_button2", false);
       e.quirks.invert_is_button3 = q.value("invert_is_button3", false);
       e.quirks.tilt_y_inverted = q.value("tilt_y_inverted", false);
+      e.quirks.invert_at_entry_is_eraser = q.value("invert_at_entry_is_eraser", false);
+      e.quirks.drop_false_releases = q.value("drop_false_releases", false);
+      e.quirks.coil_height_mm = q.value("coil_height_mm", 0.0);
+      e.quirks.ring_reversed = q.value("ring_reversed", false);
+      if (q.contains("ring_origin")) {
+        const auto turn = q["ring_origin"].get<std::vector<int>>();
+        if (turn.size() != 2 || turn[1] <= 0 || turn[0] < 0 || turn[0] >= turn[1])
+          throw std::runtime_error(fmt::format("device table: {}: ring_origin is [n, d], a fraction of a turn", e.name));
+        e.quirks.ring_origin[0] = turn[0], e.quirks.ring_origin[1] = turn[1];
+      }
+      if (!(e.quirks.coil_height_mm >= 0 && e.quirks.coil_height_mm < 100))
+        throw std::runtime_error(fmt::format("device table: {}: coil_height_mm is not a height in mm", e.name));
       e.quirks.prefer_protocol = q.value("prefer_protocol", false);
       if (q.contains("in_range_polarity_learned_reports"))
         e.quirks.in_range_polarity_learned_reports = q["in_range_polarity_learned_reports"].get<std::vector<int>>();
@@ -151,6 +163,15 @@ std::vector<DeviceEntry> entries_of(const json& doc) {
       opt(q, "pressure_max", e.quirks.pressure_max);
       opt(q, "x_max", e.quirks.x_max);
       opt(q, "y_max", e.quirks.y_max);
+      if (q.contains("pad_encoder_buttons")) {
+        e.quirks.pad_encoder_buttons = q["pad_encoder_buttons"].get<std::vector<int>>();
+        if (e.quirks.pad_encoder_buttons.size() != 2)
+          throw std::runtime_error(fmt::format("device table: {}: pad_encoder_buttons names two buttons", e.name));
+      }
+      if (q.contains("frame_descriptor")) {
+        e.quirks.frame_descriptor = hex_bytes(q["frame_descriptor"], e.name);
+        e.quirks.frame_interface = q.value("frame_interface", -1);
+      }
     }
     out.push_back(std::move(e));
   }

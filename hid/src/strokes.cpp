@@ -147,7 +147,66 @@ void PadTracker::feed(const PadFrame& f, std::int64_t t, std::vector<TabletEvent
   strip(f.strip, f.strip_value);
   strip(f.strip2, f.strip2_value);
   if (f.dial >= 0 && f.dial_steps != 0) out.push_back(PadEvent{device_, t, PadControl::dial, f.dial, f.dial_steps, 0});
+  if (f.dial2 >= 0 && f.dial2_steps != 0)
+    out.push_back(PadEvent{device_, t, PadControl::dial, f.dial2, f.dial2_steps, 0});
+  if (f.has_keys) keys(f, t, out);
   events_ += out.size() - before;
+}
+
+int PadTracker::key_direction(std::uint16_t key) {
+  switch (key) {
+    case 0x2e:  // '=' (zoom in, with Ctrl)
+    case 0x57:  // keypad '+'
+    case 0x30:  // ']' (a larger brush)
+    case 0x52:  // Up
+    case 0x4f:  // Right
+    case 0x4b:  // Page Up
+      return +1;
+    case 0x2d:  // '-'
+    case 0x56:  // keypad '-'
+    case 0x2f:  // '['
+    case 0x51:  // Down
+    case 0x50:  // Left
+    case 0x4e:  // Page Down
+      return -1;
+    default: return 0;
+  }
+}
+
+// Keys pressed are buttons kKeyButtons + usage, pressed and released as the keys are; the
+// modifiers that come with another key are part of its chord, not buttons of their own
+// (a modifier alone is a button). A key of a direction is told at its release: a detent
+// of dial 0 when it was held shorter than kDetentUs, else the button's press (at its own
+// time) and release.
+void PadTracker::keys(const PadFrame& f, std::int64_t t, std::vector<TabletEvent>& out) {
+  const auto* begin = f.keys.data();
+  const auto* end = begin + f.key_count;
+  bool any_key = false;
+  for (const auto* k = begin; k != end; ++k) any_key = any_key || *k < 0xe0;
+  auto counts = [&](std::uint16_t key) { return !(any_key && key >= 0xe0); };  // a chord's modifiers are its own
+  for (auto it = held_.begin(); it != held_.end();) {
+    if (std::find(begin, end, it->key) != end && counts(it->key)) {
+      ++it;
+      continue;
+    }
+    const int button = kKeyButtons + it->key;
+    if (it->told) {
+      out.push_back(PadEvent{device_, t, PadControl::button, button, 0, 1});
+    } else if (t - it->since < kDetentUs) {
+      out.push_back(PadEvent{device_, t, PadControl::dial, 0, key_direction(it->key), 0});
+    } else {
+      out.push_back(PadEvent{device_, it->since, PadControl::button, button, 1, 1});
+      out.push_back(PadEvent{device_, t, PadControl::button, button, 0, 1});
+    }
+    it = held_.erase(it);
+  }
+  for (const auto* k = begin; k != end; ++k) {
+    if (!counts(*k)) continue;
+    if (std::any_of(held_.begin(), held_.end(), [&](const Held& h) { return h.key == *k; })) continue;
+    const bool told = key_direction(*k) == 0;
+    held_.push_back({*k, t, told});
+    if (told) out.push_back(PadEvent{device_, t, PadControl::button, kKeyButtons + *k, 1, 1});
+  }
 }
 
 }  // namespace sketch::hid

@@ -699,7 +699,8 @@ TEST_P(ReplayOfEveryRecording, EqualsItsDecode) {
   for (const auto* s : decodable) {
     const auto a = per_device(got, s->info.id);
     const auto b = per_device(want.events, s->info.id);
-    ASSERT_EQ(a.size(), b.size()) << "device " << s->info.id;
+    ASSERT_EQ(a.size(), b.size()) << "device " << s->info.id << ": replayed " << ::testing::PrintToString(a)
+                                   << ", decoded " << ::testing::PrintToString(b);
     for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "device " << s->info.id << ", event " << k;
     total += a.size();
   }
@@ -707,6 +708,14 @@ TEST_P(ReplayOfEveryRecording, EqualsItsDecode) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, ReplayOfEveryRecording, ::testing::ValuesIn(test::all_recordings()),
+                         [](const auto& info) {
+                           std::string n = info.param.stem().string();
+                           for (char& ch : n)
+                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                           return n;
+                         });
+// The pads' captures too: their pad events, replayed, are what decode gives.
+INSTANTIATE_TEST_SUITE_P(Pad, ReplayOfEveryRecording, ::testing::ValuesIn(test::all_pad_captures()),
                          [](const auto& info) {
                            std::string n = info.param.stem().string();
                            for (char& ch : n)

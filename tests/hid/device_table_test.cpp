@@ -52,6 +52,8 @@ TEST(DeviceTable, EveryEntryIsWellFormed) {
     }
     ASSERT_NE(find_protocol(e.protocol), nullptr) << "protocol " << e.protocol << " has no parser";
     protocols_used.insert(std::string(find_protocol(e.protocol)->name));
+    // "frame" reads the pad interfaces: used if some model's pad is read through it.
+    if (!e.quirks.frame_descriptor.empty() || e.aux_buttons > 0) protocols_used.insert("frame");
     if (!e.vendor_protocol.empty()) {
       EXPECT_NE(find_protocol(e.vendor_protocol), nullptr) << e.vendor_protocol;
       protocols_used.insert(std::string(find_protocol(e.vendor_protocol)->name));

@@ -311,7 +311,7 @@ TEST(EveryModel, DecodesAReportInItsFamilysLayout) {
     std::optional<PenRanges> params;
     if (e.param_string == ParamString::uclogic_v2) params = parse_param_string(e.param_string, v2);
     if (e.param_string == ParamString::uclogic_v1) params = parse_param_string(e.param_string, v1);
-    const PenRanges ranges = resolve_ranges(parser->native_ranges(), &e, params);
+    const PenRanges ranges = resolve_ranges(parser->native_ranges(), &e, params, parser->protocol());
     ASSERT_TRUE(ranges.known()) << "no ranges for a vendor protocol";
     // The parameter strings above say 40000 x 25000 and 8191 levels.
     const Maxima want = expected_maxima(e, Maxima{40000, 25000, 8191});

@@ -88,10 +88,11 @@ TEST(PadDescriptor, GenericParserReadsThePth660Pad) {
   EXPECT_EQ(a.buttons, 0x81u);
   EXPECT_EQ(a.strip_kind, PadControl::ring);
   EXPECT_EQ(a.strip_value, -1);
-  // The centre button (button 8) and a finger on the ring at 70.
+  // The centre button (button 8) and a finger on the ring at 70, which hid-wacom turns on
+  // the Intuos Pro 2: reversed, then 3/16 of its 72 positions on (13): (71 − 70 + 13) = 14.
   PadFrame b = pad(*p, {0x11, 0x00, 0x00, 0x01, 0x80 | 70, 0, 0, 0, 0});
   EXPECT_EQ(b.buttons, 0x100u);
-  EXPECT_EQ(b.strip_value, 70);
+  EXPECT_EQ(b.strip_value, 14);
   EXPECT_EQ(b.strip_max, 71);
   PenFrame f;
   EXPECT_EQ(p->parse(std::vector<std::uint8_t>{0x11, 0x00}, f).kind, ReportKind::malformed);
@@ -100,7 +101,8 @@ TEST(PadDescriptor, GenericParserReadsThePth660Pad) {
 TEST(PadDescriptor, Pth660TraceDecodesToPadEvents) {
   // A hid-recorder trace with the PTH-660's real descriptor and pad reports as its
   // descriptor lays them out: key 3 pressed and released, the finger on the ring at 10,
-  // moved to 12, lifted, the centre button.
+  // moved to 12, lifted, the centre button. The ring as hid-wacom turns the Intuos Pro 2's
+  // (reversed, 13 of 72 on, wrapping): 10 -> 71 - 10 + 13 - 72 = 2, 12 -> 0.
   const auto desc = pth660_descriptor();
   ASSERT_FALSE(desc.empty());
   std::ostringstream trace;
@@ -121,8 +123,8 @@ TEST(PadDescriptor, Pth660TraceDecodesToPadEvents) {
     PadControl control;
     int index, value;
   };
-  const std::vector<Want> want = {{PadControl::button, 2, 1}, {PadControl::button, 2, 0}, {PadControl::ring, 0, 10},
-                                  {PadControl::ring, 0, 12},  {PadControl::ring, 0, -1},  {PadControl::button, 8, 1},
+  const std::vector<Want> want = {{PadControl::button, 2, 1}, {PadControl::button, 2, 0}, {PadControl::ring, 0, 2},
+                                  {PadControl::ring, 0, 0},  {PadControl::ring, 0, -1},  {PadControl::button, 8, 1},
                                   {PadControl::button, 8, 0}};
   ASSERT_EQ(ev.size(), want.size());
   for (std::size_t k = 0; k < ev.size(); ++k) {
@@ -196,7 +198,7 @@ TEST(PadWacom, IntuosV2WithoutDescriptor) {
   auto p = parser_for("wacom-intuos-v2", 0x056a, 0x0357);
   PadFrame a = pad(*p, {0x11, 0x10, 0xff, 0x01, 0x80 | 5, 0, 0, 0, 0});
   EXPECT_EQ(a.buttons, 0x110u);  // key 4 and the centre; the sensors of byte 2 are not presses
-  EXPECT_EQ(a.strip_value, 5);
+  EXPECT_EQ(a.strip_value, 71 - 5 + 13 - 72);  // turned as hid-wacom turns it (reversed, 3/16 on)
   EXPECT_EQ(pad(*p, {0x11, 0, 0, 0, 0x05, 0, 0, 0, 0}).strip_value, -1);
 }
 

@@ -200,13 +200,32 @@ TEST(Ranges, DeviceTableBeatsParameterStringBeatsDescriptor) {
   desc.x_max = 32767, desc.y_max = 32767, desc.pressure_max = 1023, desc.source = "report descriptor";
   PenRanges param;
   param.x_max = 40000, param.y_max = 25000, param.pressure_max = 2047, param.source = "parameter string 100";
-  EXPECT_EQ(resolve_ranges(desc, nullptr, std::nullopt).x_max, 32767);
-  EXPECT_EQ(resolve_ranges(desc, nullptr, param).x_max, 40000);
+  EXPECT_EQ(resolve_ranges(desc, nullptr, std::nullopt, "generic").x_max, 32767);
+  EXPECT_EQ(resolve_ranges(desc, nullptr, param, "generic").x_max, 40000);
   const DeviceEntry* g430 = find_device(0x28bd, 0x0075);  // quirk: pressure really 2047
   ASSERT_NE(g430, nullptr);
-  PenRanges r = resolve_ranges(desc, g430, std::nullopt);
+  PenRanges r = resolve_ranges(desc, g430, std::nullopt, "generic");
   EXPECT_EQ(r.pressure_max, 2047);
   EXPECT_EQ(r.source, "device table");
+}
+
+// A vendor protocol's entry gives the vendor mode's maxima; the firmware-mode report the
+// descriptor describes keeps its own (the Artist Pro 16 Gen2: 68920 x 43078 and 16383
+// levels in vendor mode, 32767 x 32767 in the descriptor), and the entry's size.
+TEST(Ranges, VendorMaximaAreNotTheDescriptorsReport) {
+  const DeviceEntry* pro16 = find_device(0x28bd, 0x095b);
+  ASSERT_NE(pro16, nullptr);
+  ASSERT_TRUE(pro16->x_max && pro16->width_mm);
+  PenRanges desc;
+  desc.x_max = 32767, desc.y_max = 32767, desc.pressure_max = 16383, desc.source = "report descriptor";
+  const PenRanges firmware = resolve_ranges(desc, pro16, std::nullopt, "generic");
+  EXPECT_EQ(firmware.x_max, 32767);
+  EXPECT_EQ(firmware.y_max, 32767);
+  EXPECT_EQ(firmware.source, "report descriptor");
+  EXPECT_EQ(firmware.width_mm, *pro16->width_mm);
+  const PenRanges vendor = resolve_ranges(desc, pro16, std::nullopt, pro16->protocol);
+  EXPECT_EQ(vendor.x_max, *pro16->x_max);
+  EXPECT_EQ(vendor.y_max, *pro16->y_max);
 }
 
 // ---- strokes

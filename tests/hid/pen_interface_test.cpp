@@ -55,7 +55,11 @@ TEST(PenInterface, PadKeysAndMiceAreNot) {
   const DeviceEntry e = huion_v2();
   const auto v = pen_interface(with_descriptor(kKeyboard, 1), &e);
   EXPECT_FALSE(v.pen);
-  EXPECT_EQ(v.why, "declares none of the huion-v2 layout's reports (8) and no pen report");
+  EXPECT_EQ(v.why,
+            "declares none of the huion-v2 layout's reports (8) and no pen report; its pad's keys, buttons or wheel "
+            "as the firmware emulates them: read as the pad");
+  // A keyboard interface of a tablet is its pad (the firmware's emulation of its buttons).
+  EXPECT_TRUE(v.pad);
   EXPECT_FALSE(pen_interface(with_descriptor(kKeyboard, 1), nullptr).pen);
 }
 

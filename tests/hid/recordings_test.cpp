@@ -516,9 +516,17 @@ TEST(Recordings, GenericDecodeAgreesWithHidToolsComments) {
       if (want.count("X")) { EXPECT_EQ(f.x, want["X"]) << where; }
       if (want.count("Y")) { EXPECT_EQ(f.y, want["Y"]) << where; }
       if (want.count("Tip Pressure")) { EXPECT_EQ(f.pressure, want["Tip Pressure"]) << where; }
-      if (want.count("Tip Switch")) { EXPECT_EQ(f.tip, want["Tip Switch"] != 0) << where; }
+      // Contact as hid-input reads it: Tip Switch, or Eraser (the eraser end touching) —
+      // but not an Eraser bit with zero pressure (a second barrel button, see generic.cpp);
+      // proximity: any of In Range, Tip Switch, Invert and Eraser.
+      auto set = [&](const char* name) { return want.count(name) && want.at(name) != 0; };
+      const bool eraser_touch = set("Eraser") && (!want.count("Tip Pressure") || want.at("Tip Pressure") > 0) &&
+                                !(entry && entry->quirks.eraser_is_button2);
+      if (want.count("Tip Switch")) { EXPECT_EQ(f.tip, set("Tip Switch") || eraser_touch) << where; }
       if (want.count("Button")) { EXPECT_EQ(f.tip, want["Button"] != 0) << where; }
-      if (want.count("In Range")) {
+      if (want.count("In Range") && (set("Tip Switch") || set("Invert") || set("Eraser"))) {
+        EXPECT_TRUE(f.in_range) << where;
+      } else if (want.count("In Range")) {
         const bool report7 = dev.data(dev.events[k])[0] == 7;
         settled = settled || f.tip;
         if (learned_in_range && report7 && proprietary) {

@@ -94,6 +94,18 @@ inline std::vector<std::filesystem::path> all_recordings() {
   return out;
 }
 
+// Every capture of a pad's controls in the shared corpus (traces/pad: buttons pressed one
+// by one, dials turned both ways), in name order.
+inline std::vector<std::filesystem::path> all_pad_captures() {
+  std::vector<std::filesystem::path> out;
+  const auto dir = shared_traces() / "pad";
+  if (std::filesystem::is_directory(dir))
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".txt") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 // What a recording needs besides itself: the two captures without descriptor or ids
 // (their names say which tablet they are) get the protocol and ids a user would give with
 // --protocol and --device. Empty for every other recording.

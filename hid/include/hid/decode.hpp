@@ -25,6 +25,10 @@ struct DecodeOptions {
   std::optional<std::uint16_t> product_id;
   bool use_libwacom = true;
   std::optional<PenSettings> settings;  // the user's settings for every device (default: PenSettings{})
+  // An interface with no pen but pad controls (keys, buttons, a wheel) is decoded as the
+  // pad when its tablet is in the device table — and, with this, whatever its ids (a
+  // trace is of a tablet: decode reads every interface it recorded).
+  bool pads_of_unknown_tablets = true;
 };
 
 // Whether one interface (one hidraw node) of a device carries the pen, decided before any
@@ -32,6 +36,9 @@ struct DecodeOptions {
 // mode), and only the pen's is opened. `entry` is the table entry the device matched.
 struct InterfaceVerdict {
   bool pen = false;
+  // Not the pen, but the pad of a tablet in the table: its keys, buttons or wheel as the
+  // firmware emulates them (a keyboard or button interface). Opened for its pad events.
+  bool pad = false;
   std::string why;  // "declares digitizer pen report 7", "declares no pen report (...)"
   // Set when the node is the pen but a kernel without the vendor's driver will not hand
   // its reports on: the descriptor declares none of the report IDs the table's layout
@@ -51,8 +58,17 @@ class DeviceDecoder {
   ReportResult feed(std::span<const std::uint8_t> report, std::int64_t t_us, std::vector<TabletEvent>& out) {
     PenFrame frame;
     ReportResult r = parser_->parse(report, frame);
-    if (r.kind == ReportKind::pen) segmenter_->feed(frame, t_us, out);
-    else if (r.kind == ReportKind::pad) pad_.feed(parser_->pad_frame(), segmenter_->monotonic(t_us), out);
+    if (r.kind == ReportKind::pen) {
+      segmenter_->feed(frame, t_us, out);
+    } else if (r.kind == ReportKind::pad) {
+      pad_.feed(parser_->pad_frame(), segmenter_->monotonic(t_us), out);
+    } else if (frame_ && r.kind == ReportKind::other) {
+      // Not the pen's: the pad's emulated controls, on the same interface (XP-Pen's
+      // keyboard report beside its pen report).
+      const ReportResult f = frame_->parse(report, frame);
+      if (f.kind == ReportKind::pad) pad_.feed(frame_->pad_frame(), segmenter_->monotonic(t_us), out);
+      if (f.kind != ReportKind::other) return f;
+    }
     return r;
   }
   void finish(std::int64_t t_us, StrokeEndReason why, std::vector<TabletEvent>& out) {
@@ -77,6 +93,7 @@ class DeviceDecoder {
 
  private:
   std::unique_ptr<PenParser> parser_;
+  std::unique_ptr<PenParser> frame_;  // the pad's emulated controls beside the pen (or none)
   std::unique_ptr<StrokeSegmenter> segmenter_;
   PadTracker pad_{0};
   DeviceInfo info_;

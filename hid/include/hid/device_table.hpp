@@ -45,11 +45,36 @@ struct Quirks {
   bool secondary_tip_is_button2 = false;  // Huion Kamvas (Pro) firmware mode
   bool invert_is_button3 = false;         // Kamvas 13 Gen 3 firmware mode: third switch
   bool tilt_y_inverted = false;
+  // Kamvas Pro 19 firmware mode: Invert is the third button, except in the first report
+  // after the pen came into range, where Invert or Eraser starts eraser mode (the eraser
+  // end), which lasts until the pen leaves (the kernel's HID-BPF program for it).
+  bool invert_at_entry_is_eraser = false;
+  // XP-Pen Artist 24: the firmware adds reports around the second button — an out of range
+  // while the tip is down, and one where tip and Eraser change together — that are not
+  // the pen's (dropped, as the kernel's HID-BPF program drops them).
+  bool drop_false_releases = false;
+  // The coil's height above the tip: a tilted pen reports its position moved by
+  // h·sin(tilt) (XP-Pen Artist Pro 16 Gen2, 0.0557 in); 0: not corrected.
+  double coil_height_mm = 0;
+  // A Wacom touch ring as hid-wacom turns it (wacom_wac_pad_event): counted the other way
+  // first where the tablet's firmware counts anticlockwise (`ring_reversed`), then its
+  // zero moved by ring_origin[0]/ring_origin[1] of a turn, wrapping — so that positions
+  // increase clockwise from the ring's left. 1/4, not reversed, for every other tablet
+  // with a HID TouchRing.
+  bool ring_reversed = false;
+  int ring_origin[2] = {1, 4};
   // Decode by the family's layout even when the descriptor describes a pen report (it
   // lies: KYE's maxima stop at 32767 while the tablet sends more).
   bool prefer_protocol = false;
   std::vector<ReportScale> report_scale;
   std::optional<std::int64_t> pressure_max, x_max, y_max;  // the truth when firmware lies
+  // Two pad buttons (0-based) that are a roller's quadrature, not buttons (UGTizer).
+  std::vector<int> pad_encoder_buttons;
+  // The pad's own interface when its firmware gives no descriptor for it (or a wrong
+  // one): the descriptor to read it by — what the kernel's vendor driver substitutes
+  // (hid-uclogic's fixed descriptors). `frame_interface`: the USB interface it is for.
+  std::vector<std::uint8_t> frame_descriptor;
+  int frame_interface = -1;
 };
 
 struct DeviceEntry {

@@ -2,6 +2,7 @@
 // found by name in one registry, chosen from the device table.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -49,7 +50,19 @@ struct PadFrame {
   std::int32_t strip2_value = -1;
   int dial = -1;                  // which dial turned (-1: none)
   std::int32_t dial_steps = 0;    // detents, + clockwise
+  int dial2 = -1;                 // a second dial that turned in the same report
+  std::int32_t dial2_steps = 0;
+  // Controls the firmware sends as keys (its keyboard interface, or a key bitmap): the
+  // HID keyboard usages (page 0x07: 0x04 'a' … 0xE7 right GUI, modifiers included) held
+  // down in this report. Each key is a pad button numbered kKeyButtons + its usage, the
+  // same whatever other keys the tablet has, so a binding stays put.
+  bool has_keys = false;
+  std::uint8_t key_count = 0;
+  std::array<std::uint16_t, 16> keys{};
 };
+
+// The first pad-button number of controls sent as keys (PadFrame::keys).
+constexpr int kKeyButtons = 256;
 
 enum class ReportKind {
   pen,       // a pen frame was produced
@@ -105,6 +118,12 @@ const Protocol* find_protocol(std::string_view name);
 // "generic, wacom-bpt, ..." for messages and --help.
 std::string protocol_list();
 
+// The pad's emulated controls on an interface (frame.cpp): from its descriptor, or from
+// the table's replacement for the pad's interface (Quirks::frame_descriptor) when it has
+// none of its own. nullptr when neither describes keys, buttons or a wheel.
+std::unique_ptr<PenParser> make_frame_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
+                                             bool has_descriptor, int interface);
+
 // Chooses and builds the parser for a device: a descriptor with a digitizer pen report
 // gets the generic parser (with the entry's quirks); an opaque one gets the protocol of
 // the device-table entry. Returns nullptr with `why` filled when nothing fits.
@@ -113,7 +132,8 @@ std::unique_ptr<PenParser> make_pen_parser(const DeviceEntry* entry, std::span<c
 
 // Ranges in order of trust: the device table's quirks (measured firmware lies), the
 // tablet's own parameter string, the table's nominal ranges, what the descriptor declares.
-PenRanges resolve_ranges(const PenRanges& native, const DeviceEntry* entry, const std::optional<PenRanges>& param_string);
+PenRanges resolve_ranges(const PenRanges& native, const DeviceEntry* entry, const std::optional<PenRanges>& param_string,
+                         std::string_view parser_protocol);
 
 // The ranges a UC-Logic/Huion parameter string gives (hid-uclogic-params.c): the v1
 // layout of string 100 (le16 X, Y, pressure, resolution at 2, 4, 8, 10) or the v2

@@ -77,10 +77,25 @@ class PadTracker {
   void feed(const PadFrame& frame, std::int64_t t_us, std::vector<TabletEvent>& out);
   std::size_t events() const { return events_; }
 
+  // A dial the firmware sends as keys (XP-Pen's Ctrl+'−' / Ctrl+'='): a key of a
+  // direction ('=', '+', ']', an arrow, Page Up/Down, '−', '[') released within this long
+  // of its press was a detent, not a finger on a button — no one holds a button 30 ms.
+  static constexpr std::int64_t kDetentUs = 30'000;
+  // +1 or −1 for the keys a dial is sent as, else 0.
+  static int key_direction(std::uint16_t key);
+
  private:
+  void keys(const PadFrame& f, std::int64_t t, std::vector<TabletEvent>& out);
+
   int device_;
   std::uint32_t buttons_ = 0;
   std::vector<std::int32_t> strips_;  // last position per strip (−1: untouched)
+  struct Held {
+    std::uint16_t key;
+    std::int64_t since;
+    bool told;  // its press went out (a key of no direction, or one held past a detent)
+  };
+  std::vector<Held> held_;
   std::size_t events_ = 0;
 };
 

@@ -47,6 +47,10 @@ class VendorParser : public PenParser {
   Quirks quirks_;
 };
 
+// A Wacom touch ring's logical value `v` of [lmin, lmax] as hid-wacom reports it
+// (Quirks::ring_reversed, ring_origin), as a position of [0, lmax - lmin].
+std::int32_t wacom_ring_position(std::int64_t v, std::int64_t lmin, std::int64_t lmax, const Quirks& q);
+
 // "Once seen" in-range bits: firmware that has the bit sets it on every report in range;
 // firmware without one never sets it (then every report is in range).
 class BitOnceSeen {
@@ -67,6 +71,9 @@ std::unique_ptr<PenParser> make(const Protocol& p, const PenRanges& r, const Qui
 
 // generic.cpp: the descriptor-driven parser; nullptr when the descriptor has no pen report.
 std::unique_ptr<PenParser> make_generic(ReportDescriptor descriptor, const DeviceEntry* entry);
+// frame.cpp: the pad's emulated controls (keys, buttons, a wheel) read by the descriptor;
+// nullptr when it has none. Its parse() only ever gives pad frames.
+std::unique_ptr<PenParser> make_frame(ReportDescriptor descriptor, const DeviceEntry* entry);
 
 // Each family's parsers (registry.cpp names them).
 using Factory = std::unique_ptr<PenParser> (*)(const Protocol&, const PenRanges&, const Quirks&);

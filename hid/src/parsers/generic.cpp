@@ -154,30 +154,47 @@ class GenericParser final : public PenParser {
     fr.x = v[kX] - p.x->logical_min;
     fr.y = v[kY] - p.y->logical_min;
     fr.pressure = p.pressure ? std::max<std::int64_t>(0, v[kPressure]) : 0;
+    bool range_bit = true;  // mouse-mode pens report only while in proximity
     if (p.in_range) {
-      const bool range_bit = v[kInRange] != 0;
+      range_bit = v[kInRange] != 0;
       if (unsettled_[k] && p.tip && v[kTip] != 0) inverted_[k] = !range_bit, unsettled_[k] = false;
-      fr.in_range = range_bit != static_cast<bool>(inverted_[k]);
+      range_bit = range_bit != static_cast<bool>(inverted_[k]);
     } else if (p.sense) {
-      fr.in_range = v[kSense] != 0;
-    } else {
-      fr.in_range = true;  // mouse-mode pens report only while in proximity
+      range_bit = v[kSense] != 0;
     }
-    if (p.tip) {
-      fr.tip = v[kTip] != 0;
-    } else if (p.button1) {
-      fr.tip = v[kButton1] != 0;
-    } else {
-      fr.has_tip_bit = false;
-    }
+    bool tip = p.tip ? v[kTip] != 0 : p.button1 ? v[kButton1] != 0 : false;
+    fr.has_tip_bit = p.tip || p.button1;
+    bool eraser = v[kEraser] != 0, invert = v[kInvert] != 0;
+    if (quirks_.drop_false_releases && false_release(tip, v[kBarrel] != 0, eraser, range_bit))
+      return other("a report the firmware adds around the second button (dropped)");
     fr.barrel = v[kBarrel] != 0 || (!p.tip && v[kButton2] != 0);
     fr.barrel2 = v[kSecondaryBarrel] != 0 || (!p.tip && v[kButton3] != 0);
-    bool eraser = v[kEraser] != 0, invert = v[kInvert] != 0;
     const bool secondary_tip = v[kSecondaryTip] != 0;
     if (quirks_.eraser_is_button2) fr.barrel2 = fr.barrel2 || eraser, eraser = false;
     if (quirks_.secondary_tip_is_button2) fr.barrel2 = fr.barrel2 || secondary_tip;
+    if (quirks_.invert_at_entry_is_eraser) {
+      if (!range_bit) {
+        entered_ = true, eraser_mode_ = false;
+      } else {
+        if (entered_ && (invert || eraser)) eraser_mode_ = true;
+        if (!eraser_mode_) fr.barrel3 = invert, invert = false, entered_ = false;
+      }
+    }
     if (quirks_.invert_is_button3) fr.barrel3 = invert, invert = false;
+    // As hid-input reads a pen (the HID digitizer tables): Invert is the eraser end in
+    // range, Eraser the eraser end touching (with or without Tip Switch), and any of
+    // In Range, Tip Switch, Invert and Eraser keeps the tool in proximity — a report with
+    // the tip down is in range whatever In Range says (GXTP's controller clears it).
+    // Where we differ from hid-input: Eraser with no pressure at all is not contact —
+    // Huion's and XP-Pen's firmware modes send their pens' second button as Eraser while
+    // hovering, and no eraser end touches with zero pressure.
     fr.eraser = eraser || invert;
+    fr.tip = tip || (eraser && (!p.pressure || fr.pressure > 0));
+    fr.in_range = range_bit || tip || eraser || invert;
+    if (quirks_.coil_height_mm > 0) {
+      correct_coil(fr.x, *p.x, pr.tilt[0].degrees(v[kXTilt]), p.x_tilt != nullptr);
+      correct_coil(fr.y, *p.y, pr.tilt[1].degrees(v[kYTilt]), p.y_tilt != nullptr);
+    }
     fr.tilt_x_deg = p.x_tilt ? pr.tilt[0].degrees(v[kXTilt]) : 0;
     fr.tilt_y_deg = (p.y_tilt ? pr.tilt[1].degrees(v[kYTilt]) : 0) * (quirks_.tilt_y_inverted ? -1 : 1);
     fr.serial = static_cast<std::uint64_t>(v[kSerial] & 0xffffffff) | (static_cast<std::uint64_t>(v[kSerialHi] & 0xffffffff) << 32);
@@ -188,6 +205,30 @@ class GenericParser final : public PenParser {
     }
     out = fr;
     return kPen;
+  }
+
+  // XP-Pen Artist 24 (drop_false_releases): true for a report that is not the pen's. An
+  // out of range while the tip was down is the firmware's around the second button, and
+  // so is a report where the tip and Eraser (the second button) change together.
+  bool false_release(bool tip, bool barrel, bool eraser, bool in_range) {
+    const unsigned state = (tip ? 1u : 0u) | (barrel ? 2u : 0u) | (eraser ? 4u : 0u) | (in_range ? 8u : 0u);
+    if (state == prev_state_) return false;
+    if (!in_range) return (prev_state_ & 1u) != 0;
+    const unsigned changed = state ^ prev_state_;
+    prev_state_ = state;
+    return (changed & 5u) == 5u;
+  }
+
+  // The coil above the tip (coil_height_mm): a pen tilted by t reports its position moved
+  // by h·sin t along the axis, h in the axis's logical units; the offset is rounded as
+  // the kernel's tables are, and the position stays within the axis.
+  void correct_coil(std::int64_t& pos, const Field& axis, double tilt_deg, bool has_tilt) const {
+    const double extent = axis.physical_extent_mm().value_or(0);
+    if (!has_tilt || !(extent > 0) || tilt_deg == 0) return;
+    const double span = static_cast<double>(axis.logical_max - axis.logical_min);
+    const double h = quirks_.coil_height_mm / extent * span;
+    const auto offset = static_cast<std::int64_t>(std::nearbyint(h * std::sin(tilt_deg * M_PI / 180)));
+    pos = std::clamp<std::int64_t>(pos - offset, 0, axis.logical_max - axis.logical_min);
   }
 
   // A pad report: its buttons as a bitmap, its ring's position (−1 while no finger is on
@@ -210,11 +251,16 @@ class GenericParser final : public PenParser {
     if (!whole) return malformed("pad report shorter than its descriptor says");
     pad_.has_buttons = !pad.buttons.empty();
     if (ring) {
-      const std::int64_t v = *ring - pad.ring->logical_min;
+      const Field& f = *pad.ring;
       const bool on = status ? *status != 0 : true;
       pad_.strip = 0, pad_.strip_kind = PadControl::ring;
-      pad_.strip_max = static_cast<std::int32_t>(pad.ring->logical_max - pad.ring->logical_min);
-      pad_.strip_value = on && v >= 0 && v <= pad_.strip_max ? static_cast<std::int32_t>(v) : -1;
+      pad_.strip_max = static_cast<std::int32_t>(f.logical_max - f.logical_min);
+      const bool valid = on && *ring >= f.logical_min && *ring <= f.logical_max;
+      // Wacom's TouchRing is turned as hid-wacom turns it; a Dial among the function
+      // keys is reported as it is, as hid-input does.
+      pad_.strip_value = !valid                ? -1
+                         : f.usage == 0xff0d0138 ? wacom_ring_position(*ring, f.logical_min, f.logical_max, quirks_)
+                                                 : static_cast<std::int32_t>(*ring - f.logical_min);
     } else if (strip) {
       const std::int64_t v = *strip;
       pad_.strip = 0, pad_.strip_kind = PadControl::strip;
@@ -231,6 +277,8 @@ class GenericParser final : public PenParser {
   std::vector<PenReport> reports_;  // pens_[k] compiled
   std::vector<std::uint8_t> inverted_, unsettled_;
   std::size_t data_offset_ = 0;
+  unsigned prev_state_ = 0;                          // drop_false_releases
+  bool entered_ = true, eraser_mode_ = false;        // invert_at_entry_is_eraser
 };
 
 }  // namespace

@@ -23,6 +23,8 @@ const std::vector<Protocol>& protocols() {
   static const std::vector<Protocol> all = {
       {"generic", "HID digitizer", "descriptor-driven digitizer (HID Usage Tables ch. 16), with the table's quirks", {},
        0, "", nullptr},
+      {"frame", "pad", "the pad's controls as the firmware emulates them: keys, buttons and a wheel, by the descriptor",
+       {}, 0, "", nullptr},
       // Wacom (linuxwacom/input-wacom wacom_wac.c)
       vendor("wacom-bpt", "Wacom", "Bamboo / One by Wacom / Intuos CTL-4xx pen report 2 (wacom_bpt_pen)", {0x02}, 9,
              "bpt pen report", wacom_bpt),
@@ -148,6 +150,17 @@ ReportResult VendorParser::done(std::span<const std::uint8_t> d, const PenFrame&
 
 }  // namespace parsers
 
+std::unique_ptr<PenParser> make_frame_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
+                                             bool has_descriptor, int interface) {
+  if (has_descriptor)
+    if (auto desc = parse_descriptor(descriptor))
+      if (auto p = parsers::make_frame(std::move(*desc), entry)) return p;
+  if (!entry || entry->quirks.frame_descriptor.empty()) return nullptr;
+  if (entry->quirks.frame_interface >= 0 && interface >= 0 && interface != entry->quirks.frame_interface) return nullptr;
+  auto desc = parse_descriptor(entry->quirks.frame_descriptor);
+  return desc ? parsers::make_frame(std::move(*desc), entry) : nullptr;
+}
+
 std::unique_ptr<PenParser> make_pen_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
                                            bool has_descriptor, const std::string& forced, std::string& why) {
   std::unique_ptr<PenParser> generic;
@@ -185,11 +198,21 @@ std::unique_ptr<PenParser> make_pen_parser(const DeviceEntry* entry, std::span<c
   return nullptr;
 }
 
-PenRanges resolve_ranges(const PenRanges& native, const DeviceEntry* entry, const std::optional<PenRanges>& param_string) {
+PenRanges resolve_ranges(const PenRanges& native, const DeviceEntry* entry, const std::optional<PenRanges>& param_string,
+                         std::string_view parser_protocol) {
   // The table's nominal ranges over what the descriptor declares, the tablet's own
   // parameter string over both (it is what this very device says), and the table's
-  // quirks — measured firmware lies — over everything.
-  PenRanges r = parsers::nominal_ranges(entry, native);
+  // quirks — measured firmware lies — over everything. An entry of a vendor protocol
+  // gives the vendor mode's maxima (the Artist Pro 16 Gen2's 68920 x 43078): a tablet
+  // read by its descriptor in firmware mode keeps the descriptor's (32767), and only the
+  // entry's size in millimetres.
+  const bool vendor_maxima = entry && parser_protocol == "generic" && entry->protocol != "generic";
+  PenRanges r = native;
+  if (vendor_maxima) {
+    if (entry->width_mm && entry->height_mm) r.width_mm = entry->width_mm, r.height_mm = entry->height_mm;
+  } else {
+    r = parsers::nominal_ranges(entry, native);
+  }
   if (param_string) {
     r.x_min = r.y_min = 0;
     r.x_max = param_string->x_max, r.y_max = param_string->y_max;

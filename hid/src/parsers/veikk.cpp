@@ -19,8 +19,12 @@ class VeikkParser final : public VendorParser {
  public:
   using VendorParser::VendorParser;
   ReportResult parse(std::span<const std::uint8_t> d, PenFrame& out) override {
-    if (auto r = check(d); r.kind != ReportKind::pen) return r;
-    if (d[1] != 0x41) return other("pad or touchpad report");
+    if (auto r = check(d); r.kind != ReportKind::pen) {
+      // The pad's sub-reports are shorter than the pen's.
+      if (!(r.kind == ReportKind::malformed && d.size() >= 5 && (d[1] == 0x42 || d[1] == 0x43))) return r;
+    }
+    if (d[1] == 0x42 || d[1] == 0x43) return pad(d);
+    if (d[1] != 0x41) return other("not a pen, pad or touchpad report");
     const std::uint8_t s = d[2];
     PenFrame f;
     f.in_range = (s & 0x20) && s != 0xc0;
@@ -41,6 +45,31 @@ class VeikkParser final : public VendorParser {
     }
     return done(d, f, out);
   }
+
+ private:
+  // OpenTabletDriver's VeikkAuxReport and VeikkGestureTouchpadReport: 0x42, the express
+  // keys — byte 3 bit 0 down, byte 4 which (a bitmap); 0x43, a swipe on the touchpad —
+  // byte 2 bit 0 while it lasts, byte 3 bit 0 up, 1 down, 2 left, 3 right: a step of dial
+  // 0 (up +1) or dial 1 (right +1), once, where it begins.
+  ReportResult pad(std::span<const std::uint8_t> d) {
+    pad_ = {};
+    if (d[1] == 0x42) {
+      pad_.has_buttons = true;
+      pad_.buttons = (d[3] & 0x01) ? d[4] : 0;
+      return {ReportKind::pad, ""};
+    }
+    const bool on = d[2] & 0x01;
+    if (on && !swiping_) {
+      const std::uint8_t w = d[3];
+      if (w & 0x01) pad_.dial = 0, pad_.dial_steps = +1;
+      else if (w & 0x02) pad_.dial = 0, pad_.dial_steps = -1;
+      else if (w & 0x08) pad_.dial = 1, pad_.dial_steps = +1;
+      else if (w & 0x04) pad_.dial = 1, pad_.dial_steps = -1;
+    }
+    swiping_ = on;
+    return {ReportKind::pad, ""};
+  }
+  bool swiping_ = false;
 };
 
 }  // namespace

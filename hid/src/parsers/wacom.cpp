@@ -9,10 +9,13 @@ namespace sketch::hid::parsers {
 namespace {
 
 // A Wacom touch ring's byte (wacom_intuos_pad; the PTH-660's TouchRing and its status):
-// bit 7 a finger on it, bits 0-6 its position of 72.
-void wacom_ring(PadFrame& pad, std::uint8_t v) {
+// bit 7 a finger on it, bits 0-6 its position of 72. Intuos4/5 report it as it is (the
+// kernel's wacom_intuos_pad does); the PTH-x60's report is its HID descriptor's, which
+// hid-wacom turns (`turn`, with the entry's quirks).
+void wacom_ring(PadFrame& pad, std::uint8_t v, const Quirks* turn = nullptr) {
   pad.strip = 0, pad.strip_kind = PadControl::ring, pad.strip_max = 71;
-  pad.strip_value = (v & 0x80) ? std::min(v & 0x7f, 71) : -1;
+  const int pos = std::min(v & 0x7f, 71);
+  pad.strip_value = !(v & 0x80) ? -1 : turn ? wacom_ring_position(pos, 0, 71, *turn) : pos;
 }
 
 // Bamboo / One by Wacom / Intuos CTL-4xx pen, report 2 (wacom_bpt_pen; OpenTabletDriver
@@ -225,7 +228,7 @@ class WacomIntuosV2Parser final : public VendorParser {
     if (d.size() < 5) return malformed("pad report shorter than 5 bytes");
     pad_.has_buttons = true;
     pad_.buttons = d[1] | (std::uint32_t(d[3] & 0x01) << 8);
-    wacom_ring(pad_, d[4]);
+    wacom_ring(pad_, d[4], &quirks_);
     return {ReportKind::pad, ""};
   }
 };
@@ -314,6 +317,15 @@ class WacomBambooPadParser final : public VendorParser {
 };
 
 }  // namespace
+
+std::int32_t wacom_ring_position(std::int64_t v, std::int64_t lmin, std::int64_t lmax, const Quirks& q) {
+  const std::int64_t range = lmax - lmin + 1;
+  if (q.ring_reversed) v = lmax - v;
+  v += q.ring_origin[0] * range / q.ring_origin[1];  // integer division, as the kernel's
+  if (v > lmax) v -= range;
+  else if (v < lmin) v += range;
+  return static_cast<std::int32_t>(v - lmin);
+}
 
 const Factory wacom_bpt = make<WacomBptParser>, wacom_intuos = make<WacomIntuosParser>,
               wacom_intuos_v2 = make<WacomIntuosV2Parser>, wacom_intuos_v3 = make<WacomIntuosV3Parser>,
