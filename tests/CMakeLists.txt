@@ -46,6 +46,9 @@ sketch_test(hid_tests
   hid/descriptor_test.cpp
   hid/parser_test.cpp
   hid/pad_test.cpp
+  hid/frame_test.cpp
+  hid/kernel_tablet_test.cpp
+  hid/kernel_wacom_test.cpp
   hid/settings_test.cpp
   hid/usb_id_test.cpp
   hid/pen_interface_test.cpp
