@@ -80,6 +80,8 @@ class App {
     init_imgui();
     install_callbacks();
     pen_input_.set_screen_mapping([this](const std::string& name, double x, double y) { return on_monitor(name, x, y); });
+    pen_input_.set_bindings_lookup([dir = o.settings_dir.empty() ? default_settings_dir() : o.settings_dir](
+                                       const DeviceInfo& d) { return load_bindings(dir, d.vendor_id, d.product_id); });
     if (!o.open.empty()) open_file(o.open);
     if (!o.replay.empty()) start_replay(o.replay);
     if (!o.attract.empty()) attract_ = read_session_file(o.attract);
@@ -383,6 +385,8 @@ class App {
         case PadAction::new_drawing: new_drawing(); break;
         case PadAction::brush_larger: set_brush(brush_ < kBrushMedium ? kBrushMedium : kBrushLarge); break;
         case PadAction::brush_smaller: set_brush(brush_ > kBrushMedium ? kBrushMedium : kBrushSmall); break;
+        case PadAction::zoom_in: camera_.zoom(1.15), camera_moved_ = true; break;
+        case PadAction::zoom_out: camera_.zoom(1 / 1.15), camera_moved_ = true; break;
         case PadAction::toggle_phase:
         case PadAction::none: break;
       }
@@ -734,6 +738,13 @@ class App {
           if (!d.monitor.empty())
             ImGui::TextDisabled(on_monitor(d.monitor, 0.5, 0.5) ? "  pen display on %s" : "  mapped to %s, which is not connected: onto the canvas",
                                 d.monitor.c_str());
+          // The pad's bindings (defaults, or the tablet's settings file's "pad").
+          if ((pen_input_.pad_seen() || d.pad_buttons || d.pad_wheels || d.pad_strips) &&
+              ImGui::TreeNodeEx(fmt::format("pad bindings##{}", id).c_str(), ImGuiTreeNodeFlags_DefaultOpen)) {
+            ImGui::TextDisabled("%s", pen_input_.bindings_source(id).c_str());
+            for (const std::string& line : pen_input_.bindings(id).describe()) ImGui::BulletText("%s", line.c_str());
+            ImGui::TreePop();
+          }
         }
         const auto& pen = pen_input_.pen();
         ImGui::Text("%s%s", pen.in_proximity ? "pen near" : "pen away", pen.tip ? ", touching" : "");
@@ -745,14 +756,6 @@ class App {
         if (pen.tool_serial || pen.tool_type)
           ImGui::TextDisabled("pen 0x%x, serial %llx", pen.tool_type, static_cast<unsigned long long>(pen.tool_serial));
         ImGui::TextDisabled("barrel button: outline ⇄ shade");
-        if (pen_input_.pad_seen()) {
-          ImGui::TextUnformatted("Pad");
-          for (int k = 0; k < kBoundPadButtons; ++k) {
-            const PadAction a = pad_action(PadEvent{0, 0, PadControl::button, k, 1, 1});
-            ImGui::BulletText("button %d: %s", k + 1, describe(a));
-          }
-          ImGui::BulletText("dial, ring: brush size");
-        }
       }
     }
     ImGui::End();

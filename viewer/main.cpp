@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   app.add_option("--layout", o.layout, "Render: model, or both (sketch beside the model)")->capture_default_str();
   sketch::cli::add_model_options(app, o.model);
   app.add_option("--save-dir", o.save_dir, "Where SAVE and EXPORT write")->capture_default_str();
+  app.add_option("--settings-dir", o.settings_dir,
+                 "The tablets' settings files, whose \"pad\" entries rebind the pad's controls (default: sketchd's, ~/.config/sketchd)");
   app.add_option("--sheet", o.sheet, "Render these sessions or Quick, Draw! .ndjson files as a contact sheet (--screenshot, --size per tile)");
   app.add_option("--columns", o.sheet_columns, "Contact sheet: tiles per row")->capture_default_str();
   app.add_option("--ui-map", o.ui_map, "Tests: keep this JSON file of the widgets' screen rectangles up to date");

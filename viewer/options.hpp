@@ -12,6 +12,7 @@ namespace sketch::viewer {
 struct Options {
   std::string open, replay, attract, socket, render, screenshot, size = "1280x720", view = "iso", material = "clay";
   std::string save_dir = ".", layout = "model";
+  std::string settings_dir;  // the tablets' settings files (the pad's bindings); empty: sketchd's default folder
   double speed = 1, idle_reset = 90;
   int soak = 0, sheet_columns = 10;
   int kiosk_soak = 0;  // tests: the kiosk's life in the real window, this many visitors

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <map>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -44,6 +46,70 @@ std::array<double, N> numbers(const std::string& text, const std::string& key, c
 }
 
 }  // namespace
+
+namespace {
+
+// HID keyboard usages (HUT 1.4, ch. 10) by name: a-z 0x04-0x1d, 1-9 0x1e-0x26, 0 0x27,
+// F1-F12 0x3a-0x45, F13-F24 0x68-0x73, and a few that pads' key maps use.
+const std::map<std::string, int, std::less<>>& key_names() {
+  static const auto names = [] {
+    std::map<std::string, int, std::less<>> m;
+    for (int k = 0; k < 26; ++k) m[std::string(1, char('a' + k))] = 0x04 + k;
+    for (int k = 1; k <= 9; ++k) m[std::to_string(k)] = 0x1d + k;
+    m["0"] = 0x27;
+    for (int k = 1; k <= 12; ++k) m[fmt::format("F{}", k)] = 0x39 + k;
+    for (int k = 13; k <= 24; ++k) m[fmt::format("F{}", k)] = 0x68 + (k - 13);
+    for (const auto& [n, u] : std::initializer_list<std::pair<const char*, int>>{
+             {"enter", 0x28}, {"escape", 0x29}, {"backspace", 0x2a}, {"tab", 0x2b}, {"space", 0x2c}, {"-", 0x2d},
+             {"=", 0x2e}, {"[", 0x2f}, {"]", 0x30}, {"delete", 0x4c}, {"right", 0x4f}, {"left", 0x50},
+             {"down", 0x51}, {"up", 0x52}, {"keypad -", 0x56}, {"keypad +", 0x57}, {"page up", 0x4b},
+             {"page down", 0x4e}, {"ctrl", 0xe0}, {"shift", 0xe1}, {"alt", 0xe2}, {"super", 0xe3}})
+      m[n] = u;
+    return m;
+  }();
+  return names;
+}
+
+}  // namespace
+
+std::optional<PadControlName> pad_control(std::string_view name) {
+  const auto space = name.find(' ');
+  if (space == std::string_view::npos) return std::nullopt;
+  const std::string_view kind = name.substr(0, space), rest = name.substr(space + 1);
+  if (kind == "key") {
+    if (auto it = key_names().find(rest); it != key_names().end()) return PadControlName{PadControlName::button, 256 + it->second};
+    if (rest.size() > 2 && rest.size() <= 6 && rest.substr(0, 2) == "0x") {
+      int u = 0;
+      for (char c : rest.substr(2)) {
+        const int d = std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : -1;
+        if (d < 0) return std::nullopt;
+        u = u * 16 + d;
+      }
+      if (u > 0 && u <= 0xffff) return PadControlName{PadControlName::button, 256 + u};
+    }
+    return std::nullopt;
+  }
+  int n = 0;
+  if (rest.empty() || rest.size() > 3) return std::nullopt;
+  for (char c : rest) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return std::nullopt;
+    n = n * 10 + (c - '0');
+  }
+  if (n < 1 || n > (kind == "button" ? 256 : 16)) return std::nullopt;
+  if (kind == "button") return PadControlName{PadControlName::button, n - 1};
+  if (kind == "dial") return PadControlName{PadControlName::dial, n - 1};
+  if (kind == "ring") return PadControlName{PadControlName::ring, n - 1};
+  if (kind == "strip") return PadControlName{PadControlName::strip, n - 1};
+  return std::nullopt;
+}
+
+std::string pad_button_name(int index) {
+  if (index < 256) return fmt::format("button {}", index + 1);
+  const int usage = index - 256;
+  for (const auto& [n, u] : key_names())
+    if (u == usage) return "key " + n;
+  return fmt::format("key {:#x}", usage);
+}
 
 PenSettings parse_settings(const std::string& text) {
   json j;
@@ -108,10 +174,28 @@ PenSettings parse_settings(const std::string& text) {
           std::any_of(m.begin(), m.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }))
         bad(text, key, "must be 1-63 printable characters (the output name, \"DP-1\")");
       s.monitor = m;
+    } else if (key == "pad") {
+      if (!v.is_object()) bad(text, key, "must be an object of control: action (\"button 1\": \"undo\")");
+      for (const auto& [control, action] : v.items()) {
+        const auto c = pad_control(control);
+        if (!c)
+          bad(text, key, "\"" + control + "\" is not a control (button N, key z, key F17, key 0x1d, dial N, ring N, strip N)");
+        if (!action.is_string()) bad(text, key, control + ": the action must be a string");
+        const std::string a = action.get<std::string>();
+        const bool turns = c->kind != PadControlName::button;
+        const auto& names = turns ? std::vector<std::string_view>(kPadTurnActions.begin(), kPadTurnActions.end())
+                                  : std::vector<std::string_view>(kPadButtonActions.begin(), kPadButtonActions.end());
+        if (std::find(names.begin(), names.end(), a) == names.end()) {
+          std::string list;
+          for (auto n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+          bad(text, key, fmt::format("{}: \"{}\" is not an action of a {} ({})", control, a, turns ? "dial, ring or strip" : "button", list));
+        }
+        s.pad[control] = a;
+      }
     } else if (key == "comment" || key.rfind("_", 0) == 0) {
       // free text for the user
     } else {
-      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed, smoothing, monitor)");
+      bad(text, key, "not a setting (pressure_curve, tip_threshold, worn_tip_offset, area, rotation, left_handed, smoothing, monitor, pad)");
     }
   }
   return s;
@@ -129,6 +213,7 @@ std::string settings_json(const PenSettings& s) {
     j["smoothing"] = {{"filter", "one-euro"}, {"min_cutoff", s.smoothing->min_cutoff}, {"beta", s.smoothing->beta},
                       {"d_cutoff", s.smoothing->d_cutoff}};
   if (!s.monitor.empty()) j["monitor"] = s.monitor;
+  if (!s.pad.empty()) j["pad"] = s.pad;
   return j.dump();
 }
 

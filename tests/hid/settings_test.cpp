@@ -222,3 +222,43 @@ TEST(Settings, SmoothingKeyAndSamples) {
     }
   EXPECT_EQ(n, 20);
 }
+
+// The pad's bindings: controls by name (buttons 1-based, keys by name or HID usage,
+// dials, rings, strips), actions of their kind, errors that name the control.
+TEST(Settings, PadBindings) {
+  const PenSettings s = parse_settings(
+      R"({"pad": {"button 1": "undo", "key z": "redo", "key F17": "zoom in", "key 0x87": "new", "dial 2": "brush size",
+          "ring 1": "zoom", "strip 1": "none", "key keypad +": "zoom out"}})");
+  EXPECT_EQ(s.pad.size(), 8u);
+  EXPECT_EQ(s.pad.at("key z"), "redo");
+  // HID usages (HUT 1.4 ch. 10): z 0x1d, F17 0x6c, keypad + 0x57; a key is button 256 + usage.
+  EXPECT_EQ(pad_control("button 1"), (PadControlName{PadControlName::button, 0}));
+  EXPECT_EQ(pad_control("key z"), (PadControlName{PadControlName::button, 256 + 0x1d}));
+  EXPECT_EQ(pad_control("key F17"), (PadControlName{PadControlName::button, 256 + 0x6c}));
+  EXPECT_EQ(pad_control("key 0x87"), (PadControlName{PadControlName::button, 256 + 0x87}));
+  EXPECT_EQ(pad_control("key keypad +"), (PadControlName{PadControlName::button, 256 + 0x57}));
+  EXPECT_EQ(pad_control("dial 2"), (PadControlName{PadControlName::dial, 1}));
+  EXPECT_EQ(pad_control("strip 1"), (PadControlName{PadControlName::strip, 0}));
+  for (const char* bad : {"button 0", "button", "button x", "key", "key zz", "key 0x", "knob 1", "ring 17", "dial -1"})
+    EXPECT_FALSE(pad_control(bad)) << bad;
+  EXPECT_EQ(pad_button_name(2), "button 3");
+  EXPECT_EQ(pad_button_name(256 + 0x1d), "key z");
+  EXPECT_EQ(pad_button_name(256 + 0x6c), "key F17");
+  EXPECT_EQ(pad_button_name(256 + 0x87), "key 0x87");
+  auto error = [](const std::string& text) {
+    try {
+      parse_settings(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("{\n\"pad\": {\"knob 1\": \"undo\"}\n}").rfind("line 2: pad: \"knob 1\" is not a control", 0), 0u);
+  EXPECT_EQ(error("{\"pad\": {\"dial 1\": \"undo\"}}"),
+            "line 1: pad: dial 1: \"undo\" is not an action of a dial, ring or strip (none, brush size, zoom)");
+  EXPECT_EQ(error("{\"pad\": {\"button 2\": \"zoom\"}}").rfind("line 1: pad: button 2: \"zoom\" is not an action of a button", 0), 0u);
+  EXPECT_EQ(error("{\"pad\": {\"button 2\": 3}}"), "line 1: pad: button 2: the action must be a string");
+  EXPECT_EQ(error("{\"pad\": [1]}").rfind("line 1: pad: must be an object", 0), 0u);
+  // The JSON round trip keeps them.
+  EXPECT_EQ(parse_settings(settings_json(s)).pad, s.pad);
+}

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <unistd.h>
 
 #include "core/camera.hpp"
 #include "core/document.hpp"
@@ -267,6 +269,71 @@ TEST(PenInput, RingSizesTheBrush) {
   EXPECT_FALSE(in.apply(ring(40), doc));  // landed again: no jump from 3
   const std::vector<PadAction> want = {PadAction::brush_larger, PadAction::brush_smaller, PadAction::brush_larger};
   EXPECT_EQ(in.take_pad_actions(), want);
+}
+
+// The default bindings beyond buttons 1-5: the keys pads send as shortcuts (HID usages:
+// z 0x1d undo, y 0x1c redo, [ 0x2f and ] 0x30 the brush, = 0x2e and - 0x2d zoom), dial 2
+// and ring 2 the zoom, strip 1 the zoom (a step per eighteenth of its length, up = in).
+TEST(PenInput, DefaultBindingsOfKeysRingsAndStrips) {
+  Document doc;
+  PenInput in;
+  auto key = [](int usage) { return Event{PadEvent{1, 0, PadControl::button, 256 + usage, 1, 1}}; };
+  for (int u : {0x1d, 0x1c, 0x2f, 0x30, 0x2e, 0x2d}) in.apply(key(u), doc);
+  in.apply(Event{PadEvent{1, 0, PadControl::dial, 1, 2, 0}}, doc);
+  in.apply(Event{PadEvent{1, 0, PadControl::ring, 1, 10, 71}}, doc);
+  in.apply(Event{PadEvent{1, 0, PadControl::ring, 1, 5, 71}}, doc);  // −5 ≥ 72/18 = 4: out
+  // A strip of 0..4095: steps of 4096/18 = 227 (integer).
+  auto strip = [](int v) { return Event{PadEvent{1, 0, PadControl::strip, 0, v, 4095}}; };
+  in.apply(strip(1000), doc);  // landed
+  in.apply(strip(1200), doc);  // 200 < 227: nothing
+  in.apply(strip(1300), doc);  // +300: in
+  in.apply(strip(1000), doc);  // −300: out
+  in.apply(strip(-1), doc);    // lifted
+  in.apply(strip(3000), doc);  // landed: no step
+  const std::vector<PadAction> want = {PadAction::undo,    PadAction::redo,     PadAction::brush_smaller,
+                                       PadAction::brush_larger, PadAction::zoom_in, PadAction::zoom_out,
+                                       PadAction::zoom_in, PadAction::zoom_out, PadAction::zoom_in,
+                                       PadAction::zoom_out};
+  EXPECT_EQ(in.take_pad_actions(), want);
+}
+
+// A tablet's settings file rebinds its controls when the tablet appears; a file that does
+// not parse leaves the defaults and says why; another tablet keeps the defaults.
+TEST(PenInput, SettingsFileRebindsThePad) {
+  const auto dir = std::filesystem::temp_directory_path() / ("sketch-bindings-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "28bd-0905.json") << R"({"pad": {"button 1": "undo", "key z": "none", "dial 1": "zoom"}})";
+    std::ofstream(dir / "256c-006d.json") << "{\n \"pad\": {\"dial 1\": \"undo\"}\n}";
+  }
+  Document doc;
+  PenInput in;
+  in.set_bindings_lookup([&](const DeviceInfo& d) { return load_bindings(dir.string(), d.vendor_id, d.product_id); });
+  DeviceInfo deco{1, "Deco", 0x28bd, 0x0905, 254.0, 158.75, 8191, 0, 0, "xppen", false};
+  DeviceInfo huion{2, "H640P", 0x256c, 0x006d, 160.0, 100.0, 8191, 0, 0, "huion-v2", false};
+  DeviceInfo other{3, "Intuos", 0x056a, 0x0374, 152.0, 95.0, 4095, 0, 0, "generic", false};
+  for (const auto& d : {deco, huion, other}) in.apply(Event{d}, doc);
+  EXPECT_EQ(in.bindings_source(1), "from " + (dir / "28bd-0905.json").string());
+  EXPECT_NE(in.bindings_source(2).find("256c-006d.json: line 2: pad: dial 1: \"undo\" is not an action"), std::string::npos)
+      << in.bindings_source(2);
+  EXPECT_EQ(in.bindings_source(3), "default bindings");
+  const Phase start = doc.phase();
+  for (int device : {1, 2, 3}) {
+    in.apply(Event{PadEvent{device, 0, PadControl::button, 0, 1, 1}}, doc);
+    in.apply(Event{PadEvent{device, 0, PadControl::button, 256 + 0x1d, 1, 1}}, doc);
+    in.apply(Event{PadEvent{device, 0, PadControl::dial, 0, 1, 0}}, doc);
+  }
+  // Deco: undo, (z unbound), zoom in; Huion and Intuos: phase, undo, larger brush.
+  const std::vector<PadAction> want = {PadAction::undo,         PadAction::zoom_in,      PadAction::toggle_phase,
+                                       PadAction::undo,         PadAction::brush_larger, PadAction::toggle_phase,
+                                       PadAction::undo,         PadAction::brush_larger};
+  EXPECT_EQ(in.take_pad_actions(), want);
+  EXPECT_EQ(doc.phase(), start);  // toggled twice
+  const auto lines = in.bindings(1).describe();
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "button 1: undo"), lines.end());
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "dial 1: zoom"), lines.end());
+  EXPECT_EQ(std::find(lines.begin(), lines.end(), "key z: undo"), lines.end());
+  std::filesystem::remove_all(dir);
 }
 
 // A pen display mapped to a monitor lands where the app's screen mapping says; without a

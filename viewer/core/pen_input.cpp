@@ -2,25 +2,111 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "hid/settings.hpp"
 
 namespace sketch::viewer {
 
-PadAction pad_action(const PadEvent& e) {
-  switch (e.control) {
-    case PadControl::button:
-      if (e.value != 1) return PadAction::none;  // on press; the release does nothing
-      switch (e.index) {
-        case 0: return PadAction::toggle_phase;
-        case 1: return PadAction::undo;
-        case 2: return PadAction::redo;
-        case 3: return PadAction::next_brush;
-        case 4: return PadAction::new_drawing;
-        default: return PadAction::none;
-      }
-    case PadControl::dial: return e.value > 0 ? PadAction::brush_larger : e.value < 0 ? PadAction::brush_smaller : PadAction::none;
-    case PadControl::ring:
-    case PadControl::strip: return PadAction::none;
+namespace {
+
+const std::pair<std::string_view, PadAction> kButtonActions[] = {
+    {"none", PadAction::none},           {"phase", PadAction::toggle_phase},          {"undo", PadAction::undo},
+    {"redo", PadAction::redo},           {"next brush", PadAction::next_brush},       {"new", PadAction::new_drawing},
+    {"brush larger", PadAction::brush_larger}, {"brush smaller", PadAction::brush_smaller},
+    {"zoom in", PadAction::zoom_in},     {"zoom out", PadAction::zoom_out}};
+
+int key(int usage) { return 256 + usage; }  // a key's button number (PadTracker)
+
+}  // namespace
+
+PadBindings::PadBindings() {
+  buttons_ = {{0, PadAction::toggle_phase}, {1, PadAction::undo}, {2, PadAction::redo}, {3, PadAction::next_brush},
+              {4, PadAction::new_drawing},
+              // HID keyboard usages (HUT ch. 10): z, y, [, ], =, keypad +, -, keypad -, n
+              {key(0x1d), PadAction::undo}, {key(0x1c), PadAction::redo}, {key(0x2f), PadAction::brush_smaller},
+              {key(0x30), PadAction::brush_larger}, {key(0x2e), PadAction::zoom_in}, {key(0x57), PadAction::zoom_in},
+              {key(0x2d), PadAction::zoom_out}, {key(0x56), PadAction::zoom_out}, {key(0x11), PadAction::new_drawing}};
+  turns_ = {{{PadControl::dial, 0}, Turn::brush_size}, {{PadControl::dial, 1}, Turn::zoom},
+            {{PadControl::ring, 0}, Turn::brush_size}, {{PadControl::ring, 1}, Turn::zoom},
+            {{PadControl::strip, 0}, Turn::zoom},       {{PadControl::strip, 1}, Turn::brush_size}};
+}
+
+PadBindings PadBindings::with(const std::map<std::string, std::string>& pad) {
+  PadBindings b;
+  for (const auto& [control, action] : pad) {
+    const auto c = hid::pad_control(control);
+    if (!c) continue;  // the settings parser refuses these; nothing to bind
+    if (c->kind == hid::PadControlName::button) {
+      for (const auto& [name, a] : kButtonActions)
+        if (name == action) b.buttons_[c->index] = a;
+    } else {
+      const PadControl k = c->kind == hid::PadControlName::dial   ? PadControl::dial
+                           : c->kind == hid::PadControlName::ring ? PadControl::ring
+                                                                  : PadControl::strip;
+      b.turns_[{k, c->index}] = action == "brush size" ? Turn::brush_size : action == "zoom" ? Turn::zoom : Turn::none;
+    }
   }
+  return b;
+}
+
+PadAction PadBindings::button(int index) const {
+  auto it = buttons_.find(index);
+  return it == buttons_.end() ? PadAction::none : it->second;
+}
+
+PadBindings::Turn PadBindings::turn(PadControl control, int index) const {
+  auto it = turns_.find({control, index});
+  return it == turns_.end() ? Turn::none : it->second;
+}
+
+PadAction PadBindings::step(PadControl control, int index, int direction) const {
+  if (direction == 0) return PadAction::none;
+  switch (turn(control, index)) {
+    case Turn::brush_size: return direction > 0 ? PadAction::brush_larger : PadAction::brush_smaller;
+    case Turn::zoom: return direction > 0 ? PadAction::zoom_in : PadAction::zoom_out;
+    case Turn::none: return PadAction::none;
+  }
+  return PadAction::none;
+}
+
+std::vector<std::string> PadBindings::describe() const {
+  std::vector<std::string> out;
+  for (const auto& [index, a] : buttons_)
+    if (a != PadAction::none) out.push_back(hid::pad_button_name(index) + ": " + viewer::describe(a));
+  for (const auto& [c, t] : turns_) {
+    if (t == Turn::none) continue;
+    const char* kind = c.first == PadControl::dial ? "dial" : c.first == PadControl::ring ? "ring" : "strip";
+    out.push_back(fmt::format("{} {}: {}", kind, c.second + 1, t == Turn::zoom ? "zoom" : "brush size"));
+  }
+  return out;
+}
+
+std::pair<PadBindings, std::string> load_bindings(const std::string& dir, int vendor_id, int product_id) {
+  const auto file = hid::settings_file(dir, static_cast<std::uint16_t>(vendor_id), static_cast<std::uint16_t>(product_id));
+  if (!file) return {PadBindings{}, "default bindings"};
+  std::ifstream in(*file);
+  std::stringstream text;
+  text << in.rdbuf();
+  if (!in) return {PadBindings{}, *file + ": cannot be read; default bindings"};
+  try {
+    const hid::PenSettings s = hid::parse_settings(text.str());
+    if (s.pad.empty()) return {PadBindings{}, "default bindings"};
+    return {PadBindings::with(s.pad), "from " + *file};
+  } catch (const std::invalid_argument& e) {
+    return {PadBindings{}, fmt::format("{}: {}; default bindings", *file, e.what())};
+  }
+}
+
+std::string default_settings_dir() { return hid::default_settings_dir(); }
+
+PadAction pad_action(const PadEvent& e) {
+  static const PadBindings defaults;
+  if (e.control == PadControl::button) return e.value == 1 ? defaults.button(e.index) : PadAction::none;
+  if (e.control == PadControl::dial) return defaults.step(PadControl::dial, e.index, e.value > 0 ? 1 : e.value < 0 ? -1 : 0);
   return PadAction::none;
 }
 
@@ -34,42 +120,83 @@ const char* describe(PadAction a) {
     case PadAction::new_drawing: return "new drawing";
     case PadAction::brush_larger: return "larger brush";
     case PadAction::brush_smaller: return "smaller brush";
+    case PadAction::zoom_in: return "zoom in";
+    case PadAction::zoom_out: return "zoom out";
   }
   return "nothing";
 }
 
-// A touch ring turns the brush size like a dial: every eighteenth of a turn the finger
-// travels (the shorter way round, so crossing the ring's zero is a small step) is one
-// step; lifting the finger forgets where it was.
-PadAction PenInput::ring_action(const PadEvent& e) {
+const PadBindings& PenInput::bindings(int device) const {
+  static const PadBindings defaults;
+  auto it = bindings_.find(device);
+  return it == bindings_.end() ? defaults : it->second.first;
+}
+
+std::string PenInput::bindings_source(int device) const {
+  auto it = bindings_.find(device);
+  return it == bindings_.end() ? "default bindings" : it->second.second;
+}
+
+// A touch ring turns like a dial: every eighteenth of a turn the finger travels (the
+// shorter way round, so crossing the ring's zero is a small step) is one step; lifting
+// the finger forgets where it was.
+int PenInput::ring_step(const PadEvent& e) {
   auto& last = rings_[{e.device, e.index}];
   if (e.value < 0 || e.max <= 0) {
     last.reset();
-    return PadAction::none;
+    return 0;
   }
   if (!last) {
     last = e.value;
-    return PadAction::none;
+    return 0;
   }
   const int n = e.max + 1, step = std::max(1, n / 18);
   int delta = ((e.value - *last) % n + n) % n;
   if (delta > n / 2) delta -= n;
-  if (std::abs(delta) < step) return PadAction::none;
+  if (std::abs(delta) < step) return 0;
   last = e.value;
-  return delta > 0 ? PadAction::brush_larger : PadAction::brush_smaller;
+  return delta > 0 ? 1 : -1;
+}
+
+// A strip the same, without wrapping: every eighteenth of its length is a step (up the
+// strip — towards its maximum — is +1).
+int PenInput::strip_step(const PadEvent& e) {
+  auto& last = strips_[{e.device, e.index}];
+  if (e.value < 0 || e.max <= 0) {
+    last.reset();
+    return 0;
+  }
+  if (!last) {
+    last = e.value;
+    return 0;
+  }
+  const int step = std::max(1, (e.max + 1) / 18), delta = e.value - *last;
+  if (std::abs(delta) < step) return 0;
+  last = e.value;
+  return delta > 0 ? 1 : -1;
 }
 
 bool PenInput::apply(const Event& event, Document& doc) {
   if (const auto* pad = std::get_if<PadEvent>(&event)) {
     pad_seen_ = true;
-    PadAction a = pad_action(*pad);
-    if (pad->control == PadControl::ring) a = ring_action(*pad);
+    const PadBindings& b = bindings(pad->device);
+    PadAction a = PadAction::none;
+    switch (pad->control) {
+      case PadControl::button: a = pad->value == 1 ? b.button(pad->index) : PadAction::none; break;
+      case PadControl::dial: a = b.step(PadControl::dial, pad->index, pad->value > 0 ? 1 : pad->value < 0 ? -1 : 0); break;
+      case PadControl::ring: a = b.step(PadControl::ring, pad->index, ring_step(*pad)); break;
+      case PadControl::strip: a = b.step(PadControl::strip, pad->index, strip_step(*pad)); break;
+    }
     if (a == PadAction::toggle_phase) doc.toggle_phase();
     if (a != PadAction::none) actions_.push_back(a);
     return a != PadAction::none;
   }
   if (const auto* d = std::get_if<DeviceInfo>(&event)) {
     maps_[d->id] = canvas_mapping(d, doc.canvas());
+    if (lookup_) {  // every time: sketchd sends the record again when the settings change
+      auto [b, source] = lookup_(*d);
+      set_bindings(d->id, std::move(b), std::move(source));
+    }
     devices_[d->id] = *d;
     return false;
   }
@@ -77,6 +204,7 @@ bool PenInput::apply(const Event& event, Document& doc) {
     devices_.erase(r->device);
     maps_.erase(r->device);
     if (pen_.device == r->device) pen_ = PenState{};
+    bindings_.erase(r->device);
     return false;
   }
   if (const auto* px = std::get_if<Proximity>(&event)) {

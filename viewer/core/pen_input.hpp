@@ -16,14 +16,47 @@
 
 namespace sketch::viewer {
 
-// What a pad control does in the viewer (the default bindings; kiosks work from the pad
+// What a pad control does in the viewer. The default bindings (kiosks work from the pad
 // alone): button 1 outline ⇄ shade, 2 undo, 3 redo, 4 the next brush size, 5 a new
-// drawing; a dial's turn makes the brush larger (clockwise) or smaller.
-enum class PadAction { none, toggle_phase, undo, redo, next_brush, new_drawing, brush_larger, brush_smaller };
-PadAction pad_action(const PadEvent& event);
-// "Button 1: outline ⇄ shade", ... for the side panel.
+// drawing; the keys pads send as shortcuts — z undo, y redo, [ and ] the brush, = + and -
+// zoom, n a new drawing; dial 1 and ring 1 the brush size (clockwise larger), dial 2 and
+// ring 2 the zoom, strip 1 the zoom, strip 2 the brush size. A tablet's settings file
+// rebinds any of them ("pad", docs/settings.md).
+enum class PadAction { none, toggle_phase, undo, redo, next_brush, new_drawing, brush_larger, brush_smaller, zoom_in, zoom_out };
+// "undo", ... for the side panel; the settings' names are the same but "phase", "new".
 const char* describe(PadAction action);
 inline constexpr int kBoundPadButtons = 5;
+
+// What each control does: a button's action, or what a dial's, ring's or strip's turn
+// changes (a step one way is the first action, the other way the second).
+class PadBindings {
+ public:
+  enum class Turn { none, brush_size, zoom };
+  PadBindings();  // the defaults above
+  // The defaults with a settings file's "pad" entries over them (hid::PenSettings::pad,
+  // already checked by its parser).
+  static PadBindings with(const std::map<std::string, std::string>& pad);
+  PadAction button(int index) const;
+  Turn turn(PadControl control, int index) const;
+  // A step of `control` one way (+1) or the other (−1) as an action.
+  PadAction step(PadControl control, int index, int direction) const;
+  // "button 1: outline ⇄ shade", ..., one line per bound control, for the panel.
+  std::vector<std::string> describe() const;
+
+ private:
+  std::map<int, PadAction> buttons_;
+  std::map<std::pair<PadControl, int>, Turn> turns_;
+};
+
+// A tablet's bindings from its settings file in `dir` (VVVV-PPPP.json, else default.json):
+// the bindings and where they came from ("default bindings", "from FILE"), or the
+// defaults and why the file did not apply ("FILE: line 3: pad: ...").
+std::pair<PadBindings, std::string> load_bindings(const std::string& dir, int vendor_id, int product_id);
+// sketchd's settings folder ($XDG_CONFIG_HOME/sketchd, or ~/.config/sketchd).
+std::string default_settings_dir();
+
+// The action of one pad event with the default bindings (a button's press, a dial's step).
+PadAction pad_action(const PadEvent& event);
 
 class PenInput {
  public:
@@ -58,9 +91,26 @@ class PenInput {
   std::vector<PadAction> take_pad_actions() { return std::exchange(actions_, {}); }
   // Whether a pad has been seen (the panel then shows the bindings).
   bool pad_seen() const { return pad_seen_; }
+  // The bindings of a tablet (by device id; the defaults until set), and where they came
+  // from or why its settings did not apply.
+  void set_bindings(int device, PadBindings b, std::string source) {
+    bindings_[device] = {std::move(b), std::move(source)};
+  }
+  const PadBindings& bindings(int device) const;
+  std::string bindings_source(int device) const;
+  // Called when a tablet appears (its DeviceInfo): the settings file's bindings for its
+  // ids, or nullopt to keep the defaults. The app reads the files.
+  using BindingsLookup = std::function<std::pair<PadBindings, std::string>(const DeviceInfo&)>;
+  void set_bindings_lookup(BindingsLookup f) { lookup_ = std::move(f); }
 
  private:
-  PadAction ring_action(const PadEvent& e);
+  // The step a ring's (wrapping) or strip's finger made: +1, −1 or 0.
+  int ring_step(const PadEvent& e);
+  int strip_step(const PadEvent& e);
+
+  std::map<int, std::pair<PadBindings, std::string>> bindings_;
+  BindingsLookup lookup_;
+  std::map<std::pair<int, int>, std::optional<int>> strips_;  // (device, strip) → last position
 
   std::vector<PadAction> actions_;
   ScreenMapping screen_;

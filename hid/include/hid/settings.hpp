@@ -6,8 +6,10 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace sketch::hid {
 
@@ -38,10 +40,34 @@ struct PenSettings {
   // their own canvas (xf86-input-wacom's MapToOutput). Empty: not a pen display, or not
   // mapped. The daemon passes it on in the device record; the viewer uses it.
   std::string monitor;
+  // The pad's controls rebound ("pad": {"button 1": "undo", "key z": "undo", "dial 1":
+  // "zoom", ...}): control → action, as the viewer runs them (sketchd passes the pad's
+  // events on and does not read these). Controls and actions as pad_control() and
+  // kPadActions say; the viewer's defaults stand for every control not named.
+  std::map<std::string, std::string> pad;
 
   bool linear_curve() const { return pressure_curve == std::array<double, 4>{0, 0, 100, 100}; }
   bool operator==(const PenSettings&) const = default;
 };
+
+// A pad control as the settings name it: "button N" (1-based), "key K" (a key a pad
+// sends as a keyboard: a letter, a digit, F1-F24, or its HID usage "0x1d"), "dial N",
+// "ring N", "strip N". Returns the control and its 0-based index as PadEvent numbers it
+// (a key is button 256 + its usage), or nullopt.
+struct PadControlName {
+  enum Kind { button, dial, ring, strip } kind = button;
+  int index = 0;
+  auto operator<=>(const PadControlName&) const = default;
+};
+std::optional<PadControlName> pad_control(std::string_view name);
+// The name of button `index` as the settings and the viewer's list give it: "button 3",
+// "key z", "key F17", "key 0x87".
+std::string pad_button_name(int index);
+// The actions a control can be bound to: the buttons' (each press does it once) and the
+// dials', rings' and strips' (each step turns it one way or the other).
+inline constexpr std::array<std::string_view, 10> kPadButtonActions = {
+    "none", "phase", "undo", "redo", "next brush", "new", "brush larger", "brush smaller", "zoom in", "zoom out"};
+inline constexpr std::array<std::string_view, 3> kPadTurnActions = {"none", "brush size", "zoom"};
 
 // Parses a settings file's text. Throws std::invalid_argument with "line N: key: what is
 // wrong" (or "line N: not JSON: ...") for anything it cannot take; unknown keys are errors
