@@ -138,12 +138,16 @@ def import_otd():
                     if dig.get("Width") and dig.get("Height"):
                         e["width_mm"] = float(dig["Width"])
                         e["height_mm"] = float(dig["Height"])
-                    if pen.get("ButtonCount") is not None:
-                        e["pen_buttons"] = int(pen["ButtonCount"])
-                if aux.get("ButtonCount"):
-                    e["aux_buttons"] = int(aux["ButtonCount"])
-                if wheels:
+                    # Counts are explicit: a configuration without auxiliary buttons or
+                    # wheels describes a tablet that has none.
+                    e["pen_buttons"] = int(pen.get("ButtonCount") or 0)
+                    e["aux_buttons"] = int(aux.get("ButtonCount") or 0)
                     e["wheels"] = len(wheels)
+                else:
+                    if aux.get("ButtonCount"):
+                        e["aux_buttons"] = int(aux["ButtonCount"])
+                    if wheels:
+                        e["wheels"] = len(wheels)
                 if spec.get("Touch"):
                     e["touch"] = True
                 strings = ident.get("InitializationStrings") or []
@@ -189,6 +193,32 @@ def matches(entry, patch):
     return True
 
 
+LIBWACOM = "/usr/share/libwacom"
+
+
+def libwacom_counts():
+    """usb vid:pid -> {aux_buttons, wheels, strips} from libwacom's .tablet files (Debian's
+    libwacom-common), for the entries OpenTabletDriver does not describe."""
+    out = {}
+    for path in sorted(glob.glob(os.path.join(LIBWACOM, "*.tablet"))):
+        section, keys = None, {}
+        for line in open(path, encoding="utf-8", errors="replace"):
+            line = line.split("#", 1)[0].strip()
+            if line.startswith("[") and line.endswith("]"):
+                section = line[1:-1]
+            elif "=" in line and section in ("Device", "Features"):
+                k, v = line.split("=", 1)
+                keys[k.strip()] = v.strip()
+        counts = {"aux_buttons": int(keys.get("Buttons", "0") or 0),
+                  "wheels": int(keys.get("Ring", "false") == "true") + int(keys.get("Ring2", "false") == "true"),
+                  "strips": int(keys.get("NumStrips", "0") or 0)}
+        for m in keys.get("DeviceMatch", "").split(";"):
+            parts = m.split(":")
+            if len(parts) == 3 and parts[0] == "usb":  # not a shared id told apart by name
+                out.setdefault((parts[1].lower(), parts[2].lower()), (counts, os.path.basename(path)))
+    return out
+
+
 def apply_overlay(imported, overlay):
     for p in overlay.get("patches", []):
         hits = [e for e in imported if matches(e, p["match"])]
@@ -215,6 +245,18 @@ def apply_overlay(imported, overlay):
                 values = {i.get(k) for i in same}
                 if k not in e and len(values) == 1 and None not in values:
                     e[k] = values.pop()
+            # Then libwacom's, for the pad (a Wacom pen has its two switches).
+            # (Not for an entry standing for every model of a shared id: their pads differ, and
+            # the model is told apart by its strings when the tablet is plugged in.)
+            lw = LIBWACOM_COUNTS.get((e["vendor_id"], e["product_id"]))
+            if lw and "shared id" not in e["name"]:
+                counts, name = lw
+                for k, v in counts.items():
+                    if k not in e:
+                        e[k] = v
+                if "pen_buttons" not in e and e["vendor_id"] == "056a":
+                    e["pen_buttons"] = 2
+                e["source"] += f" + libwacom {name}"
         own.append(e)
     # Ours first: a device both describe is matched by the more specific entry (device
     # strings, report length) and otherwise by the first, which is ours.
@@ -223,7 +265,7 @@ def apply_overlay(imported, overlay):
 
 FIELD_ORDER = ["name", "vendor_id", "product_id", "protocol", "vendor_protocol", "role", "source", "interface",
                "input_report_length", "output_report_length", "device_strings", "x_max", "y_max", "pressure_max",
-               "width_mm", "height_mm", "pen_buttons", "aux_buttons", "wheels", "touch", "param_string", "init",
+               "width_mm", "height_mm", "pen_buttons", "aux_buttons", "wheels", "strips", "touch", "param_string", "init",
                "quirks", "libwacom"]
 
 
@@ -235,6 +277,10 @@ def ordered(e):
 
 
 def generate():
+    global LIBWACOM_COUNTS
+    LIBWACOM_COUNTS = libwacom_counts()
+    if not LIBWACOM_COUNTS:
+        sys.exit(f"import-devices: no libwacom data in {LIBWACOM} (apt install libwacom-common)")
     overlay = json.load(open(OVERLAY, encoding="utf-8"))
     imported, nfiles = import_otd()
     table = apply_overlay(drop_duplicates(imported), overlay)

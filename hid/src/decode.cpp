@@ -163,6 +163,7 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
     dec->info_.pen_buttons = entry->pen_buttons;
     dec->info_.pad_buttons = entry->aux_buttons;
     dec->info_.pad_wheels = entry->wheels;
+    dec->info_.pad_strips = entry->strips;
   }
   if (o.use_libwacom && vid) {
     if (auto lw = libwacom_lookup(vid, pid)) {
@@ -171,7 +172,7 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
       // The pad as libwacom knows it, where the table did not say.
       if (!dec->info_.pad_buttons) dec->info_.pad_buttons = lw->buttons;
       if (!dec->info_.pad_wheels) dec->info_.pad_wheels = lw->rings;
-      dec->info_.pad_strips = lw->strips;
+      if (!dec->info_.pad_strips) dec->info_.pad_strips = lw->strips;
     }
   }
   // Where no range is known, the one rule decode, replay and live share: the extent of

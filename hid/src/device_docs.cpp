@@ -132,12 +132,27 @@ std::string devices_json(const std::vector<DeviceEntry>& entries) {
     if (e.height_mm) j["height_mm"] = *e.height_mm;
     if (e.pen_buttons) j["pen_buttons"] = e.pen_buttons;
     if (e.aux_buttons) j["aux_buttons"] = e.aux_buttons;
+    if (e.wheels) j["wheels"] = e.wheels;
+    if (e.strips) j["strips"] = e.strips;
     if (!e.init.empty()) j["init"] = init_of(e);
     if (!e.libwacom.empty()) j["libwacom"] = e.libwacom;
     j["source"] = e.source;
     a.push_back(std::move(j));
   }
   return a.dump(1) + "\n";
+}
+
+// "2 pen buttons, 8 pad buttons, 1 wheel" (the table's counts; "—" where it gives none).
+static std::string controls_of(const DeviceEntry& e) {
+  std::string out;
+  auto add = [&](int n, const char* one, const char* many) {
+    if (n > 0) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", n, n == 1 ? one : many);
+  };
+  add(e.pen_buttons, "pen button", "pen buttons");
+  add(e.aux_buttons, "pad button", "pad buttons");
+  add(e.wheels, "wheel", "wheels");
+  add(e.strips, "strip", "strips");
+  return out.empty() ? "—" : out;
 }
 
 std::string devices_markdown(const std::vector<DeviceEntry>& entries) {
@@ -165,15 +180,22 @@ one id apart; init is what sketchd sends first.
   for (const auto& [vid, list] : by_vendor)
     out += fmt::format("- [{}](#{}) — {} entries\n", vendor_label(vid), anchor(vendor_label(vid)), list.size());
   for (const auto& [vid, list] : by_vendor) {
-    out += fmt::format("\n## {}\n\n| model | id | protocol (family) | ranges | strings | init |\n|---|---|---|---|---|---|\n",
-                       vendor_label(vid));
+    out += fmt::format(
+        "\n## {}\n\n| model | id | protocol (family) | ranges | controls | strings | init |\n|---|---|---|---|---|---|---|\n",
+        vendor_label(vid));
     for (const DeviceEntry* e : list)
-      out += fmt::format("| {}{} | {} | {} ({}) | {} | {} | {} |\n", cell(e->name), e->aux ? " (pad/touch)" : "",
-                         id_of(*e), cell(protocol_of(*e)), family_of(*e), cell(ranges_of(*e)), cell(strings_of(*e)),
-                         cell(init_of(*e)));
+      out += fmt::format("| {}{} | {} | {} ({}) | {} | {} | {} | {} |\n", cell(e->name), e->aux ? " (pad/touch)" : "",
+                         id_of(*e), cell(protocol_of(*e)), family_of(*e), cell(ranges_of(*e)), controls_of(*e),
+                         cell(strings_of(*e)), cell(init_of(*e)));
   }
-  out += "\n## Protocols\n\n| protocol | family | what |\n|---|---|---|\n";
-  for (const Protocol& p : protocols()) out += fmt::format("| `{}` | {} | {} |\n", p.name, p.family, cell(std::string(p.summary)));
+  out += "\n## Protocols\n\nWhat each protocol reads of the pen, and of the pad beside it (the events are PadEvents: "
+         "buttons pressed and released, dial steps, ring and strip positions; docs/protocol.md).\n\n"
+         "| protocol | family | what | pad controls |\n|---|---|---|---|\n";
+  for (const Protocol& p : protocols()) {
+    const std::string pad(pad_controls(p.name));
+    out += fmt::format("| `{}` | {} | {} | {} |\n", p.name, p.family, cell(std::string(p.summary)),
+                       pad.empty() ? "—" : cell(pad));
+  }
   return out;
 }
 

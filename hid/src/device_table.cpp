@@ -101,6 +101,7 @@ std::vector<DeviceEntry> entries_of(const json& doc) {
     e.pen_buttons = d.value("pen_buttons", 0);
     e.aux_buttons = d.value("aux_buttons", 0);
     e.wheels = d.value("wheels", 0);
+    e.strips = d.value("strips", 0);
     e.touch = d.value("touch", false);
     opt(d, "x_max", e.x_max);
     opt(d, "y_max", e.y_max);

@@ -186,3 +186,41 @@ TEST(DeviceTable, ListingsNameEveryEntry) {
     EXPECT_NE(j[k]["family"], "?") << table[k].name;
   }
 }
+
+// Every pen entry says what the tablet has: its pen's buttons, its pad's buttons and
+// wheels (0 where it has none) — from OpenTabletDriver, libwacom, the kernel drivers'
+// descriptors or DIGImend's specs. Only the entries that stand for every model of a
+// shared id may leave the pad's out (their models differ; the plugged-in one is told
+// apart by its strings).
+TEST(DeviceTable, EveryEntryHasItsCounts) {
+  std::ifstream in(std::string(SKETCH_SOURCE_DIR) + "/hid/data/devices.json");
+  const auto table = nlohmann::json::parse(in);
+  int pens = 0;
+  for (const auto& e : table.at("devices")) {
+    if (e.value("role", "pen") != "pen") continue;
+    ++pens;
+    const std::string name = e.at("name").get<std::string>();
+    const bool shared = name.find("shared id") != std::string::npos;
+    EXPECT_TRUE(e.contains("pen_buttons")) << name;
+    if (!shared) {
+      EXPECT_TRUE(e.contains("aux_buttons")) << name;
+      EXPECT_TRUE(e.contains("wheels")) << name;
+    }
+    for (const char* k : {"pen_buttons", "aux_buttons", "wheels", "strips"})
+      if (e.contains(k)) {
+        EXPECT_GE(e[k].get<int>(), 0) << name << " " << k;
+        EXPECT_LE(e[k].get<int>(), k == std::string("aux_buttons") ? 32 : 4) << name << " " << k;
+      }
+  }
+  EXPECT_GT(pens, 500);
+  // The tablets the issue named: the Kamvas 13 Gen 3 (its 7 buttons and the wheel, as
+  // OpenTabletDriver's entry says), the PTH-660 (libwacom: 9 buttons, a ring).
+  const DeviceEntry* kamvas = find_device(0x256c, 0x2008);
+  ASSERT_NE(kamvas, nullptr);
+  EXPECT_EQ(kamvas->aux_buttons, 7);
+  EXPECT_EQ(kamvas->wheels, 1);
+  const DeviceEntry* pth660 = find_device(0x056a, 0x0357);
+  ASSERT_NE(pth660, nullptr);
+  EXPECT_EQ(pth660->aux_buttons, 8);  // OpenTabletDriver's 8 ExpressKeys (libwacom counts the ring's centre: 9)
+  EXPECT_EQ(pth660->wheels, 1);
+}

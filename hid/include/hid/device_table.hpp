@@ -91,7 +91,7 @@ struct DeviceEntry {
   std::vector<std::pair<int, std::string>> device_strings;
   std::optional<std::int64_t> x_max, y_max, pressure_max;
   std::optional<double> width_mm, height_mm;
-  int pen_buttons = 0, aux_buttons = 0, wheels = 0;
+  int pen_buttons = 0, aux_buttons = 0, wheels = 0, strips = 0;
   bool touch = false;
   ParamString param_string = ParamString::none;
   std::vector<InitStep> init;

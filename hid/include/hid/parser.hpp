@@ -113,6 +113,9 @@ struct Protocol {
 };
 
 const std::vector<Protocol>& protocols();
+// What a protocol reads of the pad beside the pen ("" when nothing): for docs/devices.md
+// and `sketch devices`.
+std::string_view pad_controls(std::string_view protocol);
 // By name; "xppen-v2" is the old name of "xppen".
 const Protocol* find_protocol(std::string_view name);
 // "generic, wacom-bpt, ..." for messages and --help.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 
 #include "parsers/families.hpp"
 
@@ -86,6 +87,32 @@ const std::vector<Protocol>& protocols() {
              "WoodPad report", viewsonic),
   };
   return all;
+}
+
+std::string_view pad_controls(std::string_view protocol) {
+  static const std::map<std::string_view, std::string_view> pads = {
+      {"generic", "ExpressKeys, Home/arrow/centre keys and Button-page buttons among the Tablet Function Keys, then "
+                  "Wacom's named keys (touch, control panel, keyboard, button config); a TouchRing (turned as "
+                  "hid-wacom turns it; its status: the finger on it) or a Dial; a TouchStrip"},
+      {"frame", "keyboard keys (button 256 + HID usage; modifiers are part of their key's chord; a direction key "
+                "held under 30 ms is a step of dial 1), Button-page buttons, Wheel and AC Pan (dial steps), a "
+                "roller's Gray code where the table names its two buttons"},
+      {"wacom-intuos", "report 12 (Intuos4: ring, its button, keys), report 3 (Intuos5/Pro: ring, its button, "
+                       "keys), report 12 of Intuos3 (its keys, two strips)"},
+      {"wacom-intuos-v2", "report 0x11: 8 keys, the ring's centre (button 9), the ring of 72 (turned as hid-wacom "
+                          "turns it)"},
+      {"huion-v2", "report 8 0xe0: up to 16 buttons; 0xf0: the touch strip; 0xf1: dials 1 and 2, a step each way"},
+      {"xppen", "report 2 0xf0: up to 20 buttons, dials 1 and 2 (0x01/0x02, 0x10/0x20)"},
+      {"xppen-gen2", "report 2 0xf0: up to 20 buttons, dials 1 and 2"},
+      {"xppen-offset-pressure", "report 2 0xf0: up to 20 buttons, dials 1 and 2"},
+      {"xppen-offset-aux", "report 2 0xf0: up to 20 buttons, dials 1 and 2"},
+      {"kye", "report 0x12: up to 8 buttons; the MousePen M508X's scroll wheel (dial steps)"},
+      {"veikk", "sub-report 0x42: up to 8 buttons; 0x43: the swipes, as steps of dials 1 and 2"},
+      {"veikk-tilt", "sub-report 0x42: up to 8 buttons; 0x43: the swipes, as steps of dials 1 and 2"},
+      {"veikk-v1", "sub-report 0x42: up to 8 buttons; 0x43: the swipes, as steps of dials 1 and 2"},
+  };
+  auto it = pads.find(protocol);
+  return it == pads.end() ? std::string_view{} : it->second;
 }
 
 const Protocol* find_protocol(std::string_view name) {
