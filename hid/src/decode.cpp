@@ -93,6 +93,18 @@ InterfaceVerdict pen_verdict(const DeviceDescription& d, const DeviceEntry* entr
                              vendor->name, id_list(vendor->report_ids));
     return v;
   }
+  // A pen the table describes (Quirks::pen_descriptor: what the kernel's vendor driver
+  // substitutes for a descriptor that hides it) whose report this descriptor declares.
+  if (entry && !entry->quirks.pen_descriptor.empty())
+    if (auto pd = parse_descriptor(entry->quirks.pen_descriptor)) {
+      std::vector<std::uint8_t> ids;
+      for (const PenFields& f : find_pen_reports(*pd))
+        for (const ReportInfo& r : desc->reports)
+          if (r.type == ReportType::input && r.id == f.report_id) ids.push_back(f.report_id);
+      if (!ids.empty())
+        return yes(fmt::format("declares report{} {}, the pen's by the device table's descriptor", ids.size() > 1 ? "s" : "",
+                               id_list(ids)));
+    }
   if (entry && entry->interface >= 0) {
     if (d.interface == entry->interface)
       return yes(fmt::format("interface {}, the pen's in the device table", d.interface));
@@ -138,6 +150,10 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
   // An interface that is not the pen's (a tablet's keyboard interface, which a vendor
   // protocol would otherwise take for opaque vendor reports) with pad controls: the pad.
   if (parser && frame && o.protocol.empty() && !pen_verdict(device, entry).pen) parser.reset();
+  // The pen's reports on an interface whose descriptor does not declare them (a capture
+  // that came with another interface's descriptor): read by the family's own layout.
+  bool table_pen = false;
+  if (!parser && o.protocol.empty() && (parser = make_table_pen_parser(entry))) table_pen = true;
   if (!parser) {
     const bool pad_only = frame && (o.protocol == "frame" || entry || o.pads_of_unknown_tablets);
     if (!pad_only) {
@@ -153,6 +169,18 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
   const bool vendor_mode = std::string(parser->protocol()) != "generic";
   if (params && !vendor_mode && entry->param_string == ParamString::uclogic_v2) params.reset();
   PenRanges ranges = resolve_ranges(parser->native_ranges(), entry, params, parser->protocol());
+  if (table_pen) {
+    // The table's layout: the model's ranges where the entry is one model's (its maxima),
+    // else — a shared id's family layout — the tablet's v1 string where it has one (it
+    // describes the firmware-mode report), else estimated from what it sends.
+    if (!(entry->x_max && entry->y_max)) {
+      ranges = PenRanges{};
+      if (auto it = device.strings.find(string_index(ParamString::uclogic_v1)); it != device.strings.end())
+        if (auto v1 = parse_param_string(ParamString::uclogic_v1, it->second)) ranges = *v1;
+      if (entry->width_mm && entry->height_mm && !ranges.width_mm)
+        ranges.width_mm = entry->width_mm, ranges.height_mm = entry->height_mm;
+    }
+  }
 
   auto dec = std::unique_ptr<DeviceDecoder>(new DeviceDecoder);
   dec->info_.id = device_id;

@@ -169,6 +169,7 @@ std::vector<DeviceEntry> entries_of(const json& doc) {
         if (e.quirks.pad_encoder_buttons.size() != 2)
           throw std::runtime_error(fmt::format("device table: {}: pad_encoder_buttons names two buttons", e.name));
       }
+      if (q.contains("pen_descriptor")) e.quirks.pen_descriptor = hex_bytes(q["pen_descriptor"], e.name);
       if (q.contains("frame_descriptor")) {
         e.quirks.frame_descriptor = hex_bytes(q["frame_descriptor"], e.name);
         e.quirks.frame_interface = q.value("frame_interface", -1);

@@ -15,7 +15,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import check, finish, free_port  # noqa: E402
+from checks import check, finish, free_port, shared_trace  # noqa: E402
 
 sketchd, sketch, bridge, src, out = sys.argv[1:6]
 if not shutil.which("oscdump"):
@@ -35,12 +35,12 @@ def wait_for(path, timeout=10):
     return os.path.exists(path)
 
 
-def run_bridge(name, extra):
+def run_bridge(name, extra, replay=None, pace=("--speed", "4")):
     port = free_port(socket.SOCK_DGRAM)
     dump_path = os.path.join(out, name + ".osc.txt")
     dump = subprocess.Popen(["oscdump", "-L", str(port)], stdout=open(dump_path, "w"), stderr=subprocess.STDOUT)
     sock = os.path.join(out, name + ".sock")
-    daemon = subprocess.Popen([sketchd, "--socket", sock, "--replay", trace, "--speed", "4", "--wait-clients", "1",
+    daemon = subprocess.Popen([sketchd, "--socket", sock, "--replay", replay or trace, *pace, "--wait-clients", "1",
                                "--exit-when-done", "--settings-dir", os.path.join(out, "no-settings")],
                               stdout=open(os.path.join(out, name + ".sketchd.log"), "w"), stderr=subprocess.STDOUT)
     time.sleep(0.3)  # oscdump binds its port
@@ -98,6 +98,22 @@ check(bad == 0, f"tuio: pointers have the samples' x, y and pressure ({bad} diff
 check(len({m[3] for m in ptrs}) == strokes, f"tuio: one session id per stroke ({strokes})")
 frame_ids = [int(m[3]) for m in frames]
 check(frame_ids == list(range(1, len(frames) + 1)), "tuio: frame ids count up from 1")
+
+# A pad: an XP-Pen Deco 03's buttons and dial (its keyboard interface, from the shared
+# corpus) — every /sketch/pad message (device, control, index, value, max) is a pad
+# record of sketch decode's, in order.
+for pad_name in ("XP-Pen_Deco_03__dumps_frame_buttons.hid.txt", "XP-Pen_Deco_03__dumps_frame_dials.hid.txt"):
+    pad_trace = shared_trace(src, "pad", pad_name)
+    if not pad_trace:
+        continue
+    pad_dec = os.path.join(out, pad_name + ".jsonl")
+    subprocess.run([sketch, "decode", pad_trace, "-o", pad_dec], check=True, capture_output=True)
+    want_pads = [(r["device"], r["control"], r["index"], r["value"], r["max"]) for r in map(json.loads, open(pad_dec))
+                 if r["type"] == "pad"]
+    got_pads = [(int(m[3]), m[4].strip('"'), int(m[5]), int(m[6]), int(m[7])) for m in run_bridge(pad_name, [], pad_trace, ("--as-fast-as-possible",))
+                if m[1] == "/sketch/pad"]
+    check(bool(want_pads) and got_pads == want_pads,
+          f"osc: {pad_name}: {len(got_pads)} /sketch/pad messages, sketch decode's {len(want_pads)} pad records")
 
 # No sketchd: one clear line, exit 1.
 r = subprocess.run([bridge, "--socket", os.path.join(out, "nobody.sock")], capture_output=True, text=True)

@@ -18,7 +18,7 @@ import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
-from checks import check, finish, free_port  # noqa: E402
+from checks import check, finish, free_port, shared_trace  # noqa: E402
 
 sketchd, sketch, bridge, src, out = sys.argv[1:6]
 require = os.environ.get("SKETCH_REQUIRE_NPM") == "1" or os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
@@ -152,6 +152,38 @@ for name, lines in (("python", open(os.path.join(out, "native.txt")).read().spli
           f"{name}: {kinds(got, 'stroke_begin')} strokes begin and end")
     check(kinds(got, "dropped") == 0, f"{name}: nothing dropped")
 check(result.get("page", {}).get("code") == 1000, f"chromium: closed normally (code {result.get('page', {}).get('code')})")
+
+# A pad: an XP-Pen Deco 03's buttons and dial (its keyboard interface, from the shared
+# corpus), to a native client — its pad records are sketch decode's, in order.
+for pad_name in ("XP-Pen_Deco_03__dumps_frame_buttons.hid.txt", "XP-Pen_Deco_03__dumps_frame_dials.hid.txt"):
+    pad_trace = shared_trace(src, "pad", pad_name)
+    if not pad_trace:
+        continue
+    psock, pport = os.path.join(out, "pad.sock"), free_port()
+    pd = subprocess.Popen([sketchd, "--socket", psock, "--replay", pad_trace, "--as-fast-as-possible", "--wait-clients", "1",
+                           "--exit-when-done", "--settings-dir", os.path.join(out, "no-settings")],
+                          stdout=open(os.path.join(out, pad_name + ".sketchd.log"), "w"), stderr=subprocess.STDOUT)
+    pw = subprocess.Popen([bridge, "--socket", psock, "--listen", f"127.0.0.1:{pport}", "--wait-clients", "1"],
+                          stdout=open(os.path.join(out, pad_name + ".ws.log"), "w"), stderr=subprocess.STDOUT)
+    for _ in range(100):
+        try:
+            socket.create_connection(("127.0.0.1", pport), timeout=1).close()
+            break
+        except OSError:
+            time.sleep(0.05)
+    got_path = os.path.join(out, pad_name + ".got.txt")
+    client = subprocess.run([debian_python, client_py, f"ws://127.0.0.1:{pport}", got_path], timeout=120)
+    check(client.returncode == 0 and pw.wait(timeout=30) == 0 and pd.wait(timeout=30) == 0,
+          f"{pad_name}: client, sketch-ws and sketchd end cleanly")
+    pad_dec = os.path.join(out, pad_name + ".jsonl")
+    subprocess.run([sketch, "decode", pad_trace, "-o", pad_dec], check=True, capture_output=True)
+    pads = lambda recs: [(r["device"], r["control"], r["index"], r["value"], r["max"]) for r in recs if r["type"] == "pad"]
+    want_pads = pads(map(json.loads, open(pad_dec)))
+    got_pads = pads(json.loads(l) for l in open(got_path) if l.strip())
+    check(bool(want_pads) and got_pads == want_pads,
+          f"python: {pad_name}: {len(got_pads)} pad records, sketch decode's {len(want_pads)}")
+    if os.path.exists(psock):
+        os.unlink(psock)
 
 r = subprocess.run([bridge, "--listen", "nowhere"], capture_output=True, text=True)
 check(r.returncode == 1 and "must be ADDRESS:PORT" in r.stderr, f"a bad --listen is refused: {r.stderr!r}")

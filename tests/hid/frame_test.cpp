@@ -245,3 +245,79 @@ INSTANTIATE_TEST_SUITE_P(Shared, EveryPadCapture, ::testing::ValuesIn(test::all_
                            return n;
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryPadCapture);
+
+// ---- the pen the table describes (Quirks::pen_descriptor)
+
+namespace {
+
+std::vector<Sample> decode_samples(const Trace& t) {
+  std::vector<Sample> out;
+  for (const auto& e : decode_trace(t).events)
+    if (const auto* s = std::get_if<Sample>(&e)) out.push_back(*s);
+  return out;
+}
+
+}  // namespace
+
+// The ViewSonic PD1011 hides its pen behind vendor usages (report 2 an array of nine
+// opaque bytes, as its own descriptor declares it); the kernel's hid-viewsonic substitutes
+// a descriptor, and so does the table: X bytes 1-2 of 43392, Y 3-4 of 27120, byte 5 bit 1
+// In Range and bit 2 Tip Switch, pressure bytes 6-7 from 5 to 2047.
+TEST(TablePen, ViewSonicPd1011ByTheKernelsDescriptor) {
+  const Bytes hidden = {0x05, 0x0d, 0x09, 0x01, 0xa1, 0x01,  // Digitizer, Application
+                        0x85, 0x02, 0x09, 0x20, 0xa1, 0x00,  // Report ID 2, Stylus, Physical
+                        0x09, 0x00, 0x15, 0x00, 0x26, 0xff, 0x00, 0x75, 0x08, 0x95, 0x09, 0x81, 0x02,  // 9 opaque bytes
+                        0xc0, 0xc0};
+  TraceDevice d;
+  d.vendor_id = 0x0543, d.product_id = 0xe621, d.descriptor = hidden, d.has_descriptor = true;
+  std::string why;
+  const InterfaceVerdict v = pen_interface(d, match_device(0x0543, 0xe621, d).entry);
+  EXPECT_TRUE(v.pen) << v.why;
+  EXPECT_NE(v.why.find("report 2"), std::string::npos) << v.why;
+  auto report = [](int x, int y, bool range, bool tip, int p) {
+    return Bytes{0x02, std::uint8_t(x), std::uint8_t(x >> 8), std::uint8_t(y), std::uint8_t(y >> 8),
+                 std::uint8_t((range ? 0x02 : 0) | (tip ? 0x04 : 0)), std::uint8_t(p), std::uint8_t(p >> 8), 0, 0};
+  };
+  d.add_event(0, report(21696, 13560, true, false, 5));
+  d.add_event(4000, report(21696, 13560, true, true, 1026));
+  d.add_event(8000, report(43392, 27120, true, true, 2047));
+  d.add_event(12000, report(43392, 27120, false, false, 5));
+  Trace t;
+  t.devices.push_back(d);
+  const auto s = decode_samples(t);
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_DOUBLE_EQ(s[0].x, 0.5);
+  EXPECT_DOUBLE_EQ(s[0].y, 0.5);
+  EXPECT_FALSE(s[0].stroke);
+  EXPECT_TRUE(s[1].stroke);
+  // Pressure of 2047, with the worn-tip offset taking the 5 read while hovering as zero
+  // (libinput's, on by default): (1026 − 5) / (2047 − 5).
+  EXPECT_NEAR(s[1].pressure, (1026.0 - 5) / (2047.0 - 5), 1e-12);
+  EXPECT_DOUBLE_EQ(s[2].x, 1.0);
+  EXPECT_DOUBLE_EQ(s[2].y, 1.0);
+}
+
+// A capture of the Huion K26's pen reports (report 7) that came with another interface's
+// descriptor — here a mouse's, which declares report 1 only — decodes as the same capture
+// with the pen's own descriptor does: the pen's reports are read by what they are.
+TEST(TablePen, SharedIdPenReadByWhatItSendsWhateverDescriptorCameWithIt) {
+  SKETCH_REQUIRE_TRACE(path, "Huion_K26__dumps_pen_coords_1.hid.txt");
+  const Trace original = test::load_trace(path);
+  ASSERT_EQ(original.devices.size(), 1u);
+  Trace other = original;
+  other.devices[0].descriptor = {0x05, 0x01, 0x09, 0x02, 0xa1, 0x01, 0x85, 0x01, 0x09, 0x01, 0xa1, 0x00,  // Mouse, report 1
+                                 0x05, 0x09, 0x19, 0x01, 0x29, 0x03, 0x15, 0x00, 0x25, 0x01, 0x75, 0x01, 0x95, 0x03,
+                                 0x81, 0x02, 0x95, 0x05, 0x81, 0x03,  // buttons 1-3, padding
+                                 0x05, 0x01, 0x09, 0x30, 0x09, 0x31, 0x09, 0x38, 0x15, 0x81, 0x25, 0x7f, 0x75, 0x08,
+                                 0x95, 0x03, 0x81, 0x06,  // X, Y, Wheel: relative bytes
+                                 0xc0, 0xc0};
+  const auto want = decode_samples(original), got = decode_samples(other);
+  ASSERT_GT(want.size(), 4000u);
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    ASSERT_DOUBLE_EQ(got[i].x, want[i].x) << i;
+    ASSERT_DOUBLE_EQ(got[i].y, want[i].y) << i;
+    ASSERT_DOUBLE_EQ(got[i].pressure, want[i].pressure) << i;
+    ASSERT_EQ(got[i].stroke.has_value(), want[i].stroke.has_value()) << i;
+  }
+}

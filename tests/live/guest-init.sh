@@ -73,7 +73,8 @@ sleep 0.5
 # 5. One recording per vendor family read by its layout, not its descriptor (when the
 #    shared corpus was there to copy them from): KYE's report 0x10 with the table's init
 #    feature report; a UC-Logic v1 tablet as a whole USB device, whose parameter string
-#    100 switches it to its proprietary report 7; an XP-Pen Deco 01 V2's report 7.
+#    100 switches it to its proprietary report 7; an XP-Pen Deco 01 V2's report 7; an
+#    XP-Pen Deco 03's pad.
 if [ -e /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt ]; then
   uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt \
     >/tmp/replay-kye.log 2>&1
@@ -83,6 +84,15 @@ if [ -e /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt ]; then
   sleep 0.5
   uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt \
     >/tmp/replay-deco2.log 2>&1
+  sleep 0.5
+  # The pad of an XP-Pen Deco 03 (its keyboard interface): its buttons, then its dial. At
+  # twice the recorded speed a dial's key is still down for about 1 ms and a button for
+  # about a second: each stays what it is on either side of the decoder's 30 ms.
+  uhid-replay --speed 2 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_03__dumps_frame_buttons.hid.txt \
+    >/tmp/replay-deco3-buttons.log 2>&1
+  sleep 0.5
+  uhid-replay --speed 2 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_03__dumps_frame_dials.hid.txt \
+    >/tmp/replay-deco3-dials.log 2>&1
   sleep 0.5
 fi
 
@@ -178,7 +188,7 @@ wait $D
 wait $L4
 echo
 for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log \
-         replay-kye.log usbip-580.log replay-deco2.log exit.txt resources.txt replay-healthy.log flood.log big.log \
+         replay-kye.log usbip-580.log replay-deco2.log replay-deco3-buttons.log replay-deco3-dials.log exit.txt resources.txt replay-healthy.log flood.log big.log \
          baddesc.log vanish.log silent.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt \
          sketchd3.log listen3.jsonl listen3.err replay-stopped.log affinity.txt; do
   [ -e /tmp/$f ] || continue

@@ -86,6 +86,34 @@ void expect_same_samples(const std::vector<LiveSample>& got, const std::vector<S
   }
 }
 
+// A device's pad events (control, index, value) from sketchd's JSON stream.
+using PadTuple = std::tuple<std::string, int, int>;
+std::map<int, std::vector<PadTuple>> json_pads(const std::string& jsonl) {
+  std::map<int, std::vector<PadTuple>> out;
+  std::istringstream in(jsonl);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || j.value("type", "") != "pad") continue;
+    out[j["device"].get<int>()].emplace_back(j["control"].get<std::string>(), j["index"].get<int>(),
+                                             j["value"].get<int>());
+  }
+  return out;
+}
+
+std::vector<PadTuple> decoded_pads(const hid::Trace& t) {
+  std::vector<PadTuple> out;
+  for (const auto& e : hid::decode_trace(t).events)
+    if (const auto* p = std::get_if<PadEvent>(&e)) {
+      const char* c = p->control == PadControl::button ? "button"
+                      : p->control == PadControl::dial ? "dial"
+                      : p->control == PadControl::ring ? "ring"
+                                                       : "strip";
+      out.emplace_back(c, p->index, p->value);
+    }
+  return out;
+}
+
 std::vector<Sample> decoded_samples(const hid::Trace& t) {
   std::vector<Sample> out;
   for (const auto& e : hid::decode_trace(t).events)
@@ -233,14 +261,16 @@ TEST(Live, TabletsThroughARealKernel) {
   // them out of tests/data); without it the stage is skipped and said so.
   const std::vector<std::string> family_names = {"KYE_EasyPen_M406__dumps_pen_coords.hid.txt",
                                                  "Huion_580__dumps_proprietary_pen_pressure.hid.txt",
-                                                 "XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt"};
+                                                 "XP-Pen_Deco_01_v2_revb__dumps_pen_coords.hid.txt",
+                                                 "XP-Pen_Deco_03__dumps_frame_buttons.hid.txt",
+                                                 "XP-Pen_Deco_03__dumps_frame_dials.hid.txt"};
   std::vector<fs::path> families;
   for (const auto& n : family_names)
     if (auto p = test::find_trace(n); !p.empty()) families.push_back(p);
   if (families.size() != family_names.size()) {
     if (test::shared_required())
       FAIL() << "SKETCH_REQUIRE_SHARED=1 and the stage 5 recordings are not at " << test::shared_traces();
-    std::printf("stage 5 (KYE, UC-Logic v1, XP-Pen v2 recordings) skipped: shared traces not at %s\n",
+    std::printf("stage 5 (KYE, UC-Logic v1, XP-Pen v2 recordings, XP-Pen frame captures) skipped: shared traces not at %s\n",
                 test::shared_traces().c_str());
     families.clear();
   }
@@ -454,6 +484,20 @@ TEST(Live, TabletsThroughARealKernel) {
     }
     EXPECT_NE(text.find("device 7 added"), std::string::npos) << context;
     EXPECT_NE(files["sketchd.log"].find("XP-Pen xppen"), std::string::npos) << context;
+
+    // The XP-Pen Deco 03's pad (its keyboard interface: the buttons' shortcuts and the
+    // dial's Ctrl +/-): through the kernel, sketchd publishes the pad events the offline
+    // decode gives — the same buttons and dial steps, in order.
+    const auto pads = json_pads(files["listen.jsonl"]);
+    for (const auto& [k, device, log] : {std::tuple{3u, 8, "replay-deco3-buttons.log"}, std::tuple{4u, 9, "replay-deco3-dials.log"}}) {
+      const auto want_pads = decoded_pads(load(families[k], false));
+      ASSERT_FALSE(want_pads.empty()) << families[k];
+      const auto it = pads.find(device);
+      ASSERT_NE(it, pads.end()) << "no pad events from device " << device << "\n" << context << files[log];
+      EXPECT_EQ(it->second, want_pads) << families[k] << "\n" << files[log];
+      EXPECT_NE(text.find(fmt::format("device {} added: XP-Pen Deco 03 (28bd:0096)", device)), std::string::npos)
+          << context;
+    }
   }
 
   // 6. Hostile tablets. The healthy one beside them lost nothing: every sample of the

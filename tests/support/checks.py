@@ -31,3 +31,19 @@ def free_port(kind=socket.SOCK_STREAM):
     port = s.getsockname()[1]
     s.close()
     return port
+
+
+def shared_trace(src, sub, name):
+    """A recording of the shared corpus (../shared/traces beside the checkout, or
+    $SKETCH_SHARED_TRACES), or None — after saying so — when it is not there; with
+    SKETCH_REQUIRE_SHARED=1 its absence fails."""
+    import os
+    root = os.environ.get("SKETCH_SHARED_TRACES") or os.path.join(src, "..", "shared", "traces")
+    path = os.path.join(root, sub, name)
+    if os.path.exists(path):
+        return path
+    if os.environ.get("SKETCH_REQUIRE_SHARED") == "1":
+        check(False, f"SKETCH_REQUIRE_SHARED=1 and {path} is not there")
+    else:
+        print(f"skipped: {path} is not there (the shared corpus)")
+    return None

@@ -26,7 +26,7 @@ inline std::filesystem::path shared_traces() { return std::filesystem::path(SKET
 // The shared recording `name` (under recordings/ or descriptors/), or a bundled copy.
 inline std::filesystem::path find_trace(const std::string& name) {
   for (const auto& root : {shared_traces(), bundled_traces()})
-    for (const char* sub : {"recordings", "descriptors"}) {
+    for (const char* sub : {"recordings", "descriptors", "pad"}) {
       auto p = root / sub / name;
       if (std::filesystem::exists(p)) return p;
     }

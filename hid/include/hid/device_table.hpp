@@ -75,6 +75,13 @@ struct Quirks {
   // (hid-uclogic's fixed descriptors). `frame_interface`: the USB interface it is for.
   std::vector<std::uint8_t> frame_descriptor;
   int frame_interface = -1;
+  // The pen's report as the family's firmware sends it (a shared id's firmware-mode
+  // report 7), for an interface or capture whose descriptor does not declare it — a
+  // capture that came with another interface's descriptor: the pen's reports are read by
+  // what they are, not by the descriptor beside them. Its ranges are not the model's:
+  // they come from the tablet's v1 parameter string (100) where it has one, else they are
+  // estimated.
+  std::vector<std::uint8_t> pen_descriptor;
 };
 
 struct DeviceEntry {

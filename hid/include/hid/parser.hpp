@@ -124,6 +124,8 @@ std::string protocol_list();
 // The pad's emulated controls on an interface (frame.cpp): from its descriptor, or from
 // the table's replacement for the pad's interface (Quirks::frame_descriptor) when it has
 // none of its own. nullptr when neither describes keys, buttons or a wheel.
+// The table's pen_descriptor parser (Quirks::pen_descriptor), or nullptr.
+std::unique_ptr<PenParser> make_table_pen_parser(const DeviceEntry* entry);
 std::unique_ptr<PenParser> make_frame_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
                                              bool has_descriptor, int interface);
 

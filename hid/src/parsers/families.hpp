@@ -71,6 +71,9 @@ std::unique_ptr<PenParser> make(const Protocol& p, const PenRanges& r, const Qui
 
 // generic.cpp: the descriptor-driven parser; nullptr when the descriptor has no pen report.
 std::unique_ptr<PenParser> make_generic(ReportDescriptor descriptor, const DeviceEntry* entry);
+// The same for the table's pen_descriptor: reports of IDs it does not declare are another
+// interface's (ReportKind::other), not malformed.
+std::unique_ptr<PenParser> make_generic_from_table(ReportDescriptor descriptor, const DeviceEntry* entry);
 // frame.cpp: the pad's emulated controls (keys, buttons, a wheel) read by the descriptor;
 // nullptr when it has none. Its parse() only ever gives pad frames.
 std::unique_ptr<PenParser> make_frame(ReportDescriptor descriptor, const DeviceEntry* entry);

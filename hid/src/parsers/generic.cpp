@@ -44,6 +44,7 @@ class GenericParser final : public PenParser {
   }
 
   bool usable() const { return !pens_.empty(); }
+  void set_from_table() { from_table_ = true; }
   const char* protocol() const override { return "generic"; }
 
   PenRanges native_ranges() const override {
@@ -64,7 +65,8 @@ class GenericParser final : public PenParser {
     std::size_t k = 0;
     while (k < pens_.size() && pens_[k].report_id != id) ++k;
     if (k == pens_.size()) {
-      if (desc_.uses_report_ids && !desc_.report(id)) return malformed("report ID not in the descriptor");
+      if (desc_.uses_report_ids && !desc_.report(id))
+        return from_table_ ? other("not the pen's report") : malformed("report ID not in the descriptor");
       for (const PadFields& pad : pads_)
         if (pad.report_id == id) return pad_report(pad, report);
       return other("not a pen report");
@@ -277,6 +279,7 @@ class GenericParser final : public PenParser {
   std::vector<PenReport> reports_;  // pens_[k] compiled
   std::vector<std::uint8_t> inverted_, unsettled_;
   std::size_t data_offset_ = 0;
+  bool from_table_ = false;                          // the table's pen_descriptor
   unsigned prev_state_ = 0;                          // drop_false_releases
   bool entered_ = true, eraser_mode_ = false;        // invert_at_entry_is_eraser
 };
@@ -286,6 +289,13 @@ class GenericParser final : public PenParser {
 std::unique_ptr<PenParser> make_generic(ReportDescriptor descriptor, const DeviceEntry* entry) {
   auto p = std::make_unique<GenericParser>(std::move(descriptor), entry);
   if (!p->usable()) return nullptr;
+  return p;
+}
+
+std::unique_ptr<PenParser> make_generic_from_table(ReportDescriptor descriptor, const DeviceEntry* entry) {
+  auto p = std::make_unique<GenericParser>(std::move(descriptor), entry);
+  if (!p->usable()) return nullptr;
+  p->set_from_table();
   return p;
 }
 

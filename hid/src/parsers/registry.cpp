@@ -177,6 +177,12 @@ ReportResult VendorParser::done(std::span<const std::uint8_t> d, const PenFrame&
 
 }  // namespace parsers
 
+std::unique_ptr<PenParser> make_table_pen_parser(const DeviceEntry* entry) {
+  if (!entry || entry->quirks.pen_descriptor.empty()) return nullptr;
+  auto desc = parse_descriptor(entry->quirks.pen_descriptor);
+  return desc ? parsers::make_generic_from_table(std::move(*desc), entry) : nullptr;
+}
+
 std::unique_ptr<PenParser> make_frame_parser(const DeviceEntry* entry, std::span<const std::uint8_t> descriptor,
                                              bool has_descriptor, int interface) {
   if (has_descriptor)
