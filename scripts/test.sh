@@ -42,7 +42,7 @@ echo "package: $deb installed and ran"
 
 phase "fuzz: libFuzzer targets under ASan+UBSan (clang), ${SKETCH_FUZZ_SECONDS:-20} s each"
 cmake --preset fuzz -DSKETCH_FUZZ_SECONDS="${SKETCH_FUZZ_SECONDS:-20}" >/dev/null
-cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_trace fuzz_drawing fuzz_wire fuzz_session fuzz_settings \
+cmake --build --preset fuzz -j "$jobs" --target fuzz_descriptor fuzz_pen fuzz_pad fuzz_trace fuzz_drawing fuzz_wire fuzz_session fuzz_settings \
   fuzz_image fuzz_device_table
 ctest --preset fuzz -j "$jobs" --output-on-failure
 phase "done"

@@ -136,10 +136,15 @@ std::unique_ptr<DeviceDecoder> DeviceDecoder::create(const DeviceDescription& de
   const DeviceMatch match = have_ids ? match_device(vid, pid, device) : DeviceMatch{};
   const DeviceEntry* entry = match.entry;
   if (!device.has_descriptor && o.protocol.empty() && !entry) {
-    why = have_ids ? fmt::format("no report descriptor, and {:04x}:{:04x} is not in the device table: give --protocol "
-                                 "NAME (sketch devices lists the protocols)",
-                                 vid, pid)
-                   : "no report descriptor and no device ids (I: line): give --device VID:PID or --protocol NAME";
+    why = !have_ids ? "no report descriptor and no device ids (I: line): give --device VID:PID or --protocol NAME"
+          : match.candidates > 0
+              ? fmt::format("no report descriptor, and {:04x}:{:04x} is in the device table only as {} models told apart "
+                            "by their USB strings, which this device or capture does not give: give --protocol NAME "
+                            "(sketch devices lists the models and their protocols)",
+                            vid, pid, match.candidates)
+              : fmt::format("no report descriptor, and {:04x}:{:04x} is not in the device table: give --protocol "
+                            "NAME (sketch devices lists the protocols)",
+                            vid, pid);
     return nullptr;
   }
   auto parser = o.protocol == "frame" ? nullptr

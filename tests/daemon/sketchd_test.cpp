@@ -26,6 +26,7 @@
 #include "support/process.hpp"
 #include "support/sockets.hpp"
 #include "support/traces.hpp"
+#include "support/hid_encoder.hpp"
 
 using namespace sketch;
 using namespace std::chrono_literals;
@@ -617,8 +618,11 @@ TEST(Sketchd, BadTraceIsAOneLineError) {
 // samples (x, y, pressure, tilt, buttons, tool, stroke) and strokes, in the same order.
 class ReplayOfEveryRecording : public ::testing::TestWithParam<std::filesystem::path> {};
 
-TEST_P(ReplayOfEveryRecording, EqualsItsDecode) {
-  const auto& path = GetParam();
+void expect_replay_equals_decode(const std::filesystem::path& path);
+
+TEST_P(ReplayOfEveryRecording, EqualsItsDecode) { expect_replay_equals_decode(GetParam()); }
+
+void expect_replay_equals_decode(const std::filesystem::path& path) {
   const test::RecordingHints h = test::recording_hints(path);
   hid::DecodeOptions o;
   std::vector<std::string> args = {"--replay", path.string(), "--as-fast-as-possible", "--wait-clients", "1",
@@ -723,3 +727,72 @@ INSTANTIATE_TEST_SUITE_P(Pad, ReplayOfEveryRecording, ::testing::ValuesIn(test::
                            return n;
                          });
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ReplayOfEveryRecording);
+
+// A few of the kernel's tablet-test sequences (tests/hid/kernel_tablet_test.cpp checks
+// their decode against what Linux emits) through sketchd: a pen comes in, touches, moves,
+// lifts, leaves, comes back with its eraser end, erases, lifts and leaves — each report
+// built from the device's descriptor — and the replay publishes what their decode gives,
+// eraser strokes included.
+TEST(KernelSequences, ThroughSketchdAsDecoded) {
+  namespace enc = sketch::test::hidenc;
+  struct Pen {
+    bool range, tip, invert, eraser;
+    std::int64_t x, y, pressure;
+  };
+  const std::vector<Pen> steps = {
+      {false, false, false, false, 0, 0, 0},     {true, false, false, false, 100, 200, 0},
+      {true, true, false, false, 101, 199, 40},  {true, true, false, false, 120, 180, 60},
+      {true, false, false, false, 121, 179, 0},  {false, false, false, false, 0, 0, 0},
+      {true, false, true, false, 300, 300, 0},   {false, false, false, true, 301, 299, 50},
+      {false, false, false, true, 320, 280, 55}, {true, false, true, false, 321, 279, 0},
+      {false, false, false, false, 0, 0, 0}};
+  test::TempDir dir;
+  int traces = 0;
+  for (const char* name : {"n_trig_1b96_0c01", "GXTP_27c6_0113", "Goodix_27c6_0e00", "Elan_04f3_2A49",
+                           "Huion_Kamvas_Pro_19_256c_006b"}) {
+    SCOPED_TRACE(name);
+    auto t = hid::read_trace_file(std::string(SKETCH_SOURCE_DIR) + "/tests/data/kernel-tablets/" + name + ".hid.txt");
+    ASSERT_TRUE(t);
+    hid::TraceDevice& d = t->devices.front();
+    const auto reports = enc::input_reports(d.descriptor);
+    const enc::Report* pen = nullptr;
+    for (const auto& r : reports)
+      for (const auto& f : r.fields)
+        if (f.usage == 0x0d0042 && (r.application == 0x0d0002 || r.application == 0x0d0020) && !pen) pen = &r;
+    ASSERT_NE(pen, nullptr);
+    std::int64_t time = 0;
+    for (const Pen& p : steps) {
+      const auto bytes = enc::encode(*pen, [&](std::uint32_t u) -> std::int64_t {
+        switch (u) {
+          case 0x010030: return p.x;
+          case 0x010031: return p.y;
+          case 0x0d0030: return p.pressure;
+          case 0x0d0032: return p.range;
+          case 0x0d0042: return p.tip;
+          case 0x0d003c: return p.invert;
+          case 0x0d0045: return p.eraser;
+          default: return 0;
+        }
+      });
+      d.add_event(time += 7000, bytes);
+    }
+    const auto path = dir / (std::string(name) + ".hid.txt");
+    {
+      std::ofstream out(path);
+      hid::write_trace(out, *t);
+    }
+    // The decode has the two strokes: the pen's and the eraser's.
+    const hid::Decoded want = hid::decode_trace(*t);
+    std::vector<Tool> stroke_tools;
+    bool open = false;
+    for (const auto& e : want.events)
+      if (const auto* smp = std::get_if<Sample>(&e)) {
+        if (smp->stroke && !open) stroke_tools.push_back(smp->tool);
+        open = smp->stroke.has_value();
+      }
+    EXPECT_EQ(stroke_tools, (std::vector<Tool>{Tool::pen, Tool::eraser}));
+    expect_replay_equals_decode(path);
+    ++traces;
+  }
+  EXPECT_EQ(traces, 5);
+}

@@ -20,7 +20,7 @@ execute_process(COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py ${CMAK
                 COMMAND_ERROR_IS_FATAL ANY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.py)
 
-foreach(target descriptor pen trace drawing wire session settings image device_table)
+foreach(target descriptor pen pad trace drawing wire session settings image device_table)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE sketch_hid sketch_warnings)
   if(target STREQUAL "drawing" OR target STREQUAL "image")

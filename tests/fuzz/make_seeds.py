@@ -79,3 +79,20 @@ table = json.load(open(f"{src}/hid/data/devices.json"))
 for k in range(0, len(table["devices"]), 96):
     part = {"version": table["version"], "devices": table["devices"][k:k + 4]}
     put("device_table", f"entries_{k}.json", json.dumps(part, indent=1).encode()[:16384])
+
+# Pads (fuzz_pad): each descriptor of tests/data with the first reports of its trace, for
+# the device ids of fuzz_pad.cpp's table (0 the XP-Pen Deco 03, 4 the PTH-660, 6 the
+# shared Huion id), and the table's own descriptors alone (length 0).
+for t in traces:
+    name = os.path.basename(t)
+    lines = open(t, "rb").read().decode(errors="replace").splitlines()
+    desc = next((bytes(int(h, 16) for h in l.split()[2:]) for l in lines if l.startswith("R: ")), b"")
+    reports = b""
+    for l in [l for l in lines if l.startswith("E: ")][:24]:
+        r = bytes(int(h, 16) for h in l.split()[3:])[:255]
+        reports += bytes([len(r)]) + r + bytes([20])
+    for idx in (0, 4, 6):
+        put("pad", f"{name}.{idx}.bin", bytes([idx]) + struct.pack("<H", len(desc)) + desc + reports)
+for idx, report in ((1, bytes([0x05, 0, 0, 0, 1, 0])), (3, bytes([0x09, 0x42, 0, 1, 4, 0, 0, 0, 0])),
+                    (7, bytes([0x02, 0x80, 0x54, 0xf0, 0x34, 0x06, 0x00, 0x02, 0, 0]))):
+    put("pad", f"table-{idx}.bin", bytes([idx, 0, 0]) + (bytes([len(report)]) + report + bytes([20])) * 4)
