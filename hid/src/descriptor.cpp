@@ -335,6 +335,8 @@ std::vector<PadFields> find_pad_reports(const ReportDescriptor& desc) {
         if (!p.ring_status) p.ring_status = &f;
       } else if (u == 0xff0d0136) {
         if (!p.strip) p.strip = &f;
+      } else if (u == 0xff0d0137) {  // TouchStrip2: the second strip (hid-wacom's ABS_RY)
+        if (!p.strip2) p.strip2 = &f;
       }
     }
     for (const Field* f : named)

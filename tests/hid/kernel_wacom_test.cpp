@@ -387,3 +387,51 @@ TEST(KernelWacomGeneric, EmptyPadSync) {
   EXPECT_EQ(e[0].value, 0);
   EXPECT_EQ(e[1].value, 10);
 }
+
+// Two touch strips (TouchStrip ff0d0136 and TouchStrip2 ff0d0137: hid-wacom's ABS_RX and
+// ABS_RY, as the Cintiq 24HD's pad lays them out) beside four ExpressKeys, in a pad report
+// written out here: report 12, byte 1 the keys (bits 0-3), bytes 2-3 strip 1, 4-5 strip 2
+// (0..4095, 0 the finger off). Each strip is its own control, reported as it comes.
+TEST(KernelWacomPad, TwoTouchStrips) {
+  const std::vector<std::uint8_t> rdesc = {
+      // The pen beside it (report 2: Tip Switch, In Range, X and Y of 16 bits).
+      0x05, 0x0d, 0x09, 0x02, 0xa1, 0x01, 0x85, 0x02, 0x09, 0x20, 0xa1, 0x00, 0x09, 0x42, 0x09, 0x32, 0x15, 0x00,
+      0x25, 0x01, 0x75, 0x01, 0x95, 0x02, 0x81, 0x02, 0x95, 0x06, 0x81, 0x03, 0x05, 0x01, 0x09, 0x30, 0x09, 0x31,
+      0x26, 0xff, 0x7f, 0x75, 0x10, 0x95, 0x02, 0x81, 0x02, 0xc0, 0xc0,
+      0x06, 0x0d, 0xff, 0x09, 0x01, 0xa1, 0x01,        // Usage Page (Wacom), Usage (Digitizer), Application
+      0x85, 0x0c, 0x09, 0x39, 0xa1, 0x00,              //   Report ID 12, Usage (Tablet Function Keys), Physical
+      0x0a, 0x10, 0x09, 0x0a, 0x11, 0x09, 0x0a, 0x12, 0x09, 0x0a, 0x13, 0x09,  // ExpressKey00-03
+      0x15, 0x00, 0x25, 0x01, 0x75, 0x01, 0x95, 0x04, 0x81, 0x02,              //   4 × 1 bit
+      0x95, 0x04, 0x81, 0x03,                                                  //   padding
+      0x0a, 0x36, 0x01, 0x0a, 0x37, 0x01,              //   TouchStrip, TouchStrip2
+      0x26, 0xff, 0x0f, 0x75, 0x10, 0x95, 0x02, 0x81, 0x02,  // 2 × 16 bits, 0..4095
+      0xc0, 0xc0};
+  hid::TraceDevice d;
+  d.vendor_id = 0x056a, d.product_id = 0x00f4, d.descriptor = rdesc, d.has_descriptor = true;
+  Decoder dec(d);
+  auto report = [](int keys, int s1, int s2) {
+    return std::vector<std::uint8_t>{0x0c, std::uint8_t(keys), std::uint8_t(s1), std::uint8_t(s1 >> 8),
+                                     std::uint8_t(s2), std::uint8_t(s2 >> 8)};
+  };
+  auto e = pads(dec.feed(report(0x04, 1000, 0)));
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].control, PadControl::button);
+  EXPECT_EQ(e[0].index, 2);
+  EXPECT_EQ(e[1].control, PadControl::strip);
+  EXPECT_EQ(e[1].index, 0);
+  EXPECT_EQ(e[1].value, 1000);
+  EXPECT_EQ(e[1].max, 4095);
+  e = pads(dec.feed(report(0x04, 0, 2500)));  // the finger moves to the second strip
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].index, 0);
+  EXPECT_EQ(e[0].value, -1);
+  EXPECT_EQ(e[1].control, PadControl::strip);
+  EXPECT_EQ(e[1].index, 1);
+  EXPECT_EQ(e[1].value, 2500);
+  e = pads(dec.feed(report(0, 0, 0)));
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].control, PadControl::button);
+  EXPECT_EQ(e[0].value, 0);
+  EXPECT_EQ(e[1].index, 1);
+  EXPECT_EQ(e[1].value, -1);
+}

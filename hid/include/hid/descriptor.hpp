@@ -118,7 +118,7 @@ std::vector<PenFields> find_pen_reports(const ReportDescriptor& descriptor);
 struct PadFields {
   std::uint8_t report_id = 0;
   std::vector<const Field*> buttons;  // button k (0-based)
-  const Field *ring = nullptr, *ring_status = nullptr, *strip = nullptr;
+  const Field *ring = nullptr, *ring_status = nullptr, *strip = nullptr, *strip2 = nullptr;
   bool empty() const { return buttons.empty() && !ring && !strip; }
 };
 

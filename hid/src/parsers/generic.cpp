@@ -239,12 +239,12 @@ class GenericParser final : public PenParser {
   ReportResult pad_report(const PadFields& pad, std::span<const std::uint8_t> report) {
     pad_ = {};
     const std::size_t off = data_offset_;
-    std::optional<std::int64_t> ring, status, strip;
+    std::optional<std::int64_t> ring, status, strip, strip2;
     bool whole = true;
     auto read = [&](const Field* f, std::optional<std::int64_t>& v) {
       if (f) v = f->extract(report, off), whole = whole && v.has_value();
     };
-    read(pad.ring, ring), read(pad.ring_status, status), read(pad.strip, strip);
+    read(pad.ring, ring), read(pad.ring_status, status), read(pad.strip, strip), read(pad.strip2, strip2);
     for (std::size_t b = 0; b < pad.buttons.size() && whole; ++b) {
       std::optional<std::int64_t> v;
       read(pad.buttons[b], v);
@@ -268,6 +268,10 @@ class GenericParser final : public PenParser {
       pad_.strip = 0, pad_.strip_kind = PadControl::strip;
       pad_.strip_max = static_cast<std::int32_t>(std::clamp<std::int64_t>(pad.strip->logical_max, 0, INT32_MAX));
       pad_.strip_value = v > 0 && v <= pad_.strip_max ? static_cast<std::int32_t>(v) : -1;
+      if (strip2) {  // the second strip, of the same range (Wacom's pads have two alike)
+        pad_.strip2 = 1;
+        pad_.strip2_value = *strip2 > 0 && *strip2 <= pad_.strip_max ? static_cast<std::int32_t>(*strip2) : -1;
+      }
     }
     return {ReportKind::pad, ""};
   }

@@ -93,7 +93,7 @@ std::string_view pad_controls(std::string_view protocol) {
   static const std::map<std::string_view, std::string_view> pads = {
       {"generic", "ExpressKeys, Home/arrow/centre keys and Button-page buttons among the Tablet Function Keys, then "
                   "Wacom's named keys (touch, control panel, keyboard, button config); a TouchRing (turned as "
-                  "hid-wacom turns it; its status: the finger on it) or a Dial; a TouchStrip"},
+                  "hid-wacom turns it; its status: the finger on it) or a Dial; one or two TouchStrips"},
       {"frame", "keyboard keys (button 256 + HID usage; modifiers are part of their key's chord; a direction key "
                 "held under 30 ms is a step of dial 1), Button-page buttons, Wheel and AC Pan (dial steps), a "
                 "roller's Gray code where the table names its two buttons"},
