@@ -1,5 +1,6 @@
 # sketch_model: session → silhouette → mesh → shading → model → files, on OpenMesh.
 add_library(sketch_model
+  src/budget.cpp
   src/huge_pages.cpp
   src/polygon.cpp
   src/quickdraw.cpp

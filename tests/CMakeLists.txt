@@ -28,7 +28,8 @@ sketch_test(libsketch_tests
   libsketch/drawings_test.cpp
   libsketch/live_test.cpp
   libsketch/huge_pages_test.cpp
-  libsketch/trimesh_test.cpp)
+  libsketch/trimesh_test.cpp
+  libsketch/budget_test.cpp)
 
 sketch_test(shading_tests
   libsketch/shading/sfs_test.cpp

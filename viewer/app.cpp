@@ -37,6 +37,7 @@
 #include "core/scheduler.hpp"
 #include "proto/elapsed.hpp"
 #include "render/renderer.hpp"
+#include "sketch/budget.hpp"
 #include "sketch/client.hpp"
 #include "sketch/export.hpp"
 #include "sketch/live.hpp"
@@ -76,6 +77,9 @@ class App {
     material_ = parse_material(o.material);
     wireframe_ = o.wireframe;
     brush_ = params_.shading.brush.radius_px;
+    finest_sls_ = static_cast<float>(std::max(0.5, std::ceil(finest_sls(doc_.canvas().width, doc_.canvas().height,
+                                                                         memory_budget(params_.inflate.memory_budget)) *
+                                                              10) / 10));
     folder_ = fs::absolute(o.save_dir).string();
     init_imgui();
     install_callbacks();
@@ -683,10 +687,15 @@ class App {
                            ImGui::GetStyle().ItemInnerSpacing.x);
       if (ImGui::SliderFloat("IC (roundness)", &ic, 0.0f, 1.5f, "%.2f")) p.inflate.ic = ic, changed = true;
       remember("ic_slider", true);
-      if (ImGui::SliderFloat("SLS (grid, px)", &sls, 0.5f, 8.0f, "%.1f")) p.inflate.sls_px = sls, changed = true;
+      // No finer than a drawing filling the canvas can be built in the memory there is
+      // (sketch/budget.hpp), typed values included.
+      const float finest = finest_sls_;
+      if (ImGui::SliderFloat("SLS (grid, px)", &sls, finest, 8.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp))
+        p.inflate.sls_px = sls, changed = true;
       remember("sls_slider", true);
       float tec = float(p.inflate.tec_px);
-      if (ImGui::SliderFloat("TEC (rim, px)", &tec, 0.5f, 8.0f, "%.1f")) p.inflate.tec_px = tec, changed = true;
+      if (ImGui::SliderFloat("TEC (rim, px)", &tec, finest, 8.0f, "%.1f", ImGuiSliderFlags_AlwaysClamp))
+        p.inflate.tec_px = tec, changed = true;
       remember("tec_slider", true);
       if (ImGui::SliderFloat("Depth (px)", &depth, 0.0f, 20.0f, "%.1f")) p.shading.apply.depth_px = depth, changed = true;
       remember("depth_slider", true);
@@ -916,6 +925,7 @@ class App {
   bool camera_framed_ = false, wireframe_ = false, flat_ = false, mouse_drawing_ = false, mouse_eraser_ = false;
   int dragging_ = 0;
   double drag_x_ = 0, drag_y_ = 0, brush_ = kBrushMedium;
+  float finest_sls_ = 0.5f;  // the SLS and TEC sliders' least (sketch/budget.hpp)
   Material material_ = Material::clay;
   Layout layout_ = Layout::side_by_side;
   // Files.

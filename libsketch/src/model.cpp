@@ -1,4 +1,5 @@
 #include "sketch/model.hpp"
+#include "sketch/budget.hpp"
 
 #include <fmt/format.h>
 
@@ -56,6 +57,7 @@ Model build_model(const Session& session, const ModelParams& params,
                   const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop,
                   Halves* team) {
   Model model;
+  check_canvas_budget(params.canvas, params.inflate.memory_budget);  // before any image is made
   auto t0 = StageClock::now();
   Silhouette sil = extract_silhouette(session, params.canvas, params.silhouette);
   model.silhouette = sil.report;

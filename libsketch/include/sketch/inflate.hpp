@@ -25,6 +25,9 @@ struct InflateParams {
   // The general method's Poisson solve stops at this relative residual: its vertices then
   // lie within 10⁻⁴ px of the exact discrete solution's (tested on the gallery).
   double solver_tolerance = 1e-5;
+  // The memory a build may use, bytes (sketch/budget.hpp; 0: 80 % of what is available).
+  // Not a parameter of the model: two builds that differ only in it give the same mesh.
+  std::size_t memory_budget = 0;
   bool operator==(const InflateParams&) const = default;
 };
 

@@ -28,6 +28,7 @@ struct ModelOptions {
   std::string displace = "z";
   std::string inner = "raised";
   double raised = defaults.inflate.raised;
+  double memory_budget_mb = 0;  // 0: 80 % of the memory available
 };
 
 // Adds the model options to a command.
