@@ -1,6 +1,7 @@
 // `sketch mesh SESSION -o OUT`: a session → its model → a mesh file, with one summary line.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -18,6 +19,8 @@ struct MeshOptions {
   std::string session, output, heightfield;
   std::size_t max_triangles = 0, max_bytes = 0;
   bool quantize = false, texture = false;
+  std::string units = "px";  // px, or mm: the size it was drawn at on the tablet
+  double size_mm = 0;        // mm: the longest side, when not 0
   cli::ModelOptions model;
 };
 
@@ -44,6 +47,32 @@ int run_mesh(const MeshOptions& o) {
   if (o.max_bytes) model.mesh = fit_to_bytes(model.mesh, *format, o.max_bytes, eo);
   const double simplify_ms = ms_since(t0);
 
+  // True size: the drawing as large as it was drawn on the tablet (the session's device
+  // record gives its active area in mm, and the canvas mapping how many pixels a mm is),
+  // or its longest side `--size-mm`; glTF then says millimetres.
+  std::string size_note;
+  if (o.units == "mm" || o.size_mm > 0) {
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (const Vec3& v : model.mesh.vertices)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
+    double mm = 0;
+    if (o.size_mm > 0) {
+      const double longest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+      mm = longest > 0 ? o.size_mm / longest : 1;
+      size_note = fmt::format(", longest side {:g} mm as asked", o.size_mm);
+    } else if (auto drawn = drawn_mm_per_pixel(session, params.canvas)) {
+      mm = *drawn;
+      size_note = fmt::format(", as drawn ({:.4f} mm a pixel, from the tablet's area)", mm);
+    } else {
+      mm = eo.metres_per_unit * 1000;
+      size_note = fmt::format(", at {:g} mm a pixel: the session has no tablet size (drawn with the mouse?)", mm);
+    }
+    for (Vec3& v : model.mesh.vertices) v *= mm;
+    eo.metres_per_unit = 0.001, eo.units_per_pixel = mm;
+    size_note = fmt::format("; {:.1f} × {:.1f} × {:.1f} mm", (hi[0] - lo[0]) * mm, (hi[1] - lo[1]) * mm,
+                            (hi[2] - lo[2]) * mm) + size_note;
+  }
+
   t0 = Clock::now();
   if (auto dir = std::filesystem::path(o.output).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
   export_mesh(model.mesh, o.output, eo);
@@ -63,10 +92,10 @@ int run_mesh(const MeshOptions& o) {
           ? std::string()
           : fmt::format(", {} shading strokes moved {} vertices up to {:.2f} px", model.shading_strokes,
                         model.shading.moved, model.shading.max_displacement);
-  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg, {} method{}; ms: {}\n",
+  fmt::print("{}: {} vertices, {} faces, {} (euler {}, {} part{}), min angle {:.1f} deg, {} method{}{}; ms: {}\n",
              o.output, r.vertices, r.triangles, r.closed_manifold() ? "closed manifold" : "NOT closed", r.euler,
              r.components, r.components == 1 ? "" : "s", r.min_angle_deg,
-             model.method_used == InflateMethod::sweep ? "sweep" : "general", shading, stages);
+             model.method_used == InflateMethod::sweep ? "sweep" : "general", shading, size_note, stages);
   // What each silhouette stroke became (docs/mesh.md, "Drawings").
   fmt::print("drawing: {}\n", model.interpretation);
   for (const auto& st : model.strokes)
@@ -88,6 +117,10 @@ Command add_mesh(CLI::App& app) {
   cmd->add_flag("--quantize", o->quantize, "glTF/GLB: 16-bit positions, 8-bit normals (KHR_mesh_quantization)");
   cmd->add_flag("--texture", o->texture, "glTF/GLB: the ink canvas as the base colour texture");
   cmd->add_option("--heightfield", o->heightfield, "Also write the height field as PFM");
+  cmd->add_option("--units", o->units, "px (the canvas's pixels), or mm: the size it was drawn at on the tablet")
+      ->check(CLI::IsMember({"px", "mm"}))
+      ->capture_default_str();
+  cmd->add_option("--size-mm", o->size_mm, "In mm, with the longest side this long")->check(CLI::PositiveNumber);
   return {cmd, [o] { return run_mesh(*o); }};
 }
 

@@ -187,8 +187,8 @@ std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOption
     // UVs: where each vertex lies on the canvas (mesh frame y up → texture v down).
     std::vector<float> uv(nv * 2);
     for (std::size_t i = 0; i < nv; ++i) {
-      uv[i * 2] = static_cast<float>(mesh.vertices[i][0] / o.canvas_width);
-      uv[i * 2 + 1] = static_cast<float>(1.0 - mesh.vertices[i][1] / o.canvas_height);
+      uv[i * 2] = static_cast<float>(mesh.vertices[i][0] / (o.canvas_width * o.units_per_pixel));
+      uv[i * 2 + 1] = static_cast<float>(1.0 - mesh.vertices[i][1] / (o.canvas_height * o.units_per_pixel));
     }
     const int uvv = add_view(m, uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     prim.attributes["TEXCOORD_0"] = add_accessor(m, uvv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, nv, false);

@@ -31,6 +31,18 @@ CanvasMapping canvas_mapping(const DeviceInfo* device, CanvasSize canvas) {
   return m;
 }
 
+std::optional<double> mm_per_pixel(const DeviceInfo* device, CanvasSize canvas) {
+  if (!device || !device->width_mm || !device->height_mm || !(*device->width_mm > 0) || !(*device->height_mm > 0))
+    return std::nullopt;
+  return 1 / std::min(canvas.width / *device->width_mm, canvas.height / *device->height_mm);
+}
+
+std::optional<double> drawn_mm_per_pixel(const Session& session, CanvasSize canvas) {
+  for (const Stroke& s : session.strokes)
+    if (s.phase == Phase::silhouette) return mm_per_pixel(session.device(s.device), canvas);
+  return std::nullopt;
+}
+
 std::vector<std::vector<Vec2>> silhouette_outlines(const Session& session, CanvasSize canvas,
                                                    double join_px) {
   std::vector<std::vector<Vec2>> outlines;

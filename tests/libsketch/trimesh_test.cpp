@@ -12,6 +12,7 @@
 #include <fstream>
 #include <limits>
 #include <set>
+#include <tiny_gltf.h>
 
 #include "sketch/model.hpp"
 #include "sketch/trimesh.hpp"
@@ -222,4 +223,32 @@ TEST(Export, AGalleryModelFitsInFiveMegabytes) {
   }
   EXPECT_GE(double(both) / double(either), 0.995);
   EXPECT_LE(diff / double(both), 0.01 * top);
+}
+
+// A mesh scaled to its drawn size (sketch mesh --units mm: units_per_pixel mm a pixel)
+// keeps its texture on the ink: the UVs are the unscaled mesh's.
+TEST(Export, ScaledMeshKeepsItsTextureCoordinates) {
+  const Model m = peanut_model(4, true);
+  ExportOptions o;
+  o.canvas_texture = &m.canvas;
+  IndexedMesh scaled = m.mesh;
+  const double k = 0.248;
+  for (auto& v : scaled.vertices) v *= k;
+  ExportOptions ok = o;
+  ok.units_per_pixel = k;
+  auto uvs = [](const std::string& glb) {
+    tinygltf::Model g;
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    EXPECT_TRUE(loader.LoadBinaryFromMemory(&g, &err, &warn, reinterpret_cast<const unsigned char*>(glb.data()),
+                                            static_cast<unsigned>(glb.size())))
+        << err;
+    const auto& a = g.accessors.at(g.meshes.at(0).primitives.at(0).attributes.at("TEXCOORD_0"));
+    const auto& view = g.bufferViews.at(a.bufferView);
+    const float* p = reinterpret_cast<const float*>(g.buffers.at(view.buffer).data.data() + view.byteOffset + a.byteOffset);
+    return std::vector<float>(p, p + 2 * a.count);
+  };
+  const auto a = uvs(encode_mesh(m.mesh, MeshFormat::glb, o)), b = uvs(encode_mesh(scaled, MeshFormat::glb, ok));
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-6f) << i;
 }

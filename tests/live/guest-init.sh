@@ -86,12 +86,12 @@ if [ -e /data/KYE_EasyPen_M406__dumps_pen_coords.hid.txt ]; then
     >/tmp/replay-deco2.log 2>&1
   sleep 0.5
   # The pad of an XP-Pen Deco 03 (its keyboard interface): its buttons, then its dial. At
-  # twice the recorded speed a dial's key is still down for about 1 ms and a button for
-  # about a second: each stays what it is on either side of the decoder's 30 ms.
-  uhid-replay --speed 2 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_03__dumps_frame_buttons.hid.txt \
+  # four times the recorded speed a dial's key is down for about 0.5 ms and a button for
+  # about half a second: each stays what it is on either side of the decoder's 30 ms.
+  uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_03__dumps_frame_buttons.hid.txt \
     >/tmp/replay-deco3-buttons.log 2>&1
   sleep 0.5
-  uhid-replay --speed 2 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_03__dumps_frame_dials.hid.txt \
+  uhid-replay --speed 4 --wait-added /tmp/listen.txt /data/XP-Pen_Deco_03__dumps_frame_dials.hid.txt \
     >/tmp/replay-deco3-dials.log 2>&1
   sleep 0.5
 fi

@@ -548,11 +548,18 @@ TEST(Live, TabletsThroughARealKernel) {
   ASSERT_LE(graphires.size(), 3u) << context;
   hid::Trace as_graphire4 = first_reports(*pen, 50);
   as_graphire4.devices[0].product_id = 0x0015;  // --id 056a:0015: the Graphire4's ranges
-  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[graphires[1]], decoded_samples(as_graphire4), context));
-  if (graphires.size() == 3) {
-    EXPECT_TRUE(live[graphires[2]].empty());
-    EXPECT_NE(text.find(fmt::format("device {} removed", graphires[2])), std::string::npos) << context;
-  }
+  // The silent one and the vanishing one start one after the other, but the silent one is
+  // added only after the kernel's timeout on its init: either may come first. The silent
+  // one is the one that sent samples; the vanishing one sent none and was removed.
+  std::vector<int> later(graphires.begin() + 1, graphires.end());
+  const auto silent = std::find_if(later.begin(), later.end(), [&](int id) { return !live[id].empty(); });
+  ASSERT_NE(silent, later.end()) << context;
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live[*silent], decoded_samples(as_graphire4), context));
+  for (int id : later)
+    if (id != *silent) {
+      EXPECT_TRUE(live[id].empty());
+      EXPECT_NE(text.find(fmt::format("device {} removed", id)), std::string::npos) << context;
+    }
 
   // 7. A hundred plugs and unplugs mid-stroke: each an added device with the samples of
   //    the reports it sent, its stroke ended as "device lost", and removed.

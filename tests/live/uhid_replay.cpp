@@ -25,8 +25,9 @@
 // or output report (its vendor initialization), without answering ("VANISHED");
 // --silent-init never answers the host's feature reports and stays ("IGNORED SET_REPORT").
 // --wait-added FILE holds each device's reports until FILE (the output of `sketch listen`,
-// text or JSON) announces one device more than before the device was made: the daemon,
-// not merely someone, has opened it (the kernel's own input handlers may open a node too).
+// text or JSON) announces one device of its ids more than before the device was made: the
+// daemon, not merely someone, has opened it (the kernel's own input handlers may open a
+// node too), and not another replay's tablet announced meanwhile.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <linux/uhid.h>
@@ -145,22 +146,29 @@ struct Run {
   std::string wait_file, wait_added;
 };
 
-// Devices FILE announces so far: "device N added: " lines of `sketch listen`, or its
-// JSON device records.
-long announced(const std::string& file) {
+// Devices of these ids FILE announces so far: "device N added: NAME (vvvv:pppp)" lines of
+// `sketch listen`, or its JSON device records. Only this device's ids count: another
+// replay's tablet, announced while this one waits (its init not answered yet), is not it.
+long announced(const std::string& file, unsigned vid, unsigned pid) {
   FILE* f = std::fopen(file.c_str(), "r");
   if (!f) return 0;
   long n = 0;
   char line[4096];
+  const std::string text_id = fmt::format("({:04x}:{:04x})", vid, pid);
+  const std::string json_id = fmt::format("\"vendor_id\":{},\"product_id\":{}", vid, pid);
   while (std::fgets(line, sizeof line, f))
-    if (std::strstr(line, " added: ") || std::strstr(line, "\"type\":\"device\"")) ++n;
+    if ((std::strstr(line, " added: ") && std::strstr(line, text_id.c_str())) ||
+        (std::strstr(line, "\"type\":\"device\"") && std::strstr(line, json_id.c_str())))
+      ++n;
   std::fclose(f);
   return n;
 }
 
 // One device from creation to destruction; returns the reports sent, or −1.
 long run_once(const sketch::hid::TraceDevice& d, const Run& o) {
-  const long before = o.wait_added.empty() ? 0 : announced(o.wait_added);
+  const unsigned vid = static_cast<unsigned>(o.vid >= 0 ? o.vid : d.vendor_id.value_or(0));
+  const unsigned pid = static_cast<unsigned>(o.pid >= 0 ? o.pid : d.product_id.value_or(0));
+  const long before = o.wait_added.empty() ? 0 : announced(o.wait_added, vid, pid);
   const int fd = ::open("/dev/uhid", O_RDWR | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) return std::fprintf(stderr, "uhid-replay: /dev/uhid: %s\n", std::strerror(errno)), -1;
   uhid_event create{};
@@ -204,7 +212,7 @@ long run_once(const sketch::hid::TraceDevice& d, const Run& o) {
     return 0;
   }
   if (!served) return destroy(), -1;
-  for (int i = 0; !o.wait_added.empty() && announced(o.wait_added) <= before; ++i) {
+  for (int i = 0; !o.wait_added.empty() && announced(o.wait_added, vid, pid) <= before; ++i) {
     if (i >= open_timeout_ms / 10) {
       std::printf("NOT ANNOUNCED in %ld ms\n", open_timeout_ms);
       return destroy(), -1;

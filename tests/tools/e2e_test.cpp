@@ -3,7 +3,12 @@
 // make of the same trace offline.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <fmt/format.h>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -82,3 +87,72 @@ TEST_P(EndToEnd, TraceThroughTheDaemonEqualsTheOfflineModel) {
 
 INSTANTIATE_TEST_SUITE_P(Examples, EndToEnd, ::testing::ValuesIn(examples()),
                          [](const auto& info) { return info.param.name; });
+
+// True size (`sketch mesh --units mm`): the model is as large as it was drawn. The
+// expected size comes from the session itself: its silhouette samples' extent (normalized
+// tablet coordinates) times the tablet's active area in mm (its device record); the mesh's
+// outline is the resampled strokes, within 1 % of it. `--size-mm` sets the longest side;
+// a session without a tablet size says so and uses 0.25 mm a pixel.
+TEST(TrueSize, TheModelIsAsLargeAsItWasDrawn) {
+  const std::string session = std::string(SKETCH_SOURCE_DIR) + "/examples/almond.jsonl";
+  double width_mm = 0, height_mm = 0, x0 = 1, x1 = 0, y0 = 1, y1 = 0;
+  {
+    std::ifstream in(session);
+    std::string line, phase = "silhouette";
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line);
+      const std::string type = j.at("type");
+      if (type == "device") width_mm = j.at("width_mm"), height_mm = j.at("height_mm");
+      if (type == "phase") phase = j.at("phase");
+      if (type == "sample" && phase == "silhouette" && !j.at("stroke").is_null()) {
+        const double x = j.at("x"), y = j.at("y");
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    }
+  }
+  ASSERT_GT(width_mm, 0);
+  const double want_w = (x1 - x0) * width_mm, want_h = (y1 - y0) * height_mm;
+  test::TempDir dir;
+  auto extent = [](const std::string& path) {
+    const TriMesh m = read_mesh(path);
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (auto v : m.vertices())
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], double(m.point(v)[k])), hi[k] = std::max(hi[k], double(m.point(v)[k]));
+    return std::array<double, 3>{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  };
+  const std::string mm = (dir / "mm.stl").string(), sixty = (dir / "sixty.stl").string();
+  test::Process a({SKETCH_BINARY, "mesh", session, "--units", "mm", "-o", mm});
+  ASSERT_EQ(a.wait(std::chrono::seconds(60)), 0);
+  const auto e = extent(mm);
+  EXPECT_NEAR(e[0], want_w, 0.01 * want_w);
+  EXPECT_NEAR(e[1], want_h, 0.01 * want_h);
+  test::Process b({SKETCH_BINARY, "mesh", session, "--size-mm", "60", "-o", sixty});
+  ASSERT_EQ(b.wait(std::chrono::seconds(60)), 0);
+  const auto f = extent(sixty);
+  EXPECT_NEAR(std::max({f[0], f[1], f[2]}), 60.0, 60.0 * 1e-5);  // STL's float32
+  EXPECT_NEAR(f[0] / f[1], e[0] / e[1], 1e-4);                   // the same shape, scaled
+
+  // Drawn with the mouse: no tablet size in the session.
+  {
+    std::ifstream in(session);
+    std::ofstream out(dir / "mouse.jsonl");
+    std::string line;
+    while (std::getline(in, line)) {
+      auto j = nlohmann::json::parse(line);
+      if (j.at("type") == "device") j.erase("width_mm"), j.erase("height_mm");
+      out << j.dump() << "\n";
+    }
+  }
+  const std::string log = (dir / "mouse.log").string();
+  {
+    std::FILE* p = ::popen(fmt::format("'{}' mesh '{}' --units mm -o '{}' > '{}' 2>&1", SKETCH_BINARY,
+                                       (dir / "mouse.jsonl").string(), (dir / "mouse.stl").string(), log)
+                               .c_str(),
+                           "r");
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(::pclose(p), 0);
+  }
+  std::ifstream l(log);
+  const std::string said((std::istreambuf_iterator<char>(l)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("at 0.25 mm a pixel: the session has no tablet size"), std::string::npos) << said;
+}

@@ -29,6 +29,9 @@ struct ExportOptions {
   // vertex), when not empty; the canvas size maps the mesh frame to it.
   const Image* canvas_texture = nullptr;
   int canvas_width = 1024, canvas_height = 768;
+  // Mesh units per canvas pixel: 1, or the mm a pixel is when the mesh was scaled to its
+  // drawn size (sketch mesh --units mm), so that the texture still lands on the ink.
+  double units_per_pixel = 1;
   // glTF/GLB: KHR_mesh_quantization — positions as normalized 16-bit integers (node
   // scale and offset restore them), normals as normalized bytes: about half the size.
   bool quantize = false;

@@ -3,6 +3,8 @@
 // grooves, holes and dots.
 #pragma once
 
+#include <optional>
+
 #include <string>
 #include <vector>
 
@@ -25,6 +27,11 @@ struct CanvasMapping {
   Vec2 operator()(double x, double y) const { return {offset_x + scale_x * x, offset_y + scale_y * y}; }
 };
 CanvasMapping canvas_mapping(const DeviceInfo* device, CanvasSize canvas);
+// Millimetres on the tablet per canvas pixel, as canvas_mapping fits the tablet's area into
+// the canvas; nullopt without the device's physical size (a mouse, a tablet of unknown size).
+std::optional<double> mm_per_pixel(const DeviceInfo* device, CanvasSize canvas);
+// The same for a session: the device its silhouette was drawn with.
+std::optional<double> drawn_mm_per_pixel(const Session& session, CanvasSize canvas);
 
 // Canvas pixels (y down) ↔ mesh frame (x right, y up, z toward the viewer).
 inline Vec2 canvas_to_mesh(Vec2 p, CanvasSize c) { return {p.x, c.height - p.y}; }
