@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -47,8 +50,18 @@ double nodes(double width, double height, double sls, double tec) {
 
 std::size_t memory_budget(std::size_t configured) {
   if (configured) return configured;
-  const std::size_t avail = available_bytes();
-  return avail ? avail / 5 * 4 : std::numeric_limits<std::size_t>::max();
+  // /proc/meminfo is read at most once a second (about 10 µs a read): every build asks
+  // twice (its canvas, its grid), and the viewer's live previews build at frame rate.
+  static std::atomic<std::int64_t> read_at{0};  // steady-clock ms, 0: never read
+  static std::atomic<std::size_t> avail{0};
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::milliseconds>(
+                               std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (const std::int64_t last = read_at.load(std::memory_order_relaxed); last == 0 || now - last >= 1000) {
+    avail.store(available_bytes(), std::memory_order_relaxed);
+    read_at.store(now, std::memory_order_relaxed);
+  }
+  const std::size_t a = avail.load(std::memory_order_relaxed);
+  return a ? a / 5 * 4 : std::numeric_limits<std::size_t>::max();
 }
 
 double finest_sls(double width, double height, std::size_t budget) {

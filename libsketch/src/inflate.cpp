@@ -268,11 +268,10 @@ IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis, con
   if (!param_refusal(params)) {  // (bad parameters are plan_sweep's to name)
     // Lines SLS apart across the drawing, points TEC apart along them: refused up front
     // when that many would not fit (sketch/budget.hpp).
-    double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
-    for (const auto& l : loops)
-      for (const Vec2& q : l) lx = std::min(lx, q.x), ly = std::min(ly, q.y), hx = std::max(hx, q.x), hy = std::max(hy, q.y);
-    if (hx >= lx && hy >= ly) {
-      const double along = axis == SweepAxis::x ? hx - lx : hy - ly, across = axis == SweepAxis::x ? hy - ly : hx - lx;
+    Box b;
+    b.add(loops);
+    if (!b.empty()) {
+      const double along = axis == SweepAxis::x ? b.width() : b.height(), across = axis == SweepAxis::x ? b.height() : b.width();
       check_grid_budget(along, across, params.sls_px, params.tec_px, params.memory_budget);
     }
   }

@@ -246,16 +246,10 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   if (!(p.solver_tolerance > 0 && p.solver_tolerance < 1)) throw ModelError("the solver tolerance must lie in (0, 1)");
   if (parts.empty()) throw ModelError("no silhouette to inflate");
   const Domain domain = part_domain(parts);
-  {
-    // The grid over the drawing's bounding box, refused up front when it would not fit
-    // (sketch/budget.hpp) — before its arrays are allocated.
-    double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
-    for (const auto* regions : {&domain.add, &domain.islands})
-      for (const Region* r : *regions)
-        for (const auto& l : r->loops)
-          for (const Vec2& q : l) lx = std::min(lx, q.x), ly = std::min(ly, q.y), hx = std::max(hx, q.x), hy = std::max(hy, q.y);
-    if (hx >= lx && hy >= ly) check_grid_budget(hx - lx, hy - ly, p.sls_px, p.sls_px, p.memory_budget);
-  }
+  // The grid over the drawing's bounding box, refused up front when it would not fit
+  // (sketch/budget.hpp) — before its arrays are allocated.
+  if (const Box b = domain.bounds(); !b.empty())
+    check_grid_budget(b.width(), b.height(), p.sls_px, p.sls_px, p.memory_budget);
   auto t0 = StageClock::now();
   const Grid g(domain, p.sls_px);
   const double grid_ms = ms_since(t0);

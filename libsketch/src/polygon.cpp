@@ -191,6 +191,13 @@ void Domain::crossings(double at, bool vertical, std::vector<double>& out) const
   merge_intervals(iv, out);
 }
 
+Box Domain::bounds() const {
+  Box b;
+  for (const auto* regions : {&add, &islands})
+    for (const Region* r : *regions) b.add(r->loops);
+  return b;
+}
+
 bool Domain::contains(Vec2 p) const {
   for (const Region* r : islands)
     if (r->contains(p)) return true;

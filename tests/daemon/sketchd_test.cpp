@@ -712,20 +712,10 @@ void expect_replay_equals_decode(const std::filesystem::path& path) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, ReplayOfEveryRecording, ::testing::ValuesIn(test::all_recordings()),
-                         [](const auto& info) {
-                           std::string n = info.param.stem().string();
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         test::param_name);
 // The pads' captures too: their pad events, replayed, are what decode gives.
 INSTANTIATE_TEST_SUITE_P(Pad, ReplayOfEveryRecording, ::testing::ValuesIn(test::all_pad_captures()),
-                         [](const auto& info) {
-                           std::string n = info.param.stem().string();
-                           for (char& ch : n)
-                             if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+                         test::param_name);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(ReplayOfEveryRecording);
 
 // A few of the kernel's tablet-test sequences (tests/hid/kernel_tablet_test.cpp checks

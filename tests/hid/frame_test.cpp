@@ -238,12 +238,7 @@ TEST_P(EveryPadCapture, DecodesItsControls) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, EveryPadCapture, ::testing::ValuesIn(test::all_pad_captures()),
-                         [](const auto& info) {
-                           std::string n = info.param.stem().string();
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+                         test::param_name);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryPadCapture);
 
 // ---- the pen the table describes (Quirks::pen_descriptor)

@@ -37,6 +37,7 @@
 #include "hid/decode.hpp"
 #include "hid/trace.hpp"
 #include "support/hid_encoder.hpp"
+#include "support/report_feeder.hpp"
 
 using namespace sketch;
 namespace enc = sketch::test::hidenc;
@@ -259,8 +260,8 @@ class Device {
 
   void move_to(Pen& p, const State& s, Button b) {
     switch (spec_.kind) {
-      case Kind::artist_pro16_gen2: return move_pro16(p, s, b);
-      case Kind::artist24: return move_artist24(p, s, b);
+      case Kind::artist_pro16_gen2: return move_xppen(p, s, b, true);
+      case Kind::artist24: return move_xppen(p, s, b, false);
       case Kind::kamvas_pro19: return move_kamvas(p, s, b);
       default: return move_generic(p, s, b);
     }
@@ -318,12 +319,15 @@ class Device {
     p.current = s;
   }
 
-  // XPPen_ArtistPro16Gen2_28bd_095b.move_to: the second button is the Eraser bit, and the
-  // eraser end touching is Tip Switch with Invert.
-  static void move_pro16(Pen& p, const State& s, Button b) {
+  // XPPen_ArtistPro16Gen2_28bd_095b.move_to and XPPen_Artist24_28bd_093a's, which is the
+  // same but for what out of range does to X and Y (zeroed on the first, kept on the
+  // second) and the eraser end the Artist 24's pen has not (its tests never ask for
+  // those states): the second button is the Eraser bit, and the eraser end touching is
+  // Tip Switch with Invert.
+  static void move_xppen(Pen& p, const State& s, Button b, bool zero_xy_out) {
     if (p.current == kOut) p.restore();
     if (s == kOut) {
-      out_of_range(p, true);
+      out_of_range(p, zero_xy_out);
     } else if (s == kInRange || s == kContact) {
       p.tipswitch = s == kContact, p.inrange = true, p.invert = false, p.eraser = false, p.barrelswitch = false;
     } else if (s == kInRangeButton || s == kContactButton) {
@@ -333,21 +337,6 @@ class Device {
       p.tipswitch = false, p.inrange = true, p.invert = true, p.eraser = false, p.barrelswitch = false;
     } else if (s == kErasing) {
       p.tipswitch = true, p.inrange = true, p.invert = true, p.eraser = false, p.barrelswitch = false;
-    }
-    p.current = s;
-  }
-
-  // XPPen_Artist24_28bd_093a.move_to: no eraser end; the second button is the Eraser
-  // bit; out of range keeps X and Y.
-  static void move_artist24(Pen& p, const State& s, Button b) {
-    if (p.current == kOut) p.restore();
-    if (s == kOut) {
-      out_of_range(p, false);
-    } else if (s == kInRange || s == kContact) {
-      p.tipswitch = s == kContact, p.inrange = true, p.invert = false, p.eraser = false, p.barrelswitch = false;
-    } else if (s == kInRangeButton || s == kContactButton) {
-      p.tipswitch = s == kContactButton, p.inrange = true, p.invert = false;
-      p.barrelswitch = b == Button::primary, p.eraser = b == Button::secondary;
     }
     p.current = s;
   }
@@ -459,19 +448,13 @@ class Device {
 
 class Decoder {
  public:
-  explicit Decoder(const hid::DeviceDescription& d) {
-    std::string why;
-    dec_ = hid::DeviceDecoder::create(d, 1, {}, why);
-    if (!dec_) throw std::runtime_error("no decoder: " + why);
-  }
+  explicit Decoder(const hid::DeviceDescription& d) : feeder_(d) {}
 
   // Feeds one report; returns the evdev frames it makes: none, one, or — where the tool
   // changed (a sample flagged kToolChange) — two, as hid-input releases the old tool in a
   // frame of its own (BTN_TOUCH 0, the tool 0, SYN) before it sets the new one.
   int feed(const std::vector<std::uint8_t>& r) {
-    std::vector<TabletEvent> out;
-    t_ += 5000;
-    dec_->feed(r, t_, out);
+    const std::vector<TabletEvent> out = feeder_.feed(r);
     int frames = out.empty() ? 0 : 1;
     for (const auto& e : out) {
       if (const auto* p = std::get_if<Proximity>(&e)) {
@@ -497,8 +480,7 @@ class Decoder {
   const std::optional<Sample>& sample() const { return sample_; }
 
  private:
-  std::unique_ptr<hid::DeviceDecoder> dec_;
-  std::int64_t t_ = 0;
+  test::ReportFeeder feeder_;
   State state_ = kOut;
   std::optional<Sample> sample_;
 };

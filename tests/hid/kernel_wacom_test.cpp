@@ -29,6 +29,7 @@
 #include "hid/decode.hpp"
 #include "hid/trace.hpp"
 #include "support/hid_encoder.hpp"
+#include "support/report_feeder.hpp"
 
 using namespace sketch;
 namespace enc = sketch::test::hidenc;
@@ -54,24 +55,7 @@ std::uint32_t equivalent(std::uint32_t u) {
   return ((sub == 0 ? 0x0du : sub) << 16) | id;
 }
 
-class Decoder {
- public:
-  explicit Decoder(const hid::DeviceDescription& d) {
-    std::string why;
-    dec_ = hid::DeviceDecoder::create(d, 1, {}, why);
-    if (!dec_) throw std::runtime_error("no decoder: " + why);
-  }
-  std::vector<TabletEvent> feed(const std::vector<std::uint8_t>& r) {
-    std::vector<TabletEvent> out;
-    t_ += 5000;
-    dec_->feed(r, t_, out);
-    return out;
-  }
-
- private:
-  std::unique_ptr<hid::DeviceDecoder> dec_;
-  std::int64_t t_ = 0;
-};
+using Decoder = test::ReportFeeder;
 
 std::vector<PadEvent> pads(const std::vector<TabletEvent>& ev) {
   std::vector<PadEvent> out;

@@ -599,12 +599,7 @@ TEST_P(EveryRecording, DecodesToAValidBalancedSession) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, EveryRecording, ::testing::ValuesIn(test::all_recordings()),
-                         [](const auto& info) {
-                           std::string n = info.param.stem().string();
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+                         test::param_name);
 GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EveryRecording);
 
 // EveryRecording and the replay test run once per recording found: where the shared

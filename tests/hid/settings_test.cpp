@@ -14,6 +14,20 @@
 using namespace sketch;
 using namespace sketch::hid;
 
+namespace {
+
+// What parse_settings says of `text`: its error, or "no error".
+std::string error(const std::string& text) {
+  try {
+    parse_settings(text);
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
+}  // namespace
+
 TEST(Settings, ParsesEveryKey) {
   const PenSettings s = parse_settings(R"({
     "comment": "my Deco 01",
@@ -37,14 +51,6 @@ TEST(Settings, ParsesEveryKey) {
 }
 
 TEST(Settings, ErrorsNameTheLineAndTheKey) {
-  auto error = [](const std::string& text) {
-    try {
-      parse_settings(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   EXPECT_EQ(error("{\n  \"rotation\": 45\n}"), "line 2: rotation: must be 0, 90, 180 or 270 (degrees clockwise)");
   EXPECT_EQ(error("{\n\n  \"pressure_curve\": [0, 0, 100]\n}"), "line 3: pressure_curve: must be 4 numbers");
   EXPECT_EQ(error("{\"pressure_curve\": [0, 0, 100, 140]}"), "line 1: pressure_curve: 140 is outside 0..100");
@@ -245,14 +251,6 @@ TEST(Settings, PadBindings) {
   EXPECT_EQ(pad_button_name(256 + 0x1d), "key z");
   EXPECT_EQ(pad_button_name(256 + 0x6c), "key F17");
   EXPECT_EQ(pad_button_name(256 + 0x87), "key 0x87");
-  auto error = [](const std::string& text) {
-    try {
-      parse_settings(text);
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   EXPECT_EQ(error("{\n\"pad\": {\"knob 1\": \"undo\"}\n}").rfind("line 2: pad: \"knob 1\" is not a control", 0), 0u);
   EXPECT_EQ(error("{\"pad\": {\"dial 1\": \"undo\"}}"),
             "line 1: pad: dial 1: \"undo\" is not an action of a dial, ring or strip (none, brush size, zoom)");

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -58,6 +59,15 @@ inline const char* shared_missing() {
 #define SKETCH_REQUIRE_TRACE(var, name)                               \
   const std::filesystem::path var = ::sketch::test::find_trace(name); \
   if (var.empty()) SKETCH_SKIP_WITHOUT_SHARED() << "recording " << (name) << " not found"
+
+// A recording's test name: its file's stem with every character that is not a letter or a
+// digit made '_' (for INSTANTIATE_TEST_SUITE_P over all_recordings() and the like).
+inline std::string param_name(const ::testing::TestParamInfo<std::filesystem::path>& info) {
+  std::string n = info.param.stem().string();
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
 
 inline hid::Trace load_trace(const std::filesystem::path& p, bool allow_missing_descriptor = false) {
   hid::TraceReadOptions o;

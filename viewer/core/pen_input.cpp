@@ -103,13 +103,6 @@ std::pair<PadBindings, std::string> load_bindings(const std::string& dir, int ve
 
 std::string default_settings_dir() { return hid::default_settings_dir(); }
 
-PadAction pad_action(const PadEvent& e) {
-  static const PadBindings defaults;
-  if (e.control == PadControl::button) return e.value == 1 ? defaults.button(e.index) : PadAction::none;
-  if (e.control == PadControl::dial) return defaults.step(PadControl::dial, e.index, e.value > 0 ? 1 : e.value < 0 ? -1 : 0);
-  return PadAction::none;
-}
-
 const char* describe(PadAction a) {
   switch (a) {
     case PadAction::none: return "nothing";
@@ -137,11 +130,12 @@ std::string PenInput::bindings_source(int device) const {
   return it == bindings_.end() ? "default bindings" : it->second.second;
 }
 
-// A touch ring turns like a dial: every eighteenth of a turn the finger travels (the
-// shorter way round, so crossing the ring's zero is a small step) is one step; lifting
-// the finger forgets where it was.
-int PenInput::ring_step(const PadEvent& e) {
-  auto& last = rings_[{e.device, e.index}];
+// A touch ring or strip turns like a dial: every eighteenth of the ring or of the strip
+// the finger travels is one step (on a ring the shorter way round, so crossing its zero
+// is a small step; up a strip — towards its maximum — is +1); lifting the finger forgets
+// where it was.
+int PenInput::touch_step(const PadEvent& e) {
+  auto& last = touched_[{e.device, e.control, e.index}];
   if (e.value < 0 || e.max <= 0) {
     last.reset();
     return 0;
@@ -151,26 +145,11 @@ int PenInput::ring_step(const PadEvent& e) {
     return 0;
   }
   const int n = e.max + 1, step = std::max(1, n / 18);
-  int delta = ((e.value - *last) % n + n) % n;
-  if (delta > n / 2) delta -= n;
-  if (std::abs(delta) < step) return 0;
-  last = e.value;
-  return delta > 0 ? 1 : -1;
-}
-
-// A strip the same, without wrapping: every eighteenth of its length is a step (up the
-// strip — towards its maximum — is +1).
-int PenInput::strip_step(const PadEvent& e) {
-  auto& last = strips_[{e.device, e.index}];
-  if (e.value < 0 || e.max <= 0) {
-    last.reset();
-    return 0;
+  int delta = e.value - *last;
+  if (e.control == PadControl::ring) {
+    delta = (delta % n + n) % n;
+    if (delta > n / 2) delta -= n;
   }
-  if (!last) {
-    last = e.value;
-    return 0;
-  }
-  const int step = std::max(1, (e.max + 1) / 18), delta = e.value - *last;
   if (std::abs(delta) < step) return 0;
   last = e.value;
   return delta > 0 ? 1 : -1;
@@ -184,8 +163,8 @@ bool PenInput::apply(const Event& event, Document& doc) {
     switch (pad->control) {
       case PadControl::button: a = pad->value == 1 ? b.button(pad->index) : PadAction::none; break;
       case PadControl::dial: a = b.step(PadControl::dial, pad->index, pad->value > 0 ? 1 : pad->value < 0 ? -1 : 0); break;
-      case PadControl::ring: a = b.step(PadControl::ring, pad->index, ring_step(*pad)); break;
-      case PadControl::strip: a = b.step(PadControl::strip, pad->index, strip_step(*pad)); break;
+      case PadControl::ring:
+      case PadControl::strip: a = b.step(pad->control, pad->index, touch_step(*pad)); break;
     }
     if (a == PadAction::toggle_phase) doc.toggle_phase();
     if (a != PadAction::none) actions_.push_back(a);

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -25,7 +26,6 @@ namespace sketch::viewer {
 enum class PadAction { none, toggle_phase, undo, redo, next_brush, new_drawing, brush_larger, brush_smaller, zoom_in, zoom_out };
 // "undo", ... for the side panel; the settings' names are the same but "phase", "new".
 const char* describe(PadAction action);
-inline constexpr int kBoundPadButtons = 5;
 
 // What each control does: a button's action, or what a dial's, ring's or strip's turn
 // changes (a step one way is the first action, the other way the second).
@@ -54,9 +54,6 @@ class PadBindings {
 std::pair<PadBindings, std::string> load_bindings(const std::string& dir, int vendor_id, int product_id);
 // sketchd's settings folder ($XDG_CONFIG_HOME/sketchd, or ~/.config/sketchd).
 std::string default_settings_dir();
-
-// The action of one pad event with the default bindings (a button's press, a dial's step).
-PadAction pad_action(const PadEvent& event);
 
 class PenInput {
  public:
@@ -105,16 +102,14 @@ class PenInput {
 
  private:
   // The step a ring's (wrapping) or strip's finger made: +1, −1 or 0.
-  int ring_step(const PadEvent& e);
-  int strip_step(const PadEvent& e);
+  int touch_step(const PadEvent& e);
 
   std::map<int, std::pair<PadBindings, std::string>> bindings_;
   BindingsLookup lookup_;
-  std::map<std::pair<int, int>, std::optional<int>> strips_;  // (device, strip) → last position
 
   std::vector<PadAction> actions_;
   ScreenMapping screen_;
-  std::map<std::pair<int, int>, std::optional<int>> rings_;  // (device, ring) → last position
+  std::map<std::tuple<int, PadControl, int>, std::optional<int>> touched_;  // (device, ring or strip, index) → last position
   bool pad_seen_ = false;
   std::map<int, CanvasMapping> maps_;
   std::map<int, DeviceInfo> devices_;

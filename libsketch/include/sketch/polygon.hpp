@@ -18,6 +18,21 @@ double cross(Vec2 a, Vec2 b);
 
 using Polygon = std::vector<Vec2>;  // closed implicitly: the last point joins the first
 
+// An axis-aligned bounding box; empty until a point is added.
+struct Box {
+  double lx = 1e300, ly = 1e300, hx = -1e300, hy = -1e300;
+  void add(Vec2 p) {
+    lx = p.x < lx ? p.x : lx, ly = p.y < ly ? p.y : ly, hx = p.x > hx ? p.x : hx, hy = p.y > hy ? p.y : hy;
+  }
+  void add(const std::vector<Polygon>& loops) {
+    for (const Polygon& l : loops)
+      for (Vec2 p : l) add(p);
+  }
+  bool empty() const { return !(hx >= lx && hy >= ly); }
+  double width() const { return hx - lx; }
+  double height() const { return hy - ly; }
+};
+
 // Fig. 3.3 as the text intends it: keep a point when it is at least `irc_px` from the
 // last KEPT point (the printed figure compares consecutive raw points, which drops nearly
 // every sample of a dense pen stroke). The first point is always kept.
@@ -63,6 +78,7 @@ struct Domain {
   std::vector<const Region*> add, sub, islands;
   void crossings(double at, bool vertical, std::vector<double>& out) const;  // as Region's
   bool contains(Vec2 p) const;
+  Box bounds() const;  // of the added parts' and the islands' loops (the holes lie inside them)
 };
 
 // True when a vertex of `a` lies strictly inside `b` or the other way round; vertices the

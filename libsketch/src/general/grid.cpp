@@ -10,17 +10,12 @@
 namespace sketch::general {
 
 Grid::Grid(const Domain& loops, double spacing) : h(spacing) {
-  double lx = std::numeric_limits<double>::max(), ly = lx, hx = -lx, hy = -lx;
-  std::vector<const Region*> all = loops.add;
-  all.insert(all.end(), loops.islands.begin(), loops.islands.end());
-  for (const Region* r : all)
-    for (const auto& l : r->loops)
-      for (const Vec2& p : l) lx = std::min(lx, p.x), ly = std::min(ly, p.y), hx = std::max(hx, p.x), hy = std::max(hy, p.y);
+  const Box b = loops.bounds();
   // Nodes off the polygon's own coordinates by a hair, so no vertex lies on a grid line.
-  x0 = std::floor(lx / h) * h - h - 1e-7 * h;
-  y0 = std::floor(ly / h) * h - h - 1.3e-7 * h;
-  nx = static_cast<int>(std::ceil((hx - x0) / h)) + 2;
-  ny = static_cast<int>(std::ceil((hy - y0) / h)) + 2;
+  x0 = std::floor(b.lx / h) * h - h - 1e-7 * h;
+  y0 = std::floor(b.ly / h) * h - h - 1.3e-7 * h;
+  nx = static_cast<int>(std::ceil((b.hx - x0) / h)) + 2;
+  ny = static_cast<int>(std::ceil((b.hy - y0) / h)) + 2;
   scan(loops);
 }
 
