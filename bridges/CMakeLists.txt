@@ -11,6 +11,6 @@ pkg_check_modules(LWS REQUIRED IMPORTED_TARGET libwebsockets)
 add_executable(sketch_ws websocket.cpp)
 sketch_front_end(sketch_osc sketch_ws)
 set_target_properties(sketch_ws PROPERTIES OUTPUT_NAME sketch-ws)
-target_link_libraries(sketch_ws PRIVATE sketch_proto sketch_socket_option PkgConfig::LWS CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(sketch_ws PRIVATE sketch_proto sketch_socket_option sketch_cli_options PkgConfig::LWS CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
                       Threads::Threads sketch_warnings)
 install(TARGETS sketch_ws RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

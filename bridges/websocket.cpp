@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "proto/socket_path.hpp"
+#include "sketch/cli/parse.hpp"
 #include "sketch/cli/socket_option.hpp"
 
 namespace {
@@ -236,17 +237,7 @@ const lws_protocols kProtocols[] = {
 };
 
 int run(Options o) {
-  const auto colon = o.listen.rfind(':');
-  if (colon == std::string::npos || colon + 1 == o.listen.size())
-    throw std::invalid_argument(fmt::format("--listen \"{}\" must be ADDRESS:PORT", o.listen));
-  const std::string host = o.listen.substr(0, colon);
-  int port = 0;
-  try {
-    port = std::stoi(o.listen.substr(colon + 1));
-  } catch (const std::exception&) {
-    throw std::invalid_argument(fmt::format("--listen \"{}\" must be ADDRESS:PORT", o.listen));
-  }
-  if (port < 0 || port > 65535) throw std::invalid_argument(fmt::format("--listen \"{}\": no such port", o.listen));
+  const auto [host, port] = sketch::cli::parse_listen(o.listen);
   lws_set_log_level(o.verbose ? LLL_ERR | LLL_WARN : LLL_ERR, nullptr);
   Bridge b;
   b.opt = std::move(o);

@@ -140,6 +140,11 @@ add_test(NAME tools.gltf_validator COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tool
          $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gltf)
 set_tests_properties(tools.gltf_validator PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "^SKIP:")
 
+# sketch serve: what it serves and refuses over real sockets, and its pages in Chromium.
+add_test(NAME tools.serve COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/serve_test.py $<TARGET_FILE:sketch_cli>
+         ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/serve)
+set_tests_properties(tools.serve PROPERTIES TIMEOUT 600)
+
 # sketch batch + sketch gallery, the page in headless Chromium.
 add_test(NAME tools.batch_and_gallery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gallery_test.sh
          $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gallery)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <functional>
+#include <string>
 
 #include "proto/elapsed.hpp"
 
@@ -23,6 +24,11 @@ Command add_run(CLI::App& app);
 Command add_devices(CLI::App& app);
 Command add_batch(CLI::App& app);
 Command add_gallery(CLI::App& app);
+Command add_serve(CLI::App& app);
+
+// Where <model-viewer>'s bundle is: `given`, $SKETCH_MODEL_VIEWER, the installed copy, or
+// the source tree's npm folder (a build tree). Throws saying how to give it.
+std::string find_model_viewer(const std::string& given);
 
 using Clock = StageClock;
 

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(SKETCH_VERSION));
   using namespace sketch::tools;
   const std::vector<Command> commands = {add_mesh(app), add_decode(app), add_sfs(app), add_listen(app), add_run(app),
-                                         add_devices(app), add_batch(app), add_gallery(app)};
+                                         add_devices(app), add_batch(app), add_gallery(app), add_serve(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -60,4 +60,18 @@ Precision parse_precision(const std::string& p) {
   throw std::invalid_argument("--precision must be f32 or f64");
 }
 
+ListenAddress parse_listen(const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon + 1 == text.size())
+    throw std::invalid_argument("--listen \"" + text + "\" must be ADDRESS:PORT");
+  ListenAddress a;
+  a.host = text.substr(0, colon);
+  if (a.host.size() >= 2 && a.host.front() == '[' && a.host.back() == ']') a.host = a.host.substr(1, a.host.size() - 2);
+  const std::string_view port(text.data() + colon + 1, text.size() - colon - 1);
+  auto [ptr, ec] = std::from_chars(port.data(), port.data() + port.size(), a.port);
+  if (ec != std::errc() || ptr != port.data() + port.size() || a.port < 0 || a.port > 65535)
+    throw std::invalid_argument("--listen \"" + text + "\": the port must be a number in [0, 65535]");
+  return a;
+}
+
 }  // namespace sketch::cli

@@ -25,13 +25,16 @@ grep -q "crashed" "$out/batch.txt" || { echo "the crash is not in the summary"; 
 grep -q "3 of 4 modelled" "$out/batch.txt" || { echo "the other inputs did not all get models"; exit 1; }
 for m in almond hand fish; do [[ -s "$out/models/$m.glb" && -s "$out/models/$m.png" ]] || { echo "no $m.glb/png"; exit 1; }; done
 ls "$out/models" | grep -q "\.tmp" && { echo "a temporary file was left"; exit 1; }
-"$sketch" gallery "$out/models"
-# Served over HTTP (model-viewer fetches the GLBs), as a kiosk's browser would.
-port=$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-python3 -m http.server "$port" --bind 127.0.0.1 --directory "$out/models" >/dev/null 2>&1 &
+"$sketch" gallery "$out/models" | tee "$out/gallery.txt"
+grep -q "sketch serve" "$out/gallery.txt" || { echo "sketch gallery does not say how to look at it"; exit 1; }
+# Served over HTTP (model-viewer fetches the GLBs) by sketch serve, as a kiosk's browser
+# would see it.
+"$sketch" serve "$out/models" --listen 127.0.0.1:0 >"$out/serve.txt" 2>&1 &
 server=$!
 trap 'kill $server 2>/dev/null || true' EXIT
-sleep 1
+for _ in $(seq 100); do grep -q "http://" "$out/serve.txt" 2>/dev/null && break; sleep 0.1; done
+port=$(sed -nE 's|.*http://127\.0\.0\.1:([0-9]+)/.*|\1|p' "$out/serve.txt")
+[[ -n "$port" ]] || { echo "sketch serve did not start"; cat "$out/serve.txt"; exit 1; }
 chrome=(chromium --headless=new --no-sandbox --enable-unsafe-swiftshader --use-angle=swiftshader
         --window-size=1280,1400 --virtual-time-budget=30000)
 "${chrome[@]}" --enable-logging=stderr --v=0 --dump-dom "http://127.0.0.1:$port/index.html" >"$out/dom.html" 2>"$out/console.txt"

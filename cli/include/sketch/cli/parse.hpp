@@ -20,4 +20,12 @@ Precision parse_precision(const std::string& text);
 // "auto", "sweep" or "general".
 InflateMethod parse_inflate_method(const std::string& name);
 
+// "ADDRESS:PORT" for a server's --listen: the address (IPv4, [IPv6] or a name; empty:
+// every interface) and a port in [0, 65535] (0: any free one).
+struct ListenAddress {
+  std::string host;
+  int port = 0;
+};
+ListenAddress parse_listen(const std::string& text);
+
 }  // namespace sketch::cli
