@@ -103,6 +103,12 @@ if(SKETCH_BUILD_VIEWER)
                    $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/window)
   set_tests_properties(viewer.window_driven_by_mouse_and_keys PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^SKIP:"
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  # The kiosk's take-home: the window, zbarimg on its screenshot, sketch serve, Chromium.
+  add_test(NAME viewer.take_home_qr_to_phone
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/take_home_test.py $<TARGET_FILE:sketch_viewer>
+                   $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/take-home)
+  set_tests_properties(viewer.take_home_qr_to_phone PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "^SKIP:"
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   # The names a pen display's "monitor" setting takes, as GLFW (and xrandr) say them.
   # Passes only when the viewer exits 0 and its first line names the screen.
   add_test(NAME viewer.monitors_by_name

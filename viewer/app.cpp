@@ -35,6 +35,7 @@
 #include "core/pen_input.hpp"
 #include "core/replay.hpp"
 #include "core/scheduler.hpp"
+#include "core/take_home.hpp"
 #include "proto/elapsed.hpp"
 #include "render/renderer.hpp"
 #include "sketch/budget.hpp"
@@ -114,6 +115,7 @@ class App {
       run_pad_actions();
       tick_soak();
       tick_kiosk();
+      tick_take_home();
       model_.tick(doc_, screen_);
       draw();
       glfwSwapBuffers(win_);
@@ -170,10 +172,10 @@ class App {
     std::string s = "{";
     for (const auto& [k, r] : ui_map_)
       s += fmt::format("{}\"{}\": [{}, {}, {}, {}]", s.size() > 1 ? ", " : "", k, r.x, r.y, r.w, r.h);
-    s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}}}\n",
+    s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}, \"take_home\": \"{}\"}}\n",
                      s.size() > 1 ? ", " : "", doc_.phase() == Phase::silhouette ? "outline" : "shade",
                      doc_.strokes().size(), model_.model() ? model_.model()->model().mesh.triangles.size() : 0,
-                     params_.inflate.ic, model_.due() ? "true" : "false");
+                     params_.inflate.ic, model_.due() ? "true" : "false", qr_url_);
     if (s == last_ui_map_) return;
     last_ui_map_ = s;
     const std::string tmp = o_.ui_map + ".tmp";
@@ -205,6 +207,9 @@ class App {
   }
 
   bool ui_wants_mouse() const { return ImGui::GetCurrentContext() && ImGui::GetIO().WantCaptureMouse; }
+  bool ui_over_areas() const {
+    return ImGui::GetCurrentContext() && ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId | ImGuiPopupFlags_AnyPopupLevel);
+  }
 
   void touched() {
     last_input_ = Clock::now();
@@ -212,6 +217,7 @@ class App {
       attract_player_.reset();
       new_drawing();
     }
+    visitor_present_ = true;  // what is drawn from now is theirs (the attract loop's never is)
   }
 
   // A pen display's position (x, y of its active area) on the monitor `name` its settings
@@ -244,7 +250,11 @@ class App {
     touched();
     double x, y;
     glfwGetCursorPos(win_, &x, &y);
-    if (action == GLFW_PRESS && !ui_wants_mouse()) {
+    // ImGui's idea of where the pointer is is a frame old: a touch that lands on the pad
+    // straight after a button (a touch screen's or a pen display's pointer jumps there)
+    // would still count as over the button. The pad and the model view lie beside the
+    // panel, so only an open menu or dialog over them takes a press from them.
+    if (action == GLFW_PRESS && !ui_over_areas()) {
       if (areas_.pad.contains(x, y) && button == GLFW_MOUSE_BUTTON_LEFT) {
         doc_.begin_stroke(mouse_eraser_ ? Tool::eraser : Tool::pen, doc_.pad_sample(to_canvas(x, y), 1.0, now_us()));
         mouse_drawing_ = true;
@@ -314,6 +324,10 @@ class App {
     doc_.clear();
     model_.rebuild();
     camera_framed_ = false;
+    // The next visitor: a name of their own; the last one's files stay where they are.
+    visitor_.clear(), qr_.reset(), qr_url_.clear();
+    saved_revision_ = UINT64_MAX;
+    visitor_present_ = false;
   }
   void set_brush(double r) {
     if (r == brush_) return;
@@ -362,6 +376,7 @@ class App {
       doc_.load(open_drawing(path));
       model_.rebuild();
       camera_framed_ = false;
+      visitor_present_ = true;
       status_ = "opened " + path;
     } catch (const std::exception& e) {
       std::string m = e.what();
@@ -437,6 +452,83 @@ class App {
       attract_start_ = Clock::now();
     }
     last_input_ = Clock::now();
+  }
+
+  // Take it home (--take-home) ------------------------------------------------------------
+  // Once the visitor has left a finished model alone for a few seconds, it is saved for
+  // their phone (off the UI thread) and its page's QR code shown; each later change is
+  // saved again under the same name, so the code they scanned stays good.
+  void tick_take_home() {
+    if (!o_.take_home.enabled()) return;
+    if (saving_.valid()) {
+      if (saving_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+      try {
+        const std::string url = saving_.get();
+        if (saving_name_ == visitor_) {  // not a visitor who has gone since
+          if (url != qr_url_) qr_ = make_qr(url), qr_url_ = url;
+          status_ = "saved for the phone: " + url;
+        }
+      } catch (const std::exception& e) {
+        status_ = std::string("could not save the model to take home: ") + e.what();
+        fmt::print(stderr, "sketch-viewer: {}\n", status_);
+      }
+    }
+    const LiveModel* live = model_.model();
+    if (!live || !visitor_present_ || model_.building() || model_.due() || doc_.drawing() || attract_player_ || player_) return;
+    if (doc_.revision() == saved_revision_ || doc_.silhouette_strokes() == 0 || live->model().mesh.triangles.empty()) return;
+    if (std::chrono::duration<double>(Clock::now() - last_input_).count() < o_.take_home.after_s) return;
+    save_pending_ = true;  // draw() takes the poster off this frame, then starts the save
+  }
+
+  void start_take_home_save(int w, int h) {
+    save_pending_ = false;
+    const LiveModel* live = model_.model();
+    if (!live) return;
+    if (visitor_.empty()) visitor_ = visitor_name(std::time(nullptr), ++visitors_);
+    auto k = std::make_shared<Keepsake>();
+    k->name = visitor_;
+    k->mesh = live->model().mesh;
+    k->canvas = live->model().canvas;
+    k->canvas_size = doc_.canvas();
+    k->session = doc_.to_session();
+    k->drawing = live->model().interpretation;
+    k->parameters = cli::describe(o_.model);
+    // The poster: the model view of this frame.
+    const Rect& a = areas_.model;
+    if (a.w > 0 && a.h > 0 && a.x + a.w <= w && a.y + a.h <= h) {
+      const auto px = renderer_->read_pixels(w, h);
+      k->poster_w = a.w, k->poster_h = a.h;
+      k->poster_rgba.resize(std::size_t(a.w) * a.h * 4);
+      for (int y = 0; y < a.h; ++y)
+        std::copy_n(&px[(std::size_t(a.y + y) * w + a.x) * 4], std::size_t(a.w) * 4, &k->poster_rgba[std::size_t(y) * a.w * 4]);
+    }
+    saved_revision_ = doc_.revision();
+    saving_name_ = visitor_;
+    saving_ = std::async(std::launch::async, [s = o_.take_home, k] { return save_keepsake(s, *k); });
+  }
+
+  // The QR code of the visitor's model's page, in whole pixels a module with the quiet
+  // zone of four modules the standard asks for.
+  void draw_take_home(float width) {
+    if (!qr_) return;
+    ImGui::Spacing();
+    ImGui::TextWrapped(o_.kiosk ? "TAKE IT HOME: scan this with your phone" : "Take it home: scan with a phone");
+    const int n = qr_->size + 8;
+    const float module = std::max(2.0f, std::floor(width / float(n)));
+    const ImVec2 o = ImGui::GetCursorScreenPos();
+    ImGui::Dummy({module * float(n), module * float(n)});
+    remember("qr");
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(o, {o.x + module * float(n), o.y + module * float(n)}, IM_COL32(255, 255, 255, 255));
+    for (int y = 0; y < qr_->size; ++y)
+      for (int x = 0; x < qr_->size; ++x)
+        if (qr_->at(x, y)) {
+          const ImVec2 p{o.x + module * float(x + 4), o.y + module * float(y + 4)};
+          dl->AddRectFilled(p, {p.x + module, p.y + module}, IM_COL32(0, 0, 0, 255));
+        }
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextWrapped("%s", qr_url_.c_str());
+    ImGui::PopStyleColor();
   }
 
   // The kiosk soak (--kiosk-soak N, tests) -------------------------------------------------
@@ -539,6 +631,14 @@ class App {
     glfwGetFramebufferSize(win_, &w, &h);
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
+    // ImGui's GLFW backend reads the pointer only while the window has the focus or the
+    // pointer has entered it; a kiosk's fullscreen window without a window manager may
+    // have neither, and its buttons would not see a touch.
+    if (ImGuiIO& io = ImGui::GetIO(); !ImGui::IsMousePosValid(&io.MousePos)) {
+      double x = 0, y = 0;
+      glfwGetCursorPos(win_, &x, &y);
+      io.MousePos = ImVec2(float(x), float(y));
+    }
     ImGui::NewFrame();
     const float menu_h = o_.kiosk ? 0.0f : draw_menu();
     const float panel_w = (o_.kiosk ? 260.0f : 300.0f) * scale_;
@@ -579,6 +679,7 @@ class App {
       renderer_->fill_rect(a.model, {0.98f, 0.98f, 1.0f, 1});
       renderer_->draw_mesh(a.model, camera_, material_, wireframe_);
     }
+    if (save_pending_) start_take_home_save(w, h);
     glViewport(0, 0, w, h);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     write_ui_map();
@@ -673,9 +774,11 @@ class App {
     ImGui::NewLine();
     if (o_.kiosk) {
       if (ImGui::Button("RESET VIEW", {bw, tall})) camera_framed_ = false;
+      draw_take_home(bw);
       ImGui::End();
       return;
     }
+    draw_take_home(bw);
     // The model's parameters: each change builds the model again.
     if (ImGui::CollapsingHeader("Model", ImGuiTreeNodeFlags_DefaultOpen)) {
       ModelParams p = params_;
@@ -816,6 +919,8 @@ class App {
     g.has_model = model_.model() != nullptr;
     g.pen = pen_ && !pen_input_.devices().empty();
     g.kiosk = o_.kiosk;
+    g.attract = attract_player_ != nullptr;
+    g.take_home = qr_.has_value();
     g.model_error = model_.error();
     ImGui::TextUnformatted(guide(g).c_str());
     remember("status");
@@ -939,6 +1044,13 @@ class App {
   std::optional<KioskSoak> soak_;
   std::optional<Session> attract_;
   Clock::time_point replay_start_, attract_start_, last_input_;
+  // Take it home: this visitor's name, the save in flight, the QR code on screen.
+  std::string visitor_, saving_name_, qr_url_;
+  unsigned visitors_ = 0;
+  std::uint64_t saved_revision_ = UINT64_MAX;
+  bool save_pending_ = false, visitor_present_ = false;
+  std::future<std::string> saving_;
+  std::optional<QrCode> qr_;
   // Tests.
   std::map<std::string, Rect> ui_map_;
   std::string last_ui_map_;

@@ -26,6 +26,12 @@ int main(int argc, char** argv) {
   app.add_flag("--kiosk", o.kiosk, "Fullscreen, on-screen buttons only, idle reset");
   app.add_option("--idle-reset", o.idle_reset, "Kiosk: start over after this many idle seconds")->capture_default_str();
   app.add_option("--attract", o.attract, "Kiosk: replay this session while nobody draws");
+  app.add_option("--take-home", o.take_home.dir,
+                 "Save each visitor's model into this folder (the one `sketch serve` serves) and show the QR code of its page");
+  app.add_option("--take-home-url", o.take_home.url, "The address phones reach `sketch serve` at, e.g. http://192.168.1.20:8080");
+  app.add_option("--take-home-after", o.take_home.after_s, "Save once the visitor has left the model alone this many seconds")
+      ->capture_default_str();
+  app.add_option("--take-home-bytes", o.take_home.max_bytes, "The phone's GLB at most this large")->capture_default_str();
   app.add_option("--render", o.render, "Render this session headless and exit (with --screenshot)");
   app.add_option("--screenshot", o.screenshot, "PNG to write (--render)");
   app.add_option("--size", o.size, "Window or image size WxH")->capture_default_str();
@@ -66,6 +72,7 @@ int main(int argc, char** argv) {
     parse_material(o.material);
     parse_view(o.view);
     full_params(o);  // the model's options, checked before any window opens
+    if (o.take_home.enabled() || !o.take_home.url.empty()) check_take_home(o.take_home);
     if (monitors) {
       int n = 0;
       GLFWmonitor** list = glfwGetMonitors(&n);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/take_home.hpp"
 #include "sketch/cli/model_options.hpp"
 
 namespace sketch::viewer {
@@ -20,6 +21,7 @@ struct Options {
   std::string ui_map;              // tests: write the widgets' screen rectangles here (JSON)
   std::string bench_upload;        // benchmark: the GPU upload of this session's model and shading
   bool kiosk = false, wireframe = false, flat = false, no_pen = false;
+  TakeHomeSettings take_home;  // --take-home DIR --take-home-url URL: a visitor's model for their phone
   cli::ModelOptions model;
 };
 

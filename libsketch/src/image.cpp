@@ -147,4 +147,17 @@ void write_png16_normalized(const std::string& path, const Image& img) {
     throw ImageError(fmt::format("{}: cannot write PNG: {}", path, image.message));
 }
 
+void write_png_rgba8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& rgba) {
+  if (w <= 0 || h <= 0 || rgba.size() != std::size_t(w) * std::size_t(h) * 4)
+    throw ImageError(fmt::format("{}: {}x{} RGBA needs {} bytes, not {}", path, w, h, std::size_t(std::max(w, 0)) * std::max(h, 0) * 4, rgba.size()));
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  image.width = static_cast<png_uint_32>(w);
+  image.height = static_cast<png_uint_32>(h);
+  image.format = PNG_FORMAT_RGBA;
+  if (!png_image_write_to_file(&image, path.c_str(), 0, rgba.data(), 0, nullptr))
+    throw ImageError(fmt::format("{}: cannot write PNG: {}", path, image.message));
+}
+
 }  // namespace sketch

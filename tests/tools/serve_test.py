@@ -16,14 +16,10 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+from checks import check, finish  # noqa: E402
+
 sketch, src, out = sys.argv[1:4]
-failures = []
-
-
-def check(ok, what):
-    print(("ok   " if ok else "FAIL ") + what)
-    if not ok:
-        failures.append(what)
 
 
 shutil.rmtree(out, ignore_errors=True)
@@ -167,7 +163,4 @@ else:
 server.terminate()
 check(server.wait(timeout=10) == 0, "it stops on SIGTERM with status 0")
 print(server.stdout.read().strip())
-if failures:
-    print(f"{len(failures)} checks failed")
-    sys.exit(1)
-print("all checks passed")
+finish()

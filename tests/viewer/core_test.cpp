@@ -15,6 +15,7 @@
 #include "core/guide.hpp"
 #include "core/layout.hpp"
 #include "core/pen_input.hpp"
+#include "core/take_home.hpp"
 #include "sketch/model.hpp"
 #include "support/shapes.hpp"
 
@@ -186,6 +187,97 @@ TEST(Guide, SaysWhatToDoNext) {
   g.model_error = "silhouette encloses no area";
   EXPECT_NE(guide(g).find("cannot be modelled: silhouette encloses no area"), std::string::npos);
   for (auto* state : {&g}) EXPECT_EQ(guide(*state).find('\n'), std::string::npos);
+  // The kiosk's code on screen, and the attract loop inviting a visitor.
+  g.model_error.clear(), g.take_home = true;
+  EXPECT_NE(guide(g).find("Scan the code"), std::string::npos);
+  g.attract = true;
+  EXPECT_NE(guide(g).find("Touch the screen"), std::string::npos);
+  EXPECT_EQ(guide(g).find("Keep shading"), std::string::npos);
+}
+
+// The take-home settings an operator gives: refused with the reason when they cannot work.
+TEST(TakeHome, SettingsThatCannotWorkAreRefused) {
+  const auto dir = (std::filesystem::temp_directory_path() / ("sketch-take-home-" + std::to_string(::getpid()))).string();
+  auto refused = [&](TakeHomeSettings s, const std::string& why) {
+    try {
+      check_take_home(s);
+      ADD_FAILURE() << "accepted: " << s.dir << " " << s.url;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused({dir, "", 3, 1}, "--take-home-url");
+  refused({dir, "ftp://host/x", 3, 1}, "must be http://");
+  refused({dir, "http://host:8080/a b", 3, 1}, "must be http://");
+  refused({dir, "http://host:8080", 0.1, 1}, "--take-home-after");
+  refused({"/proc/sketch-no-such-folder", "http://host:8080", 3, 1}, "not a folder this user can write");
+  EXPECT_NO_THROW(check_take_home({dir, "http://192.168.1.20:8080", 3, 1}));
+  EXPECT_NO_THROW(check_take_home({dir, "https://kiosk.example/models/", 3, 1}));
+  std::filesystem::remove_all(dir);
+}
+
+// A QR code as ISO/IEC 18004 draws one: 17 + 4·version modules a side, the three finder
+// patterns (7×7: a dark ring, a light ring, a dark 3×3 core) in three corners.
+TEST(TakeHome, QrCodeHasTheStandardsShape) {
+  const QrCode q = make_qr("http://192.168.1.20:8080/m/visit-20261220-041500-12");
+  ASSERT_GT(q.size, 21);
+  EXPECT_EQ((q.size - 17) % 4, 0);
+  for (auto [ox, oy] : {std::pair{0, 0}, std::pair{q.size - 7, 0}, std::pair{0, q.size - 7}})
+    for (int y = 0; y < 7; ++y)
+      for (int x = 0; x < 7; ++x) {
+        const int ring = std::max(std::abs(x - 3), std::abs(y - 3));
+        EXPECT_EQ(q.at(ox + x, oy + y), ring != 2) << "finder at " << ox << "," << oy << " module " << x << "," << y;
+      }
+  // The fourth corner is data, not a finder.
+  int dark = 0;
+  for (int y = 0; y < 7; ++y)
+    for (int x = 0; x < 7; ++x) dark += q.at(q.size - 7 + x, q.size - 7 + y);
+  EXPECT_LT(dark, 49);
+  EXPECT_THROW(make_qr(std::string(8000, 'a')), std::invalid_argument);  // more than a QR code holds
+}
+
+// What a visitor takes home: every file whole, the record last and naming them; saved
+// again under the same name it replaces them, with nothing temporary left.
+TEST(TakeHome, SavesWholeFilesAndTheRecordLast) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("sketch-keepsake-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  TakeHomeSettings s{dir.string(), "http://127.0.0.1:8080/", 3, 3'000'000};
+  check_take_home(s);
+  Document d;
+  draw(d, test::circle({512, 384}, 150));
+  Keepsake k;
+  k.name = visitor_name(0, 7);
+  EXPECT_TRUE(k.name.starts_with("visit-19700101-") || k.name.starts_with("visit-1969")) << k.name;  // local time
+  EXPECT_TRUE(k.name.ends_with("-7")) << k.name;
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 4;
+  const Model m = build_model(d.to_session(), p);
+  k.mesh = m.mesh, k.canvas = m.canvas, k.canvas_size = d.canvas(), k.session = d.to_session();
+  k.poster_w = 4, k.poster_h = 3, k.poster_rgba.assign(4 * 3 * 4, 200);
+  const std::string url = save_keepsake(s, k);
+  EXPECT_EQ(url, "http://127.0.0.1:8080/m/" + k.name);
+  for (const char* ext : {".glb", ".png", ".session.jsonl", ".json"}) EXPECT_TRUE(fs::exists(dir / (k.name + ext))) << ext;
+  const auto record_time = fs::last_write_time(dir / (k.name + ".json"));
+  for (const char* ext : {".glb", ".png", ".session.jsonl"}) EXPECT_LE(fs::last_write_time(dir / (k.name + ext)), record_time);
+  std::ifstream rec(dir / (k.name + ".json"));
+  const std::string text((std::istreambuf_iterator<char>(rec)), {});
+  EXPECT_NE(text.find("\"ok\": true"), std::string::npos) << text;
+  EXPECT_NE(text.find("\"closed\": true"), std::string::npos) << text;
+  EXPECT_NE(text.find(k.name + ".glb"), std::string::npos) << text;
+  // The saved drawing is the drawing.
+  EXPECT_EQ(read_session_file((dir / (k.name + ".session.jsonl")).string()).strokes.size(), 1u);
+  draw(d, test::circle({300, 300}, 50));
+  k.session = d.to_session();
+  EXPECT_EQ(save_keepsake(s, k), url);
+  EXPECT_EQ(read_session_file((dir / (k.name + ".session.jsonl")).string()).strokes.size(), 2u);
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++files;
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  }
+  EXPECT_EQ(files, 4);
+  fs::remove_all(dir);
 }
 
 // The light gizmo: a disc point and back, always in front of the drawing plane.

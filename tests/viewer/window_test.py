@@ -18,10 +18,10 @@ import shutil
 import subprocess
 import sys
 import time
-import zlib
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, finish  # noqa: E402
+from xdisplay import read_png, start_xvfb  # noqa: E402
 
 viewer, sketch, src, out = sys.argv[1:5]
 require = os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
@@ -36,29 +36,7 @@ shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 
 
-# A display of our own: Xvfb picks a free number and writes it to the pipe.
-r, w = os.pipe()
-xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(w), "-screen", "0", "1600x1000x24", "-nolisten", "tcp", "-noreset"],
-                        pass_fds=[w], stdout=subprocess.DEVNULL, stderr=open(os.path.join(out, "xvfb.log"), "w"))
-os.close(w)
-# Read to the newline, and keep the pipe open: Xvfb may write in pieces, and dies of a
-# write to a closed pipe ("Cannot write display number").
-number = b""
-while not number.endswith(b"\n"):
-    piece = os.read(r, 16)
-    if not piece:
-        sys.exit(f"Xvfb did not start: {open(os.path.join(out, 'xvfb.log')).read()}")
-    number += piece
-display = ":" + number.decode().strip()
-env = dict(os.environ, DISPLAY=display)
-# The number comes as the server starts listening; wait until a client gets in.
-for _ in range(100):
-    if subprocess.run(["xdotool", "getdisplaygeometry"], env=env, capture_output=True).returncode == 0:
-        break
-    time.sleep(0.1)
-else:
-    xvfb.kill()
-    sys.exit(f"Xvfb on {display} does not answer (exit {xvfb.poll()}): {open(os.path.join(out, 'xvfb.log')).read()}")
+xvfb, env = start_xvfb(out, "1600x1000x24")
 ui_path = os.path.join(out, "ui.json")
 saves = os.path.join(out, "saves")
 os.makedirs(saves)
@@ -111,40 +89,6 @@ def click(rect, fx=0.5, fy=0.5):
 
 def settled(m):
     return not m["building"]
-
-
-def read_png(path):
-    """(width, height, rows of RGB(A) bytes) of an 8-bit non-interlaced PNG."""
-    data = open(path, "rb").read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n"
-    pos, idat, w = 8, b"", 0
-    while pos < len(data):
-        n = int.from_bytes(data[pos:pos + 4], "big")
-        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + n]
-        if kind == b"IHDR":
-            w, h, depth, ctype = int.from_bytes(body[0:4], "big"), int.from_bytes(body[4:8], "big"), body[8], body[9]
-            assert depth == 8 and ctype in (2, 6)
-            bpp = 3 if ctype == 2 else 4
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + n
-    raw, rows, prev = zlib.decompress(idat), [], bytearray(w * bpp)
-    stride = w * bpp
-    for y in range(h):
-        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - bpp] if i >= bpp else 0
-            b, c = prev[i], prev[i - bpp] if i >= bpp else 0
-            if f == 1: line[i] = (line[i] + a) & 255
-            elif f == 2: line[i] = (line[i] + b) & 255
-            elif f == 3: line[i] = (line[i] + (a + b) // 2) & 255
-            elif f == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append(bytes(line))
-        prev = line
-    return w, h, bpp, rows
 
 
 try:
@@ -229,6 +173,8 @@ try:
         check(ink > 2 * math.pi * math.sqrt((rx * rx + ry * ry) / 2) / 4, f"the pad shows the ink ({ink} samples)")
         check(model > 0.1 * ellipse, f"the model view shows the model ({model} samples vs ellipse {ellipse:.0f})")
 
+    check(m.get("take_home") == "" and not any(f.startswith("visit-") for f in os.listdir(saves)),
+          "without --take-home nothing is saved for a phone and no code is shown")
     click(m["new"])
     m = wait_for(lambda m: m["strokes"] == 0 and m["triangles"] == 0 and m["phase"] == "outline",
                  "New starts over")

@@ -17,6 +17,8 @@ struct GuideState {
   bool has_model = false;
   bool pen = false;           // a tablet is connected through sketchd
   bool kiosk = false;
+  bool attract = false;       // the kiosk's attract loop is playing: nobody is drawing
+  bool take_home = false;     // the model's QR code is on screen
   std::string model_error;    // the last build's one-line error, if any
 };
 

@@ -32,4 +32,7 @@ Image read_pfm(const std::string& path);
 // 16-bit grayscale PNG of the image normalized to its own min..max (a preview).
 void write_png16_normalized(const std::string& path, const Image& image);
 
+// An 8-bit RGBA picture (rows from the top, w·h·4 bytes) as PNG. Throws ImageError.
+void write_png_rgba8(const std::string& path, int w, int h, const std::vector<std::uint8_t>& rgba);
+
 }  // namespace sketch
