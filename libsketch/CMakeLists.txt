@@ -15,6 +15,7 @@ add_library(sketch_model
   src/export.cpp
   src/gltf.cpp
   src/simplify.cpp
+  src/normal_map.cpp
   src/image.cpp
   src/shading/canvas.cpp
   src/shading/sfs.cpp

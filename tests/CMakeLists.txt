@@ -151,6 +151,11 @@ add_test(NAME tools.serve COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/serv
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/serve)
 set_tests_properties(tools.serve PROPERTIES TIMEOUT 600)
 
+# The shading's detail in a budgeted GLB's normal maps, rendered by <model-viewer>.
+add_test(NAME tools.normal_maps_keep_the_detail COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/normal_map_test.py
+         $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/normal-maps)
+set_tests_properties(tools.normal_maps_keep_the_detail PROPERTIES TIMEOUT 1200 SKIP_REGULAR_EXPRESSION "^SKIP:")
+
 # sketch batch + sketch gallery, the page in headless Chromium.
 add_test(NAME tools.batch_and_gallery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gallery_test.sh
          $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gallery)

@@ -36,7 +36,7 @@ struct BatchOptions {
   std::vector<std::string> inputs;
   std::string output, formats = "glb";
   unsigned jobs = 0;  // 0: one per core
-  bool quantize = false, texture = false;
+  bool quantize = false, texture = false, no_normal_map = false;
   std::size_t max_bytes = 0;
   cli::ModelOptions model;
 };
@@ -85,6 +85,7 @@ nlohmann::json run_one(const BatchOptions& o, const ModelParams& params, const s
   const Model model = build_model(session, params);
   ExportOptions eo;
   eo.quantize = o.quantize;
+  eo.normal_maps = !o.no_normal_map;
   eo.canvas_width = params.canvas.width, eo.canvas_height = params.canvas.height;
   if (o.texture && !model.canvas.pixels.empty()) eo.canvas_texture = &model.canvas;
   eo.extras = {{"generator", "sketch batch"}, {"session", input}, {"parameters", cli::describe(o.model)},
@@ -98,8 +99,9 @@ nlohmann::json run_one(const BatchOptions& o, const ModelParams& params, const s
     const IndexedMesh& mesh = model.mesh;
     IndexedMesh fitted;
     const IndexedMesh* out = &mesh;
-    if (o.max_bytes) fitted = fit_to_bytes(mesh, *fmt_, o.max_bytes, eo), out = &fitted;
-    export_mesh(*out, base + "." + f, eo);
+    ExportOptions fo = eo;  // what fitting chose (normal maps and their size) is this file's
+    if (o.max_bytes) fitted = fit_model_to_bytes(session, params, mesh, *fmt_, o.max_bytes, fo), out = &fitted;
+    export_mesh(*out, base + "." + f, fo);
     files.push_back(base + "." + f);
   }
   // The session itself beside the models (the gallery's sketch, a re-run's input).
@@ -259,6 +261,7 @@ Command add_batch(CLI::App& app) {
   cmd->add_option("-j,--jobs", o->jobs, "Models built at once (default: one per core)");
   cmd->add_flag("--quantize", o->quantize, "glTF/GLB: quantized attributes");
   cmd->add_flag("--texture", o->texture, "glTF/GLB: the ink canvas as a texture");
+  cmd->add_flag("--no-normal-map", o->no_normal_map, "glTF/GLB: a budgeted model without the normal maps of the full one's relief");
   cmd->add_option("--max-bytes", o->max_bytes, "Simplify each file to at most this many bytes");
   cli::add_model_options(*cmd, o->model);
   return {cmd, [o] { return run_batch(*o); }};

@@ -18,7 +18,7 @@ namespace {
 struct MeshOptions {
   std::string session, output, heightfield;
   std::size_t max_triangles = 0, max_bytes = 0;
-  bool quantize = false, texture = false;
+  bool quantize = false, texture = false, no_normal_map = false;
   std::string units = "px";  // px, or mm: the size it was drawn at on the tablet
   double size_mm = 0;        // mm: the longest side, when not 0
   cli::ModelOptions model;
@@ -43,8 +43,16 @@ int run_mesh(const MeshOptions& o) {
   eo.extras = {{"generator", "sketch mesh"}, {"session", o.session}, {"parameters", cli::describe(o.model)},
                {"drawing", model.interpretation}};
   const std::size_t built = model.mesh.triangles.size();
-  if (o.max_triangles) model.mesh = simplify(model.mesh, o.max_triangles);
-  if (o.max_bytes) model.mesh = fit_to_bytes(model.mesh, *format, o.max_bytes, eo);
+  // A smaller mesh keeps the built one's relief in normal maps (glTF, unless
+  // --no-normal-map): the built mesh, `full`, is what they are baked from.
+  eo.normal_maps = !o.no_normal_map;
+  IndexedMesh full;
+  if (o.max_triangles || o.max_bytes) {
+    full = std::move(model.mesh);
+    model.mesh = o.max_bytes ? fit_model_to_bytes(session, params, full, *format, o.max_bytes, eo) : full;
+    if (o.max_triangles && model.mesh.triangles.size() > o.max_triangles) model.mesh = simplify(model.mesh, o.max_triangles);
+    if (!o.max_bytes && eo.normal_maps) eo.detail = &full;  // with a budget, fit_model_to_bytes chose
+  }
   const double simplify_ms = ms_since(t0);
 
   // True size: the drawing as large as it was drawn on the tablet (the session's device
@@ -68,6 +76,7 @@ int run_mesh(const MeshOptions& o) {
       size_note = fmt::format(", at {:g} mm a pixel: the session has no tablet size (drawn with the mouse?)", mm);
     }
     for (Vec3& v : model.mesh.vertices) v *= mm;
+    for (Vec3& v : full.vertices) v *= mm;
     eo.metres_per_unit = 0.001, eo.units_per_pixel = mm;
     size_note = fmt::format("; {:.1f} × {:.1f} × {:.1f} mm", (hi[0] - lo[0]) * mm, (hi[1] - lo[1]) * mm,
                             (hi[2] - lo[2]) * mm) + size_note;
@@ -116,6 +125,8 @@ Command add_mesh(CLI::App& app) {
   cmd->add_option("--max-bytes", o->max_bytes, "Simplify until the file is at most this many bytes");
   cmd->add_flag("--quantize", o->quantize, "glTF/GLB: 16-bit positions, 8-bit normals (KHR_mesh_quantization)");
   cmd->add_flag("--texture", o->texture, "glTF/GLB: the ink canvas as the base colour texture");
+  cmd->add_flag("--no-normal-map", o->no_normal_map,
+                "glTF/GLB: a simplified model without the normal maps that carry the full model's relief");
   cmd->add_option("--heightfield", o->heightfield, "Also write the height field as PFM");
   cmd->add_option("--units", o->units, "px (the canvas's pixels), or mm: the size it was drawn at on the tablet")
       ->check(CLI::IsMember({"px", "mm"}))

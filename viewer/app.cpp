@@ -491,6 +491,7 @@ class App {
     k->canvas = live->model().canvas;
     k->canvas_size = doc_.canvas();
     k->session = doc_.to_session();
+    k->params = params_;
     k->drawing = live->model().interpretation;
     k->parameters = cli::describe(o_.model);
     // The poster: the model view of this frame.

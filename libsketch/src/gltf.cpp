@@ -12,8 +12,10 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <sstream>
 
+#include "normal_map.hpp"
 #include "sketch/export.hpp"
 #include "sketch/trimesh.hpp"
 
@@ -74,6 +76,31 @@ class StringSink : public std::streambuf {
 void png_to_vector(void* ctx, void* data, int size) {
   auto* out = static_cast<std::vector<unsigned char>*>(ctx);
   out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+}
+
+// An RGB image as a PNG texture (linear filtering, mipmapped, clamped); returns the
+// texture's index.
+int add_png_texture(tinygltf::Model& m, const std::uint8_t* rgb, int w, int h) {
+  std::vector<unsigned char> png;
+  stbi_write_png_to_func(png_to_vector, &png, w, h, 3, rgb, w * 3);
+  tinygltf::Image img;
+  img.mimeType = "image/png";
+  img.bufferView = add_view(m, png.data(), png.size(), 0);
+  m.images.push_back(img);
+  if (m.samplers.empty()) {
+    tinygltf::Sampler smp;
+    smp.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+    // Mipmapped: a phone shows the model smaller than the canvas, and relief finer than a
+    // screen pixel would alias into hatching.
+    smp.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+    smp.wrapS = smp.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
+    m.samplers.push_back(smp);
+  }
+  tinygltf::Texture tex;
+  tex.source = static_cast<int>(m.images.size() - 1);
+  tex.sampler = 0;
+  m.textures.push_back(tex);
+  return static_cast<int>(m.textures.size() - 1);
 }
 
 }  // namespace
@@ -144,16 +171,44 @@ std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOption
     prim.attributes["NORMAL"] = add_accessor(m, nvw, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, nv, false);
     node.scale = {s, s, s};
   }
-  // Indices: 16-bit when they fit.
+  // The relief of the full mesh this one was simplified from, as normal maps.
+  NormalMaps maps;
+  if (o.detail && o.detail != &mesh && nv > 0 && o.canvas_width > 0 && o.canvas_height > 0 &&
+      double(mesh.triangles.size()) >= kMapMinShare * double(o.detail->triangles.size())) {
+    const int div = std::max(1, o.normal_map_divisor);
+    maps = bake_normal_maps(mesh, normals, *o.detail, std::max(1, o.canvas_width / div), std::max(1, o.canvas_height / div),
+                            o.units_per_pixel * double(o.canvas_width) / double(std::max(1, o.canvas_width / div)));
+  }
+  const bool mapped = !maps.rgb[0].empty() || !maps.rgb[1].empty();
+  if (mapped) {
+    // TANGENT, as the maps were baked against (w = +1).
+    if (o.quantize) {
+      std::vector<std::int8_t> qt(nv * 4);
+      for (std::size_t i = 0; i < nv; ++i)
+        for (int k = 0; k < 4; ++k) qt[i * 4 + std::size_t(k)] = static_cast<std::int8_t>(std::lround(maps.tangents[i][std::size_t(k)] * 127.0f));
+      const int tv = add_view(m, qt.data(), qt.size(), TINYGLTF_TARGET_ARRAY_BUFFER);
+      m.bufferViews[static_cast<std::size_t>(tv)].byteStride = 4;
+      prim.attributes["TANGENT"] = add_accessor(m, tv, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_TYPE_VEC4, nv, true);
+    } else {
+      const int tv = add_view(m, maps.tangents.data(), maps.tangents.size() * 16, TINYGLTF_TARGET_ARRAY_BUFFER);
+      prim.attributes["TANGENT"] = add_accessor(m, tv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC4, nv, false);
+    }
+  }
+  // Indices: 16-bit when they fit; with normal maps the front and the back half are two
+  // primitives on the same vertices, each with its own map.
   const bool small = nv <= 65535;
-  std::vector<std::uint32_t> idx32;
-  std::vector<std::uint16_t> idx16;
-  for (const Triangle& t : mesh.triangles)
-    for (std::uint32_t i : t) small ? idx16.push_back(static_cast<std::uint16_t>(i)) : idx32.push_back(i);
-  const int iv = small ? add_view(m, idx16.data(), idx16.size() * 2, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER)
-                       : add_view(m, idx32.data(), idx32.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-  prim.indices = add_accessor(m, iv, small ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                              TINYGLTF_TYPE_SCALAR, mesh.triangles.size() * 3, false);
+  auto add_indices = [&](const std::vector<const Triangle*>& tris) {
+    std::vector<std::uint32_t> idx32;
+    std::vector<std::uint16_t> idx16;
+    for (const Triangle* t : tris)
+      for (std::uint32_t i : *t) small ? idx16.push_back(static_cast<std::uint16_t>(i)) : idx32.push_back(i);
+    const int iv = small ? add_view(m, idx16.data(), idx16.size() * 2, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER)
+                         : add_view(m, idx32.data(), idx32.size() * 4, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    return add_accessor(m, iv, small ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                        TINYGLTF_TYPE_SCALAR, tris.size() * 3, false);
+  };
+  std::array<std::vector<const Triangle*>, 2> halves;
+  for (const Triangle& t : mesh.triangles) halves[mapped && half_of(mesh, t) < 0 ? 1 : 0].push_back(&t);
 
   // The viewer's clay: a warm base colour, rough, not metallic; the ink as a texture.
   tinygltf::Material mat;
@@ -161,29 +216,17 @@ std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOption
   mat.pbrMetallicRoughness.baseColorFactor = {0.85, 0.66, 0.52, 1.0};
   mat.pbrMetallicRoughness.metallicFactor = 0.0;
   mat.pbrMetallicRoughness.roughnessFactor = 0.75;
-  if (o.canvas_texture && !o.canvas_texture->pixels.empty()) {
+  const bool inked = o.canvas_texture && !o.canvas_texture->pixels.empty();
+  if (inked) {
     const Image& c = *o.canvas_texture;
     std::vector<unsigned char> rgb(std::size_t(c.width) * c.height * 3);
     for (std::size_t i = 0; i < c.pixels.size(); ++i) {
       const auto g = static_cast<unsigned char>(std::lround(std::clamp(c.pixels[i], 0.0f, 1.0f) * 255.0f));
       rgb[i * 3] = rgb[i * 3 + 1] = rgb[i * 3 + 2] = g;
     }
-    std::vector<unsigned char> png;
-    stbi_write_png_to_func(png_to_vector, &png, c.width, c.height, 3, rgb.data(), c.width * 3);
-    tinygltf::Image img;
-    img.mimeType = "image/png";
-    img.bufferView = add_view(m, png.data(), png.size(), 0);
-    m.images.push_back(img);
-    tinygltf::Sampler smp;
-    smp.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    smp.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
-    smp.wrapS = smp.wrapT = TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE;
-    m.samplers.push_back(smp);
-    tinygltf::Texture tex;
-    tex.source = 0;
-    tex.sampler = 0;
-    m.textures.push_back(tex);
-    mat.pbrMetallicRoughness.baseColorTexture.index = 0;
+    mat.pbrMetallicRoughness.baseColorTexture.index = add_png_texture(m, rgb.data(), c.width, c.height);
+  }
+  if (inked || mapped) {
     // UVs: where each vertex lies on the canvas (mesh frame y up → texture v down).
     std::vector<float> uv(nv * 2);
     for (std::size_t i = 0; i < nv; ++i) {
@@ -193,11 +236,22 @@ std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOption
     const int uvv = add_view(m, uv.data(), uv.size() * 4, TINYGLTF_TARGET_ARRAY_BUFFER);
     prim.attributes["TEXCOORD_0"] = add_accessor(m, uvv, TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, nv, false);
   }
-  m.materials.push_back(mat);
-  prim.material = 0;
   tinygltf::Mesh gm;
+  for (int h = 0; h < (mapped ? 2 : 1); ++h) {
+    if (mapped && halves[std::size_t(h)].empty()) continue;
+    tinygltf::Material hm = mat;
+    if (mapped) {
+      hm.name = h == 0 ? "clay (front)" : "clay (back)";
+      if (!maps.rgb[std::size_t(h)].empty())
+        hm.normalTexture.index = add_png_texture(m, maps.rgb[std::size_t(h)].data(), maps.width, maps.height);
+    }
+    m.materials.push_back(hm);
+    tinygltf::Primitive p = prim;
+    p.indices = add_indices(halves[std::size_t(h)]);
+    p.material = static_cast<int>(m.materials.size() - 1);
+    gm.primitives.push_back(p);
+  }
   gm.name = "model";
-  gm.primitives.push_back(prim);
   m.meshes.push_back(gm);
   node.mesh = 0;
   node.name = "sketchform";
@@ -243,17 +297,12 @@ IndexedMesh import_gltf(const std::string& path) {
   if (!ok) throw MeshIOError(fmt::format("{}: {}", path, err.empty() ? "not a glTF file" : err));
   IndexedMesh out;
   if (m.meshes.empty() || m.meshes[0].primitives.empty()) return out;
-  const auto& prim = m.meshes[0].primitives[0];
   const auto& node = m.nodes.empty() ? tinygltf::Node{} : m.nodes[0];
   auto view_data = [&](const tinygltf::Accessor& a, std::size_t& stride, std::size_t elem) {
     const auto& v = m.bufferViews.at(static_cast<std::size_t>(a.bufferView));
     stride = v.byteStride ? v.byteStride : elem;
     return m.buffers.at(static_cast<std::size_t>(v.buffer)).data.data() + v.byteOffset + a.byteOffset;
   };
-  const auto& pa = m.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
-  std::size_t stride = 0;
-  const bool quantized = pa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-  const unsigned char* p = view_data(pa, stride, quantized ? 6 : 12);
   double scale[3] = {1, 1, 1}, move[3] = {0, 0, 0};
   for (int k = 0; k < 3 && node.scale.size() == 3; ++k) scale[k] = node.scale[static_cast<std::size_t>(k)];
   for (int k = 0; k < 3 && node.translation.size() == 3; ++k) move[k] = node.translation[static_cast<std::size_t>(k)];
@@ -263,40 +312,55 @@ IndexedMesh import_gltf(const std::string& path) {
       m.asset.extras.Get("metres_per_unit").IsNumber())
     per_unit = m.asset.extras.Get("metres_per_unit").GetNumberAsDouble();
   if (!(per_unit > 0)) per_unit = 1;
-  for (std::size_t i = 0; i < pa.count; ++i) {
-    Vec3 v;
-    for (int k = 0; k < 3; ++k) {
-      double x;
-      if (quantized) {
-        std::uint16_t q;
-        std::memcpy(&q, p + i * stride + std::size_t(k) * 2, 2);
-        x = q;  // the node's scale is the extent / 65535
-      } else {
-        float f;
-        std::memcpy(&f, p + i * stride + std::size_t(k) * 4, 4);
-        x = f;
-      }
-      v[k] = (x * scale[k] + move[k]) / per_unit;
-    }
-    out.vertices.push_back(v);
-  }
-  const auto& ia = m.accessors.at(static_cast<std::size_t>(prim.indices));
-  const bool i16 = ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-  const unsigned char* ip = view_data(ia, stride, i16 ? 2 : 4);
-  for (std::size_t t = 0; t + 2 < ia.count; t += 3) {
-    Triangle tri;
-    for (int k = 0; k < 3; ++k) {
-      if (i16) {
-        std::uint16_t x;
-        std::memcpy(&x, ip + (t + std::size_t(k)) * 2, 2);
-        tri[static_cast<std::size_t>(k)] = x;
-      } else {
-        std::uint32_t x;
-        std::memcpy(&x, ip + (t + std::size_t(k)) * 4, 4);
-        tri[static_cast<std::size_t>(k)] = x;
+  // Every primitive (a normal-mapped model has the front and the back half each as one, on
+  // the same vertices): each POSITION accessor's vertices once.
+  std::map<int, std::uint32_t> first_vertex;
+  for (const auto& prim : m.meshes[0].primitives) {
+    const int pos = prim.attributes.at("POSITION");
+    auto [it, fresh] = first_vertex.emplace(pos, static_cast<std::uint32_t>(out.vertices.size()));
+    if (fresh) {
+      const auto& pa = m.accessors.at(static_cast<std::size_t>(pos));
+      std::size_t stride = 0;
+      const bool quantized = pa.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+      const unsigned char* p = view_data(pa, stride, quantized ? 6 : 12);
+      for (std::size_t i = 0; i < pa.count; ++i) {
+        Vec3 v;
+        for (int k = 0; k < 3; ++k) {
+          double x;
+          if (quantized) {
+            std::uint16_t q;
+            std::memcpy(&q, p + i * stride + std::size_t(k) * 2, 2);
+            x = q;  // the node's scale is the extent / 65535
+          } else {
+            float f;
+            std::memcpy(&f, p + i * stride + std::size_t(k) * 4, 4);
+            x = f;
+          }
+          v[k] = (x * scale[k] + move[k]) / per_unit;
+        }
+        out.vertices.push_back(v);
       }
     }
-    out.triangles.push_back(tri);
+    const std::uint32_t base = it->second;
+    const auto& ia = m.accessors.at(static_cast<std::size_t>(prim.indices));
+    const bool i16 = ia.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+    std::size_t stride = 0;
+    const unsigned char* ip = view_data(ia, stride, i16 ? 2 : 4);
+    for (std::size_t t = 0; t + 2 < ia.count; t += 3) {
+      Triangle tri;
+      for (int k = 0; k < 3; ++k) {
+        if (i16) {
+          std::uint16_t x;
+          std::memcpy(&x, ip + (t + std::size_t(k)) * 2, 2);
+          tri[static_cast<std::size_t>(k)] = base + x;
+        } else {
+          std::uint32_t x;
+          std::memcpy(&x, ip + (t + std::size_t(k)) * 4, 4);
+          tri[static_cast<std::size_t>(k)] = base + x;
+        }
+      }
+      out.triangles.push_back(tri);
+    }
   }
   out.on_rim.assign(out.vertices.size(), 0);
   out.side.assign(out.vertices.size(), 0);

@@ -113,4 +113,51 @@ Model build_model(const Session& session, const ModelParams& params,
   return model;
 }
 
+IndexedMesh fit_model_to_bytes(const Session& session, const ModelParams& params, const IndexedMesh& full, MeshFormat format,
+                               std::size_t max_bytes, ExportOptions& o) {
+  const bool maps = o.normal_maps && (format == MeshFormat::glb || format == MeshFormat::gltf);
+  std::string last;
+  try {
+    return fit_to_bytes(full, format, max_bytes, o);
+  } catch (const MeshIOError& e) {
+    last = e.what();
+  }
+  // Coarser grids: a smaller rim band (the floor of every simplification), the relief
+  // still drawn from the full model.
+  ModelParams p = params;
+  while (p.inflate.sls_px * 2 <= 32) {
+    p.inflate.sls_px *= 2, p.inflate.tec_px = std::max(p.inflate.tec_px * 2, p.inflate.sls_px);
+    Model coarse;
+    try {
+      coarse = build_model(session, p);
+    } catch (const ModelError&) {
+      break;  // too coarse for this drawing
+    }
+    ExportOptions co = o;
+    co.detail = nullptr;
+    try {
+      IndexedMesh s = fit_to_bytes(coarse.mesh, format, max_bytes, co);
+      // With the full model's relief rather than the coarse one's, in the largest maps
+      // that keep the file in its budget; without maps it fits (fit_to_bytes said so).
+      if (maps)
+        for (int divisor : {std::max(1, co.normal_map_divisor), 2, 4}) {
+          ExportOptions mo = co;
+          mo.detail = &full, mo.normal_map_divisor = divisor;
+          if (encode_mesh(s, format, mo).size() <= max_bytes) {
+            o = mo;
+            return s;
+          }
+        }
+      co.detail = nullptr;
+      if (encode_mesh(s, format, co).size() <= max_bytes) {
+        o = co;
+        return s;
+      }
+    } catch (const MeshIOError& e) {
+      last = e.what();
+    }
+  }
+  throw MeshIOError(last);
+}
+
 }  // namespace sketch

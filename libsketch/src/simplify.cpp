@@ -8,6 +8,7 @@
 #include <map>
 
 #include "sketch/export.hpp"
+#include "normal_map.hpp"
 #include "sketch/trimesh.hpp"
 
 namespace sketch {
@@ -15,15 +16,6 @@ namespace sketch {
 namespace {
 
 IndexedMesh simplify_once(const IndexedMesh& mesh, std::size_t max_triangles);
-
-// Which half a triangle belongs to: the side of its first vertex off the rim (a triangle
-// of three rim vertices by its normal).
-int half_of(const IndexedMesh& m, const Triangle& t) {
-  for (std::uint32_t v : t)
-    if (m.side.size() == m.vertices.size() && m.side[v] != 0) return m.side[v] > 0 ? 1 : -1;
-  const Vec3 n = OpenMesh::cross(m.vertices[t[1]] - m.vertices[t[0]], m.vertices[t[2]] - m.vertices[t[0]]);
-  return n[2] >= 0 ? 1 : -1;
-}
 
 IndexedMesh simplify_once(const IndexedMesh& mesh, std::size_t max_triangles) {
   std::vector<float> pos(mesh.vertices.size() * 3);
@@ -100,21 +92,70 @@ IndexedMesh simplify(const IndexedMesh& mesh, std::size_t max_triangles) {
   throw MeshIOError(fmt::format("could not simplify the model to {} triangles and keep it closed", max_triangles));
 }
 
-IndexedMesh fit_to_bytes(const IndexedMesh& mesh, MeshFormat format, std::size_t max_bytes, const ExportOptions& o) {
+IndexedMesh fit_to_bytes(const IndexedMesh& mesh, MeshFormat format, std::size_t max_bytes) {
+  ExportOptions o;
+  return fit_to_bytes(mesh, format, max_bytes, o);
+}
+
+IndexedMesh fit_to_bytes(const IndexedMesh& mesh, MeshFormat format, std::size_t max_bytes, ExportOptions& o) {
   const std::size_t full = encode_mesh(mesh, format, o).size();
   if (full <= max_bytes) return mesh;
-  // The size is nearly proportional to the triangles (a fixed part for the header and the
-  // texture): aim by proportion with 3 % to spare, then step down until it fits.
-  const std::size_t fixed = encode_mesh(IndexedMesh{}, format, o).size();
-  if (fixed >= max_bytes) throw MeshIOError(fmt::format("cannot fit the model into {} bytes: the file alone takes {}", max_bytes, fixed));
-  double want = double(mesh.triangles.size()) * double(max_bytes - fixed) / double(full - fixed) * 0.97;
-  for (int attempt = 0; attempt < 8; ++attempt, want *= 0.9) {
-    IndexedMesh s = simplify(mesh, static_cast<std::size_t>(want));
-    const std::size_t bytes = encode_mesh(s, format, o).size();
-    if (bytes <= max_bytes) return s;
-    if (s.triangles.size() >= mesh.triangles.size()) break;
+  const bool gltf = format == MeshFormat::glb || format == MeshFormat::gltf;
+  o.detail = gltf && o.normal_maps ? &mesh : nullptr;
+  o.normal_map_divisor = 1;
+  // The size is nearly proportional to the triangles, above a fixed part (the header, the
+  // texture, the normal maps): aim by proportion with 3 % to spare, then step down until
+  // it fits. The maps go to half and a quarter of the canvas's resolution when they would
+  // leave too little for the geometry (a tenth of the budget).
+  const std::size_t bare = encode_mesh(IndexedMesh{}, format, o).size();
+  if (bare >= max_bytes) throw MeshIOError(fmt::format("cannot fit the model into {} bytes: the file alone takes {}", max_bytes, bare));
+  std::size_t smallest = full;
+  // Each count's simplification once, whatever the maps' size (they recur).
+  std::map<std::size_t, IndexedMesh> simplified;
+  auto simplified_to = [&](std::size_t n) -> const IndexedMesh& {
+    auto it = simplified.find(n);
+    if (it == simplified.end()) it = simplified.emplace(n, simplify(mesh, n)).first;
+    return it->second;
+  };
+  for (int divisor : o.detail ? std::vector<int>{1, 2, 4, 0} : std::vector<int>{1}) {
+    // divisor 0: no maps at all (the last resort before giving up).
+    if (divisor == 0) o.detail = nullptr;
+    o.normal_map_divisor = std::max(1, divisor);
+    double want = double(mesh.triangles.size()) * double(max_bytes - bare) / double(full - bare) * 0.97;
+    std::size_t fixed = bare, previous = SIZE_MAX;
+    // With maps, no fewer triangles than they need (normal_map.hpp): below that the bytes
+    // go to geometry, in the pass without maps.
+    const double floor = o.detail ? kMapMinShare * double(mesh.triangles.size()) : 4;
+    for (int attempt = 0; attempt < 24 && want >= floor; ++attempt) {
+      const IndexedMesh* sp = nullptr;
+      try {
+        sp = &simplified_to(static_cast<std::size_t>(want));
+      } catch (const MeshIOError&) {
+        // No closed simplification at this count: a smaller one may well be (each
+        // attempt collapses differently).
+        want *= 0.85;
+        continue;
+      }
+      const IndexedMesh& s = *sp;
+      const std::size_t bytes = encode_mesh(s, format, o).size();
+      smallest = std::min(smallest, bytes);
+      if (bytes <= max_bytes) return s;
+      if (s.triangles.size() >= previous) break;  // the rim band's floor: no fewer to be had
+      previous = s.triangles.size();
+      // What this attempt says the fixed part (maps included) is: aim again with it.
+      if (s.triangles.size() > 0) {
+        const double per_triangle = double(full - bare) / double(mesh.triangles.size());
+        fixed = bytes > std::size_t(per_triangle * double(s.triangles.size())) ? bytes - std::size_t(per_triangle * double(s.triangles.size())) : bare;
+        if (fixed + max_bytes / 10 > max_bytes) break;  // the maps leave no room: smaller maps
+        const double next = double(max_bytes - fixed) / per_triangle * 0.97;
+        want = std::min(want * 0.9, next);
+      } else {
+        want *= 0.85;
+      }
+    }
   }
-  throw MeshIOError(fmt::format("cannot fit the model into {} bytes and keep it closed", max_bytes));
+  throw MeshIOError(fmt::format("cannot fit the model into {} bytes and keep it closed: the smallest closed file is {} bytes",
+                                max_bytes, smallest));
 }
 
 }  // namespace sketch

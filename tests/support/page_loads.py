@@ -39,7 +39,7 @@ chrome = subprocess.Popen(["chromium", "--headless=new", "--no-sandbox", "--disa
 async def main():
     port_file = os.path.join(profile, "DevToolsActivePort")
     end = time.time() + 60
-    while not os.path.exists(port_file) and time.time() < end:
+    while time.time() < end and not (os.path.exists(port_file) and open(port_file).read().strip()):
         await asyncio.sleep(0.1)
     port = int(open(port_file).read().split()[0])
     targets = json.load(urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list"))

@@ -253,7 +253,7 @@ TEST(TakeHome, SavesWholeFilesAndTheRecordLast) {
   ModelParams p;
   p.inflate.sls_px = p.inflate.tec_px = 4;
   const Model m = build_model(d.to_session(), p);
-  k.mesh = m.mesh, k.canvas = m.canvas, k.canvas_size = d.canvas(), k.session = d.to_session();
+  k.mesh = m.mesh, k.canvas = m.canvas, k.canvas_size = d.canvas(), k.session = d.to_session(), k.params = p;
   k.poster_w = 4, k.poster_h = 3, k.poster_rgba.assign(4 * 3 * 4, 200);
   const std::string url = save_keepsake(s, k);
   EXPECT_EQ(url, "http://127.0.0.1:8080/m/" + k.name);

@@ -70,7 +70,7 @@ std::string save_keepsake(const TakeHomeSettings& s, const Keepsake& k) {
   const IndexedMesh* mesh = &k.mesh;
   std::string note;
   try {
-    fitted = fit_to_bytes(k.mesh, MeshFormat::glb, s.max_bytes, eo);
+    fitted = fit_model_to_bytes(k.session, k.params, k.mesh, MeshFormat::glb, s.max_bytes, eo);
     mesh = &fitted;
   } catch (const MeshIOError& e) {
     note = e.what();

@@ -38,6 +38,7 @@ struct Keepsake {
   Image canvas;  // the ink, the GLB's texture (empty: none)
   CanvasSize canvas_size;
   Session session;
+  ModelParams params;  // what the mesh was built with (a coarser one when the budget needs it)
   std::vector<std::uint8_t> poster_rgba;  // the model view as the visitor saw it
   int poster_w = 0, poster_h = 0;
   std::string drawing, parameters;

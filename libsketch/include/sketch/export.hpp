@@ -32,6 +32,13 @@ struct ExportOptions {
   // Mesh units per canvas pixel: 1, or the mm a pixel is when the mesh was scaled to its
   // drawn size (sketch mesh --units mm), so that the texture still lands on the ink.
   double units_per_pixel = 1;
+  // glTF/GLB: the full mesh this one was simplified from. Its normals go into normal maps
+  // over the canvas (glTF normalTexture with TANGENTs; front and back each their own), so
+  // the simplified model shows the relief the full one has. Ignored when it is the mesh
+  // written itself; fit_to_bytes sets it.
+  const IndexedMesh* detail = nullptr;
+  bool normal_maps = true;     // fit_to_bytes: carry the relief in normal maps (glTF)
+  int normal_map_divisor = 1;  // the maps at the canvas's resolution divided by this
   // glTF/GLB: KHR_mesh_quantization — positions as normalized 16-bit integers (node
   // scale and offset restore them), normals as normalized bytes: about half the size.
   bool quantize = false;
@@ -57,10 +64,15 @@ IndexedMesh import_mesh(const std::string& path);
 // model). Returns the mesh unchanged when it is already small enough.
 IndexedMesh simplify(const IndexedMesh& mesh, std::size_t max_triangles);
 
-// The largest mesh (by simplification) whose file in `format` is at most `max_bytes`.
-// Throws MeshIOError when even the smallest closed simplification is too large.
-IndexedMesh fit_to_bytes(const IndexedMesh& mesh, MeshFormat format, std::size_t max_bytes,
-                         const ExportOptions& options = {});
+// The largest mesh (by simplification) whose file in `format` is at most `max_bytes`; in
+// glTF/GLB the full mesh's relief goes along as normal maps (ExportOptions::detail), at
+// the canvas's resolution or, when the maps alone would not fit, a half or a quarter of
+// it. Throws MeshIOError only when no closed mesh fits: the message names the smallest
+// file there is.
+// `options` is what the file is written with, and comes back as the result must be written
+// with (detail and normal_map_divisor set): it points at `mesh`, which must outlive it.
+IndexedMesh fit_to_bytes(const IndexedMesh& mesh, MeshFormat format, std::size_t max_bytes, ExportOptions& options);
+IndexedMesh fit_to_bytes(const IndexedMesh& mesh, MeshFormat format, std::size_t max_bytes);
 
 // The file's bytes, as export_mesh would write them (for sizes and benchmarks).
 std::string encode_mesh(const IndexedMesh& mesh, MeshFormat format, const ExportOptions& options = {});

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sketch/export.hpp"
 #include "sketch/image.hpp"
 #include "sketch/indexed_mesh.hpp"
 #include "sketch/inflate.hpp"
@@ -74,5 +75,15 @@ Model build_model(const Session& session, const ModelParams& params,
 // Why the sweep method cannot model this silhouette (parts other than separate closed
 // outlines, loops that overlap, or what sweep_refusal says), or nullopt.
 std::optional<std::string> sweep_refusal(const Silhouette& silhouette, SweepAxis axis, const InflateParams& params);
+
+// The model's mesh as a file in `format` of at most `max_bytes`: fit_to_bytes's
+// simplification, and when no closed simplification of it fits, the drawing built again on
+// coarser grids (SLS and TEC doubled each time, up to 32 px) and simplified, its relief
+// still the full model's in the normal maps (glTF). `options` comes back as the result must
+// be written with (its detail is &mesh when maps are wanted): `mesh` is the model's, built
+// with `params`, and must outlive the options. Throws MeshIOError
+// naming the smallest file there is when no closed mesh fits.
+IndexedMesh fit_model_to_bytes(const Session& session, const ModelParams& params, const IndexedMesh& mesh, MeshFormat format,
+                               std::size_t max_bytes, ExportOptions& options);
 
 }  // namespace sketch
