@@ -16,6 +16,8 @@ add_library(sketch_model
   src/gltf.cpp
   src/simplify.cpp
   src/normal_map.cpp
+  src/threemf.cpp
+  src/print.cpp
   src/image.cpp
   src/shading/canvas.cpp
   src/shading/sfs.cpp
@@ -27,6 +29,13 @@ add_library(sketch_model
 set_source_files_properties(src/shading/sfs.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off")
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# lib3mf: its pkg-config file asks for -lzip, which only a static link needs (and
+# libzip-dev is not among its dependencies): the shared library and its headers directly.
+find_library(LIB3MF_LIBRARY 3MF REQUIRED)
+find_path(LIB3MF_INCLUDE_DIR Model/COM/NMR_DLLInterfaces.h PATH_SUFFIXES lib3mf REQUIRED)
+add_library(sketch_lib3mf INTERFACE)
+target_link_libraries(sketch_lib3mf INTERFACE ${LIB3MF_LIBRARY})
+target_include_directories(sketch_lib3mf SYSTEM INTERFACE ${LIB3MF_INCLUDE_DIR})
 target_include_directories(sketch_model PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -34,7 +43,7 @@ target_compile_definitions(sketch_model PUBLIC _USE_MATH_DEFINES)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED)
 target_link_libraries(sketch_model PUBLIC sketch_proto OpenMeshCore
-                      PRIVATE PkgConfig::STB PkgConfig::PNG TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer
+                      PRIVATE PkgConfig::STB PkgConfig::PNG sketch_lib3mf TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer
                       nlohmann_json::nlohmann_json sketch_warnings)
 
 # The programs' global allocation functions: large blocks through the same huge-page

@@ -29,7 +29,8 @@ sketch_test(libsketch_tests
   libsketch/live_test.cpp
   libsketch/huge_pages_test.cpp
   libsketch/trimesh_test.cpp
-  libsketch/budget_test.cpp)
+  libsketch/budget_test.cpp
+  libsketch/print_test.cpp)
 
 sketch_test(shading_tests
   libsketch/shading/sfs_test.cpp
@@ -155,6 +156,11 @@ set_tests_properties(tools.serve PROPERTIES TIMEOUT 600)
 add_test(NAME tools.normal_maps_keep_the_detail COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/normal_map_test.py
          $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/normal-maps)
 set_tests_properties(tools.normal_maps_keep_the_detail PROPERTIES TIMEOUT 1200 SKIP_REGULAR_EXPRESSION "^SKIP:")
+
+# sketch mesh --print: admesh and PrusaSlicer's command line on its STL and 3MF.
+add_test(NAME tools.print_admesh_and_slicer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/print_test.sh
+         $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/print)
+set_tests_properties(tools.print_admesh_and_slicer PROPERTIES TIMEOUT 1200 SKIP_REGULAR_EXPRESSION "^SKIP:")
 
 # sketch batch + sketch gallery, the page in headless Chromium.
 add_test(NAME tools.batch_and_gallery COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/gallery_test.sh

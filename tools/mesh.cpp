@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "sketch/image.hpp"
 #include "sketch/cli/model_options.hpp"
 #include "sketch/export.hpp"
+#include "sketch/print.hpp"
 #include "sketch/trimesh.hpp"
 
 namespace sketch::tools {
@@ -21,6 +23,8 @@ struct MeshOptions {
   bool quantize = false, texture = false, no_normal_map = false;
   std::string units = "px";  // px, or mm: the size it was drawn at on the tablet
   double size_mm = 0;        // mm: the longest side, when not 0
+  bool print = false;        // a flat back to stand on, millimetres, the walls checked
+  double min_wall_mm = 1.2, base_mm = 2;
   cli::ModelOptions model;
 };
 
@@ -59,7 +63,8 @@ int run_mesh(const MeshOptions& o) {
   // record gives its active area in mm, and the canvas mapping how many pixels a mm is),
   // or its longest side `--size-mm`; glTF then says millimetres.
   std::string size_note;
-  if (o.units == "mm" || o.size_mm > 0) {
+  double mm_per_px = 0;  // once the model is in mm
+  if (o.units == "mm" || o.size_mm > 0 || o.print) {
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
     for (const Vec3& v : model.mesh.vertices)
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], v[k]), hi[k] = std::max(hi[k], v[k]);
@@ -78,8 +83,20 @@ int run_mesh(const MeshOptions& o) {
     for (Vec3& v : model.mesh.vertices) v *= mm;
     for (Vec3& v : full.vertices) v *= mm;
     eo.metres_per_unit = 0.001, eo.units_per_pixel = mm;
+    mm_per_px = mm;
     size_note = fmt::format("; {:.1f} × {:.1f} × {:.1f} mm", (hi[0] - lo[0]) * mm, (hi[1] - lo[1]) * mm,
                             (hi[2] - lo[2]) * mm) + size_note;
+  }
+
+  // For a printer: the back flattened onto a plinth (it stands on it), the outline's
+  // narrowest places against the nozzle's least wall.
+  std::optional<WallCheck> walls;
+  if (o.print) {
+    model.mesh = flatten_for_print(model.mesh, o.base_mm);
+    walls = check_walls(model.mesh, mm_per_px, params.canvas, o.min_wall_mm);
+    double top = 0;
+    for (const Vec3& v : model.mesh.vertices) top = std::max(top, v[2]);
+    size_note += fmt::format("; for printing: {:.1f} mm high on a {:g} mm base, {}", top + o.base_mm, o.base_mm, walls->describe());
   }
 
   t0 = Clock::now();
@@ -110,7 +127,8 @@ int run_mesh(const MeshOptions& o) {
   for (const auto& st : model.strokes)
     if (!st.note.empty() || st.role != StrokeRole::outline)
       fmt::print("  stroke {}: {}{}{}\n", st.stroke, to_string(st.role), st.note.empty() ? "" : " — ", st.note);
-  return r.closed_manifold() ? 0 : 3;
+  if (walls && !walls->ok) fmt::print(stderr, "sketch mesh: too thin to print: {}\n", walls->describe());
+  return !r.closed_manifold() ? 3 : walls && !walls->ok ? 4 : 0;
 }
 
 }  // namespace
@@ -132,6 +150,13 @@ Command add_mesh(CLI::App& app) {
       ->check(CLI::IsMember({"px", "mm"}))
       ->capture_default_str();
   cmd->add_option("--size-mm", o->size_mm, "In mm, with the longest side this long")->check(CLI::PositiveNumber);
+  cmd->add_flag("--print", o->print,
+                "For a 3D printer (.stl, .3mf): in mm (as drawn, or --size-mm), the back flattened onto a base, the walls "
+                "checked (exit 4 when too thin)");
+  cmd->add_option("--min-wall", o->min_wall_mm, "--print: the thinnest wall the printer makes, mm")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--base", o->base_mm, "--print: the base's thickness, mm")->check(CLI::PositiveNumber)->capture_default_str();
   return {cmd, [o] { return run_mesh(*o); }};
 }
 

@@ -27,6 +27,7 @@ std::optional<MeshFormat> mesh_format_of(const std::string& path) {
   if (ext == ".ply") return MeshFormat::ply;
   if (ext == ".stl") return MeshFormat::stl;
   if (ext == ".off") return MeshFormat::off;
+  if (ext == ".3mf") return MeshFormat::threemf;
   if (ext == ".glb") return MeshFormat::glb;
   if (ext == ".gltf") return MeshFormat::gltf;
   return std::nullopt;
@@ -40,11 +41,12 @@ const char* extension_of(MeshFormat f) {
     case MeshFormat::off: return ".off";
     case MeshFormat::glb: return ".glb";
     case MeshFormat::gltf: return ".gltf";
+    case MeshFormat::threemf: return ".3mf";
   }
   return "";
 }
 
-std::string mesh_format_list() { return "obj, ply, stl, off, glb, gltf"; }
+std::string mesh_format_list() { return "obj, ply, stl, off, glb, gltf, 3mf"; }
 
 // The area-weighted vertex normals (shading/heightfield.hpp) as the formats store them.
 std::vector<std::array<float, 3>> float_normals(const IndexedMesh& m) {
@@ -193,7 +195,8 @@ void encode_plain(const IndexedMesh& mesh, MeshFormat format, Out& out) {
     case MeshFormat::stl: return encode_stl(mesh, out);
     case MeshFormat::off: return encode_off(mesh, out);
     case MeshFormat::glb:
-    case MeshFormat::gltf: return;
+    case MeshFormat::gltf:
+    case MeshFormat::threemf: return;
   }
 }
 
@@ -221,10 +224,12 @@ void write_file(const std::string& path, F&& write) {
 }  // namespace
 
 std::string encode_gltf(const IndexedMesh& mesh, bool binary, const ExportOptions& options);  // gltf.cpp
+std::string encode_3mf(const IndexedMesh& mesh, const ExportOptions& options);                  // threemf.cpp
 
 std::string encode_mesh(const IndexedMesh& mesh, MeshFormat format, const ExportOptions& options) {
   if (format == MeshFormat::glb) return encode_gltf(mesh, true, options);
   if (format == MeshFormat::gltf) return encode_gltf(mesh, false, options);
+  if (format == MeshFormat::threemf) return encode_3mf(mesh, options);
   std::string s;
   const std::size_t v = mesh.vertices.size(), t = mesh.triangles.size();
   switch (format) {  // what each file takes (exactly for the binary ones)
@@ -242,7 +247,7 @@ void export_mesh(const IndexedMesh& mesh, const std::string& path, const ExportO
   const auto format = mesh_format_of(path);
   if (!format)
     throw MeshIOError(fmt::format("{}: unknown mesh format (the extension must be one of {})", path, mesh_format_list()));
-  if (*format == MeshFormat::glb || *format == MeshFormat::gltf) {
+  if (*format == MeshFormat::glb || *format == MeshFormat::gltf || *format == MeshFormat::threemf) {
     const std::string bytes = encode_mesh(mesh, *format, options);
     write_file(path, [&](Out& out) { out.append(bytes); });
   } else {

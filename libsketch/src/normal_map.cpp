@@ -27,26 +27,6 @@ F3 normalized(F3 a) {
 F3 cross(const F3& a, const F3& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
 float dot(const F3& a, const F3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
-// Calls f(texel index, barycentrics) for every texel centre inside the triangle's
-// projection onto the canvas (texel (i, r) is at x = (i + ½)·upp, y = (H − r − ½)·upp).
-template <class F>
-void rasterize(const Vec3& a, const Vec3& b, const Vec3& c, int w, int h, double upp, F&& f) {
-  const double ax = a[0] / upp, ay = h - a[1] / upp, bx = b[0] / upp, by = h - b[1] / upp, cx = c[0] / upp, cy = h - c[1] / upp;
-  const double area = (bx - ax) * (cy - ay) - (cx - ax) * (by - ay);
-  if (std::abs(area) < 1e-12) return;
-  const int x0 = std::max(0, int(std::floor(std::min({ax, bx, cx}) - 0.5))), x1 = std::min(w - 1, int(std::ceil(std::max({ax, bx, cx}))));
-  const int y0 = std::max(0, int(std::floor(std::min({ay, by, cy}) - 0.5))), y1 = std::min(h - 1, int(std::ceil(std::max({ay, by, cy}))));
-  for (int r = y0; r <= y1; ++r)
-    for (int i = x0; i <= x1; ++i) {
-      const double px = i + 0.5, py = r + 0.5;
-      const double l1 = ((px - ax) * (cy - ay) - (cx - ax) * (py - ay)) / area;
-      const double l2 = ((bx - ax) * (py - ay) - (px - ax) * (by - ay)) / area;
-      const double l0 = 1 - l1 - l2;
-      constexpr double e = -1e-9;
-      if (l0 >= e && l1 >= e && l2 >= e) f(std::size_t(r) * std::size_t(w) + std::size_t(i), float(l0), float(l1), float(l2));
-    }
-}
-
 // The full mesh's interpolated normal at each texel, front and back. Fitting a file to a
 // budget bakes against the same full mesh many times: the last one is kept (per thread),
 // known by its address, its size, a few of its vertices and the map's size.
@@ -79,7 +59,7 @@ const DetailNormals& detail_normals(const IndexedMesh& detail, int w, int h, dou
     auto& nd = cache.normal[side];
     auto& have = cache.covered[side];
     const F3 &n0 = detail_n[t[0]], &n1 = detail_n[t[1]], &n2 = detail_n[t[2]];
-    rasterize(detail.vertices[t[0]], detail.vertices[t[1]], detail.vertices[t[2]], w, h, upp,
+    for_each_texel(detail.vertices[t[0]], detail.vertices[t[1]], detail.vertices[t[2]], w, h, upp,
               [&](std::size_t k, float l0, float l1, float l2) {
                 nd[k] = normalized({l0 * n0[0] + l1 * n1[0] + l2 * n2[0], l0 * n0[1] + l1 * n1[1] + l2 * n2[1],
                                     l0 * n0[2] + l1 * n1[2] + l2 * n2[2]});
@@ -130,7 +110,7 @@ NormalMaps bake_normal_maps(const IndexedMesh& low, const std::vector<std::array
     float worst = 1;  // the least cos(angle) between the two normals
     for (const Triangle& t : low.triangles) {
       if (half_of(low, t) != half) continue;
-      rasterize(low.vertices[t[0]], low.vertices[t[1]], low.vertices[t[2]], w, h, upp, [&](std::size_t k, float l0, float l1, float l2) {
+      for_each_texel(low.vertices[t[0]], low.vertices[t[1]], low.vertices[t[2]], w, h, upp, [&](std::size_t k, float l0, float l1, float l2) {
         if (!have[k]) return;
         const auto [T, B, N] = frame(t, l0, l1, l2);
         worst = std::min(worst, dot(N, nd[k]));

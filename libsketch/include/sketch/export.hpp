@@ -1,6 +1,7 @@
 // Writing models people can use: OBJ, PLY (binary), STL (binary) and OFF straight from
 // the indexed mesh at the speed of the disk, glTF 2.0 / GLB (tinygltf) for phones, the
-// web, AR viewers and Blender, and simplification for sharing (meshoptimizer). Every
+// web, AR viewers and Blender, 3MF (lib3mf, millimetres) for slicers, and simplification
+// for sharing (meshoptimizer). Every
 // file is written to a temporary name beside it and renamed: never half a file.
 #pragma once
 
@@ -16,12 +17,12 @@
 
 namespace sketch {
 
-enum class MeshFormat { obj, ply, stl, off, glb, gltf };
+enum class MeshFormat { obj, ply, stl, off, glb, gltf, threemf };
 
 // By the file's extension (case-insensitive); nullopt for any other.
 std::optional<MeshFormat> mesh_format_of(const std::string& path);
 const char* extension_of(MeshFormat format);  // ".obj", ...
-// "obj, ply, stl, off, glb, gltf" for messages.
+// "obj, ply, stl, off, glb, gltf, 3mf" for messages.
 std::string mesh_format_list();
 
 struct ExportOptions {
