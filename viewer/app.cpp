@@ -692,7 +692,7 @@ class App {
       if (ImGui::MenuItem("Open…", "drop a file")) open_dialog_ = true, refresh_folder();
       if (ImGui::MenuItem("Save drawing…", "S")) save_dialog_ = true, file_name_ = "drawing.jsonl";
       if (ImGui::BeginMenu("Export model")) {
-        for (const char* f : {"glb", "gltf", "obj", "stl", "ply", "off"})
+        for (const char* f : {"glb", "gltf", "obj", "stl", "3mf", "ply", "off"})
           if (ImGui::MenuItem(f)) export_dialog_ = true, file_name_ = std::string("model.") + f;
         ImGui::EndMenu();
       }
