@@ -1,5 +1,6 @@
 # CPack: a Debian package of everything `cmake --install` lays out.
-install(FILES README.md docs/session-format.md docs/protocol.md docs/hid.md docs/mesh.md docs/sfs.md
+install(FILES README.md docs/session-format.md docs/protocol.md docs/hid.md docs/mesh.md docs/sfs.md docs/bridges.md
+              docs/take-home.md docs/to-a-phone.md docs/to-the-web.md docs/to-a-printer.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME sketchform)

@@ -47,7 +47,7 @@ base_url = f"http://127.0.0.1:{port}"
 
 xvfb, env = start_xvfb(out, "1920x1080x24")
 ui_path = os.path.join(out, "ui.json")
-IDLE_RESET = 25
+IDLE_RESET = 60  # more than the checks between two touches take on a busy machine
 app = subprocess.Popen([viewer, "--kiosk", "--no-pen", "--sls", "4", "--tec", "4", "--save-dir", shots, "--ui-map", ui_path,
                         "--take-home", models, "--take-home-url", base_url, "--take-home-after", "1.5",
                         "--idle-reset", str(IDLE_RESET), "--attract", os.path.join(src, "examples/almond.jsonl")],
@@ -176,7 +176,10 @@ try:
     else:
         check(False, "Chromium writes a screenshot of the page")
 
-    # A further stroke: saved again under the same name, so the code stays good.
+    # A further stroke: saved again under the same name, so the code stays good (a key
+    # first: the visitor is still there, whatever the checks above took).
+    xdo("key", "shift")
+    check(ui()["take_home"] == url, "the code is still up while the visitor is")
     before = os.path.getmtime(os.path.join(models, name + ".json"))
     time.sleep(1.1)
     stroke([(ox - 0.5 * rx + rx * i / 30, oy) for i in range(31)])
