@@ -150,7 +150,9 @@ set_tests_properties(tools.gltf_validator PROPERTIES TIMEOUT 300 SKIP_REGULAR_EX
 # sketch serve: what it serves and refuses over real sockets, and its pages in Chromium.
 add_test(NAME tools.serve COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/serve_test.py $<TARGET_FILE:sketch_cli>
          ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/serve)
-set_tests_properties(tools.serve PROPERTIES TIMEOUT 600)
+# Its batch renders posters with the viewer: without LeakSanitizer, as in the render tests
+# (Mesa keeps allocations to exit).
+set_tests_properties(tools.serve PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 
 # The shading's detail in a budgeted GLB's normal maps, rendered by <model-viewer>.
 add_test(NAME tools.normal_maps_keep_the_detail COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/normal_map_test.py

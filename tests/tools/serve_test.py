@@ -25,8 +25,10 @@ sketch, src, out = sys.argv[1:4]
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 models = os.path.join(out, "models")
-subprocess.run([sketch, "batch", os.path.join(src, "examples/almond.jsonl"), os.path.join(src, "examples/leaf.jsonl"),
-                "-o", models, "--format", "glb,png", "--sls", "4"], check=True, stdout=subprocess.DEVNULL)
+batch = subprocess.run([sketch, "batch", os.path.join(src, "examples/almond.jsonl"), os.path.join(src, "examples/leaf.jsonl"),
+                        "-o", models, "--format", "glb,png", "--sls", "4"], capture_output=True, text=True)
+if batch.returncode != 0:
+    sys.exit(f"sketch batch failed ({batch.returncode}):\n{batch.stdout}{batch.stderr}")
 # Bait: a secret beside the folder, a link to it inside, a hidden file and a temporary one.
 secret = os.path.join(out, "secret.json")
 open(secret, "w").write('{"secret": "do not serve me"}\n')

@@ -153,6 +153,21 @@ try:
     check(record.get("ok") is True and record.get("closed") is True and record.get("triangles", 0) > 0,
           f"the record: a closed model ({record.get('triangles')} triangles)")
     check(os.path.getsize(os.path.join(models, name + ".glb")) <= 3_000_000, "the phone's GLB is within its 3 MB budget")
+    # A further stroke: saved again under the same name, so the code stays good. (Before
+    # the slow checks below: the idle reset must not come first, however loaded the
+    # machine.)
+    before = os.path.getmtime(os.path.join(models, name + ".json"))
+    time.sleep(1.1)
+    stroke([(ox - 0.5 * rx + rx * i / 30, oy) for i in range(31)])
+    m = wait_for(lambda m: m["strokes"] == 4 and not m["building"], "the fourth stroke is taken")
+    end = time.time() + 60
+    while time.time() < end and os.path.getmtime(os.path.join(models, name + ".json")) <= before:
+        time.sleep(0.2)
+    check(os.path.getmtime(os.path.join(models, name + ".json")) > before, "the changed model is saved again")
+    m = ui()
+    check(m["take_home"] == url, "under the same name: the code does not change")
+    check(len([f for f in os.listdir(models) if f.endswith(".json")]) == 1, "one model per visitor")
+
     validator = os.path.join(src, "tests/npm/validate-gltf.mjs")
     if os.path.isdir(os.path.join(src, "tests/npm/node_modules/gltf-validator")):
         r = subprocess.run(["node", validator, os.path.join(models, name + ".glb")], capture_output=True, text=True)
@@ -175,22 +190,6 @@ try:
         check(clay > 500, f"the model's pixels are on the page ({clay} samples of clay)")
     else:
         check(False, "Chromium writes a screenshot of the page")
-
-    # A further stroke: saved again under the same name, so the code stays good (a key
-    # first: the visitor is still there, whatever the checks above took).
-    xdo("key", "shift")
-    check(ui()["take_home"] == url, "the code is still up while the visitor is")
-    before = os.path.getmtime(os.path.join(models, name + ".json"))
-    time.sleep(1.1)
-    stroke([(ox - 0.5 * rx + rx * i / 30, oy) for i in range(31)])
-    m = wait_for(lambda m: m["strokes"] == 4 and not m["building"], "the fourth stroke is taken")
-    end = time.time() + 60
-    while time.time() < end and os.path.getmtime(os.path.join(models, name + ".json")) <= before:
-        time.sleep(0.2)
-    check(os.path.getmtime(os.path.join(models, name + ".json")) > before, "the changed model is saved again")
-    m = ui()
-    check(m["take_home"] == url, "under the same name: the code does not change")
-    check(len([f for f in os.listdir(models) if f.endswith(".json")]) == 1, "one model per visitor")
 
     # The visitor walks away: the idle reset clears the screen and the code, not the model.
     m = wait_for(lambda m: m["strokes"] == 0 or m["take_home"] == "", "the idle reset comes", IDLE_RESET + 60)
