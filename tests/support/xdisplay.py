@@ -1,8 +1,9 @@
 """What the tests of real windows share: an X display of their own (Xvfb) and PNG files
 read back without any imaging library.
 
-    from xdisplay import start_xvfb, read_png
+    from xdisplay import start_xvfb, read_png, read_ui_map
 """
+import json
 import os
 import subprocess
 import sys
@@ -34,6 +35,16 @@ def start_xvfb(out, screen):
         time.sleep(0.1)
     xvfb.kill()
     sys.exit(f"Xvfb on {env['DISPLAY']} does not answer (exit {xvfb.poll()}): {open(log).read()}")
+
+
+def read_ui_map(path):
+    """The viewer's --ui-map (its widgets' rectangles and state), or None while it is being
+    (re)written or not yet there."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
 
 
 def read_png(path):

@@ -21,7 +21,7 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, finish  # noqa: E402
-from xdisplay import read_png, start_xvfb  # noqa: E402
+from xdisplay import read_png, read_ui_map, start_xvfb  # noqa: E402
 
 viewer, sketch, src, out = sys.argv[1:5]
 require = os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
@@ -55,11 +55,7 @@ app = subprocess.Popen([viewer, "--kiosk", "--no-pen", "--sls", "4", "--tec", "4
 
 
 def ui():
-    try:
-        with open(ui_path) as f:
-            return json.load(f)
-    except (OSError, ValueError):
-        return None
+    return read_ui_map(ui_path)
 
 
 def wait_for(pred, what, timeout=120):
