@@ -10,7 +10,6 @@ the pad and the model in the model view.
 
     window_test.py VIEWER SKETCH SOURCE_DIR OUT_DIR
 """
-import json
 import math
 import os
 import re
