@@ -9,6 +9,7 @@ add_library(sketch_model
   src/general/grid.cpp
   src/general/poisson.cpp
   src/general/mesher.cpp
+  src/general/adaptive.cpp
   src/inflate_general.cpp
   src/indexed_mesh.cpp
   src/trimesh.cpp

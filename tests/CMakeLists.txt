@@ -25,6 +25,7 @@ sketch_test(libsketch_tests
   libsketch/polygon_test.cpp
   libsketch/inflate_test.cpp
   libsketch/inflate_general_test.cpp
+  libsketch/adaptive_test.cpp
   libsketch/drawings_test.cpp
   libsketch/live_test.cpp
   libsketch/huge_pages_test.cpp

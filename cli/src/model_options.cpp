@@ -28,6 +28,10 @@ void add_model_options(CLI::App& app, ModelOptions& o) {
   app.add_flag("--emboss", o.emboss, "Ink raises the surface instead of carving it");
   app.add_flag("--both-sides", o.both_sides, "Apply the height field to the back half too");
   app.add_option("--displace", o.displace, "Move vertices along z or the normal")->capture_default_str();
+  app.add_option("--adaptive", o.adaptive,
+                 "Adaptive mesh: merge smooth cells into blocks up to 64 cells wide wherever they stay within this "
+                 "many px of the uniform grid's surface, shading included (0: every cell)")
+      ->capture_default_str();
   app.add_option("--memory-budget", o.memory_budget_mb,
                  "MB a build may use: settings whose grid, mesh or canvas would need more are refused up front "
                  "(default: 80 % of the memory available)");
@@ -41,6 +45,8 @@ ModelParams model_params(const ModelOptions& o) {
   if (!std::isfinite(o.memory_budget_mb) || o.memory_budget_mb < 0 || o.memory_budget_mb > 1e9)
     throw std::invalid_argument("--memory-budget must be a number of MB >= 0 (0: 80 % of the memory available)");
   p.inflate.memory_budget = static_cast<std::size_t>(o.memory_budget_mb * 1e6);
+  if (!std::isfinite(o.adaptive) || o.adaptive < 0) throw std::invalid_argument("--adaptive must be a number of px >= 0");
+  p.inflate.adaptive_error_px = o.adaptive;
   if (o.inner != "raised" && o.inner != "holes") throw std::invalid_argument("--inner must be raised or holes");
   p.silhouette.inner_holes = o.inner == "holes";
   if (!std::isfinite(o.raised) || o.raised < 0) throw std::invalid_argument("--raised must be >= 0");

@@ -19,6 +19,7 @@
 #include "proto/elapsed.hpp"
 #include "internal.hpp"
 #include "general/grid.hpp"
+#include "general/adaptive.hpp"
 #include "general/mesher.hpp"
 #include "general/poisson.hpp"
 #include "halves.hpp"
@@ -217,8 +218,12 @@ double general_height(double u, const InflateParams& p) {
 bool reheight(IndexedMesh& mesh, const std::vector<double>& vertex_u, const InflateParams& from,
               const InflateParams& to) {
   if (vertex_u.size() != mesh.vertices.size() || (from.ic > 0) != (to.ic > 0) || from.sls_px != to.sls_px ||
-      from.raised != to.raised || from.solver_tolerance != to.solver_tolerance)
+      from.raised != to.raised || from.solver_tolerance != to.solver_tolerance ||
+      from.adaptive_error_px != to.adaptive_error_px)
     return false;
+  // An adaptive mesh's blocks were chosen for the heights they had: a taller surface
+  // could miss its nodes by more than the error allowed.
+  if (from.adaptive_error_px > 0 && (to.ic > from.ic || to.thickness_px > from.thickness_px)) return false;
   check_heights(to);
   for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
     if (!mesh.on_rim[v]) mesh.vertices[v][2] = mesh.side[v] * general_height(vertex_u[v], to);
@@ -239,11 +244,14 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
 }
 
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& p, GeneralReport* report, std::stop_token stop, Halves* given) {
+                          const InflateParams& p, GeneralReport* report, std::stop_token stop, Halves* given,
+                          const SurfaceDetail* detail) {
   if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
   check_heights(p);
   if (!std::isfinite(p.raised) || p.raised < 0) throw ModelError("the raised parts' relief must be a number >= 0");
   if (!(p.solver_tolerance > 0 && p.solver_tolerance < 1)) throw ModelError("the solver tolerance must lie in (0, 1)");
+  if (!std::isfinite(p.adaptive_error_px) || p.adaptive_error_px < 0)
+    throw ModelError("the adaptive mesh's error must be a number of pixels >= 0");
   if (parts.empty()) throw ModelError("no silhouette to inflate");
   const Domain domain = part_domain(parts);
   // The grid over the drawing's bounding box, refused up front when it would not fit
@@ -261,7 +269,24 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   if (stop.stop_requested()) throw ModelCancelled();
   t0 = StageClock::now();
   std::vector<double> vertex_u;
-  IndexedMesh mesh = mesh_cut_cells(g, domain, u.uf, u.ub, p, team, report ? &vertex_u : nullptr);
+  std::optional<general::BlockLevels> blocks;
+  if (p.adaptive_error_px > 0) {
+    // The shading's offsets at the nodes, for the blocks to follow.
+    std::vector<float> front, back;
+    if (detail && *detail) {
+      front.assign(g.inside.size(), 0.0f), back.assign(g.inside.size(), 0.0f);
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          const std::size_t k = g.id(i, j);
+          if (!g.inside[k]) continue;
+          front[k] = static_cast<float>((*detail)(g.x(i), g.y(j), general_height(u.uf[k], p), +1));
+          back[k] = static_cast<float>((*detail)(g.x(i), g.y(j), -general_height(u.ub[k], p), -1));
+        }
+    }
+    general::AdaptiveTarget target{p.adaptive_error_px, front.empty() ? nullptr : &front, back.empty() ? nullptr : &back};
+    blocks = general::adaptive_blocks(g, u.uf, u.ub, p, target);
+  }
+  IndexedMesh mesh = mesh_cut_cells(g, domain, u.uf, u.ub, p, team, report ? &vertex_u : nullptr, blocks ? &*blocks : nullptr);
   if (report) {
     report->solver_iterations = u.iterations, report->relative_residual = u.residual;
     report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->mesh_ms = ms_since(t0);

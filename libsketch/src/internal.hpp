@@ -24,7 +24,8 @@ class Halves;  // halves.hpp
 Model build_model(const Session& session, const ModelParams& params,
                   const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop, Halves* team);
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
-                          const InflateParams& params, GeneralReport* report, std::stop_token stop, Halves* team);
+                          const InflateParams& params, GeneralReport* report, std::stop_token stop, Halves* team,
+                          const SurfaceDetail* detail = nullptr);
 
 // vertex_normals into `into`'s buffer, on `team`'s two threads (or a helper of its own for
 // a large mesh).
@@ -37,6 +38,10 @@ void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into, Halves* te
 // rounds, then zero). `original` are the undisplaced positions. Returns the offsets limited.
 Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const Image& h, const Image& rim_distance,
                    CanvasSize canvas, const ApplyParams& params, const std::vector<Vec3>* normals);
+// The z of that offset for a vertex at (x, y, z) on `side` (the adaptive mesh's target,
+// before there is a mesh; along the normal, ±Δ).
+double height_offset_z(double x, double y, double z, int side, const Image& h, const Image& rim_distance,
+                       CanvasSize canvas, const ApplyParams& params);
 std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
                           const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,
                           const std::vector<std::uint32_t>& moved);

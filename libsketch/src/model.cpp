@@ -66,6 +66,36 @@ Model build_model(const Session& session, const ModelParams& params,
   if (on_silhouette) on_silhouette(sil);
   if (stop.stop_requested()) throw ModelCancelled();
 
+  // The shading's canvas and height field: after the mesh, or before it when an adaptive
+  // mesh must follow the relief they make.
+  std::vector<InkStroke> strokes;
+  Image rim_distance;
+  double rim_ms = 0;  // counted with "apply", where it was
+  auto shade = [&] {
+    strokes = shading_strokes(session, params.canvas);
+    model.shading_strokes = strokes.size();
+    if (strokes.empty()) return;
+    t0 = StageClock::now();
+    model.canvas = shading_canvas(strokes, params.canvas, params.shading.brush);
+    // Ink outside the silhouette is not part of the object: blank it before the SFS so it
+    // cannot leak in through the sweeps.
+    const Image mask = silhouette_mask(sil.parts, params.canvas);
+    for (std::size_t i = 0; i < mask.pixels.size(); ++i)
+      if (mask.pixels[i] < 0.5f) model.canvas.pixels[i] = 1.0f;
+    model.timings.push_back({"canvas", ms_since(t0)});
+    t0 = StageClock::now();
+    model.height_field = height_field(model.canvas, params.shading.sfs);
+    model.timings.push_back({"sfs", ms_since(t0)});
+    t0 = StageClock::now();
+    rim_distance = distance_to_outside(mask);
+    rim_ms = ms_since(t0);
+  };
+  const bool adaptive = params.method != InflateMethod::sweep && params.inflate.adaptive_error_px > 0;
+  if (params.shading.enabled && adaptive) {
+    shade();
+    if (stop.stop_requested()) throw ModelCancelled();
+  }
+
   t0 = StageClock::now();
   model.axis = choose_sweep_axis(sil.loops);
   if (params.method == InflateMethod::sweep) {
@@ -75,41 +105,32 @@ Model build_model(const Session& session, const ModelParams& params,
   } else {
     model.method_used = InflateMethod::general;
     GeneralReport report;
-    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop, team);
+    SurfaceDetail detail;
+    if (!model.height_field.pixels.empty())
+      detail = [&](double x, double y, double z, int side) {
+        return height_offset_z(x, y, z, side, model.height_field, rim_distance, params.canvas, params.shading.apply);
+      };
+    model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop, team, &detail);
     model.timings.push_back({"grid", report.grid_ms});
     model.timings.push_back({"solve", report.solve_ms});
     model.timings.push_back({"mesh", report.mesh_ms});
     model.vertex_u = std::move(report.vertex_u);
   }
   model.timings.push_back({"inflate", ms_since(t0)});
+
+  if (params.shading.enabled && !adaptive) {
+    if (stop.stop_requested()) throw ModelCancelled();
+    shade();
+  }
   model.loops = std::move(sil.loops);
   model.parts = std::move(sil.parts);
   model.grooves = std::move(sil.grooves);
   model.strokes = std::move(sil.strokes);
-
-  if (!params.shading.enabled) return model;
-  if (stop.stop_requested()) throw ModelCancelled();
-  const std::vector<InkStroke> strokes = shading_strokes(session, params.canvas);
-  model.shading_strokes = strokes.size();
-  if (strokes.empty()) return model;
+  if (model.height_field.pixels.empty()) return model;
 
   t0 = StageClock::now();
-  model.canvas = shading_canvas(strokes, params.canvas, params.shading.brush);
-  // Ink outside the silhouette is not part of the object: blank it before the SFS so it
-  // cannot leak in through the sweeps.
-  const Image mask = silhouette_mask(model.parts, params.canvas);
-  for (std::size_t i = 0; i < mask.pixels.size(); ++i)
-    if (mask.pixels[i] < 0.5f) model.canvas.pixels[i] = 1.0f;
-  model.timings.push_back({"canvas", ms_since(t0)});
-
-  t0 = StageClock::now();
-  model.height_field = height_field(model.canvas, params.shading.sfs);
-  model.timings.push_back({"sfs", ms_since(t0)});
-
-  t0 = StageClock::now();
-  const Image rim_distance = distance_to_outside(mask);
   model.shading = apply_height_field(model.mesh, model.height_field, rim_distance, params.canvas, params.shading.apply);
-  model.timings.push_back({"apply", ms_since(t0)});
+  model.timings.push_back({"apply", rim_ms + ms_since(t0)});
   return model;
 }
 

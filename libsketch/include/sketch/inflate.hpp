@@ -2,6 +2,7 @@
 // Eq. 3.1–3.3, Fig. 3.7–3.12), made watertight.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <stop_token>
@@ -28,6 +29,10 @@ struct InflateParams {
   // The memory a build may use, bytes (sketch/budget.hpp; 0: 80 % of what is available).
   // Not a parameter of the model: two builds that differ only in it give the same mesh.
   std::size_t memory_budget = 0;
+  // Adaptive meshing (general method): whole cells are merged into square blocks up to
+  // 64 cells a side wherever the blocks' surface stays within this many px (in z) of every
+  // grid node it covers, the shading's relief included; 0: every cell on its own.
+  double adaptive_error_px = 0;
   bool operator==(const InflateParams&) const = default;
 };
 
@@ -83,6 +88,11 @@ struct GrooveLine {
 // run on two threads for a large grid.
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
                           const InflateParams& params, GeneralReport* report = nullptr, std::stop_token stop = {});
+
+// What an adaptive mesh (InflateParams::adaptive_error_px) must follow besides the height
+// from u: the z offset (px) the shading will add to a vertex at (x, y) (mesh frame) with
+// height z on `side` (+1 front, −1 back).
+using SurfaceDetail = std::function<double(double x, double y, double z, int side)>;
 
 // The general method's height of a vertex from its u: IC·√u, or the rounded slab of
 // `thickness_px` at IC = 0; never below 10⁻³ SLS.

@@ -12,7 +12,7 @@ namespace sketch::general {
 
 IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vector<double>& uf,
                            const std::vector<double>& ub, const InflateParams& p, Halves& team,
-                           std::vector<double>* vertex_u_out) {
+                           std::vector<double>* vertex_u_out, const BlockLevels* blocks) {
   const std::size_t N = g.inside.size();
   IndexedMesh mesh;
   auto height = [&p](double uu) { return general_height(uu, p); };
@@ -143,6 +143,35 @@ IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vecto
     fan(poly.data(), poly.size());
   };
 
+  // A block of cells (adaptive.hpp): two triangles a side over its corners, or a fan from
+  // its centre node over the points on its sides.
+  auto block = [&](int i, int j, int s, auto& out, std::vector<std::size_t>& ring) {
+    block_boundary(g, *blocks, i, j, s, ring);
+    const std::size_t n = ring.size();
+    if (n == 4) {
+      const std::uint32_t f0 = front[ring[0]], f1 = front[ring[1]], f2 = front[ring[2]], f3 = front[ring[3]];
+      out.triangle({f0, f1, f2}), out.triangle({f0 + 1, f2 + 1, f1 + 1});
+      out.triangle({f0, f2, f3}), out.triangle({f0 + 1, f3 + 1, f2 + 1});
+      return;
+    }
+    const std::uint32_t c = front[g.id(i + s / 2, j + s / 2)];
+    for (std::size_t q = 0; q < n; ++q) {
+      const std::uint32_t a = front[ring[q]], b = front[ring[(q + 1) % n]];
+      out.triangle({c, a, b}), out.triangle({c + 1, b + 1, a + 1});
+    }
+  };
+  // Cell (i, j): its own mesh, its block's when it is a block's first cell, or nothing.
+  auto any = [&](int i, int j, auto& out, std::vector<Item>& poly, std::vector<std::size_t>& ring) {
+    if (blocks) {
+      if (const int k = blocks->at(i, j)) {
+        const int s = 1 << k;
+        if ((i & (s - 1)) == 0 && (j & (s - 1)) == 0) block(i, j, s, out, ring);
+        return;
+      }
+    }
+    cell(i, j, out, poly);
+  };
+
   // Pass 1: each cell row's triangles and new vertices. Beside it, the inside nodes'
   // vertices (their ids known from the halves' counts).
   mesh.vertices.resize(cell_base), mesh.side.resize(cell_base), mesh.on_rim.resize(cell_base);
@@ -174,9 +203,10 @@ IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vecto
       }
     const auto [c0, c1] = cell_rows(half);
     std::vector<Item> poly;
+    std::vector<std::size_t> ring;
     for (int j = c0; j < c1; ++j) {
       Count n;
-      for (int i = 0; i + 1 < g.nx; ++i) cell(i, j, n, poly);
+      for (int i = 0; i + 1 < g.nx; ++i) any(i, j, n, poly, ring);
       row_tris[std::size_t(j) + 1] = n.triangles, row_verts[std::size_t(j) + 1] = n.vertices;
     }
   };
@@ -209,10 +239,29 @@ IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vecto
     const int j0 = half == 0 ? 0 : std::min(split, g.ny - 1), j1 = half == 0 ? std::min(split, g.ny - 1) : g.ny - 1;
     Write out{mesh, static_cast<std::uint32_t>(cell_base + row_verts[std::size_t(j0)]), row_tris[std::size_t(j0)], vertex_u};
     std::vector<Item> poly;
+    std::vector<std::size_t> ring;
     for (int j = j0; j < j1; ++j)
-      for (int i = 0; i + 1 < g.nx; ++i) cell(i, j, out, poly);
+      for (int i = 0; i + 1 < g.nx; ++i) any(i, j, out, poly, ring);
   };
   both(team, N, second_pass);
+  if (blocks) {
+    // The nodes inside blocks are no vertex of theirs: leave them out, keeping the order.
+    std::vector<std::uint32_t> to(mesh.vertices.size(), UINT32_MAX);
+    for (const Triangle& t : mesh.triangles)
+      for (std::uint32_t v : t) to[v] = 0;
+    std::uint32_t next = 0;
+    for (std::size_t v = 0; v < to.size(); ++v)
+      if (to[v] == 0) {
+        to[v] = next;
+        mesh.vertices[next] = mesh.vertices[v], mesh.side[next] = mesh.side[v], mesh.on_rim[next] = mesh.on_rim[v];
+        if (vertex_u_out) u_of[next] = u_of[v];
+        ++next;
+      }
+    mesh.vertices.resize(next), mesh.side.resize(next), mesh.on_rim.resize(next);
+    if (vertex_u_out) u_of.resize(next);
+    for (Triangle& t : mesh.triangles)
+      for (std::uint32_t& v : t) v = to[v];
+  }
   if (vertex_u_out) *vertex_u_out = std::move(u_of);
   return mesh;
 }

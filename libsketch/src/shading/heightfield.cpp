@@ -216,23 +216,22 @@ bool turned_over(const Vec3& before, const Vec3& after) {
 
 }  // namespace
 
-Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const Image& rim_distance, CanvasSize canvas,
-                   const ApplyParams& p, const std::vector<Vec3>* normals) {
-  const int side = mesh.side[i];
-  if (p.depth_px == 0 || h.pixels.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
-    return Vec3(0, 0, 0);
-  const double sign = p.emboss ? 1.0 : -1.0;  // outward for emboss, inward for carving
-  auto hv = [&](int x, int y) -> double {
-    return (x < 0 || y < 0 || x >= h.width || y >= h.height) ? 0.0 : h.at(x, y);
+namespace {
+
+// Eq. 3.4's Δ at a point of the mesh frame: D · the mean of the 3×3 height-field
+// neighbourhood at (⌊x⌋, ⌊y⌋) on the canvas, times the fade from the rim.
+double height_delta(double x, double y, const Image& h, const Image& rim_distance, CanvasSize canvas,
+                    const ApplyParams& p) {
+  auto hv = [&](int px, int py) -> double {
+    return (px < 0 || py < 0 || px >= h.width || py >= h.height) ? 0.0 : h.at(px, py);
   };
-  const Vec3& v = mesh.vertices[i];
-  const double cx = v[0], cy = canvas.height - v[1];
+  const double cx = x, cy = canvas.height - y;
   const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
-  double sum = 0;  // Eq. 3.4
+  double sum = 0;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) sum += hv(fx + dx, fy + dy);
   const double mean = sum / 9.0;
-  if (mean <= 0) return Vec3(0, 0, 0);
+  if (mean <= 0) return 0;
   double w = 1.0;
   if (p.fade_px > 0) {
     const double dist = (fx < 0 || fy < 0 || fx >= rim_distance.width || fy >= rim_distance.height)
@@ -241,15 +240,39 @@ Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const
     const double t = std::clamp(dist / p.fade_px, 0.0, 1.0);
     w = t * t * (3 - 2 * t);
   }
-  const double delta = p.depth_px * mean * w;
+  return std::max(0.0, p.depth_px * mean * w);
+}
+
+// Along z: outward is +z on the front, −z on the back; carving never takes a vertex past
+// 10 % of its height.
+double z_offset(double delta, double z, int side, const ApplyParams& p) {
+  double dz = (p.emboss ? 1.0 : -1.0) * delta * side;
+  if (!p.emboss) dz = side > 0 ? std::max(dz, -0.9 * z) : std::min(dz, -0.9 * z);
+  return dz;
+}
+
+}  // namespace
+
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const Image& rim_distance, CanvasSize canvas,
+                   const ApplyParams& p, const std::vector<Vec3>* normals) {
+  const int side = mesh.side[i];
+  if (p.depth_px == 0 || h.pixels.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
+    return Vec3(0, 0, 0);
+  const Vec3& v = mesh.vertices[i];
+  const double delta = height_delta(v[0], v[1], h, rim_distance, canvas, p);
   if (delta <= 0) return Vec3(0, 0, 0);
-  if (p.displace == Displace::z) {
-    // Outward is +z on the front, −z on the back.
-    double dz = sign * delta * side;
-    if (!p.emboss) dz = side > 0 ? std::max(dz, -0.9 * v[2]) : std::min(dz, -0.9 * v[2]);
-    return Vec3(0, 0, dz);
-  }
-  return (sign * delta) * (*normals)[i];
+  if (p.displace == Displace::z) return Vec3(0, 0, z_offset(delta, v[2], side, p));
+  return ((p.emboss ? 1.0 : -1.0) * delta) * (*normals)[i];
+}
+
+double height_offset_z(double x, double y, double z, int side, const Image& h, const Image& rim_distance,
+                       CanvasSize canvas, const ApplyParams& p) {
+  if (p.depth_px == 0 || h.pixels.empty() || side == 0 || (side < 0 && !p.both_sides)) return 0;
+  const double delta = height_delta(x, y, h, rim_distance, canvas, p);
+  if (delta <= 0) return 0;
+  // Along the normal, a graph's normal is nearest ±z where the relief matters (away from
+  // the rim, where the fade has let it in): its z component, bounded by Δ.
+  return p.displace == Displace::z ? z_offset(delta, z, side, p) : (p.emboss ? 1.0 : -1.0) * delta * side;
 }
 
 std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,

@@ -29,6 +29,7 @@ struct ModelOptions {
   std::string inner = "raised";
   double raised = defaults.inflate.raised;
   double memory_budget_mb = 0;  // 0: 80 % of the memory available
+  double adaptive = defaults.inflate.adaptive_error_px;
 };
 
 // Adds the model options to a command.
