@@ -270,26 +270,37 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
   t0 = StageClock::now();
   std::vector<double> vertex_u;
   std::optional<general::BlockLevels> blocks;
+  double blocks_ms = 0;
   if (p.adaptive_error_px > 0) {
-    // The shading's offsets at the nodes, for the blocks to follow.
-    std::vector<float> front, back;
-    if (detail && *detail) {
-      front.assign(g.inside.size(), 0.0f), back.assign(g.inside.size(), 0.0f);
-      for (int j = 0; j < g.ny; ++j)
+    // Each node's z as it will be meshed, the shading's offset included, for the blocks
+    // to follow; NaN outside.
+    general::AdaptiveTarget target;
+    target.tolerance = p.adaptive_error_px;
+    target.front.resize(g.inside.size()), target.back.resize(g.inside.size());
+    const bool shaded = detail && *detail;
+    auto node_z = [&](int half) {
+      const auto [j0, j1] = half_of(g.ny, half);
+      for (int j = j0; j < j1; ++j)
         for (int i = 0; i < g.nx; ++i) {
           const std::size_t k = g.id(i, j);
-          if (!g.inside[k]) continue;
-          front[k] = static_cast<float>((*detail)(g.x(i), g.y(j), general_height(u.uf[k], p), +1));
-          back[k] = static_cast<float>((*detail)(g.x(i), g.y(j), -general_height(u.ub[k], p), -1));
+          if (!g.inside[k]) {
+            target.front[k] = target.back[k] = std::numeric_limits<float>::quiet_NaN();
+            continue;
+          }
+          const double zf = general_height(u.uf[k], p), zb = -general_height(u.ub[k], p);
+          target.front[k] = static_cast<float>(zf + (shaded ? (*detail)(g.x(i), g.y(j), zf, +1) : 0.0));
+          target.back[k] = static_cast<float>(zb + (shaded ? (*detail)(g.x(i), g.y(j), zb, -1) : 0.0));
         }
-    }
-    general::AdaptiveTarget target{p.adaptive_error_px, front.empty() ? nullptr : &front, back.empty() ? nullptr : &back};
-    blocks = general::adaptive_blocks(g, u.uf, u.ub, p, target);
+    };
+    both(team, g.inside.size(), node_z);
+    blocks = general::adaptive_blocks(g, target, team);
+    blocks_ms = ms_since(t0);
+    t0 = StageClock::now();
   }
   IndexedMesh mesh = mesh_cut_cells(g, domain, u.uf, u.ub, p, team, report ? &vertex_u : nullptr, blocks ? &*blocks : nullptr);
   if (report) {
     report->solver_iterations = u.iterations, report->relative_residual = u.residual;
-    report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->mesh_ms = ms_since(t0);
+    report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->blocks_ms = blocks_ms, report->mesh_ms = ms_since(t0);
     report->vertex_u = std::move(vertex_u);
   }
   return mesh;

@@ -113,6 +113,7 @@ Model build_model(const Session& session, const ModelParams& params,
     model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop, team, &detail);
     model.timings.push_back({"grid", report.grid_ms});
     model.timings.push_back({"solve", report.solve_ms});
+    if (adaptive) model.timings.push_back({"blocks", report.blocks_ms});
     model.timings.push_back({"mesh", report.mesh_ms});
     model.vertex_u = std::move(report.vertex_u);
   }

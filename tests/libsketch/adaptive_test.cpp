@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <set>
 #include <tuple>
 
 #include "sketch/model.hpp"
+#include "sketch/quickdraw.hpp"
 #include "sketch/session.hpp"
 #include "support/mesh_checks.hpp"
 #include "support/shapes.hpp"
@@ -101,4 +103,42 @@ TEST(AdaptiveMesh, FollowsTheUniformSurfaceShadingIncluded) {
 // The parameter is checked like the others.
 TEST(AdaptiveMesh, ABadErrorIsRefused) {
   for (double bad : {-1.0, std::nan("")}) EXPECT_THROW(disk_model(bad), ModelError);
+}
+
+// Real drawings (tests/data/human-drawings): the adaptive mesh of each is a closed,
+// oriented manifold with the uniform mesh's topology (pieces and handles), and stays
+// within 0.5 px of its surface between the nodes.
+TEST(AdaptiveMesh, EveryHumanDrawingKeepsItsTopology) {
+  const std::filesystem::path dir = std::filesystem::path(SKETCH_SOURCE_DIR) / "tests/data/human-drawings";
+  std::size_t drawings = 0, uniform_triangles = 0, adaptive_triangles = 0;
+  double worst = 0;
+  // Every fourth drawing (all 200 took 37 s here, against 9 s), every twentieth under the
+  // sanitizers, which judge the code paths.
+#ifdef SKETCH_SANITIZED
+  const std::size_t stride = 20;
+#else
+  const std::size_t stride = 4;
+#endif
+  for (const char* category : {"airplane", "bird", "butterfly", "flower", "house", "mug", "octopus", "tree"}) {
+    const auto all = read_quickdraw_file((dir / (std::string(category) + ".ndjson")).string());
+    for (std::size_t k = 0; k < all.size(); k += stride) {
+      SCOPED_TRACE(std::string(category) + " #" + std::to_string(k));
+      ModelParams p;
+      p.inflate.sls_px = p.inflate.tec_px = 2;
+      p.shading.enabled = false;
+      const Model uniform = build_model(all[k].session, p);
+      p.inflate.adaptive_error_px = 0.25;
+      const Model adaptive = build_model(all[k].session, p);
+      const MeshReport ru = analyze(uniform.mesh), ra = expect_closed_manifold_any(adaptive.mesh);
+      EXPECT_EQ(ra.components, ru.components);
+      EXPECT_EQ(ra.euler, ru.euler);
+      const auto a = test::samples_between_nodes(uniform.mesh, 2.0);
+      const test::SurfaceDeviation d = test::deviation(a, test::SurfaceSamples(adaptive.mesh, a.x0, a.y0, a.step, a.nx, a.ny));
+      EXPECT_LE(d.largest, 0.5);
+      worst = std::max(worst, d.largest);
+      ++drawings, uniform_triangles += uniform.mesh.triangles.size(), adaptive_triangles += adaptive.mesh.triangles.size();
+    }
+  }
+  std::printf("%zu drawings at SLS 2: %zu triangles (uniform %zu), largest deviation %.3f px\n", drawings,
+              adaptive_triangles, uniform_triangles, worst);
 }

@@ -48,7 +48,7 @@ IndexedMesh inflate_sweep(const std::vector<Polygon>& loops, SweepAxis axis,
 struct GeneralReport {
   std::size_t solver_iterations = 0;  // multigrid-preconditioned CG iterations after the full-multigrid guess
   double relative_residual = 0;       // the largest of the solves' (one per part)
-  double grid_ms = 0, solve_ms = 0, mesh_ms = 0;  // where the time went
+  double grid_ms = 0, solve_ms = 0, blocks_ms = 0, mesh_ms = 0;  // where the time went (blocks: adaptive meshing's)
   std::vector<double> vertex_u;  // each vertex's u (0 on the rim): what reheight needs
 };
 

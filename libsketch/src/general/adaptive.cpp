@@ -10,16 +10,9 @@ namespace {
 
 struct Heights {
   const Grid& g;
-  const std::vector<double>& uf;
-  const std::vector<double>& ub;
-  const InflateParams& p;
   const AdaptiveTarget& t;
-  double front(std::size_t k) const {
-    return general_height(uf[k], p) + (t.front_offset ? double((*t.front_offset)[k]) : 0.0);
-  }
-  double back(std::size_t k) const {
-    return -general_height(ub[k], p) + (t.back_offset ? double((*t.back_offset)[k]) : 0.0);
-  }
+  double front(std::size_t k) const { return t.front[k]; }
+  double back(std::size_t k) const { return t.back[k]; }
 };
 
 double cross(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
@@ -40,9 +33,7 @@ bool block_fits(const Heights& h, int i0, int j0, int s, const std::vector<std::
   const Grid& g = h.g;
   const double tol = h.t.tolerance;
   const std::size_t row = std::size_t(g.nx);
-  for (int b = 0; b <= s; ++b)
-    for (int a = 0; a <= s; ++a)
-      if (!g.inside[g.id(i0 + a, j0 + b)]) return false;
+  // Outside nodes' z is NaN: no comparison with it holds, so a block over one fails.
   auto local = [&](std::size_t k, double& a, double& b) {
     a = double(int(k % row) - i0), b = double(int(k / row) - j0);
   };
@@ -55,7 +46,7 @@ bool block_fits(const Heights& h, int i0, int j0, int s, const std::vector<std::
         for (int a = 0; a <= s; ++a) {
           const double fa = double(a) / s, fb = double(b) / s;
           const double zi = b <= a ? z0 + (z1 - z0) * fa + (z2 - z1) * fb : z0 + (z2 - z3) * fa + (z3 - z0) * fb;
-          if (std::abs(zi - z(g.id(i0 + a, j0 + b))) > tol) return false;
+          if (!(std::abs(zi - z(g.id(i0 + a, j0 + b))) <= tol)) return false;
         }
       continue;
     }
@@ -68,7 +59,10 @@ bool block_fits(const Heights& h, int i0, int j0, int s, const std::vector<std::
       for (int a = 0; a <= s; ++a) {
         const double dx = a - m, dy = b - m;
         const double zk = z(g.id(i0 + a, j0 + b));
-        if (dx == 0 && dy == 0) continue;  // the centre is a vertex
+        if (dx == 0 && dy == 0) {  // the centre is a vertex
+          if (std::isnan(zk)) return false;
+          continue;
+        }
         const double lam = m / std::max(std::abs(dx), std::abs(dy));
         const double t = perimeter_at(m + dx * lam, m + dy * lam, s);
         std::size_t q = n - 1;
@@ -80,7 +74,7 @@ bool block_fits(const Heights& h, int i0, int j0, int s, const std::vector<std::
         const double area = cross(bx, by, cx, cy);
         const double lb = cross(dx, dy, cx, cy) / area, lc = cross(bx, by, dx, dy) / area;
         const double zi = zc + lb * (pz[q] - zc) + lc * (pz[q1] - zc);
-        if (std::abs(zi - zk) > tol) return false;
+        if (!(std::abs(zi - zk) <= tol)) return false;
       }
   }
   return true;
@@ -162,18 +156,27 @@ void block_boundary(const Grid& g, const BlockLevels& b, int i0, int j0, int s, 
     if (b.corner[g.id(i0, j0 + d)]) out.push_back(g.id(i0, j0 + d));
 }
 
-BlockLevels adaptive_blocks(const Grid& g, const std::vector<double>& uf, const std::vector<double>& ub,
-                            const InflateParams& p, const AdaptiveTarget& target) {
+BlockLevels adaptive_blocks(const Grid& g, const AdaptiveTarget& target, Halves& team) {
   BlockLevels b;
   b.cols = std::max(0, g.nx - 1), b.rows = std::max(0, g.ny - 1);
   b.level.assign(std::size_t(b.cols) * b.rows, 0);
-  b.corner.assign(g.inside.size(), 0);
-  if (!(target.tolerance > 0) || b.cols < 2 || b.rows < 2) return b;
-  const Heights h{g, uf, ub, p, target};
-  std::vector<std::size_t> ring;
+  b.corner.assign(g.inside.size(), 0), b.centre.assign(g.inside.size(), 0);
+  if (!(target.tolerance > 0) || b.cols < 2 || b.rows < 2) {
+    mark_corners(g, b);
+    return b;
+  }
+  const Heights h{g, target};
   const int top = 1 << kMaxLevel;
-  for (int j0 = 0; j0 < b.rows; j0 += top)
-    for (int i0 = 0; i0 < b.cols; i0 += top) descend(h, b, i0, j0, kMaxLevel, ring);
+  const int top_rows = (b.rows + top - 1) / top;
+  // Each row of top blocks writes its own cells' levels only.
+  auto rows_of_tops = [&](int half) {
+    const int r0 = half == 0 ? 0 : top_rows / 2, r1 = half == 0 ? top_rows / 2 : top_rows;
+    std::vector<std::size_t> ring;
+    for (int r = r0; r < r1; ++r)
+      for (int i0 = 0; i0 < b.cols; i0 += top) descend(h, b, i0, r * top, kMaxLevel, ring);
+  };
+  run_halves(team, std::size_t(b.cols) * b.rows >= (1u << 15), rows_of_tops);
+  std::vector<std::size_t> ring;
   // The fans as meshed: a block with a finer neighbour has that neighbour's corner on its
   // side, which moves its surface; one that no longer fits is split, until all fit.
   for (;;) {
@@ -188,6 +191,11 @@ BlockLevels adaptive_blocks(const Grid& g, const std::vector<double>& uf, const 
     if (to_split.empty()) break;
     for (const auto& [i0, j0, k] : to_split) split(b, i0, j0, k);
   }
+  for_each_block(b, [&](int i0, int j0, int k) {
+    const int s = 1 << k;
+    block_boundary(g, b, i0, j0, s, ring);
+    if (ring.size() > 4) b.centre[g.id(i0 + s / 2, j0 + s / 2)] = 1;
+  });
   return b;
 }
 

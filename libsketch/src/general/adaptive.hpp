@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "grid.hpp"
+#include "../halves.hpp"
 #include "sketch/inflate.hpp"
 
 namespace sketch::general {
@@ -19,12 +20,11 @@ namespace sketch::general {
 // The largest block: 2^kMaxLevel cells a side.
 constexpr int kMaxLevel = 6;
 
-// What the blocks must follow besides the heights from u: the shading's z offsets per
-// node (px, outward positive; empty: none), front and back.
+// What the blocks must follow: each node's front and back z, the shading's offsets
+// included (NaN outside), and the largest |z| a block may miss a covered node by (px).
 struct AdaptiveTarget {
-  double tolerance = 0;  // px, the largest |z| a block may miss a covered node by
-  const std::vector<float>* front_offset = nullptr;
-  const std::vector<float>* back_offset = nullptr;
+  double tolerance = 0;
+  std::vector<float> front, back;
 };
 
 // Per cell (i, j) at (j·(nx−1) + i): the level of the block it is in (0: meshed as a cell
@@ -32,13 +32,14 @@ struct AdaptiveTarget {
 struct BlockLevels {
   int cols = 0, rows = 0;  // cells: nx − 1, ny − 1
   std::vector<std::uint8_t> level;
-  // Nodes that are a corner of some block or cell: the points a block's sides carry.
-  std::vector<std::uint8_t> corner;  // per node
+  // Nodes that are a corner of some block or cell (the points a block's sides carry), or
+  // the centre of a block meshed as a fan: the nodes the mesh uses.
+  std::vector<std::uint8_t> corner, centre;  // per node
   std::uint8_t at(int i, int j) const { return level[std::size_t(j) * cols + i]; }
 };
 
-BlockLevels adaptive_blocks(const Grid& g, const std::vector<double>& uf, const std::vector<double>& ub,
-                            const InflateParams& p, const AdaptiveTarget& target);
+// The blocks, the top ones (2^kMaxLevel cells) by halves of their rows on `team`.
+BlockLevels adaptive_blocks(const Grid& g, const AdaptiveTarget& target, Halves& team);
 
 // The points on the sides of block (i0, j0) of `size` cells that a mesh uses (corners and
 // the neighbours' corners), counter-clockwise from (i0, j0), as node ids.

@@ -30,11 +30,15 @@ IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vecto
   std::unique_ptr<std::uint32_t[]> front(new std::uint32_t[N]), rim_h(new std::uint32_t[N]),
       rim_v(new std::uint32_t[N]), snap_v(new std::uint32_t[N]);
   std::size_t half_inside[2] = {0, 0};
+  // The nodes with vertices: every inside one, or with blocks those a block or a cell uses.
+  auto used = [&](std::size_t k) -> bool {
+    return g.inside[k] && (!blocks || blocks->corner[k] || blocks->centre[k]);
+  };
   auto count_inside = [&](int half) {
     const auto [j0, j1] = node_rows(half);
     const std::size_t k0 = std::size_t(j0) * row, k1 = std::size_t(j1) * row;
     std::size_t n = 0;
-    for (std::size_t k = k0; k < k1; ++k) n += g.inside[k];
+    for (std::size_t k = k0; k < k1; ++k) n += used(k);
     half_inside[half] = n;
     std::fill(rim_h.get() + k0, rim_h.get() + k1, UINT32_MAX);
     std::fill(rim_v.get() + k0, rim_v.get() + k1, UINT32_MAX);
@@ -191,7 +195,7 @@ IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vecto
     for (int j = j0; j < j1; ++j)
       for (int i = 0; i < g.nx; ++i) {
         const std::size_t k = g.id(i, j);
-        if (!g.inside[k]) {
+        if (!used(k)) {
           front[k] = UINT32_MAX;
           continue;
         }
@@ -244,24 +248,6 @@ IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vecto
       for (int i = 0; i + 1 < g.nx; ++i) any(i, j, out, poly, ring);
   };
   both(team, N, second_pass);
-  if (blocks) {
-    // The nodes inside blocks are no vertex of theirs: leave them out, keeping the order.
-    std::vector<std::uint32_t> to(mesh.vertices.size(), UINT32_MAX);
-    for (const Triangle& t : mesh.triangles)
-      for (std::uint32_t v : t) to[v] = 0;
-    std::uint32_t next = 0;
-    for (std::size_t v = 0; v < to.size(); ++v)
-      if (to[v] == 0) {
-        to[v] = next;
-        mesh.vertices[next] = mesh.vertices[v], mesh.side[next] = mesh.side[v], mesh.on_rim[next] = mesh.on_rim[v];
-        if (vertex_u_out) u_of[next] = u_of[v];
-        ++next;
-      }
-    mesh.vertices.resize(next), mesh.side.resize(next), mesh.on_rim.resize(next);
-    if (vertex_u_out) u_of.resize(next);
-    for (Triangle& t : mesh.triangles)
-      for (std::uint32_t& v : t) v = to[v];
-  }
   if (vertex_u_out) *vertex_u_out = std::move(u_of);
   return mesh;
 }

@@ -19,8 +19,8 @@ namespace sketch::general {
 // The closed mesh over the inside nodes of `g` and the cut cells along the outline of
 // `domain`: a node's front vertex at general_height(uf), its back one at −general_height(ub),
 // the rim vertices at z = 0. `vertex_u`, when given, gets each vertex's u (0 on the rim).
-// With `blocks` (adaptive.hpp), the cells of each block are meshed as one (its fan), and
-// the nodes no triangle uses are left out.
+// With `blocks` (adaptive.hpp), the cells of each block are meshed as one, and only the
+// nodes that blocks and cells use have vertices.
 IndexedMesh mesh_cut_cells(const Grid& g, const Domain& domain, const std::vector<double>& uf,
                            const std::vector<double>& ub, const InflateParams& p, Halves& team,
                            std::vector<double>* vertex_u, const BlockLevels* blocks = nullptr);
