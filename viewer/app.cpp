@@ -68,6 +68,8 @@ struct KioskSoak {
 class App {
  public:
   explicit App(const Options& o) : o_(o), params_(full_params(o)), model_(params_) {
+    doc_ = Document(params_.canvas);
+    native_pending_ = o.native_canvas;
     const auto [w, h] = parse_size(o.size);
     win_ = make_window(w, h, true, o.kiosk, "Sketchform");
     flat_ = o.flat;
@@ -646,6 +648,7 @@ class App {
     const float status_h = ImGui::GetFrameHeightWithSpacing() + 6 * scale_;
     const Rect work{0, int(menu_h), std::max(0, w - int(panel_w)), std::max(0, h - int(menu_h) - int(status_h))};
     areas_ = split_areas(work, layout_);
+    if (native_pending_ && areas_.pad.w >= 64 && areas_.pad.h >= 64) use_native_canvas({areas_.pad.w, areas_.pad.h});
     draw_panel(float(w) - panel_w, menu_h, panel_w, float(h) - menu_h - status_h);
     draw_status(0, float(h) - status_h, float(w), status_h);
     draw_dialogs();
@@ -684,6 +687,32 @@ class App {
     glViewport(0, 0, w, h);
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
     write_ui_map();
+  }
+
+  // The paper at the screen's resolution (--native-canvas): the canvas becomes the pad's
+  // rectangle, once, when the window first has its size; a drawing already open is mapped
+  // onto it as a pen's would be (the pad's sessions record its size, so nothing stretches).
+  void use_native_canvas(CanvasSize c) {
+    native_pending_ = false;
+    if (c.width == params_.canvas.width && c.height == params_.canvas.height) return;
+    try {
+      check_canvas_budget(c, params_.inflate.memory_budget);
+    } catch (const ModelError& e) {
+      status_ = fmt::format("the paper stays {}x{}: {}", params_.canvas.width, params_.canvas.height, e.what());
+      return;
+    }
+    const Session drawn = doc_.to_session();
+    const Phase phase = doc_.phase();
+    params_.canvas = c;
+    doc_ = Document(c);
+    if (!drawn.strokes.empty()) doc_.load(drawn);
+    doc_.set_phase(phase);
+    renderer_->set_canvas(Image(c.width, c.height, 1.0f));
+    finest_sls_ = static_cast<float>(
+        std::max(0.5, std::ceil(finest_sls(c.width, c.height, memory_budget(params_.inflate.memory_budget)) * 10) / 10));
+    model_.set_params(params_);
+    ink_dirty_ = true;
+    camera_framed_ = false;
   }
 
   float draw_menu() {
@@ -1014,6 +1043,7 @@ class App {
   float scale_ = 1;
   std::unique_ptr<Renderer> renderer_;
   Document doc_;
+  bool native_pending_ = false;
   Camera camera_;
   View view_ = View::iso;
   Areas areas_;

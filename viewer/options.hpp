@@ -21,6 +21,9 @@ struct Options {
   std::string ui_map;              // tests: write the widgets' screen rectangles here (JSON)
   std::string bench_upload;        // benchmark: the GPU upload of this session's model and shading
   bool kiosk = false, wireframe = false, flat = false, no_pen = false;
+  // The canvas is the paper's rectangle on screen, a canvas pixel per screen pixel (a pen
+  // display's whole resolution): --native-canvas, default with --kiosk unless --canvas.
+  bool native_canvas = false;
   TakeHomeSettings take_home;  // --take-home DIR --take-home-url URL: a visitor's model for their phone
   cli::ModelOptions model;
 };

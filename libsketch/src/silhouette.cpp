@@ -24,6 +24,14 @@ CanvasMapping canvas_mapping(const DeviceInfo* device, CanvasSize canvas) {
     m.scale_y = *device->height_mm * px_per_mm;
     m.offset_x = 0.5 * (W - m.scale_x);
     m.offset_y = 0.5 * (H - m.scale_y);
+  } else if (device && device->x_max > 0 && device->y_max > 0 && !device->ranges_estimated) {
+    // No size, but the range of its units, which are square (a tablet's are, and the
+    // viewer's pad counts canvas pixels): the drawing keeps its proportions, centred.
+    const double k = std::min(W / double(device->x_max), H / double(device->y_max));
+    m.scale_x = double(device->x_max) * k;
+    m.scale_y = double(device->y_max) * k;
+    m.offset_x = 0.5 * (W - m.scale_x);
+    m.offset_y = 0.5 * (H - m.scale_y);
   } else {
     m.scale_x = W;
     m.scale_y = H;

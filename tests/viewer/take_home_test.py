@@ -109,8 +109,13 @@ if subprocess.run(["/usr/bin/python3", "-c", "import websockets"], capture_outpu
     sys.exit(0)
 
 try:
-    m = wait_for(lambda m: "canvas" in m, "the kiosk opens", 60)
+    m = wait_for(lambda m: "canvas" in m and m["canvas_size"][2:] == m["pad"][2:], "the kiosk opens", 60)
     check(m["take_home"] == "", "no code before anyone drew")
+    # The paper at the screen's resolution: the canvas is the pad, a pixel for a pixel.
+    check(m["canvas"] == m["pad"] and m["canvas_size"][2:] == m["pad"][2:],
+          f"the paper fills the pad, one canvas pixel per screen pixel: canvas {m['canvas']} of "
+          f"{m['canvas_size'][2:]} in the pad {m['pad']}")
+    kiosk_canvas = m["canvas_size"][2:]
     cx, cy, cw, ch = m["canvas"]
     ox, oy, rx, ry = cx + cw / 2, cy + ch / 2, 0.32 * cw, 0.30 * ch
     # A visitor: an outline, then SHADE and two strokes across it.
@@ -171,6 +176,27 @@ try:
     session = subprocess.run([sketch, "mesh", os.path.join(models, name + ".session.jsonl"), "-o",
                               os.path.join(out, "rebuilt.obj"), "--sls", "4", "--tec", "4"], capture_output=True, text=True)
     check(session.returncode == 0, f"the saved drawing rebuilds with sketch mesh: {session.stdout.strip()[-200:]}")
+    # It records the paper's size, so a reader with another canvas keeps its proportions:
+    # the same outline's extent, width over height, at the kiosk's canvas and at 1024x768
+    # (a stretch would change it by (1024/768)/(w/h), 1.9 times for a 726x1026 pad), to
+    # two grid cells of 4 px over the smaller model's ~350 px: 5 %.
+    pad = [json.loads(l) for l in open(os.path.join(models, name + ".session.jsonl")) if '"device"' in l and '"x_max"' in l]
+    check(pad and [pad[0].get("x_max"), pad[0].get("y_max")] == kiosk_canvas,
+          f"the drawing records the paper's size: {pad[:1]} against {kiosk_canvas}")
+
+    def extent(canvas):
+        obj = os.path.join(out, f"rebuilt-{canvas}.obj")
+        subprocess.run([sketch, "mesh", os.path.join(models, name + ".session.jsonl"), "-o", obj, "--sls", "4", "--tec", "4",
+                        "--canvas", canvas], capture_output=True, text=True)
+        xs, ys = [], []
+        for line in open(obj):
+            if line.startswith("v "):
+                _, x, y, _ = line.split()
+                xs.append(float(x)), ys.append(float(y))
+        return (max(xs) - min(xs)) / (max(ys) - min(ys))
+    native_aspect, fixed_aspect = extent(f"{kiosk_canvas[0]}x{kiosk_canvas[1]}"), extent("1024x768")
+    check(abs(native_aspect / fixed_aspect - 1) < 0.05,
+          f"the outline keeps its proportions on another canvas: {native_aspect:.3f} on the paper, {fixed_aspect:.3f} at 1024x768")
 
     # The phone: Chromium opens what the code says, from sketch serve.
     page_png = os.path.join(out, "phone.png")

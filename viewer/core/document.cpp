@@ -78,6 +78,9 @@ Session Document::to_session(bool include_current) const {
   pad.id = kPadDevice;
   pad.name = "sketch-viewer pad";
   pad.max_pressure = 1;
+  // Its units are the canvas's pixels: a reader with another canvas keeps the drawing's
+  // proportions (canvas_mapping).
+  pad.x_max = canvas_.width, pad.y_max = canvas_.height;
   s.devices.push_back(pad);
   std::uint64_t seq = 0;
   auto add = [&](const Stroke& ps) {
