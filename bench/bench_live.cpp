@@ -19,6 +19,7 @@
 //               the brush, the carving depth, the light and IC, one after another (each
 //               kept), each the model of the whole drawing again (set_params, set_session
 //               on the same LiveModel).
+// BENCH_LIVE_CANVAS=WxH draws the sessions onto another canvas (a pen display's).
 // Counters: p50, p99 and max per kind, over every sample of every gallery example; the
 // page faults after the warm-up (each ~10 µs on a virtual machine, in the middle of an update).
 #include <benchmark/benchmark.h>
@@ -98,6 +99,16 @@ std::vector<Example> gallery() {
 
 using bench::percentile;
 
+// BENCH_LIVE_CANVAS=WxH: the canvas the sessions are drawn onto (default 1024x768).
+CanvasSize canvas_from(const char* text) {
+  CanvasSize c;
+  if (std::sscanf(text, "%dx%d", &c.width, &c.height) != 2 || c.width < 16 || c.height < 16) {
+    std::fprintf(stderr, "BENCH_LIVE_CANVAS must be WxH, e.g. 1920x1080\n");
+    std::exit(2);
+  }
+  return c;
+}
+
 void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
   bool warm = false;
@@ -109,6 +120,7 @@ void BM_Live(benchmark::State& state) {
     for (const Example& ex : gallery()) {
       const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + ex.name + ".jsonl");
       ModelParams full;
+      if (const char* c = std::getenv("BENCH_LIVE_CANVAS")) full.canvas = canvas_from(c);
       full.inflate.ic = ex.ic;
       if (ex.thickness > 0) full.inflate.thickness_px = ex.thickness;
       const ModelParams preview = outline_preview(full);

@@ -273,6 +273,9 @@ void LiveModel::Impl::set_session(const Session& session) {
 void LiveModel::Impl::rebuild_outline(const Session& session) {
   ModelParams p = params_;
   p.shading.enabled = false;
+  // Every cell meshed: ink comes after the mesh here, and an adaptive mesh made without it
+  // would have no triangles where it lands (adaptive meshing is for whole builds).
+  p.inflate.adaptive_error_px = 0;
   const CanvasSize c = params_.canvas;
   std::vector<DrawingPart> parts;
   // Throws ModelError: the last model stays.

@@ -143,22 +143,47 @@ std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
 
 Image height_field(const Image& canvas, const SfsParams& sfs) {
   Image h(canvas.width, canvas.height, 0.0f);
-  bool inked = false;
-  for (float v : canvas.pixels) inked = inked || v < 1.0f;
-  if (!inked || sfs.iterations == 0) return h;
+  // The ink's bounding box.
+  int x0 = canvas.width, y0 = canvas.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < canvas.height; ++y)
+    for (int x = 0; x < canvas.width; ++x) {
+      const float v = canvas.at(x, y);
+      if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
+      if (v < 1.0f) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
+    }
+  if (x1 < 0 || sfs.iterations == 0) return h;
+  // Only a window of the canvas can differ from blank paper, whose depth is one value
+  // everywhere (blank_depth): each sweep reads a pixel's left and upper neighbours, so ink
+  // reaches `iterations` pixels right and down, and nothing left of it or above. Blank
+  // columns left of the ink and rows above it stay at blank paper's value, which is what
+  // the window's own column 0 and row 0 (p = q = 0) do too: the window solved alone, from
+  // one pixel left of and above the ink, gives the depth the whole canvas's solve gives
+  // there — for a small drawing on a 4K canvas, a fraction of its time and memory.
+  const int wx0 = std::max(0, x0 - 1), wy0 = std::max(0, y0 - 1);
+  const int wx1 = std::min(canvas.width - 1, x1 + sfs.iterations), wy1 = std::min(canvas.height - 1, y1 + sfs.iterations);
+  const int ww = wx1 - wx0 + 1, wh = wy1 - wy0 + 1;
+  Image e(ww, wh, 1.0f);
+  for (int y = 0; y < wh; ++y)
+    std::copy_n(&canvas.pixels[std::size_t(wy0 + y) * canvas.width + wx0], ww, &e.pixels[std::size_t(y) * ww]);
   SfsSolver solver;
-  const Image z = solver.solve(canvas, sfs);
-  const Image& z_blank = *blank_depth({canvas.width, canvas.height}, sfs);
+  const Image& z = solver.solve(e, sfs);
+  const float z_blank = blank_depth({1, 1}, sfs)->pixels[0];
   double signed_sum = 0;
-  for (std::size_t i = 0; i < h.pixels.size(); ++i)
-    if (canvas.pixels[i] < 1.0f) signed_sum += double(z.pixels[i]) - z_blank.pixels[i];
+  for (std::size_t i = 0; i < z.pixels.size(); ++i)
+    if (e.pixels[i] < 1.0f) signed_sum += double(z.pixels[i]) - z_blank;
   const double sign = signed_sum < 0 ? -1.0 : 1.0;
   double peak = 0;
-  for (std::size_t i = 0; i < h.pixels.size(); ++i) {
-    h.pixels[i] = static_cast<float>(sign * (double(z.pixels[i]) - z_blank.pixels[i]));
-    if (std::isfinite(h.pixels[i])) peak = std::max(peak, double(h.pixels[i]));
+  std::vector<float> w(z.pixels.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    w[i] = static_cast<float>(sign * (double(z.pixels[i]) - z_blank));
+    if (std::isfinite(w[i])) peak = std::max(peak, double(w[i]));
   }
-  for (float& v : h.pixels) v = peak > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak, 0.0, 1.0)) : 0.0f;
+  for (int y = 0; y < wh; ++y)
+    for (int x = 0; x < ww; ++x) {
+      const float v = w[std::size_t(y) * ww + x];
+      h.pixels[std::size_t(wy0 + y) * canvas.width + wx0 + x] =
+          peak > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak, 0.0, 1.0)) : 0.0f;
+    }
   return h;
 }
 

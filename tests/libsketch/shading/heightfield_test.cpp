@@ -45,6 +45,47 @@ TEST(HeightField, BlankPaperIsZeroInkIsOne) {
   EXPECT_LT(h.at(100, 10), 0.05f);  // paper far from it does not
 }
 
+// The height field is solved over the ink's window only (its box, one pixel left and up,
+// the sweeps' reach right and down): it equals the whole canvas's solve — Z of the canvas
+// less blank paper's Z, signed so ink responds positively, over its peak — computed here
+// from tsai_shah on the whole canvas. Ink in the middle, touching each edge of the canvas
+// and a corner; both precisions, a frontal and two oblique lights, 1 to 20 sweeps.
+TEST(HeightField, TheInksWindowIsTheWholeCanvasSolve) {
+  const int W = 160, H = 90;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> ink(0.0f, 0.9f);
+  const int boxes[][4] = {{40, 30, 90, 60}, {0, 20, 30, 50}, {60, 0, 100, 15}, {130, 40, 159, 70}, {50, 70, 80, 89},
+                          {0, 0, 10, 10}, {150, 80, 159, 89}};
+  for (const auto& b : boxes)
+    for (Precision precision : {Precision::f32, Precision::f64})
+      for (const Light light : {Light{0, 0, 1}, Light{0.3, -0.2, 0.93}, Light{-0.6, 0.5, 0.4}})
+        for (int iterations : {1, 2, 20}) {
+          SCOPED_TRACE(testing::Message() << "box " << b[0] << "," << b[1] << " sweeps " << iterations);
+          Image canvas(W, H, 1.0f);
+          for (int y = b[1]; y <= b[3]; ++y)
+            for (int x = b[0]; x <= b[2]; ++x) canvas.at(x, y) = ink(rng);
+          SfsParams sfs;
+          sfs.precision = precision, sfs.light = light, sfs.iterations = iterations;
+          const Image z = tsai_shah(canvas, sfs), blank = tsai_shah(Image(W, H, 1.0f), sfs);
+          double sum = 0;
+          for (std::size_t i = 0; i < z.pixels.size(); ++i)
+            if (canvas.pixels[i] < 1.0f) sum += double(z.pixels[i]) - blank.pixels[i];
+          const double sign = sum < 0 ? -1 : 1;
+          double peak = 0;
+          for (std::size_t i = 0; i < z.pixels.size(); ++i) peak = std::max(peak, sign * (double(z.pixels[i]) - blank.pixels[i]));
+          const Image h = height_field(canvas, sfs);
+          double worst = 0;
+          for (std::size_t i = 0; i < z.pixels.size(); ++i) {
+            const double want = peak > 0 ? std::clamp(sign * (double(z.pixels[i]) - blank.pixels[i]) / peak, 0.0, 1.0) : 0.0;
+            worst = std::max(worst, std::abs(want - double(h.pixels[i])));
+          }
+          EXPECT_LE(worst, 1e-6);
+        }
+  Image bad(W, H, 1.0f);
+  bad.at(3, 3) = std::nanf("");  // far from any ink: still refused
+  EXPECT_THROW(height_field(bad, SfsParams{}), SfsError);
+}
+
 // Blank paper's depth, made from one row (every sweep of a uniform image is uniform), is
 // the solve of the whole canvas, bit for bit: both precisions, lights oblique and frontal
 // (the nudged one), one to many sweeps, odd canvas sizes.
