@@ -245,7 +245,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
 
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
                           const InflateParams& p, GeneralReport* report, std::stop_token stop, Halves* given,
-                          const SurfaceDetail* detail) {
+                          const SurfaceDetailSource* detail_source) {
   if (!std::isfinite(p.sls_px) || p.sls_px <= 0) throw ModelError("SLS must be a positive number of pixels");
   check_heights(p);
   if (!std::isfinite(p.raised) || p.raised < 0) throw ModelError("the raised parts' relief must be a number >= 0");
@@ -277,7 +277,9 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     general::AdaptiveTarget target;
     target.tolerance = p.adaptive_error_px;
     target.front.resize(g.inside.size()), target.back.resize(g.inside.size());
-    const bool shaded = detail && *detail;
+    const SurfaceDetail made = detail_source && *detail_source ? (*detail_source)() : SurfaceDetail{};
+    const SurfaceDetail* detail = &made;
+    const bool shaded = static_cast<bool>(made);
     auto node_z = [&](int half) {
       const auto [j0, j1] = half_of(g.ny, half);
       for (int j = j0; j < j1; ++j)
@@ -294,7 +296,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     };
     both(team, g.inside.size(), node_z);
     blocks = general::adaptive_blocks(g, target, team);
-    blocks_ms = ms_since(t0);
+    blocks_ms = ms_since(t0);  // with the detail's own making (build_model times it too)
     t0 = StageClock::now();
   }
   IndexedMesh mesh = mesh_cut_cells(g, domain, u.uf, u.ub, p, team, report ? &vertex_u : nullptr, blocks ? &*blocks : nullptr);

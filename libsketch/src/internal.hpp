@@ -25,7 +25,7 @@ Model build_model(const Session& session, const ModelParams& params,
                   const std::function<void(const Silhouette&)>& on_silhouette, std::stop_token stop, Halves* team);
 IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
                           const InflateParams& params, GeneralReport* report, std::stop_token stop, Halves* team,
-                          const SurfaceDetail* detail = nullptr);
+                          const SurfaceDetailSource* detail = nullptr);
 
 // vertex_normals into `into`'s buffer, on `team`'s two threads (or a helper of its own for
 // a large mesh).

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "proto/elapsed.hpp"
@@ -70,7 +71,8 @@ Model build_model(const Session& session, const ModelParams& params,
   // mesh must follow the relief they make.
   std::vector<InkStroke> strokes;
   Image rim_distance;
-  double rim_ms = 0;  // counted with "apply", where it was
+  double rim_ms = 0;    // counted with "apply", where it was
+  double shade_ms = 0;  // the shading made inside the inflation (adaptive): not the blocks'
   auto shade = [&] {
     strokes = shading_strokes(session, params.canvas);
     model.shading_strokes = strokes.size();
@@ -91,12 +93,8 @@ Model build_model(const Session& session, const ModelParams& params,
     rim_ms = ms_since(t0);
   };
   const bool adaptive = params.method != InflateMethod::sweep && params.inflate.adaptive_error_px > 0;
-  if (params.shading.enabled && adaptive) {
-    shade();
-    if (stop.stop_requested()) throw ModelCancelled();
-  }
 
-  t0 = StageClock::now();
+  const auto t_inflate = StageClock::now();  // (shade() moves t0)
   model.axis = choose_sweep_axis(sil.loops);
   if (params.method == InflateMethod::sweep) {
     if (auto why = sweep_refusal(sil, model.axis, params.inflate)) throw ModelError(*why);
@@ -105,19 +103,38 @@ Model build_model(const Session& session, const ModelParams& params,
   } else {
     model.method_used = InflateMethod::general;
     GeneralReport report;
-    SurfaceDetail detail;
-    if (!model.height_field.pixels.empty())
-      detail = [&](double x, double y, double z, int side) {
-        return height_offset_z(x, y, z, side, model.height_field, rim_distance, params.canvas, params.shading.apply);
+    // An adaptive mesh follows the shading's relief: the canvas and the height field are
+    // made once the solve is done (its buffers gone), before the blocks.
+    SurfaceDetailSource detail;
+    if (params.shading.enabled && adaptive)
+      detail = [&]() -> SurfaceDetail {
+        const auto t_shade = StageClock::now();
+        shade();
+        shade_ms = ms_since(t_shade);
+        const Image& h = model.height_field;
+        if (h.pixels.empty()) return {};
+        // Where the field is not 0 (Eq. 3.4's 3×3 mean reaches a pixel further): most
+        // nodes lie outside it and need no look.
+        int x0 = h.width, y0 = h.height, x1 = -1, y1 = -1;
+        for (int py = 0; py < h.height; ++py)
+          for (int px = 0; px < h.width; ++px)
+            if (h.at(px, py) > 0) x0 = std::min(x0, px), y0 = std::min(y0, py), x1 = std::max(x1, px), y1 = std::max(y1, py);
+        const bool back = params.shading.apply.both_sides;
+        return [&, x0, y0, x1, y1, back](double x, double y, double z, int side) {
+          const double cx = x, cy = params.canvas.height - y;
+          if ((side < 0 && !back) || cx < x0 - 1 || cx >= x1 + 2 || cy < y0 - 1 || cy >= y1 + 2) return 0.0;
+          return height_offset_z(x, y, z, side, h, rim_distance, params.canvas, params.shading.apply);
+        };
       };
     model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop, team, &detail);
     model.timings.push_back({"grid", report.grid_ms});
     model.timings.push_back({"solve", report.solve_ms});
-    if (adaptive) model.timings.push_back({"blocks", report.blocks_ms});
+    if (adaptive) model.timings.push_back({"blocks", report.blocks_ms - shade_ms});
     model.timings.push_back({"mesh", report.mesh_ms});
     model.vertex_u = std::move(report.vertex_u);
   }
-  model.timings.push_back({"inflate", ms_since(t0)});
+  model.timings.push_back({"inflate", ms_since(t_inflate) - shade_ms});
+  if (stop.stop_requested()) throw ModelCancelled();
 
   if (params.shading.enabled && !adaptive) {
     if (stop.stop_requested()) throw ModelCancelled();

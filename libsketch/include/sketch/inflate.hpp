@@ -93,6 +93,9 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
 // from u: the z offset (px) the shading will add to a vertex at (x, y) (mesh frame) with
 // height z on `side` (+1 front, −1 back).
 using SurfaceDetail = std::function<double(double x, double y, double z, int side)>;
+// Asked for the SurfaceDetail once the solve is done, so what it needs (the shading's
+// canvas-sized images) is made after the solver's buffers are gone, not beside them.
+using SurfaceDetailSource = std::function<SurfaceDetail()>;
 
 // The general method's height of a vertex from its u: IC·√u, or the rounded slab of
 // `thickness_px` at IC = 0; never below 10⁻³ SLS.

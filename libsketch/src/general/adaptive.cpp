@@ -98,15 +98,20 @@ void descend(const Heights& h, BlockLevels& b, int i0, int j0, int k, std::vecto
   for (int q = 0; q < 4; ++q) descend(h, b, i0 + (q & 1) * half, j0 + (q >> 1) * half, k - 1, ring);
 }
 
-// The block whose level is k ≥ 1 and whose cells (i0..i0+s, j0..j0+s) are all at k.
+// Each block (level k ≥ 1, its cells (i0..i0+s, j0..j0+s) all at k), by rows of cells:
+// a row steps over a block's cells in one go.
 template <class F>
 void for_each_block(const BlockLevels& b, F&& f) {
   for (int j = 0; j < b.rows; ++j)
-    for (int i = 0; i < b.cols; ++i) {
+    for (int i = 0; i < b.cols;) {
       const int k = b.at(i, j);
-      if (k == 0) continue;
+      if (k == 0) {
+        ++i;
+        continue;
+      }
       const int s = 1 << k;
-      if ((i & (s - 1)) == 0 && (j & (s - 1)) == 0) f(i, j, k);
+      if ((j & (s - 1)) == 0) f(i, j, k);  // i is the block's first column: rows step over whole blocks
+      i += s;
     }
 }
 
@@ -135,10 +140,11 @@ void balance(BlockLevels& b) {
 void mark_corners(const Grid& g, BlockLevels& b) {
   std::fill(b.corner.begin(), b.corner.end(), 0);
   for (int j = 0; j < b.rows; ++j)
-    for (int i = 0; i < b.cols; ++i) {
+    for (int i = 0; i < b.cols;) {
       const int s = 1 << b.at(i, j);
-      if ((i & (s - 1)) || (j & (s - 1))) continue;
-      b.corner[g.id(i, j)] = b.corner[g.id(i + s, j)] = b.corner[g.id(i + s, j + s)] = b.corner[g.id(i, j + s)] = 1;
+      if ((j & (s - 1)) == 0)
+        b.corner[g.id(i, j)] = b.corner[g.id(i + s, j)] = b.corner[g.id(i + s, j + s)] = b.corner[g.id(i, j + s)] = 1;
+      i += s;
     }
 }
 
