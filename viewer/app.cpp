@@ -418,8 +418,12 @@ class App {
     if (!pen_) return;
     Event ev;
     int r;
-    while ((r = pen_->next(ev, 0)) == 1)
+    while ((r = pen_->next(ev, 0)) == 1) {
+      // The attract loop gives way before the pen's first event is applied: giving way
+      // starts a new drawing, which would otherwise clear the stroke the pen just began.
+      if (attract_player_ && (std::holds_alternative<StrokeBegin>(ev) || std::holds_alternative<Sample>(ev))) touched();
       if (pen_input_.apply(ev, doc_) && std::holds_alternative<Sample>(ev)) touched();
+    }
     if (r < 0) {
       pen_.reset();
       status_ = "sketchd went away: drawing with the mouse";

@@ -467,6 +467,30 @@ TEST(PenInput, PenDisplayMapsThroughTheMonitor) {
   EXPECT_EQ(asked, (std::vector<std::string>{"DP-1", "HDMI-9"}));  // the desk tablet is not a pen display
 }
 
+// A tablet maps onto the document's canvas as it is when the pen draws, not as it was when
+// the tablet was announced: the kiosk's paper takes the screen's size after sketchd has
+// said which tablets there are. A 254 × 158.75 mm tablet on a 726 × 1026 paper fills its
+// width: 2.858 px a mm, 453.8 px high, centred (286.1 px above and below).
+TEST(PenInput, MapsOntoTheCanvasAsItIsNow) {
+  PenInput in;
+  Document announced;  // 1024 × 768
+  in.apply(Event{DeviceInfo{3, "Deco", 0x28bd, 0x0905, 254.0, 158.75, 8191, 0, 0, "xppen", false}}, announced);
+  Document paper(CanvasSize{726, 1026});
+  in.apply(Event{StrokeBegin{3, 1, 0}}, paper);
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, std::pair{1.0, 1.0}}) {
+    Sample s;
+    s.device = 3, s.stroke = 1, s.x = x, s.y = y, s.pressure = 0.5;
+    in.apply(Event{s}, paper);
+  }
+  ASSERT_EQ(paper.current()->samples.size(), 2u);
+  const double k = std::min(726 / 254.0, 1026 / 158.75), high = 158.75 * k, top = 0.5 * (1026 - high);
+  const Vec2 a = paper.canvas_point(paper.current()->samples[0]), b = paper.canvas_point(paper.current()->samples[1]);
+  EXPECT_NEAR(a.x, 0, 1e-9);
+  EXPECT_NEAR(a.y, top, 1e-9);
+  EXPECT_NEAR(b.x, 726, 1e-9);
+  EXPECT_NEAR(b.y, top + high, 1e-9);
+}
+
 // Hover distance and the pen's identity reach the tablet panel's state.
 TEST(PenInput, DistanceAndToolIdentity) {
   Document doc;

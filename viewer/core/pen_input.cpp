@@ -171,7 +171,6 @@ bool PenInput::apply(const Event& event, Document& doc) {
     return a != PadAction::none;
   }
   if (const auto* d = std::get_if<DeviceInfo>(&event)) {
-    maps_[d->id] = canvas_mapping(d, doc.canvas());
     if (lookup_) {  // every time: sketchd sends the record again when the settings change
       auto [b, source] = lookup_(*d);
       set_bindings(d->id, std::move(b), std::move(source));
@@ -181,7 +180,6 @@ bool PenInput::apply(const Event& event, Document& doc) {
   }
   if (const auto* r = std::get_if<DeviceRemoved>(&event)) {
     devices_.erase(r->device);
-    maps_.erase(r->device);
     if (pen_.device == r->device) pen_ = PenState{};
     bindings_.erase(r->device);
     return false;
@@ -210,12 +208,12 @@ bool PenInput::apply(const Event& event, Document& doc) {
   pen_.distance = (s->flags & kDistance) ? s->distance : -1;
   if (s->flags & kToolId) pen_.tool_serial = s->tool_serial, pen_.tool_type = s->tool_type;
   pen_.t_us = s->t_us, pen_.device = s->device;
-  auto map = maps_.find(s->device);
-  const CanvasMapping m = map != maps_.end() ? map->second : canvas_mapping(nullptr, doc.canvas());
+  // Onto the document's canvas as it is now (a kiosk's paper takes the screen's size after
+  // the tablet was announced).
+  const auto d = devices_.find(s->device);
+  const CanvasMapping m = canvas_mapping(d != devices_.end() ? &d->second : nullptr, doc.canvas());
   std::optional<Vec2> on_screen;
-  if (screen_)
-    if (auto d = devices_.find(s->device); d != devices_.end() && !d->second.monitor.empty())
-      on_screen = screen_(d->second.monitor, s->x, s->y);
+  if (screen_ && d != devices_.end() && !d->second.monitor.empty()) on_screen = screen_(d->second.monitor, s->x, s->y);
   const Sample p = doc.pad_sample(on_screen ? *on_screen : m(s->x, s->y), s->pressure, s->t_us);
   const bool barrel = s->buttons & 1;
   if (barrel && !barrel_ && !s->stroke) doc.toggle_phase();

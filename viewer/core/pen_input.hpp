@@ -111,7 +111,6 @@ class PenInput {
   ScreenMapping screen_;
   std::map<std::tuple<int, PadControl, int>, std::optional<int>> touched_;  // (device, ring or strip, index) → last position
   bool pad_seen_ = false;
-  std::map<int, CanvasMapping> maps_;
   std::map<int, DeviceInfo> devices_;
   PenState pen_;
   bool new_stroke_ = false, barrel_ = false;
