@@ -1,12 +1,13 @@
 // What a canvas's size costs: the almond (its outline and 14 shading strokes, drawn on a
 // 1024×768 canvas and mapped onto each) built whole at 1024×768, 1920×1080 and 3840×2160,
-// with every cell meshed (uniform) and with the adaptive mesh (--adaptive 0.25).
+// with every cell meshed (uniform) and with the adaptive mesh (--adaptive 0.3).
 //
 //   BM_Build/<canvas>/<adaptive>  build_model in this process, warm (its buffers made by
 //                                 an earlier build), median of the repetitions
 //   counters: triangles; cold_ms and peak_MB — one build in a child forked before any
 //             build here, as `sketch mesh` makes it (first-touch page faults and all),
 //             and its peak RSS;
+//             <stage>_ms — the last warm build's stages (Model::timings);
 //             deviation_px (adaptive) — the largest |z| between the adaptive and the
 //             uniform surface, shading included, sampled every half pixel off the nodes
 //             (tests/support/surface_samples.hpp).
@@ -32,7 +33,7 @@ constexpr CanvasSize kCanvases[] = {{1024, 768}, {1920, 1080}, {3840, 2160}};
 ModelParams params_for(int canvas, bool adaptive) {
   ModelParams p;
   p.canvas = kCanvases[canvas];
-  p.inflate.adaptive_error_px = adaptive ? 0.25 : 0;
+  p.inflate.adaptive_error_px = adaptive ? 0.3 : 0;
   return p;
 }
 
@@ -75,11 +76,16 @@ void BM_Build(benchmark::State& state) {
   const ModelParams p = params_for(canvas, adaptive);
   const auto [cold_ms, peak_mb] = cold[canvas][adaptive];
   std::size_t triangles = 0;
+  std::vector<StageTime> stages;
   for (auto _ : state) {
     const Model m = build_model(almond(), p);
     triangles = m.mesh.triangles.size();
+    stages = m.timings;
     benchmark::DoNotOptimize(m.mesh.triangles.data());
   }
+  // The last build's stages (build_model's timings), warm.
+  for (const StageTime& t : stages)
+    if (t.stage != "inflate") state.counters[t.stage + "_ms"] = t.ms;
   state.counters["triangles"] = static_cast<double>(triangles);
   state.counters["cold_ms"] = cold_ms;
   state.counters["peak_MB"] = peak_mb;
@@ -90,7 +96,7 @@ void BM_Build(benchmark::State& state) {
     state.counters["deviation_px"] = test::deviation(su, sa).largest;
   }
   state.SetLabel(std::to_string(kCanvases[canvas].width) + "x" + std::to_string(kCanvases[canvas].height) +
-                 (adaptive ? " adaptive 0.25" : " uniform"));
+                 (adaptive ? " adaptive 0.3" : " uniform"));
 }
 
 }  // namespace
