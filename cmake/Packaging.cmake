@@ -1,7 +1,10 @@
 # CPack: a Debian package of everything `cmake --install` lays out.
 install(FILES README.md docs/session-format.md docs/protocol.md docs/hid.md docs/mesh.md docs/sfs.md docs/bridges.md
-              docs/take-home.md docs/to-a-phone.md docs/to-the-web.md docs/to-a-printer.md
+              docs/take-home.md docs/to-a-phone.md docs/to-the-web.md docs/to-a-printer.md docs/viewer.md
+              docs/performance.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The pictures those pages show, where their links look for them.
+install(DIRECTORY docs/take-home docs/mesh DESTINATION ${CMAKE_INSTALL_DOCDIR})
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME sketchform)
 set(CPACK_PACKAGE_VENDOR "Sketchform")
