@@ -142,3 +142,29 @@ TEST(AdaptiveMesh, EveryHumanDrawingKeepsItsTopology) {
   std::printf("%zu drawings at SLS 2: %zu triangles (uniform %zu), largest deviation %.3f px\n", drawings,
               adaptive_triangles, uniform_triangles, worst);
 }
+
+// A lower IC scales every height down, so each block's chord still meets its nodes within
+// the error (each |z − chord| scales with it): reheight may move the heights alone. A
+// higher one could take a block past it: the mesh must be made again.
+TEST(AdaptiveMesh, ReheightOnlyLowersTheHeights) {
+  const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/leaf.jsonl");
+  ModelParams p;
+  p.shading.enabled = false;
+  p.inflate.ic = 0.6;
+  p.inflate.adaptive_error_px = 0.25;
+  Model m = build_model(s, p);
+  InflateParams lower = p.inflate, higher = p.inflate;
+  lower.ic = 0.4, higher.ic = 0.8;
+  IndexedMesh mesh = m.mesh;
+  EXPECT_FALSE(reheight(mesh, m.vertex_u, p.inflate, higher));
+  ASSERT_TRUE(reheight(mesh, m.vertex_u, p.inflate, lower));
+  // The reheighted blocks against every cell meshed at the lower IC, between the nodes.
+  p.inflate = lower;
+  p.inflate.adaptive_error_px = 0;
+  const Model uniform = build_model(s, p);
+  const auto a = test::samples_between_nodes(uniform.mesh, 1.0);
+  const test::SurfaceDeviation d = test::deviation(a, test::SurfaceSamples(mesh, a.x0, a.y0, a.step, a.nx, a.ny));
+  std::printf("lowered IC: largest deviation %.3f px from the uniform mesh's\n", d.largest);
+  EXPECT_LE(d.largest, 0.5);
+  EXPECT_EQ(d.only_one, 0u);
+}
