@@ -22,6 +22,7 @@ target_compile_definitions(bench_sketchd PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOUR
 add_dependencies(bench_sketchd sketchd)
 sketch_bench(bench_export bench_export.cpp)
 target_sources(bench_export PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
+target_compile_definitions(bench_export PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 sketch_bench(bench_live bench_live.cpp)
 target_sources(bench_live PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
 target_link_libraries(bench_live PRIVATE nlohmann_json::nlohmann_json)

@@ -1,6 +1,8 @@
 // Writing a model of about 1 M triangles in every format, against writing the same number
 // of bytes with one write(2) to the same folder — the disk's own speed, measured in the
 // same run (the targets: binary formats within 3× of it, text formats within 12×).
+// BM_FitToBytes/N: the fish with its ink (505 k triangles) fitted into a GLB of N bytes
+// with its normal maps (`sketch mesh --max-bytes N`'s fit_model_to_bytes, in memory).
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <unistd.h>
@@ -10,6 +12,7 @@
 
 #include "sketch/export.hpp"
 #include "sketch/model.hpp"
+#include "sketch/session.hpp"
 #include "support/shapes.hpp"
 
 using namespace sketch;
@@ -76,4 +79,22 @@ BENCHMARK_CAPTURE(BM_SingleWrite, stl, MeshFormat::stl)->Unit(benchmark::kMillis
 BENCHMARK_CAPTURE(BM_Export, stl, MeshFormat::stl)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_SingleWrite, glb, MeshFormat::glb)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Export, glb, MeshFormat::glb)->Unit(benchmark::kMillisecond);
+void BM_FitToBytes(benchmark::State& state) {
+  static const Session fish = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/fish.jsonl");
+  static const ModelParams params;
+  static const Model full = build_model(fish, params);
+  const auto budget = static_cast<std::size_t>(state.range(0));
+  std::size_t bytes = 0, triangles = 0;
+  for (auto _ : state) {
+    ExportOptions o;
+    o.canvas_width = params.canvas.width, o.canvas_height = params.canvas.height;
+    const IndexedMesh m = fit_model_to_bytes(fish, params, full.mesh, MeshFormat::glb, budget, o);
+    bytes = encode_mesh(m, MeshFormat::glb, o).size();
+    triangles = m.triangles.size();
+  }
+  state.counters["bytes"] = static_cast<double>(bytes);
+  state.counters["triangles"] = static_cast<double>(triangles);
+}
+BENCHMARK(BM_FitToBytes)->Arg(3000000)->Arg(1000000)->Arg(300000)->Unit(benchmark::kMillisecond)->Iterations(2);
+
 BENCHMARK_MAIN();

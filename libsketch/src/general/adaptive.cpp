@@ -98,11 +98,11 @@ void descend(const Heights& h, BlockLevels& b, int i0, int j0, int k, std::vecto
   for (int q = 0; q < 4; ++q) descend(h, b, i0 + (q & 1) * half, j0 + (q >> 1) * half, k - 1, ring);
 }
 
-// Each block (level k ≥ 1, its cells (i0..i0+s, j0..j0+s) all at k), by rows of cells:
-// a row steps over a block's cells in one go.
+// Each block (level k ≥ 1, its cells (i0..i0+s, j0..j0+s) all at k) whose first row is
+// in [r0, r1), by rows of cells: a row steps over a block's cells in one go.
 template <class F>
-void for_each_block(const BlockLevels& b, F&& f) {
-  for (int j = 0; j < b.rows; ++j)
+void for_each_block(const BlockLevels& b, int r0, int r1, F&& f) {
+  for (int j = r0; j < r1; ++j)
     for (int i = 0; i < b.cols;) {
       const int k = b.at(i, j);
       if (k == 0) {
@@ -115,12 +115,21 @@ void for_each_block(const BlockLevels& b, F&& f) {
     }
 }
 
-void split(BlockLevels& b, int i0, int j0, int k) {
-  set_block(b, i0, j0, 1 << k, static_cast<std::uint8_t>(k - 1));
+template <class F>
+void for_each_block(const BlockLevels& b, F&& f) {
+  for_each_block(b, 0, b.rows, f);
+}
+
+// The block's quarters in its place; `moved` marks their cells (the blocks around them
+// may now carry new points on their sides).
+void split(BlockLevels& b, int i0, int j0, int k, std::vector<std::uint8_t>& moved) {
+  const int s = 1 << k;
+  set_block(b, i0, j0, s, static_cast<std::uint8_t>(k - 1));
+  for (int j = j0; j < j0 + s; ++j) std::fill_n(moved.begin() + std::ptrdiff_t(std::size_t(j) * b.cols + i0), s, 1);
 }
 
 // Splits blocks until no neighbour across a side is more than one level finer.
-void balance(BlockLevels& b) {
+void balance(BlockLevels& b, std::vector<std::uint8_t>& moved) {
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<std::array<int, 3>> to_split;
@@ -132,7 +141,7 @@ void balance(BlockLevels& b) {
         if (finer(i0 - 1, j0 + d) || finer(i0 + s, j0 + d) || finer(i0 + d, j0 - 1) || finer(i0 + d, j0 + s))
           return to_split.push_back({i0, j0, k});
     });
-    for (const auto& [i0, j0, k] : to_split) split(b, i0, j0, k);
+    for (const auto& [i0, j0, k] : to_split) split(b, i0, j0, k, moved);
     changed = !to_split.empty();
   }
 }
@@ -182,21 +191,39 @@ BlockLevels adaptive_blocks(const Grid& g, const AdaptiveTarget& target, Halves&
       for (int i0 = 0; i0 < b.cols; i0 += top) descend(h, b, i0, r * top, kMaxLevel, ring);
   };
   run_halves(team, std::size_t(b.cols) * b.rows >= (1u << 15), rows_of_tops);
-  std::vector<std::size_t> ring;
   // The fans as meshed: a block with a finer neighbour has that neighbour's corner on its
-  // side, which moves its surface; one that no longer fits is split, until all fit.
-  for (;;) {
-    balance(b);
+  // side, which moves its surface; one that no longer fits is split, until all fit. After
+  // the first round only the blocks in or beside what was split can have changed.
+  std::vector<std::uint8_t> moved(b.level.size(), 0);
+  for (bool first = true;; first = false) {
+    balance(b, moved);
     mark_corners(g, b);
-    std::vector<std::array<int, 3>> to_split;
-    for_each_block(b, [&](int i0, int j0, int k) {
-      const int s = 1 << k;
-      block_boundary(g, b, i0, j0, s, ring);
-      if (ring.size() > 4 && !block_fits(h, i0, j0, s, ring)) to_split.push_back({i0, j0, k});
-    });
-    if (to_split.empty()) break;
-    for (const auto& [i0, j0, k] : to_split) split(b, i0, j0, k);
+    auto near_moved = [&](int i0, int j0, int s) {
+      if (moved[std::size_t(j0) * b.cols + i0]) return true;
+      auto at = [&](int i, int j) { return i >= 0 && j >= 0 && i < b.cols && j < b.rows && moved[std::size_t(j) * b.cols + i]; };
+      for (int d = 0; d < s; ++d)
+        if (at(i0 - 1, j0 + d) || at(i0 + s, j0 + d) || at(i0 + d, j0 - 1) || at(i0 + d, j0 + s)) return true;
+      return false;
+    };
+    // By halves of the rows on the two threads; each half's splits in its order.
+    std::vector<std::array<int, 3>> to_split[2];
+    auto check = [&](int half) {
+      const auto [r0, r1] = half_of(b.rows, half);
+      std::vector<std::size_t> own;
+      for_each_block(b, r0, r1, [&](int i0, int j0, int k) {
+        const int s = 1 << k;
+        if (!first && !near_moved(i0, j0, s)) return;
+        block_boundary(g, b, i0, j0, s, own);
+        if (own.size() > 4 && !block_fits(h, i0, j0, s, own)) to_split[half].push_back({i0, j0, k});
+      });
+    };
+    run_halves(team, std::size_t(b.cols) * b.rows >= (1u << 15), check);
+    if (to_split[0].empty() && to_split[1].empty()) break;
+    std::fill(moved.begin(), moved.end(), 0);
+    for (const auto& half : to_split)
+      for (const auto& [i0, j0, k] : half) split(b, i0, j0, k, moved);
   }
+  std::vector<std::size_t> ring;
   for_each_block(b, [&](int i0, int j0, int k) {
     const int s = 1 << k;
     block_boundary(g, b, i0, j0, s, ring);
