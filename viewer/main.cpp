@@ -54,10 +54,12 @@ int main(int argc, char** argv) {
   app.add_option("--kiosk-soak", o.kiosk_soak,
                  "Test: the kiosk's life this many times over in the real window (a visitor's drawing, the idle "
                  "reset, the attract loop); checks memory, handles and GL objects");
-  int native = 0;  // 1: --native-canvas, -1: --fixed-canvas
-  app.add_flag("--native-canvas{1},--fixed-canvas{-1}", native,
-               "The canvas is the paper's rectangle on screen, a canvas pixel per screen pixel (the default with "
-               "--kiosk unless --canvas is given), or the --canvas size fitted into it");
+  bool native_on = false, native_off = false;
+  auto* native_flag = app.add_flag("--native-canvas", native_on,
+                                   "The canvas is the paper's rectangle on screen, a canvas pixel per screen pixel (the "
+                                   "default with --kiosk unless --canvas is given)");
+  app.add_flag("--fixed-canvas", native_off, "The --canvas size fitted into the paper's rectangle (the default outside --kiosk)")
+      ->excludes(native_flag);
   bool monitors = false;
   app.add_flag("--monitors", monitors, "List the connected monitors by the names a pen display's \"monitor\" setting takes");
   try {
@@ -65,7 +67,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  o.native_canvas = native != 0 ? native > 0 : o.kiosk && app.count("--canvas") == 0;
+  o.native_canvas = native_on || (!native_off && o.kiosk && app.count("--canvas") == 0);
   static std::string glfw_error;
   glfwSetErrorCallback([](int, const char* what) { glfw_error = what ? what : ""; });
   if (!glfwInit()) {
