@@ -69,12 +69,11 @@ Model build_model(const Session& session, const ModelParams& params,
 
   // The shading's canvas and height field: after the mesh, or before it when an adaptive
   // mesh must follow the relief they make.
-  std::vector<InkStroke> strokes;
   Image rim_distance;
   double rim_ms = 0;    // counted with "apply", where it was
   double shade_ms = 0;  // the shading made inside the inflation (adaptive): not the blocks'
   auto shade = [&] {
-    strokes = shading_strokes(session, params.canvas);
+    const std::vector<InkStroke> strokes = shading_strokes(session, params.canvas);
     model.shading_strokes = strokes.size();
     if (strokes.empty()) return;
     t0 = StageClock::now();
@@ -136,10 +135,7 @@ Model build_model(const Session& session, const ModelParams& params,
   model.timings.push_back({"inflate", ms_since(t_inflate) - shade_ms});
   if (stop.stop_requested()) throw ModelCancelled();
 
-  if (params.shading.enabled && !adaptive) {
-    if (stop.stop_requested()) throw ModelCancelled();
-    shade();
-  }
+  if (params.shading.enabled && !adaptive) shade();
   model.loops = std::move(sil.loops);
   model.parts = std::move(sil.parts);
   model.grooves = std::move(sil.grooves);
