@@ -30,6 +30,7 @@ sketch_test(libsketch_tests
   libsketch/live_test.cpp
   libsketch/huge_pages_test.cpp
   libsketch/trimesh_test.cpp
+  libsketch/indexed_mesh_test.cpp
   libsketch/budget_test.cpp
   libsketch/print_test.cpp)
 

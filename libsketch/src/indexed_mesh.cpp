@@ -44,24 +44,38 @@ MeshReport analyze(const IndexedMesh& mesh) {
   r.vertices = mesh.vertices.size();
   r.triangles = mesh.triangles.size();
 
-  // Directed half-edges sorted by their undirected key: each undirected edge of a closed,
-  // consistently oriented manifold appears exactly twice, once in each direction.
+  // Each undirected edge of a closed, consistently oriented manifold is the side of
+  // exactly two triangles, once in each direction. The half-edges are bucketed by their
+  // lower vertex (a counting sort, linear in the triangles) and each small bucket sorted
+  // by the higher one, so every edge's half-edges lie side by side.
+  const std::size_t nv = mesh.vertices.size();
+  std::vector<std::uint32_t> start(nv + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++start[std::size_t(std::min(t[k], t[(k + 1) % 3])) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   struct HalfEdge {
-    std::uint64_t key;
-    bool forward;
+    std::uint32_t hi;
+    std::uint32_t forward;  // 1 when it runs from the lower vertex to the higher
   };
-  std::vector<HalfEdge> half;
-  half.reserve(3 * mesh.triangles.size());
-  std::vector<std::uint32_t> parent(mesh.vertices.size());
+  std::vector<HalfEdge> half(3 * mesh.triangles.size());
+  {
+    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+        half[next[std::min(a, b)]++] = {std::max(a, b), a < b ? 1u : 0u};
+      }
+  }
+  std::vector<std::uint32_t> parent(nv);
   std::iota(parent.begin(), parent.end(), 0u);
-  std::vector<std::uint8_t> used(mesh.vertices.size(), 0);
+  std::vector<std::uint8_t> used(nv, 0);
 
-  double min_angle = M_PI;
+  // The smallest angle is the one with the largest cosine.
+  double max_cos = -1;
+  bool degenerate = false;
   for (const auto& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
-      std::uint32_t a = t[k], b = t[(k + 1) % 3];
-      std::uint32_t lo = std::min(a, b), hi = std::max(a, b);
-      half.push_back({(std::uint64_t(lo) << 32) | hi, a < b});
+      const std::uint32_t a = t[k], b = t[(k + 1) % 3];
       used[a] = 1;
       std::uint32_t ra = find_root(parent, a), rb = find_root(parent, b);
       if (ra != rb) parent[ra] = rb;
@@ -74,34 +88,37 @@ MeshReport analyze(const IndexedMesh& mesh) {
     double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || twice_area <= 1e-12 * longest * longest) {
       ++r.degenerate_triangles;
-      min_angle = 0;
+      degenerate = true;
     } else {
       const Vec3* p[3] = {&p0, &p1, &p2};
       for (int k = 0; k < 3; ++k) {
         Vec3 e1 = *p[(k + 1) % 3] - *p[k], e2 = *p[(k + 2) % 3] - *p[k];
-        double c = OpenMesh::dot(e1, e2) / (e1.norm() * e2.norm());
-        min_angle = std::min(min_angle, std::acos(std::clamp(c, -1.0, 1.0)));
+        max_cos = std::max(max_cos, OpenMesh::dot(e1, e2) / (e1.norm() * e2.norm()));
       }
     }
     r.area += 0.5 * twice_area;
     r.volume += OpenMesh::dot(p0, OpenMesh::cross(p1, p2)) / 6.0;
   }
-  std::sort(half.begin(), half.end(),
-            [](const HalfEdge& a, const HalfEdge& b) { return a.key < b.key; });
+  const double min_angle = degenerate ? 0.0 : std::acos(std::clamp(max_cos, -1.0, 1.0));
   std::size_t edges = 0;
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i;
-    int fwd = 0;
-    while (j < half.size() && half[j].key == half[i].key) fwd += half[j++].forward;
-    std::size_t count = j - i;
-    ++edges;
-    if (count == 1)
-      ++r.boundary_edges;
-    else if (count > 2)
-      ++r.nonmanifold_edges;
-    else if (fwd != 1)
-      ++r.misoriented_edges;
-    i = j;
+  for (std::size_t v = 0; v < nv; ++v) {
+    HalfEdge* first = half.data() + start[v];
+    HalfEdge* last = half.data() + start[v + 1];
+    std::sort(first, last, [](const HalfEdge& x, const HalfEdge& y) { return x.hi < y.hi; });
+    for (HalfEdge* i = first; i != last;) {
+      HalfEdge* j = i;
+      std::uint32_t fwd = 0;
+      while (j != last && j->hi == i->hi) fwd += (j++)->forward;
+      const std::ptrdiff_t count = j - i;
+      ++edges;
+      if (count == 1)
+        ++r.boundary_edges;
+      else if (count > 2)
+        ++r.nonmanifold_edges;
+      else if (fwd != 1)
+        ++r.misoriented_edges;
+      i = j;
+    }
   }
   std::size_t used_vertices = 0;
   for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v) {
