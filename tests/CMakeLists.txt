@@ -34,6 +34,12 @@ sketch_test(libsketch_tests
   libsketch/budget_test.cpp
   libsketch/print_test.cpp)
 
+# The programs' operator new, linked in as into the programs (not under the sanitizers,
+# which bring their own allocator).
+if(NOT SKETCH_SANITIZE)
+  sketch_test(huge_pages_new_tests libsketch/huge_pages_new_test.cpp $<TARGET_OBJECTS:sketch_huge_pages_new>)
+endif()
+
 sketch_test(shading_tests
   libsketch/shading/sfs_test.cpp
   libsketch/shading/canvas_test.cpp

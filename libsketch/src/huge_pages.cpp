@@ -107,6 +107,8 @@ void keep_freed_memory() noexcept {
   keeping.store(true, std::memory_order_relaxed);
 }
 
+bool keeping_freed_memory() noexcept { return keeping.load(std::memory_order_relaxed); }
+
 void prefault_heap(std::size_t bytes) noexcept {
   if (!keeping.load(std::memory_order_relaxed)) return;  // freed memory would go back at once
 #ifdef SKETCH_SANITIZED

@@ -1,10 +1,11 @@
-// The programs' global allocation functions (C++ [replacement.functions]): blocks of
-// 16 MiB and more go through sketch::huge_page_allocate, as the mesh buffers do. This
-// reaches OpenMesh's arrays too, whose first-touch page faults cost more than their
-// construction on virtual machines (docs/performance.md). Only really large blocks:
-// mid-sized ones are better served by glibc, which keeps and reuses them (no new page
-// faults at all), while each mapping starts fresh. Each block carries a 16-byte header
-// with its size, so delete knows how it was made. Linked into the executables only,
+// The programs' global allocation functions (C++ [replacement.functions]): large blocks
+// go through sketch::huge_page_allocate, as the mesh buffers do. This reaches OpenMesh's
+// arrays and the shading's images too, whose first-touch page faults cost more than
+// their construction on virtual machines (docs/performance.md). In a process that keeps
+// its freed memory (the viewer) only really large blocks: mid-sized ones are better
+// served by glibc, which keeps and reuses them (no new page faults at all), while each
+// mapping starts fresh. Each block carries a 16-byte header
+// with its size and how it was made, for delete. Linked into the executables only,
 // never into the library.
 #include <cstdlib>
 #include <new>
@@ -13,12 +14,20 @@
 
 namespace {
 
-constexpr std::size_t kThreshold = std::size_t(16) << 20, kHeader = 16;
+constexpr std::size_t kThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(2) << 20,
+                      kHeader = 16;
+
+// A block this long goes through huge_page_allocate: 16 MiB in a process that keeps its
+// freed memory for the next build (glibc reuses the smaller ones), 2 MiB (one huge page)
+// in one that builds once, where every block is fresh memory and a 4 KiB fault costs
+// ~10 µs on virtual machines.
+std::size_t threshold() noexcept { return sketch::keeping_freed_memory() ? kThreshold : kOneShotThreshold; }
 
 void* allocate(std::size_t n) noexcept {
   const std::size_t total = n + kHeader;
   void* base = nullptr;
-  if (total >= kThreshold) {
+  const bool huge = total >= threshold();
+  if (huge) {
     try {
       base = sketch::huge_page_allocate(total);
     } catch (const std::bad_alloc&) {
@@ -28,15 +37,18 @@ void* allocate(std::size_t n) noexcept {
     base = std::malloc(total);
     if (!base) return nullptr;
   }
-  *static_cast<std::size_t*>(base) = total;
+  // The header: the block's length, and how it was made (the threshold may change when
+  // the process starts keeping its freed memory).
+  static_cast<std::size_t*>(base)[0] = total;
+  static_cast<std::size_t*>(base)[1] = huge ? 1 : 0;
   return static_cast<char*>(base) + kHeader;
 }
 
 void release(void* p) noexcept {
   if (!p) return;
   char* base = static_cast<char*>(p) - kHeader;
-  const std::size_t total = *reinterpret_cast<std::size_t*>(base);
-  if (total >= kThreshold)
+  const std::size_t total = reinterpret_cast<std::size_t*>(base)[0];
+  if (reinterpret_cast<std::size_t*>(base)[1] != 0)
     sketch::huge_page_deallocate(base, total);
   else
     std::free(base);

@@ -23,6 +23,8 @@ void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
 // long or up to half as long. The peak stays what it was; nothing grows with the number
 // of builds.
 void keep_freed_memory() noexcept;
+// Whether keep_freed_memory has been called.
+bool keeping_freed_memory() noexcept;
 
 // After keep_freed_memory (else nothing): at least `bytes` of free heap written once and
 // kept, so the next buffers that outgrow what the process's builds have freed take
