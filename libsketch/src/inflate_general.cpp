@@ -80,9 +80,10 @@ Domain part_domain(const std::vector<PartShape>& parts) {
 // own solve on the whole grid, or every part's on its own box of the grid with the raised
 // parts stacked on theirs, the union's taller surface, and the grooves cut in the front.
 struct NodeHeights {
-  std::vector<double> uf, ub;
+  std::vector<double> uf, ub;  // ub empty: the back is the front's (one part, no grooves)
   std::size_t iterations = 0;  // the solves' CG iterations together
   double residual = 0;         // the largest relative residual of the solves
+  const std::vector<double>& back() const { return ub.empty() ? uf : ub; }
 };
 
 NodeHeights node_heights(const std::vector<PartShape>& parts, const std::vector<GrooveLine>& grooves,
@@ -99,7 +100,6 @@ NodeHeights node_heights(const std::vector<PartShape>& parts, const std::vector<
   // before drawings had parts) is solved on the whole grid, exactly as before.
   if (parts.size() == 1 && grooves.empty()) {
     uf = solve_poisson(domain, g, p.solver_tolerance, team, iterations, residual, stop);
-    ub = uf;
   } else {
     // Heights here are for IC = 1 (z/IC): the parts' u, and so each vertex's, do not
     // depend on the IC, which scales every height alike (reheight).
@@ -280,6 +280,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     const SurfaceDetail made = detail_source && *detail_source ? (*detail_source)() : SurfaceDetail{};
     const SurfaceDetail* detail = &made;
     const bool shaded = static_cast<bool>(made);
+    const std::vector<double>& ub = u.back();
     auto node_z = [&](int half) {
       const auto [j0, j1] = half_of(g.ny, half);
       for (int j = j0; j < j1; ++j)
@@ -289,7 +290,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
             target.front[k] = target.back[k] = std::numeric_limits<float>::quiet_NaN();
             continue;
           }
-          const double zf = general_height(u.uf[k], p), zb = -general_height(u.ub[k], p);
+          const double zf = general_height(u.uf[k], p), zb = -general_height(ub[k], p);
           target.front[k] = static_cast<float>(zf + (shaded ? (*detail)(g.x(i), g.y(j), zf, +1) : 0.0));
           target.back[k] = static_cast<float>(zb + (shaded ? (*detail)(g.x(i), g.y(j), zb, -1) : 0.0));
         }
@@ -299,7 +300,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     blocks_ms = ms_since(t0);  // with the detail's own making (build_model times it too)
     t0 = StageClock::now();
   }
-  IndexedMesh mesh = mesh_cut_cells(g, domain, u.uf, u.ub, p, team, report ? &vertex_u : nullptr, blocks ? &*blocks : nullptr);
+  IndexedMesh mesh = mesh_cut_cells(g, domain, u.uf, u.back(), p, team, report ? &vertex_u : nullptr, blocks ? &*blocks : nullptr);
   if (report) {
     report->solver_iterations = u.iterations, report->relative_residual = u.residual;
     report->grid_ms = grid_ms, report->solve_ms = solve_ms, report->blocks_ms = blocks_ms, report->mesh_ms = ms_since(t0);

@@ -37,19 +37,16 @@ struct Level {
   std::size_t unknowns = 0;
   SolverVector<float> diag, inv_diag, mask;  // 0 outside
   SolverVector<float> x, b, r;               // the V-cycle's solution, right-hand side, residual
-  SolverVector<double> exact_diag;           // the finest level's, for the CG
 
-  explicit Level(const Grid& grid, bool finest = false)
+  explicit Level(const Grid& grid)
       : g(&grid), nx(grid.nx), ny(grid.ny), w((grid.nx + 1) / 2 + 2),
         S(std::size_t(w) * std::size_t(grid.ny + 2)), h(grid.h) {
     diag.assign(size(), 0.0f), inv_diag.assign(size(), 0.0f), mask.assign(size(), 0.0f);
     x.assign(size(), 0.0f), b.assign(size(), 0.0f), r.assign(size(), 0.0f);
-    if (finest) exact_diag.assign(size(), 0.0);
     for (int j = 0; j < ny; ++j)
       for (int i = 0; i < nx; ++i) {
         if (!grid.inside[grid.id(i, j)]) continue;
         const double d = diagonal(i, j);
-        if (finest) exact_diag[at(i, j)] = d;
         diag[at(i, j)] = static_cast<float>(d);
         inv_diag[at(i, j)] = static_cast<float>(1.0 / d);
         mask[at(i, j)] = 1.0f;
@@ -119,7 +116,7 @@ void stencil(const Level& L, const D* diag, const T* b, const T* x, T* out, int 
 class Multigrid {
  public:
   Multigrid(const Domain& loops, const Grid& fine, Halves& team) : team_(team) {
-    levels_.push_back(std::make_unique<Level>(fine, true));
+    levels_.push_back(std::make_unique<Level>(fine));
     const Grid* f = &fine;
     while (levels_.back()->unknowns > 256 && f->nx > 8 && f->ny > 8) {
       auto c = std::make_unique<Grid>(loops, 2 * f->h, f->x0, f->y0, f->nx / 2 + 2, f->ny / 2 + 2, true);
@@ -322,7 +319,10 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
   Multigrid mg(loops, g, team);
   Level& L = mg.fine();
   const std::size_t n = L.size();
-  const SolverVector<double>& diag = L.exact_diag;
+  // The operator's diagonal as the multigrid has it, in single precision: only the rim's
+  // nodes (1/θ terms) round, by 6·10⁻⁸ of themselves, far below the tolerance — and a
+  // double copy would be 8 bytes more for every node of the grid.
+  const SolverVector<float>& diag = L.diag;
   const double rhs = 4.0 * g.h * g.h;
   // The CG's vectors in double; the preconditioned residual z is the multigrid's own x
   // (single precision), and r goes to its b in the same pass that updates r.
@@ -333,7 +333,7 @@ std::vector<double> solve_poisson(const Domain& loops, const Grid& g, double tol
   auto apply = [&](const SolverVector<double>& v) {  // ap = A·v
     auto job = [&](int half) {
       const auto [j0, j1] = half_of(L.ny, half);
-      stencil<double, double>(L, diag.data(), nullptr, v.data(), ap.data(), j0, j1);
+      stencil<double, float>(L, diag.data(), nullptr, v.data(), ap.data(), j0, j1);
     };
     both(team, n, job);
   };
