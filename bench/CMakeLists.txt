@@ -30,3 +30,6 @@ target_compile_definitions(bench_live PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_
 sketch_bench(bench_canvas bench_canvas.cpp)
 target_sources(bench_canvas PRIVATE $<TARGET_OBJECTS:sketch_huge_pages_new>)
 target_compile_definitions(bench_canvas PRIVATE SKETCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The machine's floor for fresh memory (docs/performance.md): no library, one pass.
+add_executable(bench_fresh_memory bench_fresh_memory.cpp)
+target_link_libraries(bench_fresh_memory PRIVATE sketch_warnings)
