@@ -1,12 +1,9 @@
 // The programs' global allocation functions (C++ [replacement.functions]): large blocks
 // go through sketch::huge_page_allocate, as the mesh buffers do. This reaches OpenMesh's
 // arrays and the shading's images too, whose first-touch page faults cost more than
-// their construction on virtual machines (docs/performance.md). In a process that keeps
-// its freed memory (the viewer) only really large blocks: mid-sized ones are better
-// served by glibc, which keeps and reuses them (no new page faults at all), while each
-// mapping starts fresh. Each block carries a 16-byte header
-// with its size and how it was made, for delete. Linked into the executables only,
-// never into the library.
+// their construction on virtual machines (docs/performance.md). How large is set by the
+// process (threshold, below). Each block carries a 16-byte header with its size and how
+// it was made, for delete. Linked into the executables only, never into the library.
 #include <cstdlib>
 #include <new>
 
@@ -17,10 +14,11 @@ namespace {
 constexpr std::size_t kThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(2) << 20,
                       kHeader = 16;
 
-// A block this long goes through huge_page_allocate: 16 MiB in a process that keeps its
-// freed memory for the next build (glibc reuses the smaller ones), 2 MiB (one huge page)
-// in one that builds once, where every block is fresh memory and a 4 KiB fault costs
-// ~10 µs on virtual machines.
+// A block this long goes through huge_page_allocate. 16 MiB in a process that keeps its
+// freed memory for the next build (the viewer): glibc keeps and reuses the mid-sized
+// blocks there, with no new page faults at all, while each mapping starts fresh. 2 MiB
+// (one huge page) in one that builds once, where every block is fresh memory and a 4 KiB
+// fault costs ~10 µs on virtual machines.
 std::size_t threshold() noexcept { return sketch::keeping_freed_memory() ? kThreshold : kOneShotThreshold; }
 
 void* allocate(std::size_t n) noexcept {

@@ -31,7 +31,7 @@ bool huge_pages_on_request() {
 }  // namespace
 
 // Runs first (gtest keeps the order of the file): the process does not keep freed memory yet.
-TEST(HugePagesNew, AOneShotProcesssLargeBlocksAreHugePages) {
+TEST(HugePagesNew, AOneShotProcessMapsLargeBlocksAsHugePages) {
   ASSERT_FALSE(sketch::keeping_freed_memory());
   if (!huge_pages_on_request()) GTEST_SKIP() << "transparent huge pages are off on this kernel";
   constexpr std::size_t kBytes = std::size_t(8) << 20;
