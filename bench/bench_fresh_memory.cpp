@@ -2,7 +2,7 @@
 // mapping written once, a byte a page — in 4 KiB pages, then advised as transparent huge
 // pages (madvise(MADV_HUGEPAGE), as sketch/huge_pages.hpp does) — against writing the same
 // mapping again. Not a Google Benchmark: a page is fresh only once, so each figure is one
-// pass, the three in the same second. Run it twice: the second run's first mapping may
+// pass, all four in the same second. Run it twice: the second run's first mapping may
 // take pages the first run just gave back, which a virtual machine's host may or may not
 // have reclaimed in between (docs/performance.md, "A canvas's size").
 #include <sys/mman.h>

@@ -11,7 +11,7 @@
 
 namespace {
 
-constexpr std::size_t kThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(2) << 20,
+constexpr std::size_t kKeepingThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(2) << 20,
                       kHeader = 16;
 
 // A block this long goes through huge_page_allocate. 16 MiB in a process that keeps its
@@ -19,7 +19,7 @@ constexpr std::size_t kThreshold = std::size_t(16) << 20, kOneShotThreshold = st
 // blocks there, with no new page faults at all, while each mapping starts fresh. 2 MiB
 // (one huge page) in one that builds once, where every block is fresh memory and a 4 KiB
 // fault costs ~10 µs on virtual machines.
-std::size_t threshold() noexcept { return sketch::keeping_freed_memory() ? kThreshold : kOneShotThreshold; }
+std::size_t threshold() noexcept { return sketch::keeping_freed_memory() ? kKeepingThreshold : kOneShotThreshold; }
 
 void* allocate(std::size_t n) noexcept {
   const std::size_t total = n + kHeader;

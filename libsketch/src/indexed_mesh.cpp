@@ -58,14 +58,7 @@ MeshReport analyze(const IndexedMesh& mesh) {
     std::uint32_t forward;  // 1 when it runs from the lower vertex to the higher
   };
   std::vector<HalfEdge> half(3 * mesh.triangles.size());
-  {
-    std::vector<std::uint32_t> next(start.begin(), start.end() - 1);
-    for (const auto& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k) {
-        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
-        half[next[std::min(a, b)]++] = {std::max(a, b), a < b ? 1u : 0u};
-      }
-  }
+  std::vector<std::uint32_t> next(start.begin(), start.end() - 1);  // each bucket's next free slot
   std::vector<std::uint32_t> parent(nv);
   std::iota(parent.begin(), parent.end(), 0u);
   std::vector<std::uint8_t> used(nv, 0);
@@ -76,6 +69,7 @@ MeshReport analyze(const IndexedMesh& mesh) {
   for (const auto& t : mesh.triangles) {
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+      half[next[std::min(a, b)]++] = {std::max(a, b), a < b ? 1u : 0u};
       used[a] = 1;
       std::uint32_t ra = find_root(parent, a), rb = find_root(parent, b);
       if (ra != rb) parent[ra] = rb;
