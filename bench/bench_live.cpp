@@ -19,7 +19,12 @@
 //               the brush, the carving depth, the light and IC, one after another (each
 //               kept), each the model of the whole drawing again (set_params, set_session
 //               on the same LiveModel).
-// BENCH_LIVE_CANVAS=WxH draws the sessions onto another canvas (a pen display's).
+//   refine_*  — on a canvas larger than the live model's (live_params, sketch/live.hpp: the
+//               lifts and edits above are on its grid, 3.25 px at 3840 × 2160), the model
+//               at SLS 1 of the whole session once drawn, as the viewer builds it when the
+//               pen rests (a LiveModel of its own, kept across the sessions), timed alone.
+// BENCH_LIVE_CANVAS=WxH draws the sessions onto another canvas (a pen display's);
+// BENCH_LIVE_EXACT=1 keeps the live model at SLS 1 there (the viewer before the live grid).
 // Counters: p50, p99 and max per kind, over every sample of every gallery example; the
 // page faults after the warm-up (each ~10 µs on a virtual machine, in the middle of an update).
 #include <benchmark/benchmark.h>
@@ -113,17 +118,22 @@ void BM_Live(benchmark::State& state) {
   keep_freed_memory();  // as the viewer's process does (sketch/huge_pages.hpp)
   bool warm = false;
   long warm_faults = 0;  // the page faults by the end of the warm-up
-  std::unique_ptr<LiveModel> kept;
-  std::vector<double> shade, outline, lift, edit;
+  std::unique_ptr<LiveModel> kept, refined;
+  std::vector<double> shade, outline, lift, edit, refine;
+  double live_sls = 1;
   for (auto _ : state) {
-    shade.clear(), outline.clear(), lift.clear(), edit.clear();
+    shade.clear(), outline.clear(), lift.clear(), edit.clear(), refine.clear();
     for (const Example& ex : gallery()) {
       const Session s = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/" + ex.name + ".jsonl");
-      ModelParams full;
-      if (const char* c = std::getenv("BENCH_LIVE_CANVAS")) full.canvas = canvas_from(c);
-      full.inflate.ic = ex.ic;
-      if (ex.thickness > 0) full.inflate.thickness_px = ex.thickness;
-      const ModelParams preview = outline_preview(full);
+      ModelParams exact;
+      if (const char* c = std::getenv("BENCH_LIVE_CANVAS")) exact.canvas = canvas_from(c);
+      exact.inflate.ic = ex.ic;
+      if (ex.thickness > 0) exact.inflate.thickness_px = ex.thickness;
+      const char* keep_exact = std::getenv("BENCH_LIVE_EXACT");
+      // The live model's parameters (the viewer's scheduler gives it these).
+      const ModelParams full = keep_exact && std::string(keep_exact) == "1" ? exact : live_params(exact);
+      live_sls = full.inflate.sls_px;
+      const ModelParams preview = outline_preview(exact);
       if (!warm) LiveModel::warm_up(full), warm = true, warm_faults = minor_faults();  // as the viewer does at start
       // One live model for every drawing, as the viewer keeps it (its buffers stay).
       if (!kept) kept = std::make_unique<LiveModel>(full);
@@ -207,6 +217,23 @@ void BM_Live(benchmark::State& state) {
           }
         }
       }
+      // The pen rests: the refine, on a model of its own.
+      if (full.inflate.sls_px != exact.inflate.sls_px) {
+        live.settle();
+        if (!refined) refined = std::make_unique<LiveModel>(exact);
+        refined->set_params(exact);
+        const long faults = minor_faults();
+        const auto a = Clock::now();
+        refined->set_session(s);
+        refine.push_back(ms(a, Clock::now()));
+        refined->settle();
+        if (std::getenv("BENCH_LIVE_VERBOSE")) {
+          std::fprintf(stderr, "%s refine %.1f ms:", ex.name.c_str(), refine.back());
+          for (const StageTime& st : refined->last().outline) std::fprintf(stderr, " %s %.1f", st.stage.c_str(), st.ms);
+          std::fprintf(stderr, "; %zu triangles (live %zu); %ld page faults\n", refined->model().mesh.triangles.size(),
+                       live.model().mesh.triangles.size(), minor_faults() - faults);
+        }
+      }
       // The edits, each timed alone.
       auto timed = [&](const char* what, const ModelParams& p, const Session& session) {
         live.settle();  // the last edit's leftover work, before this one's clock starts
@@ -256,6 +283,11 @@ void BM_Live(benchmark::State& state) {
   state.counters["edit_p50_ms"] = percentile(edit, 0.5);
   state.counters["edit_p99_ms"] = percentile(edit, 0.99);
   state.counters["edit_max_ms"] = percentile(edit, 1.0);
+  if (!refine.empty()) {
+    state.counters["refine_p50_ms"] = percentile(refine, 0.5);
+    state.counters["refine_max_ms"] = percentile(refine, 1.0);
+  }
+  state.counters["live_sls_px"] = live_sls;
   state.counters["page_faults"] = static_cast<double>(minor_faults() - warm_faults);  // after the warm-up
   state.counters["shade_samples"] = static_cast<double>(shade.size());
   state.counters["outline_samples"] = static_cast<double>(outline.size());

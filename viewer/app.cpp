@@ -118,6 +118,7 @@ class App {
       tick_soak();
       tick_kiosk();
       tick_take_home();
+      tick_export();
       model_.tick(doc_, screen_);
       draw();
       glfwSwapBuffers(win_);
@@ -174,10 +175,12 @@ class App {
     std::string s = "{";
     for (const auto& [k, r] : ui_map_)
       s += fmt::format("{}\"{}\": [{}, {}, {}, {}]", s.size() > 1 ? ", " : "", k, r.x, r.y, r.w, r.h);
-    s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}, \"take_home\": \"{}\"}}\n",
+    s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}, "
+                     "\"refining\": {}, \"take_home\": \"{}\"}}\n",
                      s.size() > 1 ? ", " : "", doc_.phase() == Phase::silhouette ? "outline" : "shade",
                      doc_.strokes().size(), model_.model() ? model_.model()->model().mesh.triangles.size() : 0,
-                     params_.inflate.ic, model_.due() ? "true" : "false", qr_url_);
+                     params_.inflate.ic, model_.due() ? "true" : "false", model_.refine_pending() ? "true" : "false",
+                     qr_url_);
     if (s == last_ui_map_) return;
     last_ui_map_ = s;
     const std::string tmp = o_.ui_map + ".tmp";
@@ -349,19 +352,41 @@ class App {
       status_ = e.what();
     }
   }
+  // The model on screen, or — while it is on the live grid of a large canvas (the refine
+  // not there yet) — the drawing built at the parameters' own spacing, off the UI thread.
   void export_model(const fs::path& path) {
     const LiveModel* live = model_.model();
     if (!live) return void(status_ = "nothing to export yet: draw an outline");
-    try {
-      ExportOptions eo;
-      eo.canvas_width = params_.canvas.width, eo.canvas_height = params_.canvas.height;
-      if (!live->model().canvas.pixels.empty()) eo.canvas_texture = &live->model().canvas;
-      eo.extras = {{"generator", "sketch-viewer"}, {"drawing", live->model().interpretation}};
-      export_mesh(live->model().mesh, path.string(), eo);
-      status_ = "exported " + path.string();
-    } catch (const std::exception& e) {
-      status_ = e.what();
+    if (exporting_.valid()) return void(status_ = "an export is being written: wait for it");
+    ExportOptions eo;
+    eo.canvas_width = params_.canvas.width, eo.canvas_height = params_.canvas.height;
+    eo.extras = {{"generator", "sketch-viewer"}, {"drawing", live->model().interpretation}};
+    if (model_.full_detail()) {
+      try {
+        if (!live->model().canvas.pixels.empty()) eo.canvas_texture = &live->model().canvas;
+        export_mesh(live->model().mesh, path.string(), eo);
+        status_ = "exported " + path.string();
+      } catch (const std::exception& e) {
+        status_ = e.what();
+      }
+      return;
     }
+    status_ = fmt::format("exporting {} at SLS {:g} (on screen: {:.2g}, the live grid)…", path.string(),
+                          params_.inflate.sls_px, model_.live_params().inflate.sls_px);
+    exporting_ = std::async(std::launch::async, [s = doc_.to_session(), p = params_, eo, path]() mutable -> std::string {
+      try {
+        const Model m = build_model(s, p);
+        if (!m.canvas.pixels.empty()) eo.canvas_texture = &m.canvas;
+        export_mesh(m.mesh, path.string(), eo);
+        return fmt::format("exported {} ({} triangles)", path.string(), m.mesh.triangles.size());
+      } catch (const std::exception& e) {
+        return e.what();
+      }
+    });
+  }
+  void tick_export() {
+    if (exporting_.valid() && exporting_.wait_for(std::chrono::seconds(0)) == std::future_status::ready)
+      status_ = exporting_.get();
   }
   void screenshot(const fs::path& path) {
     int w, h;
@@ -480,7 +505,10 @@ class App {
       }
     }
     const LiveModel* live = model_.model();
-    if (!live || !visitor_present_ || model_.building() || model_.due() || doc_.drawing() || attract_player_ || player_) return;
+    // (A refine due: the visitor takes home the model at the parameters' spacing.)
+    if (!live || !visitor_present_ || model_.building() || model_.due() || model_.refine_pending() || doc_.drawing() ||
+        attract_player_ || player_)
+      return;
     if (doc_.revision() == saved_revision_ || doc_.silhouette_strokes() == 0 || live->model().mesh.triangles.empty()) return;
     if (std::chrono::duration<double>(Clock::now() - last_input_).count() < o_.take_home.after_s) return;
     save_pending_ = true;  // draw() takes the poster off this frame, then starts the save
@@ -497,7 +525,7 @@ class App {
     k->canvas = live->model().canvas;
     k->canvas_size = doc_.canvas();
     k->session = doc_.to_session();
-    k->params = params_;
+    k->params = model_.full_detail() ? params_ : model_.live_params();  // (a refine that failed: the live grid's)
     k->drawing = live->model().interpretation;
     k->parameters = cli::describe(o_.model);
     // The poster: the model view of this frame.
@@ -858,6 +886,13 @@ class App {
         ImGui::Text("%zu triangles, %s", r.triangles, r.closed_manifold() ? "closed" : "NOT closed");
         ImGui::Text("%s method, %.0f ms", m.method_used == InflateMethod::sweep ? "sweep" : "general",
                     model_.last_build_ms());
+        // A large canvas: the lifts and edits on the live grid, the refine after them.
+        if (!model_.full_detail())
+          ImGui::TextWrapped("on the live grid, SLS %.2f px%s", model_.live_params().inflate.sls_px,
+                             model_.refine_pending() ? ": the full detail comes when the pen rests" : "");
+        else if (model_.live_params().inflate.sls_px != params_.inflate.sls_px)
+          ImGui::Text("full detail, SLS %g px (refined in %.0f ms)", params_.inflate.sls_px, model_.last_refine_ms());
+        if (!model_.refine_error().empty()) ImGui::TextWrapped("no full detail: %s", model_.refine_error().c_str());
         for (const auto& t : m.timings) ImGui::BulletText("%s %.1f ms", t.stage.c_str(), t.ms);
         ImGui::TextWrapped("%s", m.interpretation.c_str());
         if (live->last().vertices) ImGui::Text("last stamp: %zu px, %zu vertices%s", live->last().pixels,
@@ -1084,7 +1119,7 @@ class App {
   unsigned visitors_ = 0;
   std::uint64_t saved_revision_ = UINT64_MAX;
   bool save_pending_ = false, visitor_present_ = false;
-  std::future<std::string> saving_;
+  std::future<std::string> saving_, exporting_;
   std::optional<QrCode> qr_;
   // Tests.
   std::map<std::string, Rect> ui_map_;

@@ -82,8 +82,22 @@ void grow(Rect& r, const Rect& by) {
 
 }  // namespace
 
-ModelParams outline_preview(ModelParams p) {
-  p.inflate.sls_px = p.inflate.tec_px = 4;
+double live_scale(CanvasSize canvas, double live_pixels) {
+  const double px = double(canvas.width) * double(canvas.height);
+  return live_pixels > 0 && px > live_pixels ? std::sqrt(px / live_pixels) : 1.0;
+}
+
+ModelParams live_params(ModelParams p, double live_pixels) {
+  const double s = live_scale(p.canvas, live_pixels);
+  if (p.inflate.sls_px < s) {
+    p.inflate.tec_px *= s / p.inflate.sls_px;
+    p.inflate.sls_px = s;
+  }
+  return p;
+}
+
+ModelParams outline_preview(ModelParams p, double live_pixels) {
+  p.inflate.sls_px = p.inflate.tec_px = 4 * live_scale(p.canvas, live_pixels);
   p.silhouette.close_last = true;
   p.shading.enabled = false;
   return p;
@@ -143,7 +157,7 @@ struct LiveModel::Impl {
   Impl(const Impl&) = delete;  // its helper threads hold `this`
   Impl& operator=(const Impl&) = delete;
 
-  void set_session(const Session& session);
+  void set_session(const Session& session, std::stop_token stop);
   void set_params(const ModelParams& params);
   void settle();
   void begin_ink(bool eraser, Vec2 at, double pressure);
@@ -152,7 +166,7 @@ struct LiveModel::Impl {
   Changes take_changes();
 
   using Rect = SfsSolver::Rect;
-  void rebuild_outline(const Session& session);
+  void rebuild_outline(const Session& session, std::stop_token stop);
   bool reheight_mesh();
   void reapply_all_ink(const std::vector<InkStroke>& strokes);
   void ink_segment(Vec2 a, Vec2 b, double pa, double pb);
@@ -257,12 +271,12 @@ void LiveModel::Impl::set_params(const ModelParams& params) {
   if (outline) outline_key_.clear();  // the next set_session rebuilds it (an IC or thickness change may not)
 }
 
-void LiveModel::Impl::set_session(const Session& session) {
+void LiveModel::Impl::set_session(const Session& session, std::stop_token stop) {
   settle();
   stats_.outline.clear();
   auto key = outline_key(session);
   if (!has_model_ || !same_outline(key, outline_key_) || !reheight_mesh()) {
-    rebuild_outline(session);
+    rebuild_outline(session, std::move(stop));
     outline_key_ = std::move(key);
   }
   if (current_) ink_state_ = false;  // a stroke cut short: the state has ink no stroke list has
@@ -270,7 +284,7 @@ void LiveModel::Impl::set_session(const Session& session) {
   reapply_all_ink(params_.shading.enabled ? shading_strokes(session, params_.canvas) : std::vector<InkStroke>{});
 }
 
-void LiveModel::Impl::rebuild_outline(const Session& session) {
+void LiveModel::Impl::rebuild_outline(const Session& session, std::stop_token stop) {
   ModelParams p = params_;
   p.shading.enabled = false;
   // Every cell meshed: ink comes after the mesh here, and an adaptive mesh made without it
@@ -279,7 +293,7 @@ void LiveModel::Impl::rebuild_outline(const Session& session) {
   const CanvasSize c = params_.canvas;
   std::vector<DrawingPart> parts;
   // Throws ModelError: the last model stays.
-  Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; }, {}, &buf_->team);
+  Model m = build_model(session, p, [&](const Silhouette& sil) { parts = sil.parts; }, std::move(stop), &buf_->team);
   stats_.outline = m.timings;
   built_inflate_ = params_.inflate;
   // The ink's canvas and height field stay (reapply_all_ink keeps them when the outline's
@@ -889,7 +903,7 @@ LiveModel::Changes LiveModel::Impl::take_changes() {
 
 LiveModel::LiveModel(ModelParams params) : impl_(std::make_unique<Impl>(std::move(params))) {}
 LiveModel::~LiveModel() = default;
-void LiveModel::set_session(const Session& session) { impl_->set_session(session); }
+void LiveModel::set_session(const Session& session, std::stop_token stop) { impl_->set_session(session, std::move(stop)); }
 void LiveModel::set_params(const ModelParams& params) { impl_->set_params(params); }
 const ModelParams& LiveModel::params() const { return impl_->params_; }
 void LiveModel::settle() { impl_->settle(); }

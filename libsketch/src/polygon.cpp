@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace sketch {
 
@@ -46,13 +47,44 @@ std::vector<Crossing> self_crossings(const Polygon& poly) {
   std::vector<Crossing> out;
   const std::size_t n = poly.size();
   if (n < 4) return out;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // adjacent through the closing edge
-      if (auto x = proper_intersection(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n]))
-        out.push_back({i, j, *x});
-    }
+  // Edges i < j, neither the same nor neighbours (the closing edge's too).
+  auto test = [&](std::size_t i, std::size_t j) {
+    if (i > j) std::swap(i, j);
+    if (j < i + 2 || (i == 0 && j == n - 1)) return;
+    if (auto x = proper_intersection(poly[i], poly[i + 1], poly[j], poly[(j + 1) % n])) out.push_back({i, j, *x});
+  };
+  bool finite = true;
+  for (const Vec2& v : poly) finite = finite && std::isfinite(v.x) && std::isfinite(v.y);
+  if (!finite) {  // no order to sweep in: every pair
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 2; j < n; ++j) test(i, j);
+    return out;
   }
+  // A crossing lies in both edges' boxes, so only edges whose boxes overlap are tested:
+  // swept left to right, each edge against those whose x range reaches its left end
+  // (n log n for an outline; a 4K canvas's resampled loop has thousands of edges).
+  struct Box {
+    double x0, x1, y0, y1;
+  };
+  std::vector<Box> box(n);
+  std::vector<std::size_t> order(n), open;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = poly[k], b = poly[(k + 1) % n];
+    box[k] = {std::min(a.x, b.x), std::max(a.x, b.x), std::min(a.y, b.y), std::max(a.y, b.y)};
+    order[k] = k;
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return box[a].x0 < box[b].x0; });
+  for (const std::size_t k : order) {
+    const Box& c = box[k];
+    std::erase_if(open, [&](std::size_t o) { return box[o].x1 < c.x0; });
+    for (const std::size_t o : open)
+      if (box[o].y1 >= c.y0 && c.y1 >= box[o].y0) test(o, k);
+    open.push_back(k);
+  }
+  // In the order of the pairs, as split_at_crossings takes the first.
+  std::sort(out.begin(), out.end(), [](const Crossing& a, const Crossing& b) {
+    return a.edge_a != b.edge_a ? a.edge_a < b.edge_a : a.edge_b < b.edge_b;
+  });
   return out;
 }
 

@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <stop_token>
+
 #include "sketch/shading/canvas.hpp"
 #include "support/shapes.hpp"
 
@@ -186,4 +189,50 @@ TEST(LiveModel, EraserAndInkOnBlankPaperAgainEqualRebuild) {
   for (std::size_t i = 1; i < first.points.size(); ++i) live.extend_ink(first.points[i], first.pressure[i]);
   live.end_ink();
   expect_same(live.model(), build_model(prefix(e, 1), p), "a first stroke on blank paper again");
+}
+
+// A rebuild of the outline stopped by its stop_token (the viewer's refine, when the pen
+// comes down again) throws ModelCancelled and leaves the last model as it was; the next
+// set_session builds the drawing as if the stopped one had never started.
+TEST(LiveModel, AStoppedOutlineLeavesTheLastModel) {
+  const Session fish = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/fish.jsonl");
+  const Session leaf = read_session_file(std::string(SKETCH_SOURCE_DIR) + "/examples/leaf.jsonl");
+  ModelParams p;
+  p.inflate.sls_px = p.inflate.tec_px = 3;
+  LiveModel live(p);
+  live.set_session(fish);
+  std::stop_source stop;
+  stop.request_stop();
+  EXPECT_THROW(live.set_session(leaf, stop.get_token()), ModelCancelled);
+  expect_same(live.model(), build_model(fish, p), "after the stopped rebuild");
+  live.set_session(leaf);
+  expect_same(live.model(), build_model(leaf, p), "the next drawing");
+  // Ink alone does not stop: the outline is the same, nothing is rebuilt.
+  live.set_session(fish);
+  EXPECT_NO_THROW(live.set_session(prefix(fish, 1), stop.get_token()));
+  expect_same(live.model(), build_model(prefix(fish, 1), p), "ink with a stop requested");
+}
+
+// The live grid: as many nodes as `live_pixels` of canvas at SLS 1, never finer than the
+// parameters' own, TEC in proportion; the preview's 4 px scaled with it.
+TEST(LiveModel, TheLiveGridGrowsWithTheCanvas) {
+  ModelParams p;
+  p.canvas = {3840, 2160};
+  const ModelParams l = live_params(p);
+  EXPECT_NEAR(l.inflate.sls_px, std::sqrt(3840.0 * 2160.0 / (1024.0 * 768.0)), 1e-12);  // 3.2476
+  EXPECT_NEAR(l.inflate.tec_px, l.inflate.sls_px, 1e-12);
+  EXPECT_NEAR(double(p.canvas.width) * p.canvas.height / (l.inflate.sls_px * l.inflate.sls_px), 1024.0 * 768.0, 1e-6);
+  EXPECT_NEAR(outline_preview(p).inflate.sls_px, 4 * l.inflate.sls_px, 1e-12);
+  // Coarser already, or a canvas no larger than the live one: unchanged.
+  p.inflate.sls_px = 5, p.inflate.tec_px = 2;
+  EXPECT_EQ(live_params(p).inflate.sls_px, 5);
+  EXPECT_EQ(live_params(p).inflate.tec_px, 2);
+  p.inflate.sls_px = 2;
+  EXPECT_NEAR(live_params(p).inflate.tec_px, 2 * l.inflate.sls_px / 2, 1e-12);  // TEC × (3.25 / 2)
+  p.canvas = {1024, 768};
+  p.inflate.sls_px = p.inflate.tec_px = 1;
+  EXPECT_EQ(live_params(p).inflate.sls_px, 1);
+  EXPECT_EQ(outline_preview(p).inflate.sls_px, 4);
+  p.canvas = {726, 1026};  // the kiosk's paper on a 1920 × 1080 screen: 745 k px
+  EXPECT_EQ(live_params(p).inflate.sls_px, 1);
 }

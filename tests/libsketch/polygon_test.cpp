@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "sketch/inflate.hpp"
 #include "support/shapes.hpp"
 
@@ -47,6 +49,39 @@ TEST(Polygon, FigureEightSplitsIntoTwoLoops) {
   ASSERT_EQ(loops.size(), 2u);
   EXPECT_NEAR(std::abs(signed_area(loops[0])) + std::abs(signed_area(loops[1])), 50, 1e-9);
   EXPECT_FALSE(loops_overlap(loops[0], loops[1]));
+}
+
+// The sweep finds exactly the pairs every-pair testing does: random walks that cross
+// themselves hundreds of times, against the orientation test (each edge's ends strictly on
+// either side of the other's line) over all pairs.
+TEST(Polygon, SelfCrossingsAreEveryPairsCrossings) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> step(-40, 40);
+  auto side = [](Vec2 a, Vec2 b, Vec2 p) { return cross(b - a, p - a); };
+  for (int trial = 0; trial < 20; ++trial) {
+    Polygon walk{{0, 0}};
+    const int n = 20 + 40 * trial;
+    for (int k = 1; k < n; ++k) walk.push_back(walk.back() + Vec2{step(rng), step(rng)});
+    std::vector<std::pair<std::size_t, std::size_t>> want;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 2; j < n; ++j) {
+        if (i == 0 && j == n - 1) continue;
+        const Vec2 a = walk[i], b = walk[i + 1], c = walk[j], d = walk[(j + 1) % n];
+        if (side(a, b, c) * side(a, b, d) < 0 && side(c, d, a) * side(c, d, b) < 0) want.push_back({i, j});
+      }
+    const auto got = self_crossings(walk);
+    ASSERT_EQ(got.size(), want.size()) << "walk of " << n;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].edge_a, want[k].first);
+      EXPECT_EQ(got[k].edge_b, want[k].second);
+      // The point lies on the first edge's line, to rounding of coordinates below 40·n.
+      const Vec2 a = walk[want[k].first], b = walk[want[k].first + 1];
+      EXPECT_NEAR(side(a, b, got[k].point) / distance(a, b), 0, 1e-9 * 40 * n);
+    }
+    if (trial == 19) {
+      EXPECT_GT(want.size(), 300u);  // the walks do cross themselves
+    }
+  }
 }
 
 TEST(SweepAxis, FollowsTheLargerExtent) {

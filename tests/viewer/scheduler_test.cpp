@@ -157,3 +157,122 @@ TEST(ModelScheduler, UndoParametersAndErrorsRebuild) {
   EXPECT_EQ(m.model(), nullptr);
   EXPECT_TRUE(m.error().empty());
 }
+
+// A canvas with more pixels than the live model's (here a sixteenth of 256 × 192, so the
+// live grid is 4 px against the parameters' 2): each lift builds on the live grid, and once
+// the drawing has been still a moment the model at 2 px takes its place — each equal to
+// build_model's at its own spacing, the ink included.
+TEST(ModelScheduler, ALargeCanvasLiftsOnTheLiveGridThenRefines) {
+  const double live_pixels = 256.0 * 192.0 / 16;
+  const ModelParams fine = small_params();
+  const ModelParams coarse = live_params(fine, live_pixels);
+  ASSERT_DOUBLE_EQ(coarse.inflate.sls_px, 4.0);  // sqrt(16) px, above the parameters' 2
+  ASSERT_DOUBLE_EQ(coarse.inflate.tec_px, 4.0);  // TEC raised with it
+  Document d({256, 192});
+  ModelScheduler m(fine, live_pixels);
+  Recorder r;
+  draw(d, test::circle({128, 96}, 70));
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  const bool coarse_first = !m.full_detail();  // (on a machine slow enough, the refine may have come already)
+  if (coarse_first) {
+    EXPECT_TRUE(m.refine_pending());
+    expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), coarse).mesh);
+  }
+  const int models = r.models;
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.full_detail(); })) << m.refine_error();
+  EXPECT_FALSE(m.refine_pending());
+  EXPECT_TRUE(m.refine_error().empty());
+  if (coarse_first) {
+    EXPECT_GT(r.models, models);  // the refined model was shown whole
+  }
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), fine).mesh);
+
+  // Ink on the refined model goes into it sample by sample: no build, still at 2 px.
+  d.set_phase(Phase::shading);
+  const auto line = test::polyline({{90, 96}, {166, 100}}, false);
+  d.begin_stroke(Tool::pen, d.pad_sample(line.front(), 1.0, 0));
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    d.extend_stroke(d.pad_sample(line[i], 1.0, std::int64_t(i) * 1000));
+    m.tick(d, r);
+  }
+  d.end_stroke();
+  m.tick(d, r);
+  EXPECT_FALSE(m.due());
+  EXPECT_TRUE(m.full_detail());
+  const Model inked = build_model(d.to_session(), fine);
+  ASSERT_GT(inked.shading.moved, 0u);
+  expect_same_mesh(m.model()->model().mesh, inked.mesh);
+
+  // A second outline: its lift on the live grid again (the spare, coarse model), then
+  // refined with the ink.
+  d.set_phase(Phase::silhouette);
+  draw(d, test::circle({40, 40}, 20));
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  if (!m.full_detail()) {
+    expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), coarse).mesh);
+  }
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.full_detail(); })) << m.refine_error();
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), fine).mesh);
+
+  // New parameters: rebuilt on the live grid, refined with them (a refine of the old ones
+  // never shows).
+  ModelParams flatter = fine;
+  flatter.inflate.ic = 0.3;
+  m.set_params(flatter);
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready() && m.full_detail(); })) << m.refine_error();
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), flatter).mesh);
+}
+
+// Drawing while a refine is due holds it back; the refine that follows is of the whole
+// drawing. A refine that cannot be built (the parameters' grid over its memory budget)
+// says why, and the model on the live grid stays.
+TEST(ModelScheduler, TheRefineWaitsForThePenAndSaysWhyItFailed) {
+  const double live_pixels = 256.0 * 192.0 / 16;
+  ModelParams fine = small_params();
+  Document d({256, 192});
+  ModelScheduler m(fine, live_pixels);
+  Recorder r;
+  draw(d, test::circle({128, 96}, 70));
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready(); }));
+  // A shading stroke at once, its samples a frame apart: no refine starts while the pen
+  // is down (each frame here is far within the 300 ms the drawing must be still).
+  d.set_phase(Phase::shading);
+  const auto line = test::polyline({{100, 80}, {150, 110}}, false);
+  d.begin_stroke(Tool::pen, d.pad_sample(line.front(), 1.0, 0));
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    d.extend_stroke(d.pad_sample(line[i], 1.0, std::int64_t(i) * 1000));
+    m.tick(d, r);
+    if (!m.full_detail()) {
+      EXPECT_FALSE(m.refining());
+    }
+  }
+  d.end_stroke();
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready() && m.full_detail(); })) << m.refine_error();
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), fine).mesh);
+
+  // A budget the live grid fits in and the parameters' grid does not (2 px: four times the
+  // nodes of 4 px): the refine fails with the budget's message, once.
+  const auto need = [&](const ModelParams& p) {
+    try {
+      build_model(d.to_session(), p);
+      return std::string();
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+  };
+  ModelParams tight = fine;
+  tight.inflate.sls_px = tight.inflate.tec_px = 1;  // the live grid stays 4 px
+  for (std::size_t budget = std::size_t(1) << 20; budget < (std::size_t(1) << 32); budget *= 2) {
+    tight.inflate.memory_budget = budget;
+    if (!need(live_params(tight, live_pixels)).empty()) continue;  // not even the live grid fits
+    if (need(tight).empty()) {
+      GTEST_SKIP() << "no budget between the two grids' needs";
+    }
+    break;
+  }
+  m.set_params(tight);
+  ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready() && !m.refine_pending(); }));
+  EXPECT_FALSE(m.full_detail());
+  EXPECT_NE(m.refine_error().find("is the finest that fits"), std::string::npos) << m.refine_error();
+  expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), live_params(tight, live_pixels)).mesh);
+}

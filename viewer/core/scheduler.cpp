@@ -70,28 +70,65 @@ bool done(const std::future<T>& f) {
   return f.valid() && f.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
 }
 
+// How long the drawing stays as it is before the refine starts: a pen lifted between
+// strokes comes down again sooner (the refine would be stopped, its work lost, and at 4K
+// it takes the cores from the ink for half a second).
+constexpr auto kRefineQuiet = std::chrono::milliseconds(300);
+
+// The model of `s` at `p`, on the thread this runs on, from `reuse` (or a new one).
+template <class Build>
+Build build_live(std::unique_ptr<LiveModel> reuse, const Session& s, const ModelParams& p, std::size_t strokes,
+                 std::stop_token stop) {
+  Build b;
+  b.strokes = strokes;
+  const auto t0 = StageClock::now();
+  try {
+    b.live = reuse ? std::move(reuse) : std::make_unique<LiveModel>(p);
+    b.live->set_params(p);
+    b.live->set_session(s, std::move(stop));
+  } catch (const ModelCancelled&) {
+    b.cancelled = true;
+  } catch (const std::exception& e) {
+    b.error = e.what();
+  }
+  b.ms = ms_since(t0);
+  return b;
+}
+
 }  // namespace
 
-ModelScheduler::ModelScheduler(ModelParams params)
-    : params_(std::move(params)), build_thread_(std::make_unique<BuildThread>()) {
-  // One throwaway full build while nothing is drawn yet, so the first outline's model
-  // comes as fast as every later one (sketch/live.hpp).
-  warm_ = std::async(std::launch::async, [p = params_] { LiveModel::warm_up(p); });
+ModelScheduler::ModelScheduler(ModelParams params, double live_pixels)
+    : params_(std::move(params)),
+      live_params_(sketch::live_params(params_, live_pixels)),
+      live_pixels_(live_pixels),
+      build_thread_(std::make_unique<BuildThread>()) {
+  // One throwaway full build on the live grid while nothing is drawn yet, so the first
+  // outline's model comes as fast as every later one (sketch/live.hpp). (The refine is not
+  // waited for by anyone: its first one pays its own first touch.)
+  warm_ = std::async(std::launch::async, [p = live_params_] { LiveModel::warm_up(p); });
 }
 
 ModelScheduler::~ModelScheduler() {
+  refine_stop_.request_stop();
   if (warm_.valid()) warm_.wait();
   if (full_.valid()) full_.wait();
+  if (refine_.valid()) refine_.wait();
   if (preview_build_.valid()) preview_build_.wait();
 }
 
 void ModelScheduler::set_params(const ModelParams& params) {
   params_ = params;
+  live_params_ = sketch::live_params(params_, live_pixels_);
+  ++params_generation_;
   rebuild_ = true;
 }
 
 void ModelScheduler::wait() const {
   if (full_.valid()) full_.wait();
+}
+
+void ModelScheduler::wait_refine() const {
+  if (refine_.valid()) refine_.wait();
 }
 
 void ModelScheduler::tick(const Document& doc, Screen& screen) {
@@ -139,6 +176,18 @@ void ModelScheduler::tick(const Document& doc, Screen& screen) {
     }
   }
   if (rebuild_ && !full_.valid() && !doc.drawing()) launch_full(doc, screen);
+  // The refine: stopped when the drawing moves on (its model would be of another drawing,
+  // and a lift or the ink needs the cores), started once it has been still a moment.
+  const auto now = std::chrono::steady_clock::now();
+  if (doc.drawing() || doc.revision() != seen_revision_) seen_revision_ = doc.revision(), still_since_ = now;
+  if (done(refine_)) take_refine(doc, screen);
+  if (refine_.valid()) {
+    if (doc.drawing() || rebuild_ || full_.valid() || refine_revision_ != doc.revision()) refine_stop_.request_stop();
+  } else if (model() && !full_detail() && !rebuild_ && !full_.valid() && !doc.drawing() &&
+             now - still_since_ >= kRefineQuiet &&
+             (refine_revision_ != doc.revision() || refine_generation_ != params_generation_)) {
+    launch_refine(doc);
+  }
   if (done(preview_build_)) {
     auto m = preview_build_.get();
     if (m && !preview_stop_.stop_requested()) {  // (not one the full build has overtaken)
@@ -198,24 +247,48 @@ void ModelScheduler::launch_full(const Document& doc, Screen& screen) {
     screen.ink_changed();
     return;
   }
-  // The model on screen goes with the build (the renderer keeps drawing what it was
-  // given): its buffers are warm, and what did not change is kept — the outline's mesh
-  // when only ink, undo of ink or a shading parameter changed.
+  // The model on the live grid goes with the build — the one on screen, or the spare when
+  // the refined one is on screen (the renderer keeps drawing what it was given): its
+  // buffers are warm, and what did not change is kept — the outline's mesh when only ink,
+  // undo of ink or a shading parameter changed.
+  refine_stop_.request_stop();
   std::unique_ptr<LiveModel> reuse = std::move(live_);
-  full_ = build_thread_->run([s, p = params_, n, reuse = std::move(reuse)]() mutable -> FullBuild {
-    FullBuild b;
-    b.strokes = n;
-    const auto t0 = StageClock::now();
-    try {
-      b.live = reuse ? std::move(reuse) : std::make_unique<LiveModel>(p);
-      b.live->set_params(p);
-      b.live->set_session(s);
-    } catch (const std::exception& e) {
-      b.error = e.what();
-    }
-    b.ms = ms_since(t0);
-    return b;
+  if (reuse && spare_ && reuse->params().inflate.sls_px != live_params_.inflate.sls_px &&
+      spare_->params().inflate.sls_px == live_params_.inflate.sls_px)
+    std::swap(reuse, spare_);
+  else if (reuse && reuse->params().inflate.sls_px != live_params_.inflate.sls_px && !spare_)
+    spare_ = std::move(reuse);  // the refined model, kept for the next refine
+  full_ = build_thread_->run([s, p = live_params_, n, reuse = std::move(reuse)]() mutable {
+    return build_live<FullBuild>(std::move(reuse), s, p, n, {});
   });
+}
+
+void ModelScheduler::launch_refine(const Document& doc) {
+  refine_revision_ = doc.revision(), refine_generation_ = params_generation_;
+  refine_stop_ = std::stop_source();
+  // On a thread of its own, not the build thread: a lift must not wait behind it. The
+  // spare (the last refined model, its outline's mesh kept when only ink changed) goes
+  // with it; a refine of an outline is stopped by the next lift, its ink runs to its end.
+  refine_ = std::async(std::launch::async, [s = doc.to_session(), p = params_, n = doc.strokes().size(),
+                                            reuse = std::move(spare_), stop = refine_stop_.get_token()]() mutable {
+    return build_live<FullBuild>(std::move(reuse), s, p, n, stop);
+  });
+}
+
+void ModelScheduler::take_refine(const Document& doc, Screen& screen) {
+  FullBuild b = refine_.get();
+  const bool current = b.live && b.live->has_model() && b.error.empty() && !b.cancelled && !rebuild_ &&
+                       !full_.valid() && !doc.drawing() && refine_revision_ == doc.revision() &&
+                       refine_generation_ == params_generation_ && b.strokes == doc.strokes().size();
+  if (!b.cancelled) refine_error_ = b.error, last_refine_ms_ = b.ms;
+  if (!current) {
+    if (b.cancelled) refine_revision_ = ~std::uint64_t(0);  // tried again once the drawing is still
+    spare_ = std::move(b.live);  // kept for its buffers (a failed refine left it as it was)
+    return;
+  }
+  spare_ = std::move(live_);
+  live_ = std::move(b.live);
+  show_all(screen);
 }
 
 }  // namespace sketch::viewer

@@ -9,15 +9,29 @@
 
 #include <cstdint>
 #include <memory>
+#include <stop_token>
 #include <vector>
 
 #include "sketch/model.hpp"
 
 namespace sketch {
 
+// The live model's grid on a large canvas. A pen lift pays for the solve and the mesh over
+// every node of the drawing, so on a canvas of more pixels than `live_pixels` (a 1024 × 768
+// canvas's, by default) the live model's spacing grows until it has no more nodes than that
+// canvas at SLS 1 — 1.63 px at 1920 × 1080, 3.25 px at 3840 × 2160 — and the model at the
+// parameters' own spacing follows when the pen rests (the viewer's scheduler refines it).
+constexpr double kLivePixels = 1024.0 * 768.0;
+// The factor: max(1, sqrt(width · height / live_pixels)).
+double live_scale(CanvasSize canvas, double live_pixels = kLivePixels);
+// `full` on the live model's grid: SLS at least live_scale px, TEC raised in proportion;
+// `full` itself where its SLS is that coarse already.
+ModelParams live_params(ModelParams full, double live_pixels = kLivePixels);
+
 // The outline's preview while it is drawn (the viewer, bench_live): the full model's
-// parameters on a grid of 4 px, the stroke being drawn counted as closed, no shading.
-ModelParams outline_preview(ModelParams full);
+// parameters on a grid of 4 px (times live_scale on a large canvas), the stroke being drawn
+// counted as closed, no shading.
+ModelParams outline_preview(ModelParams full, double live_pixels = kLivePixels);
 
 class LiveModel {
  public:
@@ -39,8 +53,9 @@ class LiveModel {
   // The whole drawing (load, undo, redo, a parameter or brush change, an outline
   // finished): rebuilds what depends on what changed — the outline's mesh only when the
   // silhouette strokes differ from the last ones, then all the ink. Throws ModelError
-  // (the last model stays).
-  void set_session(const Session& session);
+  // (the last model stays), ModelCancelled when `stop` is requested while the outline's
+  // mesh is built (the ink after it runs to its end).
+  void set_session(const Session& session, std::stop_token stop = {});
   void set_params(const ModelParams& params);  // followed by set_session
   const ModelParams& params() const;
 

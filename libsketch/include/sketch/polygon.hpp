@@ -46,7 +46,8 @@ struct Crossing {
   Vec2 point;
 };
 
-// Proper crossings between non-adjacent edges of the closed polygon, O(n²).
+// Proper crossings between non-adjacent edges of the closed polygon, ordered by
+// (edge_a, edge_b): a sweep over the edges' boxes, n log n plus the pairs whose boxes meet.
 std::vector<Crossing> self_crossings(const Polygon& polygon);
 
 // Splits a self-crossing polygon at its crossings into simple loops. Each crossing point
