@@ -112,6 +112,12 @@ if(SKETCH_BUILD_VIEWER)
                    $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/window)
   set_tests_properties(viewer.window_driven_by_mouse_and_keys PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^SKIP:"
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  # A canvas larger than the live model's: the lift on the live grid, then the refine.
+  add_test(NAME viewer.large_canvas_refines
+           COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/large_canvas_test.py $<TARGET_FILE:sketch_viewer>
+                   $<TARGET_FILE:sketch_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/large-canvas)
+  set_tests_properties(viewer.large_canvas_refines PROPERTIES TIMEOUT 600 SKIP_REGULAR_EXPRESSION "^SKIP:"
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   # The kiosk's take-home: the window, zbarimg on its screenshot, sketch serve, Chromium.
   add_test(NAME viewer.take_home_qr_to_phone
            COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/take_home_test.py $<TARGET_FILE:sketch_viewer>

@@ -20,6 +20,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stop_token>
 #include <thread>
@@ -176,11 +177,11 @@ class App {
     for (const auto& [k, r] : ui_map_)
       s += fmt::format("{}\"{}\": [{}, {}, {}, {}]", s.size() > 1 ? ", " : "", k, r.x, r.y, r.w, r.h);
     s += fmt::format("{}\"phase\": \"{}\", \"strokes\": {}, \"triangles\": {}, \"ic\": {}, \"building\": {}, "
-                     "\"refining\": {}, \"take_home\": \"{}\"}}\n",
+                     "\"refining\": {}, \"take_home\": \"{}\", \"status\": {}}}\n",
                      s.size() > 1 ? ", " : "", doc_.phase() == Phase::silhouette ? "outline" : "shade",
                      doc_.strokes().size(), model_.model() ? model_.model()->model().mesh.triangles.size() : 0,
                      params_.inflate.ic, model_.due() ? "true" : "false", model_.refine_pending() ? "true" : "false",
-                     qr_url_);
+                     qr_url_, nlohmann::json(status_).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
     if (s == last_ui_map_) return;
     last_ui_map_ = s;
     const std::string tmp = o_.ui_map + ".tmp";
