@@ -46,9 +46,7 @@ Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas) 
 namespace {
 
 // 1D squared distance transform of f (Felzenszwalb & Huttenlocher 2012, "Distance
-// Transforms of Sampled Functions"). "Infinity" is a large finite value so the parabola
-// intersections stay finite.
-constexpr double kFar = 1e12;
+// Transforms of Sampled Functions"); f here is finite (squared column distances).
 
 void dt1d(const std::vector<double>& f, std::vector<double>& d, std::vector<int>& v, std::vector<double>& z) {
   const int n = static_cast<int>(f.size());
@@ -91,20 +89,31 @@ Image distance_to_outside(const Image& mask) {
   if (bx1 < bx0) return out;
   bx0 = std::max(0, bx0 - 1), by0 = std::max(0, by0 - 1), bx1 = std::min(W - 1, bx1 + 1), by1 = std::min(H - 1, by1 + 1);
   const int w = bx1 - bx0 + 1, h = by1 - by0 + 1;
+  // Columns first. On a mask the 1D transform is the squared distance to the column's
+  // nearest outside pixel (pixels beyond the box count as outside), found by a pass down
+  // and a pass up over whole rows at a time (Meijster et al. 2000's first phase): the same
+  // integers as dt1d's envelope would give, in row order rather than down each column.
   std::vector<double> grid(std::size_t(w) * h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      grid[std::size_t(y) * w + x] = mask.pixels[std::size_t(y + by0) * W + x + bx0] > 0.5f ? kFar : 0.0;
+  std::vector<int> run(std::size_t(w), 0);  // rows since the last outside pixel, going down
+  for (int y = 0; y < h; ++y) {
+    const float* m = &mask.pixels[std::size_t(y + by0) * W + bx0];
+    for (int x = 0; x < w; ++x) run[x] = m[x] > 0.5f ? run[x] + 1 : 0;
+    for (int x = 0; x < w; ++x) grid[std::size_t(y) * w + x] = run[x];
+  }
+  std::fill(run.begin(), run.end(), 0);
+  for (int y = h - 1; y >= 0; --y) {
+    double* g = &grid[std::size_t(y) * w];
+    for (int x = 0; x < w; ++x) {
+      run[x] = g[x] > 0 ? run[x] + 1 : 0;
+      const double near = std::min(g[x], double(run[x]));
+      g[x] = near * near;
+    }
+  }
   const int n = std::max(w, h);
   std::vector<double> f(n + 2), d(n + 2), z(n + 3);
   std::vector<int> v(n + 2);
-  // Columns, then rows. Pixels beyond the canvas count as outside: pad with one zero.
-  for (int x = 0; x < w; ++x) {
-    f.assign(h + 2, 0.0), d.resize(h + 2), z.resize(h + 3), v.resize(h + 2);
-    for (int y = 0; y < h; ++y) f[y + 1] = grid[std::size_t(y) * w + x];
-    dt1d(f, d, v, z);
-    for (int y = 0; y < h; ++y) grid[std::size_t(y) * w + x] = d[y + 1];
-  }
+  // Then rows, on those squared distances. Pixels beyond the canvas count as outside: pad
+  // with one zero.
   for (int y = 0; y < h; ++y) {
     f.assign(w + 2, 0.0), d.resize(w + 2), z.resize(w + 3), v.resize(w + 2);
     for (int x = 0; x < w; ++x) f[x + 1] = grid[std::size_t(y) * w + x];
