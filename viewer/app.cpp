@@ -374,7 +374,11 @@ class App {
     }
     status_ = fmt::format("exporting {} at SLS {:g} (on screen: {:.2g}, the live grid)…", path.string(),
                           params_.inflate.sls_px, model_.live_params().inflate.sls_px);
-    exporting_ = std::async(std::launch::async, [s = doc_.to_session(), p = params_, eo, path]() mutable -> std::string {
+    // Every cell meshed, as the refined model on screen is (LiveModel's mesh), so an export
+    // is the same model whenever it is made.
+    ModelParams p = params_;
+    p.inflate.adaptive_error_px = 0;
+    exporting_ = std::async(std::launch::async, [s = doc_.to_session(), p, eo, path]() mutable -> std::string {
       try {
         const Model m = build_model(s, p);
         if (!m.canvas.pixels.empty()) eo.canvas_texture = &m.canvas;

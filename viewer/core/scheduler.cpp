@@ -127,10 +127,6 @@ void ModelScheduler::wait() const {
   if (full_.valid()) full_.wait();
 }
 
-void ModelScheduler::wait_refine() const {
-  if (refine_.valid()) refine_.wait();
-}
-
 void ModelScheduler::tick(const Document& doc, Screen& screen) {
   const auto& strokes = doc.strokes();
   // A stroke that ended since last frame: the ink one is the live model's already.

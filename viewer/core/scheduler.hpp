@@ -4,9 +4,9 @@
 // undo, redo, a new drawing, a parameter — builds the full model on a thread kept for the
 // purpose, the last model staying on screen meanwhile. On a canvas larger than the live
 // model's (live_params, sketch/live.hpp) those builds are on the live grid, and once the
-// pen rests the model at the parameters' own spacing is built on the same thread and takes
-// its place (the refine): the drawing follows the pen at the speed of a small canvas and
-// the detail comes when it is still. Window-free: the viewer calls tick() once a frame and
+// pen rests the model at the parameters' own spacing is built on a thread of its own and
+// takes its place (the refine): the drawing follows the pen at the speed of a small canvas
+// and the detail comes when it is still. Window-free: the viewer calls tick() once a frame and
 // shows what the Screen is told.
 #pragma once
 
@@ -39,8 +39,8 @@ class Screen {
 
 class ModelScheduler {
  public:
-  // Starts the process's warm-up (LiveModel::warm_up) for these parameters (and for the
-  // live grid's). `live_pixels`: live_params's.
+  // Starts the process's warm-up (LiveModel::warm_up) for the live grid's parameters.
+  // `live_pixels`: live_params's.
   explicit ModelScheduler(ModelParams params, double live_pixels = kLivePixels);
   ~ModelScheduler();  // waits for what is in flight
   ModelScheduler(const ModelScheduler&) = delete;
@@ -75,7 +75,6 @@ class ModelScheduler {
   double last_refine_ms() const { return last_refine_ms_; }
   // Blocks until the full build in flight (if any) is done; the next tick takes it.
   void wait() const;
-  void wait_refine() const;  // the same for the refine
 
  private:
   // What a full build hands back: the live model (the one on screen when it started, or a
