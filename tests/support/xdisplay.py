@@ -1,14 +1,52 @@
-"""What the tests of real windows share: an X display of their own (Xvfb) and PNG files
-read back without any imaging library.
+"""What the tests of real windows share: the programs they need, an X display of their
+own (Xvfb), its mouse and keys (xdotool), and PNG files read back without any imaging
+library.
 
-    from xdisplay import start_xvfb, read_png, read_ui_map
+    from xdisplay import Pointer, read_png, read_ui_map, require_tools, required, start_xvfb
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 import time
 import zlib
+
+
+def required():
+    """Whether what a test needs must be there (SKETCH_REQUIRE_LIVE=1, as .ci/run sets):
+    then a missing piece fails the test rather than skipping it."""
+    return os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
+
+
+def require_tools(*tools):
+    """Exits the test when one of these programs is missing: "SKIP: ..." (exit 0), or a
+    failure naming it where required()."""
+    for tool in tools:
+        if not shutil.which(tool):
+            if required():
+                sys.exit(f"{tool} is missing (deps/debian-packages.txt)")
+            print(f"SKIP: {tool} not installed")
+            sys.exit(0)
+
+
+class Pointer:
+    """The mouse and keys of the display in `env` (start_xvfb's), through xdotool."""
+
+    def __init__(self, env):
+        self.env = env
+
+    def xdo(self, *args):
+        subprocess.run(["xdotool", *map(str, args)], env=self.env, check=True)
+
+    def stroke(self, points, pause=0.008):
+        """Button 1 down at points[0], dragged through the rest `pause` s apart, up at the last."""
+        self.xdo("mousemove", round(points[0][0]), round(points[0][1]))
+        self.xdo("mousedown", 1)
+        for x, y in points[1:]:
+            self.xdo("mousemove", round(x), round(y))
+            time.sleep(pause)
+        self.xdo("mouseup", 1)
 
 
 def start_xvfb(out, screen):

@@ -20,20 +20,16 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, finish  # noqa: E402
-from xdisplay import read_ui_map, start_xvfb  # noqa: E402
+from xdisplay import Pointer, read_ui_map, require_tools, start_xvfb  # noqa: E402
 
 viewer, sketch, src, out = sys.argv[1:5]
-require = os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
-for tool in ("Xvfb", "xdotool"):
-    if not shutil.which(tool):
-        if require:
-            sys.exit(f"{tool} is missing (deps/debian-packages.txt)")
-        print(f"SKIP: {tool} not installed")
-        sys.exit(0)
+require_tools("Xvfb", "xdotool")
 
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
 xvfb, env = start_xvfb(out, "1600x1000x24")
+pointer = Pointer(env)
+xdo, stroke = pointer.xdo, pointer.stroke
 ui_path = os.path.join(out, "ui.json")
 saves = os.path.join(out, "saves")
 os.makedirs(saves)
@@ -55,19 +51,6 @@ def wait_for(pred, what, timeout=240):
         time.sleep(0.05)
     check(False, f"{what} (last state: {m and {k: m.get(k) for k in ('strokes', 'triangles', 'building', 'refining')}})")
     return m
-
-
-def xdo(*args):
-    subprocess.run(["xdotool", *map(str, args)], env=env, check=True)
-
-
-def stroke(points, pause=0.008):
-    xdo("mousemove", round(points[0][0]), round(points[0][1]))
-    xdo("mousedown", 1)
-    for x, y in points[1:]:
-        xdo("mousemove", round(x), round(y))
-        time.sleep(pause)
-    xdo("mouseup", 1)
 
 
 def glb_triangles(path):

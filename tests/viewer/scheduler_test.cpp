@@ -59,6 +59,21 @@ void draw(Document& d, const std::vector<Vec2>& pts, Tool tool = Tool::pen) {
   d.end_stroke();
 }
 
+// The pen down on pts[0] and through the rest, a frame (tick) after each sample and then
+// `each()`, as the window feeds the scheduler; the pen stays down.
+template <class F>
+void draw_ticking(Document& d, ModelScheduler& m, Recorder& r, const std::vector<Vec2>& pts, F each) {
+  d.begin_stroke(Tool::pen, d.pad_sample(pts.front(), 1.0, 0));
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    d.extend_stroke(d.pad_sample(pts[i], 1.0, std::int64_t(i) * 1000));
+    m.tick(d, r);
+    each();
+  }
+}
+void draw_ticking(Document& d, ModelScheduler& m, Recorder& r, const std::vector<Vec2>& pts) {
+  draw_ticking(d, m, r, pts, [] {});
+}
+
 void expect_same_mesh(const IndexedMesh& a, const IndexedMesh& b) {
   ASSERT_EQ(a.vertices.size(), b.vertices.size());
   ASSERT_EQ(a.triangles.size(), b.triangles.size());
@@ -77,11 +92,7 @@ TEST(ModelScheduler, AnOutlineShowsItsPreviewThenTheFullModel) {
   Recorder r;
   // The outline, half drawn: the preview comes while the pen is still down.
   const auto ring = test::circle({128, 96}, 70);
-  d.begin_stroke(Tool::pen, d.pad_sample(ring.front(), 1.0, 0));
-  for (std::size_t i = 1; i < ring.size(); ++i) {
-    d.extend_stroke(d.pad_sample(ring[i], 1.0, std::int64_t(i) * 1000));
-    m.tick(d, r);
-  }
+  draw_ticking(d, m, r, ring);
   ASSERT_TRUE(tick_until(m, d, r, [&] { return r.previews > 0; })) << "no preview while drawing";
   EXPECT_GT(r.last_preview_triangles, 0u);
   EXPECT_EQ(r.models, 0);
@@ -105,11 +116,7 @@ TEST(ModelScheduler, InkGoesIntoTheLiveModelSampleBySample) {
   const int models = r.models;
   d.set_phase(Phase::shading);
   const auto line = test::polyline({{90, 96}, {166, 100}}, false);
-  d.begin_stroke(Tool::pen, d.pad_sample(line.front(), 1.0, 0));
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    d.extend_stroke(d.pad_sample(line[i], 1.0, std::int64_t(i) * 1000));
-    m.tick(d, r);
-  }
+  draw_ticking(d, m, r, line);
   d.end_stroke();
   m.tick(d, r);
   // The ink moved the model in place: no full build was due for it.
@@ -190,11 +197,7 @@ TEST(ModelScheduler, ALargeCanvasLiftsOnTheLiveGridThenRefines) {
   // Ink on the refined model goes into it sample by sample: no build, still at 2 px.
   d.set_phase(Phase::shading);
   const auto line = test::polyline({{90, 96}, {166, 100}}, false);
-  d.begin_stroke(Tool::pen, d.pad_sample(line.front(), 1.0, 0));
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    d.extend_stroke(d.pad_sample(line[i], 1.0, std::int64_t(i) * 1000));
-    m.tick(d, r);
-  }
+  draw_ticking(d, m, r, line);
   d.end_stroke();
   m.tick(d, r);
   EXPECT_FALSE(m.due());
@@ -238,14 +241,11 @@ TEST(ModelScheduler, TheRefineWaitsForThePenAndSaysWhyItFailed) {
   // is down (each frame here is far within the 300 ms the drawing must be still).
   d.set_phase(Phase::shading);
   const auto line = test::polyline({{100, 80}, {150, 110}}, false);
-  d.begin_stroke(Tool::pen, d.pad_sample(line.front(), 1.0, 0));
-  for (std::size_t i = 1; i < line.size(); ++i) {
-    d.extend_stroke(d.pad_sample(line[i], 1.0, std::int64_t(i) * 1000));
-    m.tick(d, r);
+  draw_ticking(d, m, r, line, [&] {
     if (!m.full_detail()) {
       EXPECT_FALSE(m.refining());
     }
-  }
+  });
   d.end_stroke();
   ASSERT_TRUE(tick_until(m, d, r, [&] { return m.ready() && m.full_detail(); })) << m.refine_error();
   expect_same_mesh(m.model()->model().mesh, build_model(d.to_session(), fine).mesh);

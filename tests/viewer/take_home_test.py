@@ -21,16 +21,10 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
 from checks import check, finish  # noqa: E402
-from xdisplay import read_png, read_ui_map, start_xvfb  # noqa: E402
+from xdisplay import Pointer, read_png, read_ui_map, require_tools, required, start_xvfb  # noqa: E402
 
 viewer, sketch, src, out = sys.argv[1:5]
-require = os.environ.get("SKETCH_REQUIRE_LIVE") == "1"
-for tool in ("Xvfb", "xdotool", "zbarimg", "chromium"):
-    if not shutil.which(tool):
-        if require:
-            sys.exit(f"{tool} is missing (deps/debian-packages.txt)")
-        print(f"SKIP: {tool} not installed")
-        sys.exit(0)
+require_tools("Xvfb", "xdotool", "zbarimg", "chromium")
 
 shutil.rmtree(out, ignore_errors=True)
 os.makedirs(out)
@@ -46,6 +40,8 @@ port = int(re.search(r":(\d+)/", banner).group(1))
 base_url = f"http://127.0.0.1:{port}"
 
 xvfb, env = start_xvfb(out, "1920x1080x24")
+pointer = Pointer(env)
+xdo, stroke = pointer.xdo, pointer.stroke
 ui_path = os.path.join(out, "ui.json")
 IDLE_RESET = 60  # more than the checks between two touches take on a busy machine
 app = subprocess.Popen([viewer, "--kiosk", "--no-pen", "--sls", "4", "--tec", "4", "--save-dir", shots, "--ui-map", ui_path,
@@ -70,18 +66,6 @@ def wait_for(pred, what, timeout=120):
     raise RuntimeError(what)
 
 
-def xdo(*args):
-    subprocess.run(["xdotool", *map(str, args)], env=env, check=True)
-
-
-def stroke(points, pause=0.008):
-    xdo("mousemove", round(points[0][0]), round(points[0][1]), "mousedown", 1)
-    for x, y in points[1:]:
-        xdo("mousemove", round(x), round(y))
-        time.sleep(pause)
-    xdo("mouseup", 1)
-
-
 def click(rect):
     x, y, w, h = rect
     xdo("mousemove", round(x + w / 2), round(y + h / 2), "click", 1)
@@ -103,7 +87,7 @@ def newest_screenshot(after):
 # GLB's decoding does not advance --dump-dom's virtual time).
 page_loads = os.path.join(src, "tests/support/page_loads.py")
 if subprocess.run(["/usr/bin/python3", "-c", "import websockets"], capture_output=True).returncode != 0:
-    if require:
+    if required():
         sys.exit("python3-websockets is missing (deps/debian-packages.txt)")
     print("SKIP: python3-websockets not installed")
     sys.exit(0)

@@ -75,11 +75,11 @@ bool done(const std::future<T>& f) {
 // it takes the cores from the ink for half a second).
 constexpr auto kRefineQuiet = std::chrono::milliseconds(300);
 
-// The model of `s` at `p`, on the thread this runs on, from `reuse` (or a new one).
-template <class Build>
-Build build_live(std::unique_ptr<LiveModel> reuse, const Session& s, const ModelParams& p, std::size_t strokes,
-                 std::stop_token stop) {
-  Build b;
+}  // namespace
+
+ModelScheduler::FullBuild ModelScheduler::build(std::unique_ptr<LiveModel> reuse, const Session& s,
+                                                const ModelParams& p, std::size_t strokes, std::stop_token stop) {
+  FullBuild b;
   b.strokes = strokes;
   const auto t0 = StageClock::now();
   try {
@@ -94,8 +94,6 @@ Build build_live(std::unique_ptr<LiveModel> reuse, const Session& s, const Model
   b.ms = ms_since(t0);
   return b;
 }
-
-}  // namespace
 
 ModelScheduler::ModelScheduler(ModelParams params, double live_pixels)
     : params_(std::move(params)),
@@ -248,14 +246,12 @@ void ModelScheduler::launch_full(const Document& doc, Screen& screen) {
   // buffers are warm, and what did not change is kept — the outline's mesh when only ink,
   // undo of ink or a shading parameter changed.
   refine_stop_.request_stop();
+  // (With no spare, the refined model becomes it, kept for the next refine, and the build
+  // starts a new one.)
   std::unique_ptr<LiveModel> reuse = std::move(live_);
-  if (reuse && spare_ && reuse->params().inflate.sls_px != live_params_.inflate.sls_px &&
-      spare_->params().inflate.sls_px == live_params_.inflate.sls_px)
-    std::swap(reuse, spare_);
-  else if (reuse && reuse->params().inflate.sls_px != live_params_.inflate.sls_px && !spare_)
-    spare_ = std::move(reuse);  // the refined model, kept for the next refine
+  if (reuse && !on_grid(*reuse, live_params_) && (!spare_ || on_grid(*spare_, live_params_))) std::swap(reuse, spare_);
   full_ = build_thread_->run([s, p = live_params_, n, reuse = std::move(reuse)]() mutable {
-    return build_live<FullBuild>(std::move(reuse), s, p, n, {});
+    return build(std::move(reuse), s, p, n, {});
   });
 }
 
@@ -267,7 +263,7 @@ void ModelScheduler::launch_refine(const Document& doc) {
   // with it; a refine of an outline is stopped by the next lift, its ink runs to its end.
   refine_ = std::async(std::launch::async, [s = doc.to_session(), p = params_, n = doc.strokes().size(),
                                             reuse = std::move(spare_), stop = refine_stop_.get_token()]() mutable {
-    return build_live<FullBuild>(std::move(reuse), s, p, n, stop);
+    return build(std::move(reuse), s, p, n, stop);
   });
 }
 

@@ -64,7 +64,7 @@ class ModelScheduler {
   bool ready() const { return !rebuild_ && !full_.valid() && model(); }
   bool due() const { return rebuild_ || full_.valid(); }
   // The model on screen is at the parameters' own spacing (not the live grid's).
-  bool full_detail() const { return model() && live_->params().inflate.sls_px == params_.inflate.sls_px; }
+  bool full_detail() const { return model() && on_grid(*live_, params_); }
   bool refining() const { return refine_.valid(); }
   // A refine is in flight or still to come for the drawing on screen (not one that failed).
   bool refine_pending() const {
@@ -87,6 +87,14 @@ class ModelScheduler {
     double ms = 0;
   };
   class BuildThread;
+
+  // The model of `s` at `p`, on the thread this runs on, from `reuse` (or a new one).
+  static FullBuild build(std::unique_ptr<LiveModel> reuse, const Session& s, const ModelParams& p,
+                         std::size_t strokes, std::stop_token stop);
+  // `live` was built on the grid of `p` (the live grid's, or the parameters' own).
+  static bool on_grid(const LiveModel& live, const ModelParams& p) {
+    return live.params().inflate.sls_px == p.inflate.sls_px;
+  }
 
   void feed_ink(const Document& doc, const Stroke& st, Screen& screen);
   void show_all(Screen& screen);

@@ -109,13 +109,11 @@ Image distance_to_outside(const Image& mask) {
       g[x] = near * near;
     }
   }
-  const int n = std::max(w, h);
-  std::vector<double> f(n + 2), d(n + 2), z(n + 3);
-  std::vector<int> v(n + 2);
   // Then rows, on those squared distances. Pixels beyond the canvas count as outside: pad
-  // with one zero.
+  // with one zero (f's ends, which the rows never write).
+  std::vector<double> f(std::size_t(w) + 2, 0.0), d(std::size_t(w) + 2), z(std::size_t(w) + 3);
+  std::vector<int> v(std::size_t(w) + 2);
   for (int y = 0; y < h; ++y) {
-    f.assign(w + 2, 0.0), d.resize(w + 2), z.resize(w + 3), v.resize(w + 2);
     for (int x = 0; x < w; ++x) f[x + 1] = grid[std::size_t(y) * w + x];
     dt1d(f, d, v, z);
     for (int x = 0; x < w; ++x) out.pixels[std::size_t(y + by0) * W + x + bx0] = static_cast<float>(std::sqrt(d[x + 1]));
