@@ -153,49 +153,75 @@ void merge_intervals(std::vector<std::pair<double, double>>& iv, std::vector<dou
 
 }  // namespace
 
-void Region::crossings(double at, bool vertical, std::vector<double>& out) const {
-  if (even_odd || loops.size() == 1) {
-    line_crossings(loops, at, vertical, out);
+LineCrossings::LineCrossings(const std::vector<Polygon>& loops, std::span<const double> at, bool vertical)
+    : start_(at.size() + 1, 0) {
+  // Each edge's lines: those with lo <= at < hi, which is line_crossings' test
+  // (a.y > at) != (b.y > at) for finite ends. An edge with a non-finite end is tested
+  // against every line, as line_crossings would.
+  auto each_edge = [&](auto&& visit) {
+    for (const Polygon& l : loops)
+      for (std::size_t k = 0, n = l.size(); k < n; ++k) {
+        Vec2 a = l[k], b = l[(k + 1) % n];
+        if (vertical) std::swap(a.x, a.y), std::swap(b.x, b.y);
+        std::size_t first = 0, last = at.size();
+        if (std::isfinite(a.y) && std::isfinite(b.y)) {
+          const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
+          first = static_cast<std::size_t>(std::lower_bound(at.begin(), at.end(), lo) - at.begin());
+          last = static_cast<std::size_t>(std::lower_bound(at.begin() + std::ptrdiff_t(first), at.end(), hi) - at.begin());
+        }
+        for (std::size_t q = first; q < last; ++q)
+          if ((a.y > at[q]) != (b.y > at[q])) visit(q, a.x + (at[q] - a.y) / (b.y - a.y) * (b.x - a.x));
+      }
+  };
+  each_edge([&](std::size_t q, double) { ++start_[q + 1]; });
+  for (std::size_t q = 0; q < at.size(); ++q) start_[q + 1] += start_[q];
+  xs_.resize(start_.back());
+  std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+  each_edge([&](std::size_t q, double x) { xs_[fill[q]++] = x; });
+  for (std::size_t q = 0; q < at.size(); ++q)
+    std::sort(xs_.begin() + std::ptrdiff_t(start_[q]), xs_.begin() + std::ptrdiff_t(start_[q + 1]));
+}
+
+namespace {
+
+// A region's crossings with one line from its loops' (given by `loop_crossings(l, xs)`:
+// loop l's sorted crossings; with l = npos, all loops' together): the one rule, for one
+// line (line_crossings) and for many (LineCrossings).
+constexpr std::size_t kAllLoops = static_cast<std::size_t>(-1);
+template <class LoopCrossings>
+void region_crossings(const Region& r, LoopCrossings&& loop_crossings, std::vector<double>& out,
+                      std::vector<std::pair<double, double>>& iv, std::vector<double>& xs) {
+  if (r.even_odd || r.loops.size() == 1) {
+    loop_crossings(kAllLoops, out);
     if (out.size() % 2) out.pop_back();  // cannot happen for closed loops; keep pairs whole
     return;
   }
-  std::vector<std::pair<double, double>> iv;
-  std::vector<double> xs;
-  for (const Polygon& l : loops) {
-    line_crossings(std::vector<Polygon>{l}, at, vertical, xs);
+  iv.clear();
+  for (std::size_t l = 0; l < r.loops.size(); ++l) {
+    loop_crossings(l, xs);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
   }
   merge_intervals(iv, out);
 }
 
-bool Region::contains(Vec2 p) const {
-  bool in = false;
-  for (const Polygon& l : loops) {
-    const bool c = sketch::contains(l, p);
-    if (even_odd)
-      in = in != c;
-    else if (c)
-      return true;
-  }
-  return in;
-}
-
-void Domain::crossings(double at, bool vertical, std::vector<double>& out) const {
-  if (add.size() == 1 && sub.empty() && islands.empty()) return add.front()->crossings(at, vertical, out);
+// A domain's crossings with one line from its regions' (`crossings_of(r, xs)`).
+template <class RegionCrossings>
+void domain_crossings(const Domain& d, RegionCrossings&& crossings_of, std::vector<double>& out) {
+  if (d.add.size() == 1 && d.sub.empty() && d.islands.empty()) return crossings_of(d.add.front(), out);
   std::vector<std::pair<double, double>> iv;
   std::vector<double> xs, plus, minus;
-  for (const Region* r : add) {
-    r->crossings(at, vertical, xs);
+  for (const Region* r : d.add) {
+    crossings_of(r, xs);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
   }
   merge_intervals(iv, plus);
-  if (sub.empty() && islands.empty()) {
+  if (d.sub.empty() && d.islands.empty()) {
     out = plus;
     return;
   }
   iv.clear();
-  for (const Region* r : sub) {
-    r->crossings(at, vertical, xs);
+  for (const Region* r : d.sub) {
+    crossings_of(r, xs);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
   }
   merge_intervals(iv, minus);
@@ -213,14 +239,89 @@ void Domain::crossings(double at, bool vertical, std::vector<double>& out) const
     }
     if (a < b) out.push_back(a), out.push_back(b);
   }
-  if (islands.empty()) return;
+  if (d.islands.empty()) return;
   iv.clear();
   for (std::size_t k = 0; k + 1 < out.size(); k += 2) iv.push_back({out[k], out[k + 1]});
-  for (const Region* r : islands) {
-    r->crossings(at, vertical, xs);
+  for (const Region* r : d.islands) {
+    crossings_of(r, xs);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) iv.push_back({xs[k], xs[k + 1]});
   }
   merge_intervals(iv, out);
+}
+
+// A region's loops' crossings with many lines: one table for all its loops, or one per
+// loop where the region is their union.
+struct RegionLines {
+  const Region* region;
+  std::vector<LineCrossings> tables;
+  RegionLines(const Region& r, std::span<const double> at, bool vertical) : region(&r) {
+    if (r.even_odd || r.loops.size() == 1) {
+      tables.emplace_back(r.loops, at, vertical);
+    } else {
+      for (const Polygon& l : r.loops) tables.emplace_back(std::vector<Polygon>{l}, at, vertical);
+    }
+  }
+  void line(std::size_t k, std::vector<double>& out, std::vector<std::pair<double, double>>& iv,
+            std::vector<double>& xs) const {
+    auto loop = [&](std::size_t l, std::vector<double>& v) {
+      const std::span<const double> c = tables[l == kAllLoops ? 0 : l].line(k);
+      v.assign(c.begin(), c.end());
+    };
+    region_crossings(*region, loop, out, iv, xs);
+  }
+};
+
+}  // namespace
+
+void Region::crossings(double at, bool vertical, std::vector<double>& out) const {
+  std::vector<std::pair<double, double>> iv;
+  std::vector<double> xs;
+  auto loop = [&](std::size_t l, std::vector<double>& v) {
+    if (l == kAllLoops) line_crossings(loops, at, vertical, v);
+    else line_crossings(std::vector<Polygon>{loops[l]}, at, vertical, v);
+  };
+  region_crossings(*this, loop, out, iv, xs);
+}
+
+void Region::crossings(std::span<const double> at, bool vertical, const EachLine& each) const {
+  const RegionLines lines(*this, at, vertical);
+  std::vector<std::pair<double, double>> iv;
+  std::vector<double> xs, out;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    lines.line(k, out, iv, xs);
+    each(k, out);
+  }
+}
+
+bool Region::contains(Vec2 p) const {
+  bool in = false;
+  for (const Polygon& l : loops) {
+    const bool c = sketch::contains(l, p);
+    if (even_odd)
+      in = in != c;
+    else if (c)
+      return true;
+  }
+  return in;
+}
+
+void Domain::crossings(double at, bool vertical, std::vector<double>& out) const {
+  domain_crossings(*this, [&](const Region* r, std::vector<double>& xs) { r->crossings(at, vertical, xs); }, out);
+}
+
+void Domain::crossings(std::span<const double> at, bool vertical, const EachLine& each) const {
+  std::vector<RegionLines> lines;
+  for (const auto* regions : {&add, &sub, &islands})
+    for (const Region* r : *regions) lines.emplace_back(*r, at, vertical);
+  auto of = [&](const Region* r) -> const RegionLines& {
+    return *std::find_if(lines.begin(), lines.end(), [r](const RegionLines& l) { return l.region == r; });
+  };
+  std::vector<std::pair<double, double>> iv;
+  std::vector<double> xs, out;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    domain_crossings(*this, [&](const Region* r, std::vector<double>& v) { of(r).line(k, v, iv, xs); }, out);
+    each(k, out);
+  }
 }
 
 Box Domain::bounds() const {

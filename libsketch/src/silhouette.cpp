@@ -306,32 +306,30 @@ void fill_small_holes(Silhouette& s, double irc, double D) {
   if (std::size_t(nx) * std::size_t(ny) > 64u << 20) return;  // absurd extents: leave it
   const double x0 = lx - h, y0 = ly - h;
   std::vector<std::uint8_t> in(std::size_t(nx) * ny, 0);
-  std::vector<double> xs;
-  for (int j = 0; j < ny; ++j) {
-    d.crossings(y0 + (j + 0.5) * h, false, xs);
+  std::vector<double> rows(static_cast<std::size_t>(ny));
+  for (int j = 0; j < ny; ++j) rows[std::size_t(j)] = y0 + (j + 0.5) * h;
+  d.crossings(rows, false, [&](std::size_t j, const std::vector<double>& xs) {
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       const int a = std::max(0, static_cast<int>(std::ceil((xs[k] - x0) / h - 0.5)));
       const int b = std::min(nx - 1, static_cast<int>(std::floor((xs[k + 1] - x0) / h - 0.5)));
-      for (int i = a; i <= b; ++i) in[std::size_t(j) * nx + i] = 1;
+      for (int i = a; i <= b; ++i) in[j * std::size_t(nx) + std::size_t(i)] = 1;
     }
-  }
+  });
   // The background's pieces (4-connected, so a diagonal pinch of the parts keeps two
-  // gaps apart); a piece that does not reach the raster's border is a hole.
+  // gaps apart); a piece that does not reach the raster's border is a hole. The piece
+  // that reaches it (most of the raster) is flooded first from the border and never
+  // listed: only the holes' cells are.
   const double limit = std::max(9 * irc * irc, 0.0025 * D * D);
   std::vector<std::uint8_t> seen(in.size(), 0);
   std::vector<std::size_t> stack, cells;
-  for (std::size_t start = 0; start < in.size(); ++start) {
-    if (in[start] || seen[start]) continue;
-    bool border = false;
-    cells.clear();
+  auto flood = [&](std::size_t start, std::vector<std::size_t>* list) {
     stack.assign(1, start);
     seen[start] = 1;
     while (!stack.empty()) {
       const std::size_t k = stack.back();
       stack.pop_back();
-      cells.push_back(k);
+      if (list) list->push_back(k);
       const int i = static_cast<int>(k % nx), j = static_cast<int>(k / nx);
-      if (i == 0 || j == 0 || i == nx - 1 || j == ny - 1) border = true;
       const int ni[4] = {i + 1, i - 1, i, i}, nj[4] = {j, j, j + 1, j - 1};
       for (int q = 0; q < 4; ++q) {
         if (ni[q] < 0 || nj[q] < 0 || ni[q] >= nx || nj[q] >= ny) continue;
@@ -339,8 +337,52 @@ void fill_small_holes(Silhouette& s, double irc, double D) {
         if (!in[m] && !seen[m]) seen[m] = 1, stack.push_back(m);
       }
     }
+  };
+  {
+    // The piece at the border, by runs: each row's runs of background, joined (union–find)
+    // to the runs of the row above that share a column with them.
+    struct Run {
+      int j, a, b;  // row, first and last column
+    };
+    std::vector<Run> runs;
+    std::vector<std::size_t> parent, row_start(std::size_t(ny) + 1, 0);
+    auto root = [&](std::size_t r) {
+      while (parent[r] != r) r = parent[r] = parent[parent[r]];
+      return r;
+    };
+    for (int j = 0; j < ny; ++j) {
+      row_start[std::size_t(j)] = runs.size();
+      const std::uint8_t* row = in.data() + std::size_t(j) * nx;
+      for (int i = 0; i < nx;) {
+        if (row[i]) {
+          ++i;
+          continue;
+        }
+        int e = i;
+        while (e + 1 < nx && !row[e + 1]) ++e;
+        runs.push_back({j, i, e});
+        parent.push_back(parent.size());
+        i = e + 1;
+      }
+    }
+    row_start[std::size_t(ny)] = runs.size();
+    for (int j = 1; j < ny; ++j)
+      for (std::size_t r = row_start[std::size_t(j)], u = row_start[std::size_t(j) - 1]; r < row_start[std::size_t(j) + 1]; ++r) {
+        while (u < row_start[std::size_t(j)] && runs[u].b < runs[r].a) ++u;
+        for (std::size_t v = u; v < row_start[std::size_t(j)] && runs[v].a <= runs[r].b; ++v) parent[root(r)] = root(v);
+      }
+    std::vector<std::uint8_t> at_border(runs.size(), 0);
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      if (runs[r].j == 0 || runs[r].j == ny - 1 || runs[r].a == 0 || runs[r].b == nx - 1) at_border[root(r)] = 1;
+    for (std::size_t r = 0; r < runs.size(); ++r)
+      if (at_border[root(r)])
+        std::fill_n(seen.begin() + std::ptrdiff_t(std::size_t(runs[r].j) * nx + runs[r].a), runs[r].b - runs[r].a + 1, 1);
+  }
+  for (std::size_t start = 0; start < in.size(); ++start) {
+    if (in[start] || seen[start]) continue;
+    cells.clear();
+    flood(start, &cells);
     const double area = double(cells.size()) * h * h;
-    if (border) continue;
     if (area >= limit) {
       // A larger area is filled only when open strokes alone enclose it (a house drawn as
       // lines: its walls and roof); one an outline helps enclose (a mug's handle) is a hole.

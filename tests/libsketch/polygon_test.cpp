@@ -84,6 +84,73 @@ TEST(Polygon, SelfCrossingsAreEveryPairsCrossings) {
   }
 }
 
+// Many lines at once give, line by line, what testing every edge against each line gives:
+// the half-open rule (a vertex on the line counts once), the same doubles. Random walks on
+// a half-pixel lattice put many vertices exactly on the lines.
+TEST(Polygon, LineCrossingsForManyLinesAreEachLinesOwn) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> step(-30, 30);
+  std::vector<Polygon> loops;
+  for (int l = 0; l < 3; ++l) {
+    Polygon walk{{0.5 * l, 0}};
+    for (int k = 1; k < 200; ++k) walk.push_back(walk.back() + Vec2{0.5 * step(rng), 0.5 * step(rng)});
+    loops.push_back(walk);
+  }
+  for (const bool vertical : {false, true}) {
+    std::vector<double> at;
+    for (double v = -300; v <= 300; v += 0.5) at.push_back(v);
+    at.push_back(1e9);  // beyond every edge
+    const LineCrossings lines(loops, at, vertical);
+    ASSERT_EQ(lines.lines(), at.size());
+    std::size_t total = 0;
+    for (std::size_t k = 0; k < at.size(); ++k) {
+      std::vector<double> want;
+      for (const Polygon& l : loops)
+        for (std::size_t e = 0; e < l.size(); ++e) {
+          Vec2 a = l[e], b = l[(e + 1) % l.size()];
+          if (vertical) std::swap(a.x, a.y), std::swap(b.x, b.y);
+          if ((a.y > at[k]) != (b.y > at[k])) want.push_back(a.x + (at[k] - a.y) / (b.y - a.y) * (b.x - a.x));
+        }
+      std::sort(want.begin(), want.end());
+      const std::span<const double> got = lines.line(k);
+      ASSERT_EQ(got.size(), want.size()) << "line " << at[k] << (vertical ? " (vertical)" : "");
+      for (std::size_t q = 0; q < want.size(); ++q) EXPECT_EQ(got[q], want[q]);
+      total += want.size();
+    }
+    EXPECT_GT(total, 2000u);  // the walks do cross the lines, often at their vertices
+  }
+}
+
+// A domain's intervals for many lines: the same ends as one line at a time, and what they
+// say is inside is inside — the middle of every interval in the domain, the middle of every
+// gap between them not. Overlapping loops of a union, a hole in it and an island in the hole.
+TEST(Polygon, DomainCrossingsForManyLinesAreInsideTheDomain) {
+  Region blob, hole, island;
+  blob.loops = {test::ellipse({0, 0}, 100, 60), test::ellipse({80, 30}, 70, 70)};  // a union
+  hole.loops = {test::ellipse({20, 10}, 40, 30)};
+  island.loops = {test::ellipse({20, 10}, 15, 10)};
+  Domain d;
+  d.add = {&blob}, d.sub = {&hole}, d.islands = {&island};
+  for (const bool vertical : {false, true}) {
+    std::vector<double> at;
+    for (double v = -120.25; v <= 160; v += 1.0) at.push_back(v);
+    std::size_t seen = 0, intervals = 0;
+    d.crossings(at, vertical, [&](std::size_t k, const std::vector<double>& ends) {
+      EXPECT_EQ(k, seen++);
+      std::vector<double> one;
+      d.crossings(at[k], vertical, one);
+      EXPECT_EQ(ends, one) << "line " << at[k];
+      ASSERT_EQ(ends.size() % 2, 0u);
+      auto point = [&](double along) { return vertical ? Vec2{at[k], along} : Vec2{along, at[k]}; };
+      for (std::size_t q = 0; q + 1 < ends.size(); ++q)
+        EXPECT_EQ(d.contains(point(0.5 * (ends[q] + ends[q + 1]))), q % 2 == 0) << "line " << at[k] << ", end " << q;
+      intervals += ends.size() / 2;
+    });
+    EXPECT_EQ(seen, at.size());
+    EXPECT_GT(intervals, 2 * at.size() / 3);  // most lines cross the domain, some twice or more
+  }
+}
+
 TEST(SweepAxis, FollowsTheLargerExtent) {
   EXPECT_EQ(choose_sweep_axis({resample(test::ellipse({500, 400}, 300, 100), 10)}), SweepAxis::x);
   EXPECT_EQ(choose_sweep_axis({resample(test::ellipse({500, 400}, 100, 300), 10)}), SweepAxis::y);

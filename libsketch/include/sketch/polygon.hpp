@@ -2,7 +2,10 @@
 // self-crossings and their split into simple loops.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace sketch {
@@ -59,6 +62,27 @@ std::vector<Polygon> split_at_crossings(const Polygon& polygon);
 // vertex on the line counts once; an even–odd scan of the loops.
 void line_crossings(const std::vector<Polygon>& loops, double at, bool vertical, std::vector<double>& out);
 
+// line_crossings for many parallel lines at once — a grid's or a canvas's rows: line k is
+// y = at[k] (with `vertical`, x = at[k]), `at` ascending. Each edge is visited once, for
+// the lines between its ends, so scanning L lines of a loop of E edges costs
+// O(E + crossings + L) instead of O(L · E). Line k's values are line_crossings(loops,
+// at[k], vertical)'s, the same doubles.
+class LineCrossings {
+ public:
+  LineCrossings(const std::vector<Polygon>& loops, std::span<const double> at, bool vertical);
+  std::size_t lines() const { return start_.size() - 1; }
+  // Line k's crossings, sorted.
+  std::span<const double> line(std::size_t k) const { return {xs_.data() + start_[k], start_[k + 1] - start_[k]}; }
+
+ private:
+  std::vector<std::size_t> start_;  // line k's crossings are xs_[start_[k], start_[k + 1])
+  std::vector<double> xs_;
+};
+
+// What a region's or a domain's crossings(at, …) gives for each line of `at` (ascending),
+// in order: each(k, ends) with the sorted ends of line k's inside intervals.
+using EachLine = std::function<void(std::size_t k, const std::vector<double>& ends)>;
+
 // True when `p` is strictly inside `polygon` (even-odd rule).
 bool contains(const Polygon& polygon, Vec2 p);
 
@@ -70,6 +94,8 @@ struct Region {
   // Where the line y = `at` (with `vertical`, x = `at`) enters and leaves the region: the
   // sorted ends of its inside intervals (an even count; touching intervals merged).
   void crossings(double at, bool vertical, std::vector<double>& out) const;
+  // The same for many lines (LineCrossings).
+  void crossings(std::span<const double> at, bool vertical, const EachLine& each) const;
   bool contains(Vec2 p) const;
 };
 
@@ -78,6 +104,7 @@ struct Region {
 struct Domain {
   std::vector<const Region*> add, sub, islands;
   void crossings(double at, bool vertical, std::vector<double>& out) const;  // as Region's
+  void crossings(std::span<const double> at, bool vertical, const EachLine& each) const;
   bool contains(Vec2 p) const;
   Box bounds() const;  // of the added parts' and the islands' loops (the holes lie inside them)
 };

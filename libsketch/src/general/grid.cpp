@@ -67,9 +67,11 @@ void Grid::scan_raw(const Domain& loops) {
   cross_h.assign(n, kNone);
   cross_v.assign(n, kNone);
   h_edges.clear(), v_edges.clear(), slits.clear();
-  std::vector<double> xs;
-  for (int j = 0; j < ny; ++j) {  // rows: crossings with y = y(j)
-    loops.crossings(y(j), false, xs);
+  // The rows' and the columns' lines, each scanned in one pass over the outline's edges.
+  std::vector<double> at(std::size_t(std::max(nx, ny)));
+  for (int j = 0; j < ny; ++j) at[std::size_t(j)] = y(j);
+  loops.crossings(std::span<const double>(at.data(), std::size_t(ny)), false, [&](std::size_t line, const std::vector<double>& xs) {
+    const int j = static_cast<int>(line);  // rows: crossings with y = y(j)
     std::uint8_t* row = &inside[id(0, j)];
     std::size_t c = 0;
     for (int i = 0; i < nx; ++i) {
@@ -90,13 +92,14 @@ void Grid::scan_raw(const Domain& loops) {
       cross_h[id(i, j)] = e > c ? (row[i] ? xs[c] : xs[e - 1]) : 0.5 * (x(i) + x(i + 1));
       h_edges.push_back(id(i, j));
     }
-  }
+  });
   // Columns: every column's crossings with x = x(i) (sorted), then the vertical edges
   // row by row, where the two rows' nodes differ.
   std::vector<std::size_t> start(std::size_t(nx) + 1, 0);
-  std::vector<double> ys, all;
-  for (int i = 0; i < nx; ++i) {
-    loops.crossings(x(i), true, ys);
+  std::vector<double> all;
+  for (int i = 0; i < nx; ++i) at[std::size_t(i)] = x(i);
+  loops.crossings(std::span<const double>(at.data(), std::size_t(nx)), true, [&](std::size_t column, const std::vector<double>& ys) {
+    const int i = static_cast<int>(column);
     all.insert(all.end(), ys.begin(), ys.end());
     start[std::size_t(i) + 1] = all.size();
     if (find_slits)
@@ -104,7 +107,7 @@ void Grid::scan_raw(const Domain& loops) {
         const int j = static_cast<int>(std::floor((cy - y0) / h));
         if (j >= 0 && j + 1 < ny && inside[id(i, j)] && inside[id(i, j + 1)]) slits.push_back({id(i, j), id(i, j + 1)});
       }
-  }
+  });
   for (int j = 0; j + 1 < ny; ++j) {
     const std::uint8_t *lo = &inside[id(0, j)], *hi = lo + nx;
     for (int i = 0; i < nx; ++i) {

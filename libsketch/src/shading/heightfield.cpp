@@ -15,32 +15,43 @@ namespace sketch {
 
 namespace {
 
+// The pixels whose centres lie inside: each row's scanline through the pixel centres, in
+// the mesh frame (y up) — `crossings(at, each)` gives every row's crossings at once.
 template <class Crossings>
 Image mask_of(CanvasSize canvas, Crossings crossings) {
   Image mask(canvas.width, canvas.height, 0.0f);
-  std::vector<double> xs;
-  for (int row = 0; row < canvas.height; ++row) {
-    // Scanline at the pixel centre, in the mesh frame (y up).
-    crossings(canvas.height - (row + 0.5), xs);
+  // The scanlines ascending (bottom row first), as the crossings want them.
+  std::vector<double> at(std::size_t(std::max(canvas.height, 0)));
+  for (int row = 0; row < canvas.height; ++row) at[std::size_t(canvas.height - 1 - row)] = canvas.height - (row + 0.5);
+  crossings(std::span<const double>(at), [&](std::size_t line, const std::vector<double>& xs) {
+    const int row = canvas.height - 1 - static_cast<int>(line);
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
       const int x0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
       const int x1 = std::min(canvas.width - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
       for (int x = x0; x <= x1; ++x) mask.at(x, row) = 1.0f;
     }
-  }
+  });
   return mask;
 }
 
 }  // namespace
 
 Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
-  return mask_of(canvas, [&](double y, std::vector<double>& xs) { line_crossings(loops, y, false, xs); });
+  return mask_of(canvas, [&](std::span<const double> at, const EachLine& each) {
+    const LineCrossings lines(loops, at, false);
+    std::vector<double> xs;
+    for (std::size_t k = 0; k < lines.lines(); ++k) {
+      const std::span<const double> c = lines.line(k);
+      xs.assign(c.begin(), c.end());
+      each(k, xs);
+    }
+  });
 }
 
 Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas) {
   Domain d;
   for (const auto& p : parts) (p.kind == PartKind::hole ? d.sub : d.add).push_back(&p.region);
-  return mask_of(canvas, [&](double y, std::vector<double>& xs) { d.crossings(y, false, xs); });
+  return mask_of(canvas, [&](std::span<const double> at, const EachLine& each) { d.crossings(at, false, each); });
 }
 
 namespace {
