@@ -199,7 +199,13 @@ struct LiveModel::Impl {
   std::vector<Vec3> undisplaced_normals_;  // Displace::normal only
   std::vector<std::vector<Vec2>> outline_key_;     // the silhouette strokes the mesh was built from
   Image mask_, rim_distance_;
-  Image dark_, before_, stroke_ink_;  // darkness; before the current stroke; the stroke's own ink
+  // Darkness; before the current stroke, where the stroke has reached (saved at its first
+  // touch of each pixel); the stroke's own ink, 0 outside stroke_box_ (the pixels the last
+  // stroke reached, cleared when the next begins). Canvas-sized, each made once: a 4K
+  // canvas's image is 33 MB, more to copy or clear than a stroke ever inks.
+  Image dark_, before_, stroke_ink_;
+  Rect stroke_box_;
+  bool dark_blank_ = false;           // dark_ all 0 (no ink painted into it since it was cleared)
   Image canvas_;                      // brightness, 1 outside the silhouette: the SFS input
   SfsSolver sfs_;
   std::shared_ptr<const Image> z_blank_;  // the depth of blank paper (shared by the process)
@@ -423,10 +429,11 @@ void LiveModel::Impl::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   applied_ink_ = strokes, applied_brush_ = params_.shading.brush, applied_sfs_ = params_.shading.sfs;
   ink_state_ = true;
   mask_same_ = true;  // the state is now this mask's
-  if (dark_.width == c.width && dark_.height == c.height)
-    std::fill(dark_.pixels.begin(), dark_.pixels.end(), 0.0f);
-  else
+  if (dark_.width != c.width || dark_.height != c.height)
     dark_ = Image(c.width, c.height, 0.0f);
+  else if (!dark_blank_)
+    std::fill(dark_.pixels.begin(), dark_.pixels.end(), 0.0f);
+  dark_blank_ = strokes.empty();
   for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
   inked_ = !strokes.empty();
   model_.shading_strokes = strokes.size();
@@ -616,6 +623,7 @@ void LiveModel::Impl::begin_ink(bool eraser, Vec2 at, double pressure) {
   settle();
   const CanvasSize c = params_.canvas;
   if (dark_.pixels.empty()) dark_ = Image(c.width, c.height, 0.0f);
+  dark_blank_ = false;
   if (canvas_.pixels.empty()) {  // the first ink: the canvas, the depth and the field start blank
     canvas_ = Image(c.width, c.height, 1.0f);
     model_.canvas = canvas_;
@@ -632,8 +640,13 @@ void LiveModel::Impl::begin_ink(bool eraser, Vec2 at, double pressure) {
   // Ink with other parameters than the state's: no longer the state of one stroke list.
   if (params_.shading.brush.radius_px != applied_brush_.radius_px || !(params_.shading.sfs == applied_sfs_))
     ink_state_ = false;
-  before_ = dark_;
-  stroke_ink_ = Image(c.width, c.height, 0.0f);
+  if (stroke_ink_.width != c.width || stroke_ink_.height != c.height) {
+    stroke_ink_ = Image(c.width, c.height, 0.0f), before_ = Image(c.width, c.height, 0.0f);
+  } else {
+    for (int y = stroke_box_.y0; y <= stroke_box_.y1; ++y)
+      std::fill_n(&stroke_ink_.at(stroke_box_.x0, y), stroke_box_.x1 - stroke_box_.x0 + 1, 0.0f);
+  }
+  stroke_box_ = Rect{};
   current_ = InkStroke{{at}, {pressure}, eraser};
   ++model_.shading_strokes;
   ink_segment(at, at, pressure, pressure);
@@ -680,6 +693,9 @@ void LiveModel::Impl::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
       float& k = stroke_ink_.at(x, y);
       const float nk = std::max(k, static_cast<float>(std::clamp(pa + t * (pb - pa), 0.0, 1.0)));
       if (nk == k) continue;
+      // k only grows, and until it does the stroke leaves the pixel's darkness as it was:
+      // at the first touch dark_ still holds what the stroke composites over.
+      if (k == 0) before_.at(x, y) = dark_.at(x, y), grow(stroke_box_, {x, y, x, y});
       k = nk;
       const float d0 = before_.at(x, y);
       const float d = current_->eraser ? d0 * (1.0f - k) : std::max(d0, k);
