@@ -166,8 +166,9 @@ LineCrossings::LineCrossings(const std::vector<Polygon>& loops, std::span<const 
         std::size_t first = 0, last = at.size();
         if (std::isfinite(a.y) && std::isfinite(b.y)) {
           const double lo = std::min(a.y, b.y), hi = std::max(a.y, b.y);
-          first = static_cast<std::size_t>(std::lower_bound(at.begin(), at.end(), lo) - at.begin());
-          last = static_cast<std::size_t>(std::lower_bound(at.begin() + std::ptrdiff_t(first), at.end(), hi) - at.begin());
+          const auto from = std::lower_bound(at.begin(), at.end(), lo);
+          first = static_cast<std::size_t>(from - at.begin());
+          last = static_cast<std::size_t>(std::lower_bound(from, at.end(), hi) - at.begin());
         }
         for (std::size_t q = first; q < last; ++q)
           if ((a.y > at[q]) != (b.y > at[q])) visit(q, a.x + (at[q] - a.y) / (b.y - a.y) * (b.x - a.x));

@@ -366,17 +366,17 @@ void fill_small_holes(Silhouette& s, double irc, double D) {
       }
     }
     row_start[std::size_t(ny)] = runs.size();
-    for (int j = 1; j < ny; ++j)
-      for (std::size_t r = row_start[std::size_t(j)], u = row_start[std::size_t(j) - 1]; r < row_start[std::size_t(j) + 1]; ++r) {
-        while (u < row_start[std::size_t(j)] && runs[u].b < runs[r].a) ++u;
-        for (std::size_t v = u; v < row_start[std::size_t(j)] && runs[v].a <= runs[r].b; ++v) parent[root(r)] = root(v);
+    for (std::size_t j = 1; j < std::size_t(ny); ++j)
+      for (std::size_t r = row_start[j], u = row_start[j - 1]; r < row_start[j + 1]; ++r) {
+        while (u < row_start[j] && runs[u].b < runs[r].a) ++u;
+        for (std::size_t v = u; v < row_start[j] && runs[v].a <= runs[r].b; ++v) parent[root(r)] = root(v);
       }
     std::vector<std::uint8_t> at_border(runs.size(), 0);
     for (std::size_t r = 0; r < runs.size(); ++r)
       if (runs[r].j == 0 || runs[r].j == ny - 1 || runs[r].a == 0 || runs[r].b == nx - 1) at_border[root(r)] = 1;
     for (std::size_t r = 0; r < runs.size(); ++r)
       if (at_border[root(r)])
-        std::fill_n(seen.begin() + std::ptrdiff_t(std::size_t(runs[r].j) * nx + runs[r].a), runs[r].b - runs[r].a + 1, 1);
+        std::fill_n(&seen[std::size_t(runs[r].j) * nx + std::size_t(runs[r].a)], runs[r].b - runs[r].a + 1, 1);
   }
   for (std::size_t start = 0; start < in.size(); ++start) {
     if (in[start] || seen[start]) continue;

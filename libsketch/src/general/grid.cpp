@@ -70,7 +70,8 @@ void Grid::scan_raw(const Domain& loops) {
   // The rows' and the columns' lines, each scanned in one pass over the outline's edges.
   std::vector<double> at(std::size_t(std::max(nx, ny)));
   for (int j = 0; j < ny; ++j) at[std::size_t(j)] = y(j);
-  loops.crossings(std::span<const double>(at.data(), std::size_t(ny)), false, [&](std::size_t line, const std::vector<double>& xs) {
+  const std::span<const double> rows(at.data(), std::size_t(ny)), columns(at.data(), std::size_t(nx));
+  loops.crossings(rows, false, [&](std::size_t line, const std::vector<double>& xs) {
     const int j = static_cast<int>(line);  // rows: crossings with y = y(j)
     std::uint8_t* row = &inside[id(0, j)];
     std::size_t c = 0;
@@ -98,7 +99,7 @@ void Grid::scan_raw(const Domain& loops) {
   std::vector<std::size_t> start(std::size_t(nx) + 1, 0);
   std::vector<double> all;
   for (int i = 0; i < nx; ++i) at[std::size_t(i)] = x(i);
-  loops.crossings(std::span<const double>(at.data(), std::size_t(nx)), true, [&](std::size_t column, const std::vector<double>& ys) {
+  loops.crossings(columns, true, [&](std::size_t column, const std::vector<double>& ys) {
     const int i = static_cast<int>(column);
     all.insert(all.end(), ys.begin(), ys.end());
     start[std::size_t(i) + 1] = all.size();
