@@ -80,6 +80,28 @@ void grow(Rect& r, const Rect& by) {
   r.x0 = std::min(r.x0, by.x0), r.y0 = std::min(r.y0, by.y0), r.x1 = std::max(r.x1, by.x1), r.y1 = std::max(r.y1, by.y1);
 }
 
+// The pixels of `r` (clipped to the image) set to v, or copied from `from` (as large).
+void fill(Image& im, Rect r, float v) {
+  r.x0 = std::max(r.x0, 0), r.y0 = std::max(r.y0, 0), r.x1 = std::min(r.x1, im.width - 1), r.y1 = std::min(r.y1, im.height - 1);
+  for (int y = r.y0; y <= r.y1 && r.x0 <= r.x1; ++y) std::fill_n(&im.at(r.x0, y), r.x1 - r.x0 + 1, v);
+}
+void copy(const Image& from, Image& to, Rect r) {
+  r.x0 = std::max(r.x0, 0), r.y0 = std::max(r.y0, 0), r.x1 = std::min(r.x1, to.width - 1), r.y1 = std::min(r.y1, to.height - 1);
+  for (int y = r.y0; y <= r.y1 && r.x0 <= r.x1; ++y) std::copy_n(&from.pixels[std::size_t(y) * std::size_t(from.width) + std::size_t(r.x0)], r.x1 - r.x0 + 1, &to.at(r.x0, y));
+}
+bool same_size(const Image& a, CanvasSize c) { return a.width == c.width && a.height == c.height; }
+
+// The pixels paint_stroke may ink for the stroke (its box, as paint_stroke bounds it, and
+// a pixel more), not clipped to the canvas.
+Rect stroke_box(const InkStroke& s, const Brush& brush) {
+  if (s.points.empty()) return {};
+  const double r = (s.eraser ? 2 * brush.radius_px : brush.radius_px) + 1;
+  double x0 = s.points[0].x, x1 = x0, y0 = s.points[0].y, y1 = y0;
+  for (const Vec2& p : s.points) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  auto at = [](double v) { return static_cast<int>(std::clamp(v, -1e9, 1e9)); };
+  return {at(std::floor(x0 - r)), at(std::floor(y0 - r)), at(std::ceil(x1 + r)), at(std::ceil(y1 + r))};
+}
+
 }  // namespace
 
 double live_scale(CanvasSize canvas, double live_pixels) {
@@ -173,7 +195,7 @@ struct LiveModel::Impl {
   void update_window(Rect changed);  // canvas → depth → height field → vertices, in a window
   void prepare_displacement();
   void start_ink_work();             // the vertex index and the masks, on other threads
-  void full_height_and_apply();
+  void full_height_and_apply(Rect canvas_changed);  // canvas_ changed (from model_.canvas) only there
   void apply_all();                  // the displacement of every vertex from the height field
   void renormalize();                // sign and peak of the height field from hraw_
   void rescale_field();              // the field over the depth box from hraw_ and the peak
@@ -205,6 +227,9 @@ struct LiveModel::Impl {
   // canvas's image is 33 MB, more to copy or clear than a stroke ever inks.
   Image dark_, before_, stroke_ink_;
   Rect stroke_box_;
+  // Where dark_ may not be 0, and so canvas_ not 1: the edits clear and recompute these
+  // images (and the depth's, over depth_box_) there only, not over the whole canvas.
+  Rect dark_box_;
   bool dark_blank_ = false;           // dark_ all 0 (no ink painted into it since it was cleared)
   Image canvas_;                      // brightness, 1 outside the silhouette: the SFS input
   SfsSolver sfs_;
@@ -429,12 +454,17 @@ void LiveModel::Impl::reapply_all_ink(const std::vector<InkStroke>& strokes) {
   applied_ink_ = strokes, applied_brush_ = params_.shading.brush, applied_sfs_ = params_.shading.sfs;
   ink_state_ = true;
   mask_same_ = true;  // the state is now this mask's
-  if (dark_.width != c.width || dark_.height != c.height)
+  const Rect was_dark = dark_box_;
+  if (!same_size(dark_, c))
     dark_ = Image(c.width, c.height, 0.0f);
   else if (!dark_blank_)
-    std::fill(dark_.pixels.begin(), dark_.pixels.end(), 0.0f);
+    fill(dark_, dark_box_, 0.0f);
   dark_blank_ = strokes.empty();
-  for (const auto& s : strokes) paint_stroke(dark_, s, params_.shading.brush);
+  dark_box_ = Rect{};
+  for (const auto& s : strokes) {
+    paint_stroke(dark_, s, params_.shading.brush);
+    grow(dark_box_, stroke_box(s, params_.shading.brush));
+  }
   inked_ = !strokes.empty();
   model_.shading_strokes = strokes.size();
   model_.shading = ApplyReport{};
@@ -453,11 +483,22 @@ void LiveModel::Impl::reapply_all_ink(const std::vector<InkStroke>& strokes) {
     changes_.all = true;
     return;
   }
-  canvas_ = Image(c.width, c.height, 1.0f);
-  for (std::size_t i = 0; i < canvas_.pixels.size(); ++i)
-    canvas_.pixels[i] = mask_.pixels[i] < 0.5f ? 1.0f : 1.0f - dark_.pixels[i];
+  // 1 outside the silhouette, 1 − darkness inside: 1 wherever dark_ is 0, so only the
+  // boxes of the old and the new darkness can change.
+  Rect changed = was_dark;
+  if (same_size(canvas_, c)) {
+    fill(canvas_, was_dark, 1.0f);
+  } else {
+    canvas_ = Image(c.width, c.height, 1.0f);
+    changed = {0, 0, c.width - 1, c.height - 1};
+  }
+  grow(changed, dark_box_);
+  const Rect& d = dark_box_;
+  for (int y = std::max(d.y0, 0); y <= std::min(d.y1, c.height - 1); ++y)
+    for (int x = std::max(d.x0, 0); x <= std::min(d.x1, c.width - 1); ++x)
+      canvas_.at(x, y) = mask_.at(x, y) < 0.5f ? 1.0f : 1.0f - dark_.at(x, y);
   stats_.outline.push_back({"ink", ms_since(t)});
-  full_height_and_apply();
+  full_height_and_apply(changed);
   changes_.all = true;
 }
 
@@ -475,25 +516,39 @@ void LiveModel::Impl::prepare_displacement() {
 }
 
 // The height field and the displacement from scratch, exactly as build_model makes them.
-void LiveModel::Impl::full_height_and_apply() {
+void LiveModel::Impl::full_height_and_apply(Rect canvas_changed) {
   const auto t = StageClock::now();
   prepare_displacement();
   undisplaced_ = false;
   const CanvasSize c = params_.canvas;
-  // Where the canvas is inked (and whether every pixel is a brightness).
+  // Where the canvas is inked (and whether every pixel is a brightness): within the
+  // darkness's box, outside which the canvas is 1.
   Rect inked;
   bool valid = true;
-  for (int y = 0; y < c.height; ++y)
-    for (int x = 0; x < c.width; ++x) {
-      const float v = canvas_.pixels[std::size_t(y) * std::size_t(c.width) + std::size_t(x)];
+  const Rect& d = dark_box_;
+  for (int y = std::max(d.y0, 0); y <= std::min(d.y1, c.height - 1); ++y)
+    for (int x = std::max(d.x0, 0); x <= std::min(d.x1, c.width - 1); ++x) {
+      const float v = canvas_.at(x, y);
       valid = valid && v >= 0.0f && v <= 1.0f;
       if (v < 1.0f) grow(inked, {x, y, x, y});
     }
+  // The depth's images are 0 outside the last depth box; the canvas the model shows is
+  // canvas_ but where canvas_ just changed.
   const std::size_t n = canvas_.pixels.size();
-  hraw_.assign(n, 0.0f);
+  if (hraw_.size() == n && same_size(model_.height_field, c)) {
+    const Rect& b = depth_box_;
+    for (int y = std::max(b.y0, 0); y <= std::min(b.y1, c.height - 1); ++y)
+      std::fill_n(&hraw_[std::size_t(y) * std::size_t(c.width) + std::size_t(b.x0)], b.x1 - b.x0 + 1, 0.0f);
+    fill(model_.height_field, depth_box_, 0.0f);
+  } else {
+    hraw_.assign(n, 0.0f);
+    model_.height_field = Image(c.width, c.height, 0.0f);
+  }
   row_peak_.assign(std::size_t(c.height), 0.0);
-  model_.canvas = canvas_;
-  model_.height_field = Image(c.width, c.height, 0.0f);
+  if (same_size(model_.canvas, c))
+    copy(canvas_, model_.canvas, canvas_changed);
+  else
+    model_.canvas = canvas_;
   ink_box_ = depth_box_ = Rect{};
   if (!empty(inked) && params_.shading.sfs.iterations > 0) {
     // The depth differs from blank paper's only where the canvas is inked and within the
@@ -622,7 +677,7 @@ void LiveModel::Impl::begin_ink(bool eraser, Vec2 at, double pressure) {
   if (!has_model_ || !params_.shading.enabled) return;
   settle();
   const CanvasSize c = params_.canvas;
-  if (dark_.pixels.empty()) dark_ = Image(c.width, c.height, 0.0f);
+  if (dark_.pixels.empty()) dark_ = Image(c.width, c.height, 0.0f), dark_box_ = Rect{};
   dark_blank_ = false;
   if (canvas_.pixels.empty()) {  // the first ink: the canvas, the depth and the field start blank
     canvas_ = Image(c.width, c.height, 1.0f);
@@ -695,7 +750,7 @@ void LiveModel::Impl::ink_segment(Vec2 a, Vec2 b, double pa, double pb) {
       if (nk == k) continue;
       // k only grows, and until it does the stroke leaves the pixel's darkness as it was:
       // at the first touch dark_ still holds what the stroke composites over.
-      if (k == 0) before_.at(x, y) = dark_.at(x, y), grow(stroke_box_, {x, y, x, y});
+      if (k == 0) before_.at(x, y) = dark_.at(x, y), grow(stroke_box_, {x, y, x, y}), grow(dark_box_, {x, y, x, y});
       k = nk;
       const float d0 = before_.at(x, y);
       const float d = current_->eraser ? d0 * (1.0f - k) : std::max(d0, k);
