@@ -186,7 +186,7 @@ LineCrossings::LineCrossings(const std::vector<Polygon>& loops, std::span<const 
 namespace {
 
 // A region's crossings with one line from its loops' (given by `loop_crossings(l, xs)`:
-// loop l's sorted crossings; with l = npos, all loops' together): the one rule, for one
+// loop l's sorted crossings; with l = kAllLoops, all loops' together): the one rule, for one
 // line (line_crossings) and for many (LineCrossings).
 constexpr std::size_t kAllLoops = static_cast<std::size_t>(-1);
 template <class LoopCrossings>
