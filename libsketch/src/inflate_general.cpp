@@ -168,6 +168,13 @@ NodeHeights node_heights(const std::vector<PartShape>& parts, const std::vector<
           z[k] = std::max(z[k], s.t[std::size_t(j) * s.nx + ii]);
         }
     }
+    // IC > 0: u = z²; IC = 0: the slab's u, the largest of the parts'.
+    auto u_of = [&](double h) { return p.ic > 0 ? h * h : h; };
+    if (grooves.empty()) {  // the back's u is the front's (ub stays empty)
+      for (double& v : z) v = u_of(v);
+      uf = std::move(z);
+      return out;
+    }
     // Grooves cut the front: the height lowered by `depth` of itself at the line, with a
     // raised-cosine profile out to the groove's half-width.
     std::vector<double> zf = z;
@@ -191,14 +198,7 @@ NodeHeights node_heights(const std::vector<PartShape>& parts, const std::vector<
         }
     }
     uf.resize(N), ub.resize(N);
-    for (std::size_t k = 0; k < N; ++k) {
-      if (p.ic > 0) {
-        uf[k] = zf[k] * zf[k];
-        ub[k] = z[k] * z[k];
-      } else {
-        uf[k] = ub[k] = z[k];  // IC = 0: the slab's u, the largest of the parts'
-      }
-    }
+    for (std::size_t k = 0; k < N; ++k) uf[k] = u_of(zf[k]), ub[k] = u_of(z[k]);
   }
   return out;
 }
