@@ -91,15 +91,10 @@ void copy(const Image& from, Image& to, Rect r) {
 }
 bool same_size(const Image& a, CanvasSize c) { return a.width == c.width && a.height == c.height; }
 
-// The pixels paint_stroke may ink for the stroke (its box, as paint_stroke bounds it, and
-// a pixel more), not clipped to the canvas.
+// The pixels paint_stroke may ink for the stroke.
 Rect stroke_box(const InkStroke& s, const Brush& brush) {
-  if (s.points.empty()) return {};
-  const double r = (s.eraser ? 2 * brush.radius_px : brush.radius_px) + 1;
-  double x0 = s.points[0].x, x1 = x0, y0 = s.points[0].y, y1 = y0;
-  for (const Vec2& p : s.points) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
-  auto at = [](double v) { return static_cast<int>(std::clamp(v, -1e9, 1e9)); };
-  return {at(std::floor(x0 - r)), at(std::floor(y0 - r)), at(std::ceil(x1 + r)), at(std::ceil(y1 + r))};
+  const PixelBox b = stroke_pixels(s, brush);
+  return {b.x0, b.y0, b.x1, b.y1};
 }
 
 }  // namespace
@@ -695,12 +690,10 @@ void LiveModel::Impl::begin_ink(bool eraser, Vec2 at, double pressure) {
   // Ink with other parameters than the state's: no longer the state of one stroke list.
   if (params_.shading.brush.radius_px != applied_brush_.radius_px || !(params_.shading.sfs == applied_sfs_))
     ink_state_ = false;
-  if (stroke_ink_.width != c.width || stroke_ink_.height != c.height) {
+  if (!same_size(stroke_ink_, c))
     stroke_ink_ = Image(c.width, c.height, 0.0f), before_ = Image(c.width, c.height, 0.0f);
-  } else {
-    for (int y = stroke_box_.y0; y <= stroke_box_.y1; ++y)
-      std::fill_n(&stroke_ink_.at(stroke_box_.x0, y), stroke_box_.x1 - stroke_box_.x0 + 1, 0.0f);
-  }
+  else
+    fill(stroke_ink_, stroke_box_, 0.0f);
   stroke_box_ = Rect{};
   current_ = InkStroke{{at}, {pressure}, eraser};
   ++model_.shading_strokes;

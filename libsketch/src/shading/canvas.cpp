@@ -7,6 +7,15 @@
 
 namespace sketch {
 
+PixelBox stroke_pixels(const InkStroke& s, const Brush& brush) {
+  if (s.points.empty()) return {};
+  const double r = s.eraser ? 2 * brush.radius_px : brush.radius_px;
+  double x0 = s.points[0].x, x1 = x0, y0 = s.points[0].y, y1 = y0;
+  for (const Vec2& p : s.points) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  auto pixel = [](double v) { return static_cast<int>(std::clamp(v, -1e9, 1e9)); };  // far coordinates stay an int
+  return {pixel(std::floor(x0 - r)), pixel(std::floor(y0 - r)), pixel(std::ceil(x1 + r)), pixel(std::ceil(y1 + r))};
+}
+
 void paint_stroke(Image& dark, const InkStroke& s, const Brush& brush) {
   if (s.points.empty() || dark.pixels.empty()) return;
   const double r = s.eraser ? 2 * brush.radius_px : brush.radius_px;
@@ -30,12 +39,9 @@ void paint_stroke(Image& dark, const InkStroke& s, const Brush& brush) {
       }
   };
   // The ink of this stroke, over its bounding box only.
-  double bx0 = s.points[0].x, bx1 = bx0, by0 = s.points[0].y, by1 = by0;
-  for (const Vec2& p : s.points) bx0 = std::min(bx0, p.x), bx1 = std::max(bx1, p.x), by0 = std::min(by0, p.y), by1 = std::max(by1, p.y);
-  const int ox = std::max(0, static_cast<int>(std::floor(bx0 - r)));
-  const int oy = std::max(0, static_cast<int>(std::floor(by0 - r)));
-  const int ex = std::min(dark.width - 1, static_cast<int>(std::ceil(bx1 + r)));
-  const int ey = std::min(dark.height - 1, static_cast<int>(std::ceil(by1 + r)));
+  const PixelBox box = stroke_pixels(s, brush);
+  const int ox = std::max(0, box.x0), oy = std::max(0, box.y0);
+  const int ex = std::min(dark.width - 1, box.x1), ey = std::min(dark.height - 1, box.y1);
   if (ex < ox || ey < oy) return;  // entirely off the canvas
   Image ink(ex - ox + 1, ey - oy + 1, 0.0f);
   auto take_max = [&](int x, int y, double p) {

@@ -32,6 +32,14 @@ struct InkStroke {
 // is inked when its centre (j + ½, i + ½) lies within the radius.
 void paint_stroke(Image& darkness, const InkStroke& stroke, const Brush& brush);
 
+// The pixels paint_stroke may ink for the stroke, inclusive and not clipped to a canvas:
+// its points' box grown by the brush's radius (twice it for an eraser). Empty (x1 < x0)
+// for a stroke without points.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+};
+PixelBox stroke_pixels(const InkStroke& stroke, const Brush& brush);
+
 // The session's shading-phase strokes, mapped like the silhouette.
 std::vector<InkStroke> shading_strokes(const Session& session, CanvasSize canvas);
 
