@@ -252,6 +252,10 @@ LiveDevices::LiveDevices(Loop& loop, Publisher& pub, LiveOptions o, int& next_id
         const char* action = udev_device_get_action(dev);
         const char* node = udev_device_get_devnode(dev);
         if (action && node && std::strcmp(action, "remove") == 0) {
+          // The node may still hold reports this loop has not read (a busy machine, or
+          // this uevent handled before the node's own readiness): they are read first.
+          // Unplugged, the node hands them out and then fails, which closes it.
+          if (devices_.count(node)) on_readable(node, true);
           if (devices_.count(node)) close_device(node, StrokeEndReason::device_lost);
           // The next device on this node is told about afresh.
           skipped_.erase(node), unopenable_.erase(node);

@@ -183,6 +183,30 @@ sleep 1
 kill -CONT $D
 wait $R3
 sleep 0.3
+
+# 10. A tablet unplugged while its last reports wait unread, with its unplug's uevent read
+#     before them: sketchd stopped while another tablet is plugged in (its uevent is the
+#     first thing waiting), then the first sends 40 reports back to back and is unplugged.
+#     sketchd reads what the node still holds before it closes it: nothing is lost.
+uhid-replay --unplug-after 40 --burst-end 40 --wait-file /tmp/go4 /data/almond.hid.txt \
+  >/tmp/replay-unread.log 2>&1 &
+R4=$!
+i=0; while [ "$(grep -c '"vendor_id":10429,"product_id":66' /tmp/listen3.jsonl)" -lt 1 ] && [ $i -lt 300 ]; do
+  sleep 0.1; i=$((i + 1))
+done
+sleep 0.3
+kill -STOP $D
+uhid-replay --unplug-after 1 --wait-file /tmp/go5 $PEN >/tmp/replay-other.log 2>&1 &
+R5=$!
+i=0; while [ "$(ls /sys/class/hidraw | wc -l)" -lt 2 ] && [ $i -lt 300 ]; do sleep 0.1; i=$((i + 1)); done
+sleep 0.3
+touch /tmp/go4
+wait $R4
+kill -CONT $D
+sleep 0.5
+touch /tmp/go5
+wait $R5
+sleep 0.3
 kill -TERM $D
 wait $D
 wait $L4
@@ -190,7 +214,7 @@ echo
 for f in list.txt list-nobody.txt sketchd.log listen.txt listen.jsonl replay1.log replay2.log replay3.log usbip.log \
          replay-kye.log usbip-580.log replay-deco2.log replay-deco3-buttons.log replay-deco3-dials.log exit.txt resources.txt replay-healthy.log flood.log big.log \
          baddesc.log vanish.log silent.log cycles.log sketchd2.log listen2.jsonl replay-full.log replay-ro.log exit2.txt small.txt \
-         sketchd3.log listen3.jsonl listen3.err replay-stopped.log affinity.txt; do
+         sketchd3.log listen3.jsonl listen3.err replay-stopped.log replay-unread.log replay-other.log affinity.txt; do
   [ -e /tmp/$f ] || continue
   echo "@@ FILE $f"
   cat /tmp/$f

@@ -628,9 +628,16 @@ TEST(Live, TabletsThroughARealKernel) {
   EXPECT_NE(files["listen3.err"].find("device 1 may have lost reports (its kernel queue overflowed)"), std::string::npos)
       << files["listen3.err"];
   //    What the kernel kept: the first 63 reports, exactly.
-  ASSERT_NO_FATAL_FAILURE(expect_same_samples(json_samples(files["listen3.jsonl"]),
-                                              decoded_samples(first_reports(*pen, 63)),
-                                              log3));
+  std::map<int, std::vector<LiveSample>> live3;
+  for (const auto& sample : json_samples(files["listen3.jsonl"])) live3[sample.device].push_back(sample);
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live3[1], decoded_samples(first_reports(*pen, 63)), log3));
+
+  // 10. A tablet unplugged while 40 reports waited unread and its unplug's uevent was read
+  //     first: all 40 read before the node was closed, and nothing said lost.
+  EXPECT_NE(files["replay-unread.log"].find("SENT 40"), std::string::npos) << files["replay-unread.log"];
+  ASSERT_NO_FATAL_FAILURE(expect_same_samples(live3[2], decoded_samples(first_reports(*almond, 40)),
+                                              log3 + files["replay-unread.log"] + files["replay-other.log"]));
+  EXPECT_EQ(count_of(log3, "may have dropped reports"), 1u) << log3;  // stage 9's only
 
   // SIGTERM: a clean exit.
   EXPECT_EQ(files["exit.txt"], "sketchd exit 0\n") << context;
