@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "proto/elapsed.hpp"
@@ -68,8 +69,11 @@ Model build_model(const Session& session, const ModelParams& params,
   if (stop.stop_requested()) throw ModelCancelled();
 
   // The shading's canvas and height field: after the mesh, or before it when an adaptive
-  // mesh must follow the relief they make.
+  // mesh must follow the relief they make. The field and the rim's distance are held over
+  // the window the ink reaches only: on a 4K canvas most of the paper is blank.
+  FieldWindow field;
   Image rim_distance;
+  PixelBox rim_box;     // the canvas pixels rim_distance holds
   double rim_ms = 0;    // counted with "apply", where it was
   double shade_ms = 0;  // the shading made inside the inflation (adaptive): not the blocks'
   auto shade = [&] {
@@ -77,15 +81,37 @@ Model build_model(const Session& session, const ModelParams& params,
     model.shading_strokes = strokes.size();
     if (strokes.empty()) return;
     t0 = StageClock::now();
-    model.canvas = shading_canvas(strokes, params.canvas, params.shading.brush);
+    const CanvasSize c = params.canvas;
+    model.canvas = shading_canvas(strokes, c, params.shading.brush);
+    // Where the ink can be (paint_stroke's own bound of each stroke), on the canvas.
+    PixelBox ink{c.width, c.height, -1, -1};
+    for (const InkStroke& s : strokes) {
+      const PixelBox b = stroke_pixels(s, params.shading.brush);
+      if (b.x1 < b.x0) continue;
+      ink = {std::min(ink.x0, b.x0), std::min(ink.y0, b.y0), std::max(ink.x1, b.x1), std::max(ink.y1, b.y1)};
+    }
+    ink = {std::max(ink.x0, 0), std::max(ink.y0, 0), std::min(ink.x1, c.width - 1), std::min(ink.y1, c.height - 1)};
+    // The mask over the ink and the margin the relief reads: the field reaches one pixel
+    // left of and above the ink and `iterations` right of and below it, Eq. 3.4's 3×3 mean
+    // one more, and the fade looks for the outline up to fade_px from there (beyond that
+    // the fade is 1, however far the outline is, so a window's edge that far away changes
+    // nothing).
+    const double fade = params.shading.apply.fade_px;
+    const int reach = fade > 0 ? static_cast<int>(std::ceil(std::min(fade, double(c.width + c.height)))) + 1 : 0;
+    const int after = std::max(params.shading.sfs.iterations, 0) + 1;
+    rim_box = {ink.x0 - 2 - reach, ink.y0 - 2 - reach, ink.x1 + after + reach, ink.y1 + after + reach};
+    rim_box = {std::max(rim_box.x0, 0), std::max(rim_box.y0, 0), std::min(rim_box.x1, c.width - 1),
+               std::min(rim_box.y1, c.height - 1)};
+    const Image mask = silhouette_mask(sil.parts, c, rim_box);
     // Ink outside the silhouette is not part of the object: blank it before the SFS so it
     // cannot leak in through the sweeps.
-    const Image mask = silhouette_mask(sil.parts, params.canvas);
-    for (std::size_t i = 0; i < mask.pixels.size(); ++i)
-      if (mask.pixels[i] < 0.5f) model.canvas.pixels[i] = 1.0f;
+    for (int y = ink.y0; y <= ink.y1; ++y)
+      for (int x = ink.x0; x <= ink.x1; ++x)
+        if (mask.at(x - rim_box.x0, y - rim_box.y0) < 0.5f) model.canvas.at(x, y) = 1.0f;
     model.timings.push_back({"canvas", ms_since(t0)});
     t0 = StageClock::now();
-    model.height_field = height_field(model.canvas, params.shading.sfs);
+    field = height_field_window(model.canvas, params.shading.sfs, ink);
+    model.height_field = field.whole(c);
     model.timings.push_back({"sfs", ms_since(t0)});
     t0 = StageClock::now();
     rim_distance = distance_to_outside(mask);
@@ -110,19 +136,22 @@ Model build_model(const Session& session, const ModelParams& params,
         const auto t_shade = StageClock::now();
         shade();
         shade_ms = ms_since(t_shade);
-        const Image& h = model.height_field;
+        const Image& h = field.h;
         if (h.pixels.empty()) return {};
         // Where the field is not 0 (Eq. 3.4's 3×3 mean reaches a pixel further): most
         // nodes lie outside it and need no look.
-        int x0 = h.width, y0 = h.height, x1 = -1, y1 = -1;
+        int x0 = params.canvas.width, y0 = params.canvas.height, x1 = -1, y1 = -1;
         for (int py = 0; py < h.height; ++py)
           for (int px = 0; px < h.width; ++px)
-            if (h.at(px, py) > 0) x0 = std::min(x0, px), y0 = std::min(y0, py), x1 = std::max(x1, px), y1 = std::max(y1, py);
+            if (h.at(px, py) > 0)
+              x0 = std::min(x0, field.x0 + px), y0 = std::min(y0, field.y0 + py), x1 = std::max(x1, field.x0 + px),
+              y1 = std::max(y1, field.y0 + py);
         const bool back = params.shading.apply.both_sides;
-        return [&, x0, y0, x1, y1, back](double x, double y, double z, int side) {
+        const ImageView hv = field.view(), rv(rim_distance, rim_box.x0, rim_box.y0);
+        return [&, x0, y0, x1, y1, back, hv, rv](double x, double y, double z, int side) {
           const double cx = x, cy = params.canvas.height - y;
           if ((side < 0 && !back) || cx < x0 - 1 || cx >= x1 + 2 || cy < y0 - 1 || cy >= y1 + 2) return 0.0;
-          return height_offset_z(x, y, z, side, h, rim_distance, params.canvas, params.shading.apply);
+          return height_offset_z(x, y, z, side, hv, rv, params.canvas, params.shading.apply);
         };
       };
     model.mesh = inflate_parts(part_shapes(sil.parts), sil.grooves, params.inflate, &report, stop, team, &detail);
@@ -143,7 +172,8 @@ Model build_model(const Session& session, const ModelParams& params,
   if (model.height_field.pixels.empty()) return model;
 
   t0 = StageClock::now();
-  model.shading = apply_height_field(model.mesh, model.height_field, rim_distance, params.canvas, params.shading.apply);
+  model.shading = apply_height_field(model.mesh, field.view(), ImageView(rim_distance, rim_box.x0, rim_box.y0),
+                                     params.canvas, params.shading.apply);
   model.timings.push_back({"apply", rim_ms + ms_since(t0)});
   return model;
 }

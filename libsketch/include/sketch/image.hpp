@@ -19,6 +19,25 @@ struct Image {
   float at(int x, int y) const { return pixels[std::size_t(y) * width + x]; }
 };
 
+// Read access to a canvas-sized image that may be held over a window of the canvas only:
+// canvas pixel (x, y) is the image's (x − x0, y − y0) inside the window, `outside` beyond
+// it. A whole image converts to a view of itself (0 beyond the canvas). The view does not
+// own the image.
+struct ImageView {
+  const Image* image = nullptr;
+  int x0 = 0, y0 = 0;
+  float outside = 0.0f;
+  ImageView() = default;
+  ImageView(const Image& whole) : image(&whole) {}  // NOLINT(google-explicit-constructor)
+  ImageView(const Image& window, int left, int top, float beyond = 0.0f)
+      : image(&window), x0(left), y0(top), outside(beyond) {}
+  bool empty() const { return image == nullptr || image->pixels.empty(); }
+  float at(int x, int y) const {
+    const int i = x - x0, j = y - y0;
+    return i < 0 || j < 0 || i >= image->width || j >= image->height ? outside : image->at(i, j);
+  }
+};
+
 constexpr int kMaxImageSide = 16384;
 
 // 8-bit grayscale PGM (P5, or P2 text) or PNG; value/255 = brightness. Throws ImageError

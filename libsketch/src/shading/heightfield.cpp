@@ -17,18 +17,23 @@ namespace {
 
 // The pixels whose centres lie inside: each row's scanline through the pixel centres, in
 // the mesh frame (y up) — `crossings(at, each)` gives every row's crossings at once.
+// Over the window's pixels only (clipped to the canvas): pixel (x, y) of the mask is canvas
+// pixel (window.x0 + x, window.y0 + y).
 template <class Crossings>
-Image mask_of(CanvasSize canvas, Crossings crossings) {
-  Image mask(canvas.width, canvas.height, 0.0f);
+Image mask_of(CanvasSize canvas, PixelBox window, Crossings crossings) {
+  window.x0 = std::max(window.x0, 0), window.y0 = std::max(window.y0, 0);
+  window.x1 = std::min(window.x1, canvas.width - 1), window.y1 = std::min(window.y1, canvas.height - 1);
+  if (window.x1 < window.x0 || window.y1 < window.y0) return {};
+  Image mask(window.x1 - window.x0 + 1, window.y1 - window.y0 + 1, 0.0f);
   // The scanlines ascending (bottom row first), as the crossings want them.
-  std::vector<double> at(std::size_t(std::max(canvas.height, 0)));
-  for (int row = 0; row < canvas.height; ++row) at[std::size_t(canvas.height - 1 - row)] = canvas.height - (row + 0.5);
+  std::vector<double> at(std::size_t(mask.height));
+  for (int row = window.y0; row <= window.y1; ++row) at[std::size_t(window.y1 - row)] = canvas.height - (row + 0.5);
   crossings(std::span<const double>(at), [&](std::size_t line, const std::vector<double>& xs) {
-    const int row = canvas.height - 1 - static_cast<int>(line);
+    const int row = window.y1 - static_cast<int>(line) - window.y0;
     for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
-      const int x0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
-      const int x1 = std::min(canvas.width - 1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
-      for (int x = x0; x <= x1; ++x) mask.at(x, row) = 1.0f;
+      const int x0 = std::max(window.x0, static_cast<int>(std::ceil(xs[k] - 0.5)));
+      const int x1 = std::min(window.x1, static_cast<int>(std::floor(xs[k + 1] - 0.5)));
+      for (int x = x0; x <= x1; ++x) mask.at(x - window.x0, row) = 1.0f;
     }
   });
   return mask;
@@ -37,7 +42,7 @@ Image mask_of(CanvasSize canvas, Crossings crossings) {
 }  // namespace
 
 Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
-  return mask_of(canvas, [&](std::span<const double> at, const EachLine& each) {
+  return mask_of(canvas, {0, 0, canvas.width - 1, canvas.height - 1}, [&](std::span<const double> at, const EachLine& each) {
     const LineCrossings lines(loops, at, false);
     std::vector<double> xs;
     for (std::size_t k = 0; k < lines.lines(); ++k) {
@@ -49,9 +54,13 @@ Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas) {
 }
 
 Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas) {
+  return silhouette_mask(parts, canvas, {0, 0, canvas.width - 1, canvas.height - 1});
+}
+
+Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas, PixelBox window) {
   Domain d;
   for (const auto& p : parts) (p.kind == PartKind::hole ? d.sub : d.add).push_back(&p.region);
-  return mask_of(canvas, [&](std::span<const double> at, const EachLine& each) { d.crossings(at, false, each); });
+  return mask_of(canvas, window, [&](std::span<const double> at, const EachLine& each) { d.crossings(at, false, each); });
 }
 
 namespace {
@@ -159,17 +168,19 @@ std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
   return z;
 }
 
-Image height_field(const Image& canvas, const SfsParams& sfs) {
-  Image h(canvas.width, canvas.height, 0.0f);
-  // The ink's bounding box.
+FieldWindow height_field_window(const Image& canvas, const SfsParams& sfs, PixelBox ink) {
+  FieldWindow out;
+  ink.x0 = std::max(ink.x0, 0), ink.y0 = std::max(ink.y0, 0);
+  ink.x1 = std::min(ink.x1, canvas.width - 1), ink.y1 = std::min(ink.y1, canvas.height - 1);
+  // The ink's own bounding box, inside the one given.
   int x0 = canvas.width, y0 = canvas.height, x1 = -1, y1 = -1;
-  for (int y = 0; y < canvas.height; ++y)
-    for (int x = 0; x < canvas.width; ++x) {
+  for (int y = ink.y0; y <= ink.y1; ++y)
+    for (int x = ink.x0; x <= ink.x1; ++x) {
       const float v = canvas.at(x, y);
       if (!(v >= 0.0f && v <= 1.0f)) throw SfsError("brightness must be in [0, 1] (NaN or out of range found)");
       if (v < 1.0f) x0 = std::min(x0, x), y0 = std::min(y0, y), x1 = std::max(x1, x), y1 = std::max(y1, y);
     }
-  if (x1 < 0 || sfs.iterations == 0) return h;
+  if (x1 < 0 || sfs.iterations == 0) return out;
   // Only a window of the canvas can differ from blank paper, whose depth is one value
   // everywhere (blank_depth): each sweep reads a pixel's left and upper neighbours, so ink
   // reaches `iterations` pixels right and down, and nothing left of it or above. Blank
@@ -191,18 +202,26 @@ Image height_field(const Image& canvas, const SfsParams& sfs) {
     if (e.pixels[i] < 1.0f) signed_sum += double(z.pixels[i]) - z_blank;
   const double sign = signed_sum < 0 ? -1.0 : 1.0;
   double peak = 0;
-  std::vector<float> w(z.pixels.size());
-  for (std::size_t i = 0; i < w.size(); ++i) {
-    w[i] = static_cast<float>(sign * (double(z.pixels[i]) - z_blank));
-    if (std::isfinite(w[i])) peak = std::max(peak, double(w[i]));
+  // The signed response in place of the brightness, which is not needed any more.
+  for (std::size_t i = 0; i < e.pixels.size(); ++i) {
+    e.pixels[i] = static_cast<float>(sign * (double(z.pixels[i]) - z_blank));
+    if (std::isfinite(e.pixels[i])) peak = std::max(peak, double(e.pixels[i]));
   }
-  for (int y = 0; y < wh; ++y)
-    for (int x = 0; x < ww; ++x) {
-      const float v = w[std::size_t(y) * ww + x];
-      h.pixels[std::size_t(wy0 + y) * canvas.width + wx0 + x] =
-          peak > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak, 0.0, 1.0)) : 0.0f;
-    }
-  return h;
+  for (float& v : e.pixels) v = peak > 0 && std::isfinite(v) ? static_cast<float>(std::clamp(v / peak, 0.0, 1.0)) : 0.0f;
+  out.h = std::move(e), out.x0 = wx0, out.y0 = wy0;
+  return out;
+}
+
+Image FieldWindow::whole(CanvasSize canvas) const {
+  Image full(canvas.width, canvas.height, 0.0f);
+  for (int y = 0; y < h.height; ++y)
+    std::copy_n(&h.pixels[std::size_t(y) * h.width], h.width, &full.pixels[std::size_t(y0 + y) * canvas.width + x0]);
+  return full;
+}
+
+Image height_field(const Image& canvas, const SfsParams& sfs) {
+  return height_field_window(canvas, sfs, {0, 0, canvas.width - 1, canvas.height - 1})
+      .whole({canvas.width, canvas.height});
 }
 
 std::vector<Vec3> vertex_normals(const IndexedMesh& mesh) {
@@ -263,24 +282,17 @@ namespace {
 
 // Eq. 3.4's Δ at a point of the mesh frame: D · the mean of the 3×3 height-field
 // neighbourhood at (⌊x⌋, ⌊y⌋) on the canvas, times the fade from the rim.
-double height_delta(double x, double y, const Image& h, const Image& rim_distance, CanvasSize canvas,
-                    const ApplyParams& p) {
-  auto hv = [&](int px, int py) -> double {
-    return (px < 0 || py < 0 || px >= h.width || py >= h.height) ? 0.0 : h.at(px, py);
-  };
+double height_delta(double x, double y, ImageView h, ImageView rim_distance, CanvasSize canvas, const ApplyParams& p) {
   const double cx = x, cy = canvas.height - y;
   const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
   double sum = 0;
   for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) sum += hv(fx + dx, fy + dy);
+    for (int dx = -1; dx <= 1; ++dx) sum += h.at(fx + dx, fy + dy);
   const double mean = sum / 9.0;
   if (mean <= 0) return 0;
   double w = 1.0;
   if (p.fade_px > 0) {
-    const double dist = (fx < 0 || fy < 0 || fx >= rim_distance.width || fy >= rim_distance.height)
-                            ? 0.0
-                            : rim_distance.at(fx, fy);
-    const double t = std::clamp(dist / p.fade_px, 0.0, 1.0);
+    const double t = std::clamp(rim_distance.at(fx, fy) / p.fade_px, 0.0, 1.0);
     w = t * t * (3 - 2 * t);
   }
   return std::max(0.0, p.depth_px * mean * w);
@@ -296,10 +308,10 @@ double z_offset(double delta, double z, int side, const ApplyParams& p) {
 
 }  // namespace
 
-Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const Image& rim_distance, CanvasSize canvas,
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, ImageView h, ImageView rim_distance, CanvasSize canvas,
                    const ApplyParams& p, const std::vector<Vec3>* normals) {
   const int side = mesh.side[i];
-  if (p.depth_px == 0 || h.pixels.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
+  if (p.depth_px == 0 || h.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
     return Vec3(0, 0, 0);
   const Vec3& v = mesh.vertices[i];
   const double delta = height_delta(v[0], v[1], h, rim_distance, canvas, p);
@@ -308,9 +320,9 @@ Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const
   return ((p.emboss ? 1.0 : -1.0) * delta) * (*normals)[i];
 }
 
-double height_offset_z(double x, double y, double z, int side, const Image& h, const Image& rim_distance,
+double height_offset_z(double x, double y, double z, int side, ImageView h, ImageView rim_distance,
                        CanvasSize canvas, const ApplyParams& p) {
-  if (p.depth_px == 0 || h.pixels.empty() || side == 0 || (side < 0 && !p.both_sides)) return 0;
+  if (p.depth_px == 0 || h.empty() || side == 0 || (side < 0 && !p.both_sides)) return 0;
   const double delta = height_delta(x, y, h, rim_distance, canvas, p);
   if (delta <= 0) return 0;
   // Along the normal, a graph's normal is nearest ±z where the relief matters (away from
@@ -379,10 +391,10 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
   return limited;
 }
 
-ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
+ApplyReport apply_height_field(IndexedMesh& mesh, ImageView h, ImageView rim_distance, CanvasSize canvas,
                                const ApplyParams& p) {
   ApplyReport rep;
-  if (p.depth_px == 0 || h.pixels.empty()) return rep;
+  if (p.depth_px == 0 || h.empty()) return rep;
   std::vector<Vec3> normals;
   if (p.displace == Displace::normal) normals = vertex_normals(mesh);
   std::vector<Vec3> offset(mesh.vertices.size(), Vec3(0, 0, 0));

@@ -246,3 +246,113 @@ TEST(HeightField, MaskIsTheSilhouetteArea) {
   for (float v : mask.pixels) area += v;
   EXPECT_NEAR(area, std::abs(signed_area(s.loops[0])), 2 * M_PI * 200 * 0.5);
 }
+
+// A window's mask is the whole canvas's mask over the window, pixel for pixel: windows
+// inside the drawing, across its outline, over a hole, reaching past the canvas's edges,
+// wholly off the canvas (empty) and the canvas itself.
+TEST(HeightField, AWindowsMaskIsTheWholeMasksCrop) {
+  const CanvasSize c{300, 200};
+  test::SessionBuilder b(c);
+  b.stroke(test::circle({150, 100}, 80)).stroke(test::circle({150, 100}, 25)).stroke(test::circle({260, 40}, 30));
+  const Silhouette s = extract_silhouette(b.session, c, 10);
+  ASSERT_GE(s.parts.size(), 2u);
+  const Image full = silhouette_mask(s.parts, c);
+  const PixelBox windows[] = {{100, 60, 200, 140}, {60, 10, 120, 70},  {125, 75, 175, 125}, {-20, -30, 90, 50},
+                              {250, 150, 340, 260}, {320, 0, 400, 10}, {0, 0, 299, 199}};
+  for (const PixelBox& w : windows) {
+    SCOPED_TRACE(testing::Message() << "window " << w.x0 << "," << w.y0 << " to " << w.x1 << "," << w.y1);
+    const Image m = silhouette_mask(s.parts, c, w);
+    const int x0 = std::max(w.x0, 0), y0 = std::max(w.y0, 0);
+    const int x1 = std::min(w.x1, c.width - 1), y1 = std::min(w.y1, c.height - 1);
+    if (x1 < x0 || y1 < y0) {
+      EXPECT_TRUE(m.pixels.empty());
+      continue;
+    }
+    ASSERT_EQ(m.width, x1 - x0 + 1);
+    ASSERT_EQ(m.height, y1 - y0 + 1);
+    double inside = 0;
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) {
+        ASSERT_EQ(m.at(x - x0, y - y0), full.at(x, y)) << x << "," << y;
+        inside += m.at(x - x0, y - y0);
+      }
+    if (w.x0 == 100) {
+      EXPECT_GT(inside, 0.0);  // the window sees the drawing, not only paper
+    }
+  }
+}
+
+// The field held over its window is height_field's, bit for bit, everywhere on the canvas
+// (0 beyond the window), whether the box it is given is the ink's own or larger, and only
+// that box is read: a NaN beyond it is not seen, one inside it is refused.
+TEST(HeightField, TheFieldsWindowIsTheWholeField) {
+  const int W = 160, H = 90;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> ink(0.0f, 0.9f);
+  const int boxes[][4] = {{40, 30, 90, 60}, {0, 20, 30, 50}, {130, 40, 159, 89}, {0, 0, 10, 10}};
+  for (const auto& b : boxes)
+    for (int iterations : {1, 2, 9}) {
+      SCOPED_TRACE(testing::Message() << "box " << b[0] << "," << b[1] << " sweeps " << iterations);
+      Image canvas(W, H, 1.0f);
+      for (int y = b[1]; y <= b[3]; ++y)
+        for (int x = b[0]; x <= b[2]; ++x) canvas.at(x, y) = ink(rng);
+      SfsParams sfs;
+      sfs.light = {0.3, -0.2, 0.93}, sfs.iterations = iterations;
+      const Image full = height_field(canvas, sfs);
+      for (const PixelBox given : {PixelBox{b[0], b[1], b[2], b[3]}, PixelBox{b[0] - 7, b[1] - 3, b[2] + 20, b[3] + 30}}) {
+        const FieldWindow f = height_field_window(canvas, sfs, given);
+        ASSERT_FALSE(f.h.pixels.empty());
+        const ImageView v = f.view();
+        for (int y = 0; y < H; ++y)
+          for (int x = 0; x < W; ++x) ASSERT_EQ(v.at(x, y), full.at(x, y)) << x << "," << y;
+        EXPECT_EQ(f.whole({W, H}).pixels, full.pixels);
+        EXPECT_LE(std::size_t(f.h.width) * f.h.height, std::size_t(b[2] - b[0] + 2 + iterations) * (b[3] - b[1] + 2 + iterations));
+      }
+      Image poisoned = canvas;
+      const int px = b[0] > 20 ? 5 : W - 5, py = b[1] > 20 ? 5 : H - 3;
+      poisoned.at(px, py) = std::nanf("");
+      EXPECT_EQ(height_field_window(poisoned, sfs, {b[0], b[1], b[2], b[3]}).whole({W, H}).pixels, full.pixels);
+      EXPECT_THROW(height_field_window(poisoned, sfs, {0, 0, W - 1, H - 1}), SfsError);
+    }
+  EXPECT_TRUE(height_field_window(Image(W, H, 1.0f), SfsParams{}, {0, 0, W - 1, H - 1}).h.pixels.empty());
+}
+
+// build_model holds the field and the rim's distance over the window the ink reaches; its
+// shaded mesh is the one the whole canvas's images give (the mask, its distance transform
+// and height_field on the whole canvas, then apply_height_field), vertex for vertex —
+// with ink up to the outline, where the fade reads the distance, and fades of 0, 6 and
+// 40 px, the last reaching far beyond the ink.
+TEST(HeightField, TheInksWindowShadesAsTheWholeCanvas) {
+  std::vector<std::vector<Vec2>> strokes = {hline(384, 300, 730), test::circle({512, 250}, 60),
+                                            test::polyline({{330, 300}, {420, 500}}, false, 1.0)};
+  for (double fade : {0.0, 6.0, 40.0})
+    for (Displace d : {Displace::z, Displace::normal}) {
+      SCOPED_TRACE(testing::Message() << "fade " << fade << (d == Displace::z ? " along z" : " along the normal"));
+      ApplyParams ap;
+      ap.fade_px = fade, ap.depth_px = 5, ap.displace = d;
+      const Model shaded = disk_model(strokes, ap);
+      test::SessionBuilder b;
+      b.stroke(test::circle({512, 384}, 200));
+      for (const auto& s : strokes) b.stroke(s, Phase::shading, Tool::pen, 1.0);
+      ModelParams p;
+      p.inflate.sls_px = p.inflate.tec_px = 2;
+      p.inflate.ic = 0.8;
+      p.shading.apply = ap;
+      ModelParams plain_params = p;
+      plain_params.shading.enabled = false;
+      IndexedMesh mesh = build_model(b.session, plain_params).mesh;
+      Image canvas = shading_canvas(shading_strokes(b.session, p.canvas), p.canvas, p.shading.brush);
+      const Image mask = silhouette_mask(shaded.parts, p.canvas);
+      for (std::size_t i = 0; i < mask.pixels.size(); ++i)
+        if (mask.pixels[i] < 0.5f) canvas.pixels[i] = 1.0f;
+      const Image h = height_field(canvas, p.shading.sfs);
+      const ApplyReport rep = apply_height_field(mesh, h, distance_to_outside(mask), p.canvas, ap);
+      EXPECT_EQ(shaded.height_field.pixels, h.pixels);
+      EXPECT_EQ(shaded.canvas.pixels, canvas.pixels);
+      EXPECT_GT(rep.moved, 500u);
+      EXPECT_EQ(shaded.shading.moved, rep.moved);
+      EXPECT_EQ(shaded.shading.limited, rep.limited);
+      ASSERT_EQ(shaded.mesh.vertices.size(), mesh.vertices.size());
+      for (std::size_t i = 0; i < mesh.vertices.size(); ++i) ASSERT_EQ(shaded.mesh.vertices[i], mesh.vertices[i]) << i;
+    }
+}

@@ -8,6 +8,7 @@
 #include "sketch/image.hpp"
 #include "sketch/indexed_mesh.hpp"
 #include "sketch/polygon.hpp"
+#include "sketch/shading/canvas.hpp"
 #include "sketch/shading/sfs.hpp"
 #include "sketch/silhouette.hpp"
 
@@ -19,6 +20,10 @@ Image silhouette_mask(const std::vector<Polygon>& loops, CanvasSize canvas);
 // The same for a drawing's parts: the union of the solid parts less the holes.
 Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas);
 
+// The same over a window of the canvas only (inclusive, clipped to it): pixel (x, y) of the
+// result is canvas pixel (window.x0 + x, window.y0 + y).
+Image silhouette_mask(const std::vector<DrawingPart>& parts, CanvasSize canvas, PixelBox window);
+
 // Euclidean distance (px) from each inside pixel centre to the nearest outside one; 0
 // outside (Felzenszwalb–Huttenlocher exact distance transform).
 Image distance_to_outside(const Image& mask);
@@ -28,6 +33,18 @@ Image distance_to_outside(const Image& mask);
 // clamped to [0,1]. Blank paper gives 0, the strongest response of the ink 1. An empty
 // or blank canvas gives h = 0 everywhere.
 Image height_field(const Image& shading_canvas, const SfsParams& sfs);
+
+// The same held over the window where it can differ from 0 (h's pixel (x, y) is canvas
+// pixel (x0 + x, y0 + y); 0 beyond it), for a canvas that is blank paper (1) outside `ink`
+// (inclusive): only that box is read. The values are height_field's, bit for bit; a
+// canvas with no ink there gives an empty h.
+struct FieldWindow {
+  Image h;
+  int x0 = 0, y0 = 0;
+  ImageView view() const { return {h, x0, y0}; }
+  Image whole(CanvasSize canvas) const;  // as height_field gives it
+};
+FieldWindow height_field_window(const Image& shading_canvas, const SfsParams& sfs, PixelBox ink);
 
 // The depth of blank paper that height_field subtracts: it depends on the canvas size and
 // the SFS parameters only, so it is computed once per process for each (the last four
@@ -54,11 +71,12 @@ struct ApplyReport {
 };
 
 // Eq. 3.4: Δ = D · mean of the 3×3 height-field neighbourhood at (⌊x⌋, ⌊y⌋) (canvas
-// pixels; outside the canvas counts as 0), times the fade. Front vertices move (back ones
-// too with both_sides); rim vertices never. Carving along z never takes a vertex past
-// 10 % of its height, so front and back never cross; offsets that would turn a triangle
-// over are reduced until none does.
-ApplyReport apply_height_field(IndexedMesh& mesh, const Image& h, const Image& rim_distance, CanvasSize canvas,
+// pixels; outside the canvas counts as 0), times the fade. h and the rim's distance are
+// canvas-sized, whole or held over the window that matters (ImageView). Front vertices
+// move (back ones too with both_sides); rim vertices never. Carving along z never takes a
+// vertex past 10 % of its height, so front and back never cross; offsets that would turn
+// a triangle over are reduced until none does.
+ApplyReport apply_height_field(IndexedMesh& mesh, ImageView h, ImageView rim_distance, CanvasSize canvas,
                                const ApplyParams& params);
 
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
