@@ -77,18 +77,21 @@ MeshReport analyze(const IndexedMesh& mesh) {
     const Vec3& p0 = mesh.vertices[t[0]];
     const Vec3& p1 = mesh.vertices[t[1]];
     const Vec3& p2 = mesh.vertices[t[2]];
-    Vec3 n = OpenMesh::cross(p1 - p0, p2 - p0);
-    double twice_area = n.norm();
-    double longest = std::max({(p1 - p0).norm(), (p2 - p1).norm(), (p0 - p2).norm()});
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || twice_area <= 1e-12 * longest * longest) {
+    const Vec3 a = p1 - p0, b = p2 - p0, c = p2 - p1;
+    const Vec3 n = OpenMesh::cross(a, b);
+    const double twice_area = n.norm();
+    // Squared sides: |a| from p0 to p1, |b| from p0 to p2, |c| from p1 to p2.
+    const double la = a.sqrnorm(), lb = b.sqrnorm(), lc = c.sqrnorm();
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] || twice_area <= 1e-12 * std::max({la, lb, lc})) {
       ++r.degenerate_triangles;
       degenerate = true;
     } else {
-      const Vec3* p[3] = {&p0, &p1, &p2};
-      for (int k = 0; k < 3; ++k) {
-        Vec3 e1 = *p[(k + 1) % 3] - *p[k], e2 = *p[(k + 2) % 3] - *p[k];
-        max_cos = std::max(max_cos, OpenMesh::dot(e1, e2) / (e1.norm() * e2.norm()));
-      }
+      // A triangle's smallest angle faces its shortest side (its cosine the largest): only
+      // that one, or those, when sides tie.
+      const double shortest = std::min({la, lb, lc});
+      if (lc == shortest) max_cos = std::max(max_cos, OpenMesh::dot(a, b) / (std::sqrt(la) * std::sqrt(lb)));  // at p0
+      if (lb == shortest) max_cos = std::max(max_cos, -OpenMesh::dot(a, c) / (std::sqrt(la) * std::sqrt(lc)));  // at p1
+      if (la == shortest) max_cos = std::max(max_cos, OpenMesh::dot(b, c) / (std::sqrt(lb) * std::sqrt(lc)));  // at p2
     }
     r.area += 0.5 * twice_area;
     r.volume += OpenMesh::dot(p0, OpenMesh::cross(p1, p2)) / 6.0;

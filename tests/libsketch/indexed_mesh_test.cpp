@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace sketch;
 
@@ -133,4 +134,33 @@ TEST(Analyze, ABipyramidWithHighDegreeApexes) {
   EXPECT_NEAR(r.min_angle_deg, apex, 1e-6);
   // Volume: two pyramids of height 1 over the n-gon of area (n/2)·sin(2π/n).
   EXPECT_NEAR(r.volume, 2.0 / 3.0 * (n / 2.0) * std::sin(2 * M_PI / n), 1e-9);
+}
+
+// The smallest angle is found at the vertex facing each triangle's shortest side only:
+// on random triangles — slivers, near-isosceles and exactly isosceles ones, with each
+// corner in turn the smallest — it is the smallest of all three angles of every triangle,
+// each by the law of cosines written out here (atan2 of the cross and dot products).
+TEST(Analyze, TheSmallestAngleOfRandomTriangles) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    IndexedMesh m;
+    double want = 180;
+    for (int f = 0; f < 50; ++f) {
+      Vec3 p[3] = {{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}};
+      if (f % 5 == 1) p[2] = p[0] + 1e-3 * (p[2] - p[0]) + (p[1] - p[0]);  // a sliver
+      if (f % 5 == 2) p[2] = p[0] + (p[1] - p[0]).norm() * Vec3(0, 0, 1) + Vec3(1e-9, 0, 0);  // near-isosceles
+      if (f % 5 == 3) p[1] = Vec3(-p[2][0], p[2][1], p[2][2]), p[0] = Vec3(0, p[0][1], p[0][2]);  // isosceles
+      const auto base = static_cast<std::uint32_t>(m.vertices.size());
+      for (const Vec3& v : p) m.add_vertex(v, 1, false);
+      m.triangles.push_back({base, base + 1, base + 2});
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
+        want = std::min(want, std::atan2(OpenMesh::cross(e1, e2).norm(), OpenMesh::dot(e1, e2)) * 180 / M_PI);
+      }
+    }
+    const MeshReport r = analyze(m);
+    ASSERT_EQ(r.degenerate_triangles, 0u);
+    ASSERT_NEAR(r.min_angle_deg, want, 1e-6 * std::max(1.0, want)) << "trial " << trial;
+  }
 }
