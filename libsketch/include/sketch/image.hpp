@@ -34,7 +34,7 @@ struct ImageView {
   bool empty() const { return image == nullptr || image->pixels.empty(); }
   float at(int x, int y) const {
     const int i = x - x0, j = y - y0;
-    return i < 0 || j < 0 || i >= image->width || j >= image->height ? outside : image->at(i, j);
+    return !image || i < 0 || j < 0 || i >= image->width || j >= image->height ? outside : image->at(i, j);
   }
 };
 

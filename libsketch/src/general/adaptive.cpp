@@ -37,17 +37,24 @@ bool block_fits(const Heights& h, int i0, int j0, int s, const std::vector<std::
   auto local = [&](std::size_t k, double& a, double& b) {
     a = double(int(k % row) - i0), b = double(int(k / row) - j0);
   };
+  // The fractions a / s of the block's side, as the interpolation uses them.
+  double frac[(1 << kMaxLevel) + 1];
+  for (int a = 0; a <= s; ++a) frac[a] = double(a) / s;
   for (int side = 0; side < 2; ++side) {
     auto z = [&](std::size_t k) { return side == 0 ? h.front(k) : h.back(k); };
     if (ring.size() == 4) {
-      // Two triangles, split along the diagonal from (0, 0) to (s, s) as a cell is.
+      // Two triangles, split along the diagonal from (0, 0) to (s, s) as a cell is: the
+      // one below it (b ≤ a) and the one above, row by row.
+      const float* zs = side == 0 ? h.t.front.data() : h.t.back.data();
       const double z0 = z(ring[0]), z1 = z(ring[1]), z2 = z(ring[2]), z3 = z(ring[3]);
-      for (int b = 0; b <= s; ++b)
-        for (int a = 0; a <= s; ++a) {
-          const double fa = double(a) / s, fb = double(b) / s;
-          const double zi = b <= a ? z0 + (z1 - z0) * fa + (z2 - z1) * fb : z0 + (z2 - z3) * fa + (z3 - z0) * fb;
-          if (!(std::abs(zi - z(g.id(i0 + a, j0 + b))) <= tol)) return false;
-        }
+      for (int b = 0; b <= s; ++b) {
+        const float* row = zs + g.id(i0, j0 + b);
+        const double fb = frac[b];
+        for (int a = 0; a < b; ++a)
+          if (!(std::abs(z0 + (z2 - z3) * frac[a] + (z3 - z0) * fb - double(row[a])) <= tol)) return false;
+        for (int a = b; a <= s; ++a)
+          if (!(std::abs(z0 + (z1 - z0) * frac[a] + (z2 - z1) * fb - double(row[a])) <= tol)) return false;
+      }
       continue;
     }
     const double m = 0.5 * s;

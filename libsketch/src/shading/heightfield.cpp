@@ -286,8 +286,15 @@ double height_delta(double x, double y, ImageView h, ImageView rim_distance, Can
   const double cx = x, cy = canvas.height - y;
   const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
   double sum = 0;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) sum += h.at(fx + dx, fy + dy);
+  const int ix = fx - h.x0, iy = fy - h.y0;
+  if (h.image && ix >= 1 && iy >= 1 && ix + 1 < h.image->width && iy + 1 < h.image->height) {
+    // All nine inside the image: read in rows, added in the same order.
+    const float* row = &h.image->pixels[std::size_t(iy - 1) * h.image->width + std::size_t(ix - 1)];
+    for (int dy = 0; dy < 3; ++dy, row += h.image->width) sum += row[0], sum += row[1], sum += row[2];
+  } else {
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) sum += h.at(fx + dx, fy + dy);
+  }
   const double mean = sum / 9.0;
   if (mean <= 0) return 0;
   double w = 1.0;
