@@ -38,6 +38,17 @@ Recorder::Recorder(std::string base, hid::DeviceDescription device, std::int64_t
 Recorder::~Recorder() { close(); }
 
 bool Recorder::open(std::int64_t now) {
+  // A name another recording has (a second tablet of the same model on the same node in
+  // the same second): this one becomes NAME.2, NAME.3, … — never over the other.
+  auto taken = [](const std::string& b) {
+    return ::access((b + ".hid.txt").c_str(), F_OK) == 0 || ::access((b + ".hid.txt.part").c_str(), F_OK) == 0;
+  };
+  if (segment_ == 0 && taken(base_)) {
+    std::string b;
+    for (int n = 2; taken(b = fmt::format("{}.{}", base_, n)); ++n) {
+    }
+    base_ = b;
+  }
   ++segment_;
   final_ = segment_ > 1 ? fmt::format("{}-{}.hid.txt", base_, segment_) : fmt::format("{}.hid.txt", base_);
   part_ = fmt::format("{}.part", final_);

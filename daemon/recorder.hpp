@@ -16,7 +16,8 @@ namespace sketch::daemon {
 
 class Recorder {
  public:
-  // `base`: the path without ".hid.txt". Nothing is written until the first report.
+  // `base`: the path without ".hid.txt" (NAME.2, NAME.3, … when another recording has
+  // it). Nothing is written until the first report.
   Recorder(std::string base, hid::DeviceDescription device, std::int64_t retry_us = 10'000'000);
   ~Recorder();
   Recorder(const Recorder&) = delete;

@@ -52,6 +52,24 @@ TEST(Recorder, PartWhileOpenWholeAfter) {
   EXPECT_EQ(t->devices[0].descriptor, tablet().descriptor);
 }
 
+// Two tablets of one model on one node within a second get the same name from sketchd:
+// the second recording takes NAME.2 (and a third NAME.3), each with its own reports.
+TEST(Recorder, ASecondRecordingOfTheSameNameKeepsTheFirst) {
+  test::TempDir dir;
+  const std::string base = (dir / "28bd-0042-hidraw0-17").string();
+  for (int n = 1; n <= 3; ++n) {
+    daemon::Recorder r(base, tablet());
+    for (int k = 0; k < n; ++k) r.report(1000 + k * 1000, kReport);
+    r.close();
+  }
+  const std::string names[] = {base + ".hid.txt", base + ".2.hid.txt", base + ".3.hid.txt"};
+  for (std::size_t n = 0; n < 3; ++n) {
+    auto t = hid::read_trace_file(names[n]);
+    ASSERT_TRUE(t) << names[n] << ": " << t.error().reason;
+    EXPECT_EQ(t->devices[0].events.size(), n + 1) << names[n];
+  }
+}
+
 // RLIMIT_FSIZE stands in for a full disk (writes past it fail with EFBIG), in a child
 // process: 400 reports with room for about a tenth, then room again. Every report is
 // either in a segment that parses, or counted as lost.

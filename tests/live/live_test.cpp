@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "hid/decode.hpp"
+#include "hid/strokes.hpp"
 #include "hid/trace.hpp"
 #include "support/process.hpp"
 #include "support/traces.hpp"
@@ -486,15 +487,56 @@ TEST(Live, TabletsThroughARealKernel) {
     EXPECT_NE(files["sketchd.log"].find("XP-Pen xppen"), std::string::npos) << context;
 
     // The XP-Pen Deco 03's pad (its keyboard interface: the buttons' shortcuts and the
-    // dial's Ctrl +/-): through the kernel, sketchd publishes the pad events the offline
-    // decode gives — the same buttons and dial steps, in order.
+    // dial's Ctrl +/-): through the kernel, sketchd reads every report of the capture, byte
+    // for byte (its recording says what it read, and when), and publishes the pad events
+    // the offline decode of that gives — the same buttons and dial steps, in order, as the
+    // capture's own decode. A dial step is a key down for less than 30 ms (at 4× speed it
+    // is down 0.5 ms): only where this machine held the replay or sketchd back between a
+    // key's press and its release for longer than that (an emulated CPU on a loaded host
+    // can stall for a tenth of a second), or read a held button's press and release at
+    // once, do they differ, and the recording shows it.
     const auto pads = json_pads(files["listen.jsonl"]);
+    std::vector<hid::Trace> deco3_recordings;
+    for (const auto& [name, body] : files) {
+      if (name.rfind("rec/28bd-0096-", 0) != 0) continue;
+      const fs::path p = dir / "recorded.hid.txt";
+      std::ofstream(p) << body;
+      auto t = hid::read_trace_file(p.string());
+      ASSERT_TRUE(t) << name << ": " << t.error().reason;
+      deco3_recordings.push_back(*t);
+    }
     for (const auto& [k, device, log] : {std::tuple{3u, 8, "replay-deco3-buttons.log"}, std::tuple{4u, 9, "replay-deco3-dials.log"}}) {
-      const auto want_pads = decoded_pads(load(families[k], false));
+      const hid::Trace capture = load(families[k], false);
+      const auto want_pads = decoded_pads(capture);
       ASSERT_FALSE(want_pads.empty()) << families[k];
       const auto it = pads.find(device);
       ASSERT_NE(it, pads.end()) << "no pad events from device " << device << "\n" << context << files[log];
-      EXPECT_EQ(it->second, want_pads) << families[k] << "\n" << files[log];
+      const auto& o = capture.devices[0];
+      const hid::Trace* read = nullptr;
+      for (const hid::Trace& r : deco3_recordings) {
+        const auto& d = r.devices[0];
+        bool same = d.events.size() == o.events.size();
+        for (std::size_t i = 0; same && i < o.events.size(); ++i) {
+          const auto a = d.data(d.events[i]), b = o.data(o.events[i]);
+          same = std::equal(a.begin(), a.end(), b.begin(), b.end());
+        }
+        if (same) read = &r;
+      }
+      ASSERT_NE(read, nullptr) << "no recording with every report of " << families[k] << "\n" << files["sketchd.log"];
+      EXPECT_EQ(it->second, decoded_pads(*read)) << families[k] << "\n" << files[log];
+      const auto& d = read->devices[0];
+      // Whether some report came 30 ms or more after the one before where the capture at
+      // 4× speed has less, or the other way round (both read at once after a stall).
+      bool crossed = false;
+      for (std::size_t i = 1; i < o.events.size(); ++i)
+        crossed = crossed || ((d.events[i].t_us - d.events[i - 1].t_us >= hid::PadTracker::kDetentUs) !=
+                              ((o.events[i].t_us - o.events[i - 1].t_us) / 4 >= hid::PadTracker::kDetentUs));
+      if (!crossed) {
+        EXPECT_EQ(it->second, want_pads) << families[k] << "\n" << files[log];
+      } else {
+        std::printf("note: %s: this machine moved a report across the 30 ms of a dial step (%s)\n",
+                    families[k].c_str(), files[log].c_str());
+      }
       EXPECT_NE(text.find(fmt::format("device {} added: XP-Pen Deco 03 (28bd:0096)", device)), std::string::npos)
           << context;
     }
