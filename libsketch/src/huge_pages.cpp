@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <mutex>
 #include <new>
@@ -41,11 +42,35 @@ Kept& kept() {
   return *k;
 }
 
+// A process that does not keep its freed memory for a next build (keep_freed_memory):
+// the mappings its stages free are handed to its later stages instead of fresh ones, and
+// never so that it holds more than the most it has had in use. A fresh mapping's pages
+// are first-touch faults (0.8–1.6 ms/MB here, docs/performance.md), and a 4K build frees
+// and maps again more than twice its peak. Freed mappings are merged with their
+// neighbours and cut to the length asked for (the rest stays for the next).
+struct Reuse {
+  std::mutex mutex;
+  std::vector<Mapping> free;  // by address
+  std::size_t live = 0, free_bytes = 0, most_live = 0;
+};
+Reuse& reuse() {
+  static Reuse* r = new Reuse;  // never destroyed: buffers may be freed during exit
+  return *r;
+}
+
+// `length` (whole huge pages) at an address that is a multiple of 2 MiB: the kernel backs
+// only aligned 2 MiB ranges with a huge page, so an unaligned mapping would take 4 KiB
+// pages for up to 2 MiB of it (all of it, for one huge page's length), each a fault.
 void* map(std::size_t length) {
-  void* p = ::mmap(nullptr, length, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  void* p = ::mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   if (p == MAP_FAILED) throw std::bad_alloc();
-  ::madvise(p, length, MADV_HUGEPAGE);  // a hint: harmless where THP is off
-  return p;
+  const auto start = reinterpret_cast<std::uintptr_t>(p);
+  const std::uintptr_t aligned = (start + kHugePage - 1) / kHugePage * kHugePage;
+  if (aligned > start) ::munmap(p, aligned - start);
+  if (const std::uintptr_t end = start + length + kHugePage; end > aligned + length)
+    ::munmap(reinterpret_cast<void*>(aligned + length), end - aligned - length);
+  ::madvise(reinterpret_cast<void*>(aligned), length, MADV_HUGEPAGE);  // a hint: harmless where THP is off
+  return reinterpret_cast<void*>(aligned);
 }
 
 }  // namespace
@@ -67,8 +92,43 @@ void* huge_page_allocate(std::size_t bytes) {
       if (m.bytes != need) k.lent.push_back(m);
       return m.p;
     }
+    return map(need);
   }
-  return map(need);
+  {
+    Reuse& r = reuse();
+    std::lock_guard lock(r.mutex);
+    std::size_t best = r.free.size();
+    for (std::size_t i = 0; i < r.free.size(); ++i)
+      if (r.free[i].bytes >= need && (best == r.free.size() || r.free[i].bytes < r.free[best].bytes)) best = i;
+    r.live += need;
+    if (best < r.free.size()) {
+      Mapping& m = r.free[best];
+      void* p = m.p;
+      r.free_bytes -= need;
+      if (m.bytes == need)
+        r.free.erase(r.free.begin() + static_cast<std::ptrdiff_t>(best));
+      else
+        m.p = static_cast<char*>(m.p) + need, m.bytes -= need;
+      r.most_live = std::max(r.most_live, r.live);
+      return p;
+    }
+    // A fresh mapping: first what is kept goes back, as far as the process would hold more
+    // than the most it has had in use.
+    r.most_live = std::max(r.most_live, r.live);
+    while (!r.free.empty() && r.live + r.free_bytes > r.most_live) {
+      auto largest = std::max_element(r.free.begin(), r.free.end(),
+                                      [](const Mapping& a, const Mapping& b) { return a.bytes < b.bytes; });
+      ::munmap(largest->p, largest->bytes);
+      r.free_bytes -= largest->bytes;
+      r.free.erase(largest);
+    }
+    try {
+      return map(need);
+    } catch (const std::bad_alloc&) {
+      r.live -= need;
+      throw;
+    }
+  }
 }
 
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
@@ -94,8 +154,23 @@ void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
       k.free_bytes += length;
       return;
     }
+    ::munmap(p, length);
+    return;
   }
-  ::munmap(p, length);
+  {
+    Reuse& r = reuse();
+    std::lock_guard lock(r.mutex);
+    r.live -= length;
+    // Kept by address, merged with a kept neighbour on either side.
+    auto it = std::lower_bound(r.free.begin(), r.free.end(), p,
+                               [](const Mapping& m, void* q) { return std::less<void*>()(m.p, q); });
+    it = r.free.insert(it, {p, length});
+    r.free_bytes += length;
+    if (it + 1 != r.free.end() && static_cast<char*>(it->p) + it->bytes == (it + 1)->p)
+      it->bytes += (it + 1)->bytes, r.free.erase(it + 1);
+    if (it != r.free.begin() && static_cast<char*>((it - 1)->p) + (it - 1)->bytes == it->p)
+      (it - 1)->bytes += it->bytes, r.free.erase(it);
+  }
 }
 
 void keep_freed_memory() noexcept {
@@ -105,9 +180,19 @@ void keep_freed_memory() noexcept {
   // arena of their own they would find none of the blocks the last build freed.
   ::mallopt(M_ARENA_MAX, 1);
   keeping.store(true, std::memory_order_relaxed);
+  Reuse& r = reuse();  // what the process freed before goes back: the kept mappings take over
+  std::lock_guard lock(r.mutex);
+  for (const Mapping& m : r.free) ::munmap(m.p, m.bytes);
+  r.free.clear(), r.free_bytes = 0;
 }
 
 bool keeping_freed_memory() noexcept { return keeping.load(std::memory_order_relaxed); }
+
+HugePageUse huge_page_use() noexcept {
+  Reuse& r = reuse();
+  std::lock_guard lock(r.mutex);
+  return {r.live, r.free_bytes, r.most_live};
+}
 
 void prefault_heap(std::size_t bytes) noexcept {
   if (!keeping.load(std::memory_order_relaxed)) return;  // freed memory would go back at once

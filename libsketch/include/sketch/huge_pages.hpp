@@ -15,6 +15,16 @@ namespace sketch {
 void* huge_page_allocate(std::size_t bytes);
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
 
+// In a process that does not keep its freed memory (below), the mappings freed are handed
+// to the next buffers, cut to their length and merged with their freed neighbours, instead
+// of fresh mappings (first-touch faults again): a one-shot 4K build maps 2.7 times its
+// peak otherwise. What is kept never makes the process hold more than the most it has had
+// in use at once: a fresh mapping first gives back what is kept beyond that.
+struct HugePageUse {
+  std::size_t in_use = 0, kept = 0, most_in_use = 0;  // bytes of mappings
+};
+HugePageUse huge_page_use() noexcept;
+
 // For a long-running process that rebuilds models again and again (the viewer): glibc
 // keeps freed blocks of up to 32 MiB in its heap for the next build instead of unmapping
 // them (each fresh mapping is first-touch page faults again: a third of a full-resolution
