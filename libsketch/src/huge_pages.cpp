@@ -16,6 +16,9 @@ namespace sketch {
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t(2) << 20;  // 2 MiB: one huge page
+// From half a huge page on, a block is a whole huge page: one fault that zeroes 2 MiB costs
+// less than 256 faults of 4 KiB here (docs/performance.md).
+constexpr std::size_t kSmallest = kHugePage / 2;
 constexpr std::size_t kKeepBytes = std::size_t(256) << 20, kKeepMappings = 32;
 constexpr int kTrimBytes = 256 << 20;  // glibc returns free heap beyond this to the system
 
@@ -76,7 +79,7 @@ void* map(std::size_t length) {
 }  // namespace
 
 void* huge_page_allocate(std::size_t bytes) {
-  if (bytes < kHugePage) return ::operator new(bytes);
+  if (bytes < kSmallest) return ::operator new(bytes);
   const std::size_t need = rounded(bytes);
   if (keeping.load(std::memory_order_relaxed)) {
     Kept& k = kept();
@@ -132,7 +135,7 @@ void* huge_page_allocate(std::size_t bytes) {
 }
 
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
-  if (bytes < kHugePage) return ::operator delete(p);
+  if (bytes < kSmallest) return ::operator delete(p);
   std::size_t length = rounded(bytes);
   if (keeping.load(std::memory_order_relaxed)) {
     Kept& k = kept();

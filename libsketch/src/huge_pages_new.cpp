@@ -11,14 +11,14 @@
 
 namespace {
 
-constexpr std::size_t kKeepingThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(2) << 20,
+constexpr std::size_t kKeepingThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(1) << 20,
                       kHeader = 16;
 
 // A block this long goes through huge_page_allocate. 16 MiB in a process that keeps its
 // freed memory for the next build (the viewer): glibc keeps and reuses the mid-sized
-// blocks there, with no new page faults at all, while each mapping starts fresh. 2 MiB
-// (one huge page) in one that builds once, where every block is fresh memory and a 4 KiB
-// fault costs ~10 µs on virtual machines.
+// blocks there, with no new page faults at all, while each mapping starts fresh. 1 MiB
+// (half a huge page, mapped as a whole one) in one that builds once, where a 4 KiB fault
+// costs ~10 µs on virtual machines: a 1 MiB block is 256 of them, a huge page one.
 std::size_t threshold() noexcept { return sketch::keeping_freed_memory() ? kKeepingThreshold : kOneShotThreshold; }
 
 void* allocate(std::size_t n) noexcept {

@@ -281,6 +281,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
     const SurfaceDetail* detail = &made;
     const bool shaded = static_cast<bool>(made);
     const std::vector<double>& ub = u.back();
+    const bool same_u = u.ub.empty();  // the back's z is the front's, negated
     auto node_z = [&](int half) {
       const auto [j0, j1] = half_of(g.ny, half);
       for (int j = j0; j < j1; ++j)
@@ -290,7 +291,7 @@ IndexedMesh inflate_parts(const std::vector<PartShape>& parts, const std::vector
             target.front[k] = target.back[k] = std::numeric_limits<float>::quiet_NaN();
             continue;
           }
-          const double zf = general_height(u.uf[k], p), zb = -general_height(ub[k], p);
+          const double zf = general_height(u.uf[k], p), zb = same_u ? -zf : -general_height(ub[k], p);
           target.front[k] = static_cast<float>(zf + (shaded ? (*detail)(g.x(i), g.y(j), zf, +1) : 0.0));
           target.back[k] = static_cast<float>(zb + (shaded ? (*detail)(g.x(i), g.y(j), zb, -1) : 0.0));
         }

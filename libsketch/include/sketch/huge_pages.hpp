@@ -10,8 +10,9 @@
 
 namespace sketch {
 
-// Blocks of 2 MiB (one huge page) and more are mapped and advised; smaller ones are
-// ordinary allocations. Deallocate with the size given to allocate.
+// Blocks of 1 MiB (half a huge page) and more are mapped in whole huge pages, on a 2 MiB
+// boundary, and advised; smaller ones are ordinary allocations. Deallocate with the size
+// given to allocate.
 void* huge_page_allocate(std::size_t bytes);
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
 
