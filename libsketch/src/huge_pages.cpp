@@ -16,9 +16,7 @@ namespace sketch {
 namespace {
 
 constexpr std::size_t kHugePage = std::size_t(2) << 20;  // 2 MiB: one huge page
-// From half a huge page on, a block is a whole huge page: one fault that zeroes 2 MiB costs
-// less than 256 faults of 4 KiB here (docs/performance.md).
-constexpr std::size_t kSmallest = kHugePage / 2;
+std::atomic<bool> keeping{false};
 constexpr std::size_t kKeepBytes = std::size_t(256) << 20, kKeepMappings = 32;
 constexpr int kTrimBytes = 256 << 20;  // glibc returns free heap beyond this to the system
 
@@ -38,8 +36,6 @@ struct Kept {
   std::size_t free_bytes = 0;
   Kept() { free.reserve(kKeepMappings), lent.reserve(kKeepMappings); }
 };
-std::atomic<bool> keeping{false};
-
 Kept& kept() {
   static Kept* k = new Kept;  // never destroyed: buffers may be freed during exit
   return *k;
@@ -79,8 +75,17 @@ void* map(std::size_t length) {
 }  // namespace
 
 void* huge_page_allocate(std::size_t bytes) {
-  if (bytes < kSmallest) return ::operator new(bytes);
-  const std::size_t need = rounded(bytes);
+  if (bytes < kHugePage) return ::operator new(bytes);
+  return huge_page_map(bytes);
+}
+
+void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
+  if (bytes < kHugePage) return ::operator delete(p);
+  huge_page_unmap(p, bytes);
+}
+
+void* huge_page_map(std::size_t bytes) {
+  const std::size_t need = rounded(std::max<std::size_t>(bytes, 1));
   if (keeping.load(std::memory_order_relaxed)) {
     Kept& k = kept();
     std::lock_guard lock(k.mutex);
@@ -134,9 +139,8 @@ void* huge_page_allocate(std::size_t bytes) {
   }
 }
 
-void huge_page_deallocate(void* p, std::size_t bytes) noexcept {
-  if (bytes < kSmallest) return ::operator delete(p);
-  std::size_t length = rounded(bytes);
+void huge_page_unmap(void* p, std::size_t bytes) noexcept {
+  std::size_t length = rounded(std::max<std::size_t>(bytes, 1));
   if (keeping.load(std::memory_order_relaxed)) {
     Kept& k = kept();
     std::lock_guard lock(k.mutex);

@@ -1,5 +1,5 @@
 // The programs' global allocation functions (C++ [replacement.functions]): large blocks
-// go through sketch::huge_page_allocate, as the mesh buffers do. This reaches OpenMesh's
+// go through sketch::huge_page_map, as the mesh buffers do. This reaches OpenMesh's
 // arrays and the shading's images too, whose first-touch page faults cost more than
 // their construction on virtual machines (docs/performance.md). How large is set by the
 // process (threshold, below). Each block carries a 16-byte header with its size and how
@@ -14,7 +14,7 @@ namespace {
 constexpr std::size_t kKeepingThreshold = std::size_t(16) << 20, kOneShotThreshold = std::size_t(1) << 20,
                       kHeader = 16;
 
-// A block this long goes through huge_page_allocate. 16 MiB in a process that keeps its
+// A block this long goes through huge_page_map. 16 MiB in a process that keeps its
 // freed memory for the next build (the viewer): glibc keeps and reuses the mid-sized
 // blocks there, with no new page faults at all, while each mapping starts fresh. 1 MiB
 // (half a huge page, mapped as a whole one) in one that builds once, where a 4 KiB fault
@@ -27,7 +27,7 @@ void* allocate(std::size_t n) noexcept {
   const bool huge = total >= threshold();
   if (huge) {
     try {
-      base = sketch::huge_page_allocate(total);
+      base = sketch::huge_page_map(total);
     } catch (const std::bad_alloc&) {
       return nullptr;
     }
@@ -47,7 +47,7 @@ void release(void* p) noexcept {
   char* base = static_cast<char*>(p) - kHeader;
   const std::size_t total = reinterpret_cast<std::size_t*>(base)[0];
   if (reinterpret_cast<std::size_t*>(base)[1] != 0)
-    sketch::huge_page_deallocate(base, total);
+    sketch::huge_page_unmap(base, total);
   else
     std::free(base);
 }

@@ -10,11 +10,15 @@
 
 namespace sketch {
 
-// Blocks of 1 MiB (half a huge page) and more are mapped in whole huge pages, on a 2 MiB
+// Blocks of 2 MiB (one huge page) and more are mapped in whole huge pages, on a 2 MiB
 // boundary, and advised; smaller ones are ordinary allocations. Deallocate with the size
 // given to allocate.
 void* huge_page_allocate(std::size_t bytes);
 void huge_page_deallocate(void* p, std::size_t bytes) noexcept;
+// Whatever the length: whole huge pages (the programs' operator new, which decides what
+// goes here and records it with the block). Unmap with the length given to map.
+void* huge_page_map(std::size_t bytes);
+void huge_page_unmap(void* p, std::size_t bytes) noexcept;
 
 // In a process that does not keep its freed memory (below), the mappings freed are handed
 // to the next buffers, cut to their length and merged with their freed neighbours, instead
