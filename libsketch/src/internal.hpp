@@ -36,11 +36,11 @@ void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into, Halves* te
 // `normals` only for Displace::normal), and the limiting of the offsets of `moved` so
 // that none of the `candidates` triangles turns over (halving culprits' offsets, six
 // rounds, then zero). `original` are the undisplaced positions. Returns the offsets limited.
-Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, ImageView h, ImageView rim_distance,
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const ImageView& h, const ImageView& rim_distance,
                    CanvasSize canvas, const ApplyParams& params, const std::vector<Vec3>* normals);
 // The z of that offset for a vertex at (x, y, z) on `side` (the adaptive mesh's target,
 // before there is a mesh; along the normal, ±Δ).
-double height_offset_z(double x, double y, double z, int side, ImageView h, ImageView rim_distance,
+double height_offset_z(double x, double y, double z, int side, const ImageView& h, const ImageView& rim_distance,
                        CanvasSize canvas, const ApplyParams& params);
 std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& original, std::vector<Vec3>& offset,
                           const MeshVector<Triangle>& triangles, const std::vector<std::uint32_t>& candidates,

@@ -282,7 +282,7 @@ namespace {
 
 // Eq. 3.4's Δ at a point of the mesh frame: D · the mean of the 3×3 height-field
 // neighbourhood at (⌊x⌋, ⌊y⌋) on the canvas, times the fade from the rim.
-double height_delta(double x, double y, ImageView h, ImageView rim_distance, CanvasSize canvas, const ApplyParams& p) {
+double height_delta(double x, double y, const ImageView& h, const ImageView& rim_distance, CanvasSize canvas, const ApplyParams& p) {
   const double cx = x, cy = canvas.height - y;
   const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
   double sum = 0;
@@ -315,7 +315,7 @@ double z_offset(double delta, double z, int side, const ApplyParams& p) {
 
 }  // namespace
 
-Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, ImageView h, ImageView rim_distance, CanvasSize canvas,
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const ImageView& h, const ImageView& rim_distance, CanvasSize canvas,
                    const ApplyParams& p, const std::vector<Vec3>* normals) {
   const int side = mesh.side[i];
   if (p.depth_px == 0 || h.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
@@ -327,7 +327,7 @@ Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, ImageView h, ImageVie
   return ((p.emboss ? 1.0 : -1.0) * delta) * (*normals)[i];
 }
 
-double height_offset_z(double x, double y, double z, int side, ImageView h, ImageView rim_distance,
+double height_offset_z(double x, double y, double z, int side, const ImageView& h, const ImageView& rim_distance,
                        CanvasSize canvas, const ApplyParams& p) {
   if (p.depth_px == 0 || h.empty() || side == 0 || (side < 0 && !p.both_sides)) return 0;
   const double delta = height_delta(x, y, h, rim_distance, canvas, p);
@@ -398,7 +398,7 @@ std::size_t limit_turning(MeshVector<Vec3>& vertices, const MeshVector<Vec3>& or
   return limited;
 }
 
-ApplyReport apply_height_field(IndexedMesh& mesh, ImageView h, ImageView rim_distance, CanvasSize canvas,
+ApplyReport apply_height_field(IndexedMesh& mesh, const ImageView& h, const ImageView& rim_distance, CanvasSize canvas,
                                const ApplyParams& p) {
   ApplyReport rep;
   if (p.depth_px == 0 || h.empty()) return rep;

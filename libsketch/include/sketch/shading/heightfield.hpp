@@ -76,7 +76,7 @@ struct ApplyReport {
 // move (back ones too with both_sides); rim vertices never. Carving along z never takes a
 // vertex past 10 % of its height, so front and back never cross; offsets that would turn
 // a triangle over are reduced until none does.
-ApplyReport apply_height_field(IndexedMesh& mesh, ImageView h, ImageView rim_distance, CanvasSize canvas,
+ApplyReport apply_height_field(IndexedMesh& mesh, const ImageView& h, const ImageView& rim_distance, CanvasSize canvas,
                                const ApplyParams& params);
 
 // Area-weighted vertex normals of an indexed mesh (outward for our orientation).
