@@ -36,6 +36,8 @@ void vertex_normals(const IndexedMesh& mesh, std::vector<Vec3>& into, Halves* te
 // `normals` only for Displace::normal), and the limiting of the offsets of `moved` so
 // that none of the `candidates` triangles turns over (halving culprits' offsets, six
 // rounds, then zero). `original` are the undisplaced positions. Returns the offsets limited.
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const Image& h, const Image& rim_distance,
+                   CanvasSize canvas, const ApplyParams& params, const std::vector<Vec3>* normals);
 Vec3 height_offset(const IndexedMesh& mesh, std::size_t vertex, const ImageView& h, const ImageView& rim_distance,
                    CanvasSize canvas, const ApplyParams& params, const std::vector<Vec3>* normals);
 // The z of that offset for a vertex at (x, y, z) on `side` (the adaptive mesh's target,

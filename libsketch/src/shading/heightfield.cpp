@@ -280,26 +280,28 @@ bool turned_over(const Vec3& before, const Vec3& after) {
 
 namespace {
 
+// A pixel of a whole canvas-sized image (0 beyond it), or of one held over a window.
+float pixel(const Image& im, int x, int y) {
+  return (x < 0 || y < 0 || x >= im.width || y >= im.height) ? 0.0f : im.at(x, y);
+}
+float pixel(const ImageView& v, int x, int y) { return v.at(x, y); }
+
 // Eq. 3.4's Δ at a point of the mesh frame: D · the mean of the 3×3 height-field
-// neighbourhood at (⌊x⌋, ⌊y⌋) on the canvas, times the fade from the rim.
-double height_delta(double x, double y, const ImageView& h, const ImageView& rim_distance, CanvasSize canvas, const ApplyParams& p) {
+// neighbourhood at (⌊x⌋, ⌊y⌋) on the canvas, times the fade from the rim. For whole
+// images (the live model's) and windows (a build's) alike.
+template <class Field>
+double height_delta(double x, double y, const Field& h, const Field& rim_distance, CanvasSize canvas,
+                    const ApplyParams& p) {
   const double cx = x, cy = canvas.height - y;
   const int fx = static_cast<int>(std::floor(cx)), fy = static_cast<int>(std::floor(cy));
   double sum = 0;
-  const int ix = fx - h.x0, iy = fy - h.y0;
-  if (h.image && ix >= 1 && iy >= 1 && ix + 1 < h.image->width && iy + 1 < h.image->height) {
-    // All nine inside the image: read in rows, added in the same order.
-    const float* row = &h.image->pixels[std::size_t(iy - 1) * h.image->width + std::size_t(ix - 1)];
-    for (int dy = 0; dy < 3; ++dy, row += h.image->width) sum += row[0], sum += row[1], sum += row[2];
-  } else {
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) sum += h.at(fx + dx, fy + dy);
-  }
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) sum += pixel(h, fx + dx, fy + dy);
   const double mean = sum / 9.0;
   if (mean <= 0) return 0;
   double w = 1.0;
   if (p.fade_px > 0) {
-    const double t = std::clamp(rim_distance.at(fx, fy) / p.fade_px, 0.0, 1.0);
+    const double t = std::clamp(pixel(rim_distance, fx, fy) / p.fade_px, 0.0, 1.0);
     w = t * t * (3 - 2 * t);
   }
   return std::max(0.0, p.depth_px * mean * w);
@@ -313,18 +315,28 @@ double z_offset(double delta, double z, int side, const ApplyParams& p) {
   return dz;
 }
 
-}  // namespace
-
-Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const ImageView& h, const ImageView& rim_distance, CanvasSize canvas,
-                   const ApplyParams& p, const std::vector<Vec3>* normals) {
+template <class Field>
+Vec3 offset_of(const IndexedMesh& mesh, std::size_t i, const Field& h, bool blank, const Field& rim_distance,
+               CanvasSize canvas, const ApplyParams& p, const std::vector<Vec3>* normals) {
   const int side = mesh.side[i];
-  if (p.depth_px == 0 || h.empty() || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides))
-    return Vec3(0, 0, 0);
+  if (p.depth_px == 0 || blank || mesh.on_rim[i] || side == 0 || (side < 0 && !p.both_sides)) return Vec3(0, 0, 0);
   const Vec3& v = mesh.vertices[i];
   const double delta = height_delta(v[0], v[1], h, rim_distance, canvas, p);
   if (delta <= 0) return Vec3(0, 0, 0);
   if (p.displace == Displace::z) return Vec3(0, 0, z_offset(delta, v[2], side, p));
   return ((p.emboss ? 1.0 : -1.0) * delta) * (*normals)[i];
+}
+
+}  // namespace
+
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const Image& h, const Image& rim_distance, CanvasSize canvas,
+                   const ApplyParams& p, const std::vector<Vec3>* normals) {
+  return offset_of(mesh, i, h, h.pixels.empty(), rim_distance, canvas, p, normals);
+}
+
+Vec3 height_offset(const IndexedMesh& mesh, std::size_t i, const ImageView& h, const ImageView& rim_distance,
+                   CanvasSize canvas, const ApplyParams& p, const std::vector<Vec3>* normals) {
+  return offset_of(mesh, i, h, h.empty(), rim_distance, canvas, p, normals);
 }
 
 double height_offset_z(double x, double y, double z, int side, const ImageView& h, const ImageView& rim_distance,
