@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <png.h>
-#include <stb_image.h>
 
 #include <algorithm>
 #include <bit>
@@ -85,18 +84,29 @@ Image read_gray8(const std::string& path) {
     if (b[1] >= '1' && b[1] <= '7')
       throw ImageError(fmt::format("{}: P{} Netpbm image is not 8-bit grayscale (need P5 or P2)", path, char(b[1])));
   }
-  const int len = static_cast<int>(std::min<std::size_t>(b.size(), 0x7fffffff));
-  int w = 0, h = 0, comp = 0;
-  if (!stbi_info_from_memory(b.data(), len, &w, &h, &comp))
-    throw ImageError(fmt::format("{}: not a PGM or PNG image ({})", path, stbi_failure_reason()));
-  check_size(path, w, h);
-  if (comp != 1) throw ImageError(fmt::format("{}: image has {} channels, not grayscale", path, comp));
-  if (stbi_is_16_bit_from_memory(b.data(), len)) throw ImageError(fmt::format("{}: image is 16-bit, not 8-bit", path));
-  std::unique_ptr<unsigned char, void (*)(void*)> px(stbi_load_from_memory(b.data(), len, &w, &h, &comp, 1),
-                                                     stbi_image_free);
-  if (!px) throw ImageError(fmt::format("{}: cannot decode image: {}", path, stbi_failure_reason()));
-  Image img(w, h, 1.0f);
-  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = px.get()[i] / 255.0f;
+  // PNG through libpng's simplified API, which inflates the image row by row into the
+  // buffer given: a small file whose compressed data would inflate far beyond its pixels
+  // (a fuzzer's PNG of 8 × 6 px had stb_image ask for 2 GiB) costs no more than its rows.
+  if (b.size() < 8 || png_sig_cmp(b.data(), 0, 8) != 0)
+    throw ImageError(fmt::format("{}: not a PGM or PNG image", path));
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_memory(&png, b.data(), b.size()))
+    throw ImageError(fmt::format("{}: not a PGM or PNG image ({})", path, png.message));
+  struct Free {
+    png_image* p;
+    ~Free() { png_image_free(p); }
+  } free_png{&png};
+  check_size(path, long(png.width), long(png.height));
+  const int channels = int(PNG_IMAGE_SAMPLE_CHANNELS(png.format));
+  if (channels != 1) throw ImageError(fmt::format("{}: image has {} channels, not grayscale", path, channels));
+  if (png.format & PNG_FORMAT_FLAG_LINEAR) throw ImageError(fmt::format("{}: image is 16-bit, not 8-bit", path));
+  png.format = PNG_FORMAT_GRAY;
+  std::vector<unsigned char> px(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, px.data(), 0, nullptr))
+    throw ImageError(fmt::format("{}: cannot decode image: {}", path, png.message));
+  Image img(int(png.width), int(png.height), 1.0f);
+  for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = px[i] / 255.0f;
   return img;
 }
 

@@ -73,6 +73,16 @@ TEST(Image, BadImagesGiveClearErrors) {
   std::remove(p.c_str());
 }
 
+// A PNG of 8 × 6 px whose compressed data does not end where its rows do (found by
+// fuzz_image, kept in its corpus): stb_image asked for 2 GiB to inflate it. libpng reads
+// the rows it has room for and says the data is bad.
+TEST(Image, APngThatInflatesPastItsRowsIsRefused) {
+  const std::string p = std::string(SKETCH_SOURCE_DIR) + "/tests/fuzz/corpus/image/png-inflates-to-2gib";
+  const std::string e = error_of(p);
+  EXPECT_THAT(e, HasSubstr(p));
+  EXPECT_THAT(e, HasSubstr("cannot decode image"));
+}
+
 TEST(Image, PfmIsLittleEndianBottomToTop) {
   Image img(3, 2, 0.0f);
   img.at(0, 0) = 1.5f;   // top-left
