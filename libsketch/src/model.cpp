@@ -90,7 +90,7 @@ Model build_model(const Session& session, const ModelParams& params,
       if (b.x1 < b.x0) continue;
       ink = {std::min(ink.x0, b.x0), std::min(ink.y0, b.y0), std::max(ink.x1, b.x1), std::max(ink.y1, b.y1)};
     }
-    ink = {std::max(ink.x0, 0), std::max(ink.y0, 0), std::min(ink.x1, c.width - 1), std::min(ink.y1, c.height - 1)};
+    ink = clipped(ink, c.width, c.height);
     // The mask over the ink and the margin the relief reads: the field reaches one pixel
     // left of and above the ink and `iterations` right of and below it, Eq. 3.4's 3×3 mean
     // one more, and the fade looks for the outline up to fade_px from there (beyond that
@@ -99,9 +99,8 @@ Model build_model(const Session& session, const ModelParams& params,
     const double fade = params.shading.apply.fade_px;
     const int reach = fade > 0 ? static_cast<int>(std::ceil(std::min(fade, double(c.width + c.height)))) + 1 : 0;
     const int after = std::max(params.shading.sfs.iterations, 0) + 1;
-    rim_box = {ink.x0 - 2 - reach, ink.y0 - 2 - reach, ink.x1 + after + reach, ink.y1 + after + reach};
-    rim_box = {std::max(rim_box.x0, 0), std::max(rim_box.y0, 0), std::min(rim_box.x1, c.width - 1),
-               std::min(rim_box.y1, c.height - 1)};
+    rim_box = clipped({ink.x0 - 2 - reach, ink.y0 - 2 - reach, ink.x1 + after + reach, ink.y1 + after + reach}, c.width,
+                      c.height);
     const Image mask = silhouette_mask(sil.parts, c, rim_box);
     // Ink outside the silhouette is not part of the object: blank it before the SFS so it
     // cannot leak in through the sweeps.

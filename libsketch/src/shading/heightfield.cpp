@@ -21,8 +21,7 @@ namespace {
 // pixel (window.x0 + x, window.y0 + y).
 template <class Crossings>
 Image mask_of(CanvasSize canvas, PixelBox window, Crossings crossings) {
-  window.x0 = std::max(window.x0, 0), window.y0 = std::max(window.y0, 0);
-  window.x1 = std::min(window.x1, canvas.width - 1), window.y1 = std::min(window.y1, canvas.height - 1);
+  window = clipped(window, canvas.width, canvas.height);
   if (window.x1 < window.x0 || window.y1 < window.y0) return {};
   Image mask(window.x1 - window.x0 + 1, window.y1 - window.y0 + 1, 0.0f);
   // The scanlines ascending (bottom row first), as the crossings want them.
@@ -170,8 +169,7 @@ std::shared_ptr<const Image> blank_depth(CanvasSize c, const SfsParams& sfs) {
 
 FieldWindow height_field_window(const Image& canvas, const SfsParams& sfs, PixelBox ink) {
   FieldWindow out;
-  ink.x0 = std::max(ink.x0, 0), ink.y0 = std::max(ink.y0, 0);
-  ink.x1 = std::min(ink.x1, canvas.width - 1), ink.y1 = std::min(ink.y1, canvas.height - 1);
+  ink = clipped(ink, canvas.width, canvas.height);
   // The ink's own bounding box, inside the one given.
   int x0 = canvas.width, y0 = canvas.height, x1 = -1, y1 = -1;
   for (int y = ink.y0; y <= ink.y1; ++y)

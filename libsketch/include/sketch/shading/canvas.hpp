@@ -2,6 +2,7 @@
 // paper 1, ink darkens it.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct PixelBox {
   int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
 };
 PixelBox stroke_pixels(const InkStroke& stroke, const Brush& brush);
+// The box's pixels that lie on a width × height image (empty when none do).
+inline PixelBox clipped(PixelBox b, int width, int height) {
+  return {std::max(b.x0, 0), std::max(b.y0, 0), std::min(b.x1, width - 1), std::min(b.y1, height - 1)};
+}
 
 // The session's shading-phase strokes, mapped like the silhouette.
 std::vector<InkStroke> shading_strokes(const Session& session, CanvasSize canvas);
